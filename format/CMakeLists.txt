@@ -1,0 +1,31 @@
+# The codec library: no glTF dependency. Encoder and decoder sources are listed
+# apart so that a decoder-only library is possible.
+set(SPLINEMESH_FORMAT_COMMON
+  src/status.cc
+  src/range_coder.cc
+  src/stream_format.cc
+  src/tg_state.cc
+)
+set(SPLINEMESH_FORMAT_DECODER
+  src/decoder.cc
+)
+set(SPLINEMESH_FORMAT_ENCODER
+  src/encoder.cc
+  src/manifold.cc
+)
+# Coders whose encoder and decoder share one file (shared models and contexts).
+set(SPLINEMESH_FORMAT_CODERS
+  src/tg_coder.cc
+  src/topology.cc
+  src/geometry_tg.cc
+)
+
+add_library(splinemesh_format
+  ${SPLINEMESH_FORMAT_COMMON} ${SPLINEMESH_FORMAT_DECODER} ${SPLINEMESH_FORMAT_ENCODER} ${SPLINEMESH_FORMAT_CODERS})
+target_include_directories(splinemesh_format
+  PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
+  PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+# Internal headers, for the library's own tests.
+add_library(splinemesh_format_internal INTERFACE)
+target_include_directories(splinemesh_format_internal INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_link_libraries(splinemesh_format_internal INTERFACE splinemesh_format)

@@ -1,0 +1,102 @@
+// Copyright 2026 The splinemesh Authors. Licensed under the Apache License 2.0.
+//
+// splinemesh format library: triangle meshes in, EXT_bspline_mesh_compression
+// streams out, and back. No glTF dependency; the stream layout is specified in
+// spec/README.md ("Bitstream").
+//
+// Connectivity is lossless: the decoded triangles are the input triangles up
+// to a permutation of the vertices, a permutation of the faces and a rotation
+// of each face's corners; orientation is kept. Vertices that share a position
+// are coded once (welded) and rebuilt on decode, so a vertex split at a UV or
+// normal seam decodes to as many vertices as it had, all at one position.
+// Unreferenced vertices, degenerate and duplicate triangles and non-manifold
+// configurations all round-trip.
+//
+// Geometry is lossy: in mode kTg positions are quantized to `position_bits`
+// on the largest side of the bounding box (as Draco's -qp does).
+//
+// Thread safety: all functions are reentrant; nothing is global.
+#ifndef SPLINEMESH_SPLINEMESH_H_
+#define SPLINEMESH_SPLINEMESH_H_
+
+#include <cstddef>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "splinemesh/status.h"
+
+namespace splinemesh {
+
+// The stream version this library writes. It decodes every version with the
+// same major number and a minor number up to this one.
+constexpr int kStreamVersionMajor = 1;
+constexpr int kStreamVersionMinor = 0;
+
+struct Mesh {
+  std::vector<float> positions;   // #V by 3, x y z
+  std::vector<uint32_t> indices;  // #F by 3, counter-clockwise, each < #V
+
+  uint32_t num_vertices() const { return uint32_t(positions.size() / 3); }
+  uint32_t num_faces() const { return uint32_t(indices.size() / 3); }
+};
+
+enum class GeometryMode : uint8_t {
+  kTg = 0,  // quantization + parallelogram prediction in Touma-Gotsman order
+};
+const char* GeometryModeName(GeometryMode mode);
+
+struct EncodeOptions {
+  GeometryMode mode = GeometryMode::kTg;
+  int position_bits = 12;  // 1..16
+};
+
+// Sizes of the parts of a stream, for reports.
+struct SectionSize {
+  std::string name;
+  size_t bytes = 0;
+};
+
+struct StreamStats {
+  uint32_t num_vertices = 0;         // decoded vertex count (= input count)
+  uint32_t num_faces = 0;            // decoded face count (= input count)
+  uint32_t welded_vertices = 0;      // distinct positions
+  uint32_t manifold_vertices = 0;    // welded vertices after non-manifold cuts (referenced ones)
+  uint32_t dummy_vertices = 0;       // one per boundary loop
+  uint32_t components = 0;
+  uint32_t non_manifold_copies = 0;  // extra vertex copies made by the cuts
+  uint32_t degenerate_faces = 0;
+  uint32_t loose_vertices = 0;       // welded vertices in no non-degenerate face
+  uint32_t seam_vertices = 0;        // decoded vertices beyond the welded count
+  uint32_t splits = 0, merges = 0, jumps = 0;
+  GeometryMode mode = GeometryMode::kTg;
+  int position_bits = 0;
+  std::vector<SectionSize> sections;  // in stream order; header bytes included in "header"
+};
+
+struct EncodedMesh {
+  std::vector<uint8_t> bytes;
+  // Decoded vertex i is input vertex vertex_map[i]; decoded face j is input
+  // face face_map[j] (its corners possibly rotated). Use these to carry other
+  // per-vertex attributes into decoded order.
+  std::vector<uint32_t> vertex_map;
+  std::vector<uint32_t> face_map;
+  StreamStats stats;
+};
+
+// Fails with kInvalidArgument on an index out of range, a non-finite position,
+// or bad options; with kLimitExceeded beyond 2^28 vertices or 2^29 faces.
+Result<EncodedMesh> Encode(const Mesh& mesh, const EncodeOptions& options);
+
+// Decodes a whole stream. Safe on untrusted input: every failure is a Status
+// (kTruncated, kCorrupt, kLimitExceeded, kUnsupportedVersion, kTrailingData),
+// never a crash; memory stays proportional to the declared counts, which are
+// checked against the stream size first.
+Result<Mesh> Decode(const uint8_t* data, size_t size);
+
+// Reads only the header and section table. Safe on untrusted input.
+Result<StreamStats> Inspect(const uint8_t* data, size_t size);
+
+}  // namespace splinemesh
+
+#endif  // SPLINEMESH_SPLINEMESH_H_

@@ -1,0 +1,119 @@
+// Copyright 2026 The splinemesh Authors. Licensed under the Apache License 2.0.
+//
+// Decoder pipeline: sections -> header -> connectivity -> topology -> geometry.
+#include <string>
+
+#include "byte_io.h"
+#include "geometry_tg.h"
+#include "splinemesh/splinemesh.h"
+#include "stream_format.h"
+#include "tg_coder.h"
+#include "topology.h"
+
+namespace splinemesh {
+
+namespace {
+
+const Section* Find(const std::vector<Section>& sections, uint8_t id) {
+  for (const Section& s : sections) {
+    if (s.id == id) return &s;
+  }
+  return nullptr;
+}
+
+// Every section payload must be consumed exactly.
+Status CheckConsumed(const ByteReader& r, const char* name) {
+  if (r.remaining() != 0) {
+    return Corrupt(std::string(name) + ": " + std::to_string(r.remaining()) + " bytes left unread");
+  }
+  return Status::Ok();
+}
+
+}  // namespace
+
+Result<Mesh> Decode(const uint8_t* data, size_t size) {
+  std::vector<Section> sections;
+  SM_RETURN_IF_ERROR(ReadSections(data, size, &sections));
+  StreamHeader header;
+  SM_RETURN_IF_ERROR(ReadHeader(*Find(sections, kSectionHeader), &header));
+
+  const Section& cs = *Find(sections, kSectionConnectivity);
+  ByteReader cr(cs.data, cs.size, "connectivity");
+  TgConnectivity tg;
+  SM_RETURN_IF_ERROR(DecodeTgConnectivity(&cr, &tg));
+
+  const Section& ts = *Find(sections, kSectionTopology);
+  ByteReader tr(ts.data, ts.size, "topology");
+  Layout layout;
+  SM_RETURN_IF_ERROR(
+      DecodeTopology(&tr, tg, header.num_vertices, header.num_faces, header.num_welded, &layout));
+  SM_RETURN_IF_ERROR(CheckConsumed(tr, "topology"));
+
+  std::vector<float> welded_positions;
+  const Section* gs = Find(sections, kSectionGeometryTg);
+  if (gs == nullptr) {
+    if (layout.num_welded > 0) return Corrupt("stream: missing section geometry_tg");
+  } else {
+    ByteReader gr(gs->data, gs->size, "geometry");
+    SM_RETURN_IF_ERROR(DecodeGeometryTg(&gr, tg, layout, &welded_positions));
+  }
+
+  Mesh mesh;
+  mesh.positions.resize(size_t(header.num_vertices) * 3);
+  for (uint32_t w = 0; w < layout.num_welded; ++w) {
+    for (uint32_t v = layout.first_output[w]; v < layout.first_output[w + 1]; ++v) {
+      for (int k = 0; k < 3; ++k) mesh.positions[3 * v + k] = welded_positions[3 * w + k];
+    }
+  }
+  mesh.indices = std::move(layout.output_faces);
+  return mesh;
+}
+
+Result<StreamStats> Inspect(const uint8_t* data, size_t size) {
+  std::vector<Section> sections;
+  SM_RETURN_IF_ERROR(ReadSections(data, size, &sections));
+  StreamHeader header;
+  SM_RETURN_IF_ERROR(ReadHeader(*Find(sections, kSectionHeader), &header));
+  StreamStats stats;
+  stats.num_vertices = header.num_vertices;
+  stats.num_faces = header.num_faces;
+  stats.welded_vertices = header.num_welded;
+  stats.mode = header.mode;
+  size_t prev_end = 0;
+  for (const Section& s : sections) {
+    const size_t end = s.offset + s.size;
+    stats.sections.push_back({s.id == kSectionHeader ? "header" : SectionName(s.id), end - prev_end});
+    prev_end = end;
+  }
+  {
+    const Section& cs = *Find(sections, kSectionConnectivity);
+    ByteReader r(cs.data, cs.size, "connectivity");
+    uint64_t v = 0, d = 0, f = 0, c = 0;
+    SM_RETURN_IF_ERROR(r.GetVarint(&v));
+    SM_RETURN_IF_ERROR(r.GetVarint(&d));
+    SM_RETURN_IF_ERROR(r.GetVarint(&f));
+    SM_RETURN_IF_ERROR(r.GetVarint(&c));
+    stats.manifold_vertices = uint32_t(v - d);
+    stats.dummy_vertices = uint32_t(d);
+    stats.components = uint32_t(c);
+  }
+  {
+    const Section& ts = *Find(sections, kSectionTopology);
+    ByteReader r(ts.data, ts.size, "topology");
+    uint64_t g = 0, l = 0, dg = 0;
+    SM_RETURN_IF_ERROR(r.GetVarint(&g));
+    SM_RETURN_IF_ERROR(r.GetVarint(&l));
+    SM_RETURN_IF_ERROR(r.GetVarint(&dg));
+    stats.non_manifold_copies = uint32_t(g);
+    stats.loose_vertices = uint32_t(l);
+    stats.degenerate_faces = uint32_t(dg);
+    stats.manifold_vertices -= uint32_t(g);
+  }
+  stats.seam_vertices = header.num_vertices - header.num_welded;
+  if (const Section* gs = Find(sections, kSectionGeometryTg); gs != nullptr && gs->size > 0) {
+    stats.position_bits = gs->data[0];
+  }
+  return stats;
+}
+
+}  // namespace splinemesh

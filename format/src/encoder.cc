@@ -1,0 +1,172 @@
+// Copyright 2026 The splinemesh Authors. Licensed under the Apache License 2.0.
+//
+// Encoder pipeline: weld -> set degenerate faces apart -> cut to a manifold
+// -> close boundaries -> Touma-Gotsman connectivity -> topology -> geometry.
+#include <cmath>
+#include <cstring>
+#include <string>
+#include <unordered_map>
+
+#include "byte_io.h"
+#include "geometry_tg.h"
+#include "manifold.h"
+#include "splinemesh/splinemesh.h"
+#include "stream_format.h"
+#include "tg_coder.h"
+#include "topology.h"
+
+namespace splinemesh {
+
+namespace {
+
+struct PositionKey {
+  uint32_t bits[3];
+  bool operator==(const PositionKey& o) const {
+    return bits[0] == o.bits[0] && bits[1] == o.bits[1] && bits[2] == o.bits[2];
+  }
+};
+struct PositionHash {
+  size_t operator()(const PositionKey& k) const {
+    uint64_t h = 0x9E3779B97F4A7C15ull;
+    for (uint32_t b : k.bits) h = (h ^ b) * 0xBF58476D1CE4E5B9ull;
+    return size_t(h ^ (h >> 31));
+  }
+};
+
+// Input vertex -> welded id (first occurrence order) for bitwise-equal positions.
+uint32_t Weld(const std::vector<float>& positions, std::vector<uint32_t>* welded_of,
+              std::vector<float>* welded_positions) {
+  const uint32_t n = uint32_t(positions.size() / 3);
+  std::unordered_map<PositionKey, uint32_t, PositionHash> ids;
+  ids.reserve(n);
+  welded_of->resize(n);
+  welded_positions->clear();
+  for (uint32_t v = 0; v < n; ++v) {
+    PositionKey key;
+    std::memcpy(key.bits, &positions[3 * v], 12);
+    auto [it, inserted] = ids.emplace(key, uint32_t(ids.size()));
+    if (inserted) welded_positions->insert(welded_positions->end(), &positions[3 * v], &positions[3 * v] + 3);
+    (*welded_of)[v] = it->second;
+  }
+  return uint32_t(ids.size());
+}
+
+}  // namespace
+
+Result<EncodedMesh> Encode(const Mesh& mesh, const EncodeOptions& options) {
+  if (mesh.positions.size() % 3 != 0) return InvalidArgument("positions size is not a multiple of 3");
+  if (mesh.indices.size() % 3 != 0) return InvalidArgument("indices size is not a multiple of 3");
+  if (mesh.num_vertices() > kMaxVertices) return LimitExceeded("more than 2^28 vertices");
+  if (mesh.num_faces() > kMaxFaces) return LimitExceeded("more than 2^29 faces");
+  if (options.position_bits < 1 || options.position_bits > 16) {
+    return InvalidArgument("position bits must be in 1..16, got " + std::to_string(options.position_bits));
+  }
+  if (options.mode != GeometryMode::kTg) return Unsupported("geometry mode not implemented");
+  for (size_t i = 0; i < mesh.positions.size(); ++i) {
+    if (!std::isfinite(mesh.positions[i])) {
+      return InvalidArgument("vertex " + std::to_string(i / 3) + " has a non-finite coordinate");
+    }
+  }
+  const uint32_t num_vertices = mesh.num_vertices();
+  for (size_t i = 0; i < mesh.indices.size(); ++i) {
+    if (mesh.indices[i] >= num_vertices) {
+      return InvalidArgument("face " + std::to_string(i / 3) + " uses vertex " + std::to_string(mesh.indices[i]) +
+                             " of " + std::to_string(num_vertices));
+    }
+  }
+
+  EncodedMesh result;
+  StreamStats& stats = result.stats;
+
+  std::vector<uint32_t> welded_of_input;
+  std::vector<float> input_welded_positions;
+  const uint32_t num_input_welded = Weld(mesh.positions, &welded_of_input, &input_welded_positions);
+
+  // Faces with a repeated welded vertex stay out of the manifold.
+  std::vector<uint32_t> degenerate, manifold_input_face;
+  std::vector<VertexId> welded_faces;
+  welded_faces.reserve(mesh.indices.size());
+  for (uint32_t f = 0; f < mesh.num_faces(); ++f) {
+    const uint32_t a = welded_of_input[mesh.indices[3 * f]];
+    const uint32_t b = welded_of_input[mesh.indices[3 * f + 1]];
+    const uint32_t c = welded_of_input[mesh.indices[3 * f + 2]];
+    if (a == b || b == c || a == c) {
+      degenerate.push_back(f);
+      continue;
+    }
+    welded_faces.insert(welded_faces.end(), {a, b, c});
+    manifold_input_face.push_back(f);
+  }
+
+  ManifoldMesh manifold = CutToManifold(num_input_welded, welded_faces);
+  for (uint32_t& f : manifold.source_face) f = manifold_input_face[f];
+  CloseBoundaries(&manifold);
+
+  ByteWriter connectivity;
+  TgConnectivity tg;
+  SM_RETURN_IF_ERROR(EncodeTgConnectivity(manifold, &connectivity, &tg));
+
+  ByteWriter topology;
+  Layout layout;
+  std::vector<uint32_t> welded_input_of;
+  TopologyEncoderInput tin{&tg,
+                           &manifold.source,
+                           &welded_of_input,
+                           num_input_welded,
+                           &mesh.indices,
+                           &manifold.source_face,
+                           &degenerate};
+  SM_RETURN_IF_ERROR(EncodeTopology(tin, &topology, &layout, &result.vertex_map, &result.face_map, &welded_input_of));
+
+  std::vector<float> welded_positions(size_t(layout.num_welded) * 3);
+  for (uint32_t w = 0; w < layout.num_welded; ++w) {
+    for (int k = 0; k < 3; ++k) welded_positions[3 * w + k] = input_welded_positions[3 * welded_input_of[w] + k];
+  }
+  ByteWriter geometry;
+  std::vector<float> decoded_positions;
+  SM_RETURN_IF_ERROR(
+      EncodeGeometryTg(welded_positions, options.position_bits, tg, layout, &geometry, &decoded_positions));
+
+  StreamHeader header;
+  header.mode = options.mode;
+  header.num_vertices = num_vertices;
+  header.num_faces = mesh.num_faces();
+  header.num_welded = layout.num_welded;
+  ByteWriter header_bytes;
+  WriteHeader(header, &header_bytes);
+
+  ByteWriter out;
+  WriteStreamStart(&out);
+  WriteSection(&out, kSectionHeader, header_bytes.bytes());
+  const size_t after_header = out.size();
+  WriteSection(&out, kSectionConnectivity, connectivity.bytes());
+  const size_t after_connectivity = out.size();
+  WriteSection(&out, kSectionTopology, topology.bytes());
+  const size_t after_topology = out.size();
+  WriteSection(&out, kSectionGeometryTg, geometry.bytes());
+  const size_t total = out.size();
+  result.bytes = out.Take();
+
+  stats.num_vertices = num_vertices;
+  stats.num_faces = mesh.num_faces();
+  stats.welded_vertices = layout.num_welded;
+  stats.manifold_vertices = layout.num_welded - layout.num_loose;
+  stats.dummy_vertices = tg.num_dummies;
+  stats.components = tg.num_components;
+  stats.non_manifold_copies = layout.num_glued;
+  stats.degenerate_faces = layout.num_degenerate;
+  stats.loose_vertices = layout.num_loose;
+  stats.seam_vertices = num_vertices - layout.num_welded;
+  stats.splits = tg.num_splits;
+  stats.merges = tg.num_merges;
+  stats.jumps = tg.num_jumps;
+  stats.mode = options.mode;
+  stats.position_bits = options.position_bits;
+  stats.sections = {{"header", after_header},
+                    {"connectivity", after_connectivity - after_header},
+                    {"topology", after_topology - after_connectivity},
+                    {"geometry", total - after_topology}};
+  return result;
+}
+
+}  // namespace splinemesh

@@ -1,0 +1,35 @@
+// Copyright 2026 The splinemesh Authors. Licensed under the Apache License 2.0.
+//
+// Geometry mode `tg`: positions quantized on the bounding box (the largest
+// side gets 2^bits - 1 steps, as Draco's -qp), predicted in Touma-Gotsman
+// order from every parallelogram around the vertex whose three other corners
+// are already decoded (Touma and Gotsman 1998; averaged as in Draco's
+// multi-parallelogram), residuals arithmetic coded with contexts from the
+// residual sizes of decoded neighbours.
+#ifndef SPLINEMESH_GEOMETRY_TG_H_
+#define SPLINEMESH_GEOMETRY_TG_H_
+
+#include <cstdint>
+#include <vector>
+
+#include "splinemesh/status.h"
+#include "tg_coder.h"
+#include "topology.h"
+
+namespace splinemesh {
+
+class ByteReader;
+class ByteWriter;
+
+// `positions`: #welded by 3, in welded order. Writes the section payload and
+// the positions the decoder will produce into `decoded`.
+Status EncodeGeometryTg(const std::vector<float>& positions, int bits, const TgConnectivity& tg,
+                        const Layout& layout, ByteWriter* out, std::vector<float>* decoded);
+
+// Safe on untrusted input.
+Status DecodeGeometryTg(ByteReader* in, const TgConnectivity& tg, const Layout& layout,
+                        std::vector<float>* positions);
+
+}  // namespace splinemesh
+
+#endif  // SPLINEMESH_GEOMETRY_TG_H_

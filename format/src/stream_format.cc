@@ -1,0 +1,113 @@
+// Copyright 2026 The splinemesh Authors. Licensed under the Apache License 2.0.
+#include "stream_format.h"
+
+#include <string>
+
+#include "mesh_util.h"
+
+namespace splinemesh {
+
+const char* SectionName(uint8_t id) {
+  switch (id) {
+    case kSectionHeader: return "header";
+    case kSectionConnectivity: return "connectivity";
+    case kSectionTopology: return "topology";
+    case kSectionGeometryTg: return "geometry_tg";
+    default: return "unknown";
+  }
+}
+
+const char* GeometryModeName(GeometryMode mode) {
+  switch (mode) {
+    case GeometryMode::kTg: return "tg";
+  }
+  return "unknown";
+}
+
+void WriteStreamStart(ByteWriter* out) {
+  out->PutBytes(kMagic, 4);
+  out->PutU8(kStreamVersionMajor);
+  out->PutU8(kStreamVersionMinor);
+}
+
+void WriteSection(ByteWriter* out, uint8_t id, const std::vector<uint8_t>& payload) {
+  out->PutU8(id);
+  out->PutVarint(payload.size());
+  out->PutBytes(payload);
+}
+
+void WriteHeader(const StreamHeader& h, ByteWriter* out) {
+  out->PutU8(uint8_t(h.mode));
+  out->PutVarint(h.num_vertices);
+  out->PutVarint(h.num_faces);
+  out->PutVarint(h.num_welded);
+}
+
+Status ReadSections(const uint8_t* data, size_t size, std::vector<Section>* sections) {
+  sections->clear();
+  if (data == nullptr && size != 0) return InvalidArgument("null stream");
+  ByteReader r(data, size, "stream");
+  const uint8_t* magic;
+  if (size < 6) return Truncated("stream: " + std::to_string(size) + " bytes is shorter than the 6-byte preamble");
+  SM_RETURN_IF_ERROR(r.GetBytes(4, &magic));
+  for (int i = 0; i < 4; ++i) {
+    if (magic[i] != kMagic[i]) return Corrupt("stream: bad magic, not a splinemesh stream");
+  }
+  uint8_t major, minor;
+  SM_RETURN_IF_ERROR(r.GetU8(&major));
+  SM_RETURN_IF_ERROR(r.GetU8(&minor));
+  if (major != kStreamVersionMajor || minor > kStreamVersionMinor) {
+    return UnsupportedVersion("stream: version " + std::to_string(major) + "." + std::to_string(minor) +
+                              " is not supported (this decoder reads " + std::to_string(kStreamVersionMajor) +
+                              ".0 to " + std::to_string(kStreamVersionMajor) + "." +
+                              std::to_string(kStreamVersionMinor) + ")");
+  }
+  uint8_t last_id = 0;
+  while (r.remaining() > 0) {
+    uint8_t id;
+    SM_RETURN_IF_ERROR(r.GetU8(&id));
+    uint64_t length;
+    SM_RETURN_IF_ERROR(r.GetVarint(&length));
+    if (length > r.remaining()) {
+      return Truncated(std::string("stream: section ") + SectionName(id) + " declares " + std::to_string(length) +
+                       " bytes, " + std::to_string(r.remaining()) + " remain");
+    }
+    const size_t offset = r.position();
+    const uint8_t* payload;
+    SM_RETURN_IF_ERROR(r.GetBytes(size_t(length), &payload));
+    if (id & kSectionOptionalFlag) continue;
+    if (id <= last_id) return Corrupt("stream: sections out of order or repeated");
+    if (id > kSectionGeometryTg) return Corrupt("stream: unknown required section id " + std::to_string(id));
+    last_id = id;
+    sections->push_back(Section{id, offset, payload, size_t(length)});
+  }
+  for (uint8_t id : {kSectionHeader, kSectionConnectivity, kSectionTopology}) {
+    bool found = false;
+    for (const Section& s : *sections) found |= s.id == id;
+    if (!found) {
+      return r.remaining() == 0 && sections->empty() ? Truncated("stream: no sections")
+                                                      : Corrupt(std::string("stream: missing section ") +
+                                                                SectionName(id));
+    }
+  }
+  return Status::Ok();
+}
+
+Status ReadHeader(const Section& s, StreamHeader* h) {
+  ByteReader r(s.data, s.size, "header");
+  uint8_t mode;
+  SM_RETURN_IF_ERROR(r.GetU8(&mode));
+  if (mode != uint8_t(GeometryMode::kTg)) return Unsupported("header: unknown geometry mode " + std::to_string(mode));
+  h->mode = GeometryMode(mode);
+  uint64_t v, f, w;
+  SM_RETURN_IF_ERROR(r.GetCount(kMaxVertices, &v, "vertex count"));
+  SM_RETURN_IF_ERROR(r.GetCount(kMaxFaces, &f, "face count"));
+  SM_RETURN_IF_ERROR(r.GetCount(v, &w, "welded vertex count"));
+  if (r.remaining() != 0) return Corrupt("header: " + std::to_string(r.remaining()) + " unexpected bytes");
+  h->num_vertices = uint32_t(v);
+  h->num_faces = uint32_t(f);
+  h->num_welded = uint32_t(w);
+  return Status::Ok();
+}
+
+}  // namespace splinemesh

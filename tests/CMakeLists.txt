@@ -1,0 +1,9 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+add_library(splinemesh_test_meshes STATIC test_meshes.cc)
+target_link_libraries(splinemesh_test_meshes PUBLIC splinemesh_format)
+
+add_executable(format_test format_test.cc)
+target_link_libraries(format_test PRIVATE splinemesh_test_meshes splinemesh_format_internal GTest::gtest_main)
+gtest_discover_tests(format_test DISCOVERY_TIMEOUT 60)

@@ -1,0 +1,65 @@
+// Copyright 2026 The splinemesh Authors. Licensed under the Apache License 2.0.
+//
+// Format library round trips on generated meshes: connectivity exact,
+// positions within the quantization step.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "splinemesh/splinemesh.h"
+#include "test_meshes.h"
+
+namespace splinemesh {
+namespace {
+
+float MaxExtent(const Mesh& m) {
+  if (m.num_vertices() == 0) return 0;
+  float lo[3], hi[3];
+  for (int k = 0; k < 3; ++k) lo[k] = hi[k] = m.positions[k];
+  for (uint32_t v = 0; v < m.num_vertices(); ++v) {
+    for (int k = 0; k < 3; ++k) {
+      lo[k] = std::min(lo[k], m.positions[3 * v + k]);
+      hi[k] = std::max(hi[k], m.positions[3 * v + k]);
+    }
+  }
+  return std::max({hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2]});
+}
+
+class GeneratedMeshTest : public ::testing::TestWithParam<std::pair<std::string, Mesh>> {};
+
+TEST_P(GeneratedMeshTest, RoundTripIsExact) {
+  const Mesh& input = GetParam().second;
+  for (int bits : {8, 12, 16}) {
+    EncodeOptions options;
+    options.position_bits = bits;
+    auto encoded = Encode(input, options);
+    ASSERT_TRUE(encoded.ok()) << encoded.status().ToString();
+    auto decoded = Decode(encoded->bytes.data(), encoded->bytes.size());
+    ASSERT_TRUE(decoded.ok()) << decoded.status().ToString();
+    EXPECT_EQ(test::CompareConnectivity(input, *decoded, encoded->vertex_map, encoded->face_map), "");
+    EXPECT_TRUE(test::SameTriangleSet(input, *decoded, encoded->vertex_map));
+    // Each coordinate within half a quantization step (plus float slack).
+    const float step = MaxExtent(input) / float((1 << bits) - 1);
+    for (uint32_t v = 0; v < decoded->num_vertices(); ++v) {
+      const uint32_t src = encoded->vertex_map[v];
+      for (int k = 0; k < 3; ++k) {
+        ASSERT_NEAR(decoded->positions[3 * v + k], input.positions[3 * src + k], 0.5f * step + 1e-5f)
+            << "vertex " << v << " bits " << bits;
+      }
+    }
+  }
+}
+
+TEST_P(GeneratedMeshTest, EncodingIsDeterministic) {
+  const Mesh& input = GetParam().second;
+  auto a = Encode(input, EncodeOptions());
+  auto b = Encode(input, EncodeOptions());
+  ASSERT_TRUE(a.ok() && b.ok());
+  EXPECT_EQ(a->bytes, b->bytes);
+}
+
+INSTANTIATE_TEST_SUITE_P(Generated, GeneratedMeshTest, ::testing::ValuesIn(test::AllGeneratedMeshes()),
+                         [](const auto& info) { return info.param.first; });
+
+}  // namespace
+}  // namespace splinemesh
