@@ -13,8 +13,10 @@ namespace splinemesh {
 
 namespace {
 
-constexpr int kActivityBuckets = 16;
-constexpr int kMaxLength = 18;  // bit length of |residual| for bits <= 16, plus slack
+constexpr int kActivityBuckets = 16;  // neighbour activity, in 1/2 bit-length units
+constexpr int kLengthContexts = 6;    // residual length contexts per coordinate
+constexpr int kMaxLength = 18;        // bit length of |residual| for bits <= 16, plus slack
+constexpr int kMaxCandidates = 4;     // parallelograms considered per vertex
 
 int BitLength(uint32_t v) {
   int n = 0;
@@ -49,86 +51,200 @@ struct CornerIndex {
   }
 };
 
-struct ResidualModels {
-  BitTreeModel<5> length[3][3][kActivityBuckets];
-  BitModel sign[3];
-  BitModel mantissa[3][kMaxLength + 1][4];
+// The order in which welded vertices are coded: a traversal of the real
+// faces that prefers faces whose new vertex can be predicted from the most
+// faces already traversed (the prediction-degree traversal of Cohen-Or et
+// al., "Multi-way geometry encoding", 2002, as in Draco). A vertex is coded
+// when the first face containing it is traversed, so it always has at least
+// one parallelogram, except at the start of a component or a boundary.
+// Components start at their first face in TG order; loose vertices come
+// last, in welded order.
+std::vector<uint32_t> GeometryOrder(const TgConnectivity& tg, const Layout& L) {
+  const uint32_t num_faces = uint32_t(tg.faces.size() / 3);
+  auto welded = [&](CornerId c) { return L.welded_of[tg.faces[c]]; };
+  auto real_face = [&](FaceId f) {
+    return welded(3 * f) != kInvalidId && welded(3 * f + 1) != kInvalidId && welded(3 * f + 2) != kInvalidId;
+  };
+  std::vector<uint8_t> face_done(num_faces, 0), vertex_done(L.num_welded, 0);
+  std::vector<uint32_t> degree(L.num_welded, 0);
+  std::vector<uint32_t> order;
+  order.reserve(L.num_welded);
+  auto visit = [&](uint32_t w) {
+    if (!vertex_done[w]) {
+      vertex_done[w] = 1;
+      order.push_back(w);
+    }
+  };
+  // The corner, across the edge opposite corner c, of a real face not yet
+  // traversed; kInvalidId if there is none.
+  auto neighbour = [&](CornerId c) -> CornerId {
+    const CornerId o = tg.opposite[c];
+    if (o == kInvalidId || face_done[FaceOf(o)] || !real_face(FaceOf(o))) return kInvalidId;
+    return o;
+  };
+  // 0: the face brings no new vertex; 1: its vertex is seen by two or more
+  // traversed faces; 2: by one.
+  constexpr int kPriorities = 3;
+  std::vector<CornerId> stacks[kPriorities];
+  auto priority = [&](CornerId c) {
+    const uint32_t w = welded(c);
+    if (vertex_done[w]) return 0;
+    return ++degree[w] > 1 ? 1 : 2;
+  };
+  for (FaceId start = 0; start < num_faces; ++start) {
+    if (face_done[start] || !real_face(start)) continue;
+    CornerId c = 3 * start;
+    visit(welded(NextCorner(c)));
+    visit(welded(PrevCorner(c)));
+    visit(welded(c));
+    stacks[0].push_back(c);
+    int best = 0;
+    for (;;) {
+      c = kInvalidId;
+      for (int p = best; p < kPriorities; ++p) {
+        if (!stacks[p].empty()) {
+          c = stacks[p].back();
+          stacks[p].pop_back();
+          best = p;
+          break;
+        }
+      }
+      if (c == kInvalidId) break;
+      if (face_done[FaceOf(c)]) continue;
+      for (;;) {
+        face_done[FaceOf(c)] = 1;
+        visit(welded(c));
+        // The faces across the two edges at this corner's vertex; go on
+        // directly when the next one is known to be the best.
+        const CornerId right = neighbour(NextCorner(c));
+        const CornerId left = neighbour(PrevCorner(c));
+        if (left != kInvalidId) {
+          const int p = priority(left);
+          if (right == kInvalidId && p <= best) {
+            c = left;
+            continue;
+          }
+          stacks[p].push_back(left);
+          best = std::min(best, p);
+        }
+        if (right != kInvalidId) {
+          const int p = priority(right);
+          if (p <= best) {
+            c = right;
+            continue;
+          }
+          stacks[p].push_back(right);
+          best = std::min(best, p);
+        }
+        break;
+      }
+    }
+  }
+  for (uint32_t w = 0; w < L.num_welded; ++w) visit(w);  // loose vertices
+  return order;
+}
+
+// What both sides know before coding a vertex: the parallelogram predictions
+// around it (the first kMaxCandidates in corner order), the fallback
+// prediction and the neighbours' residual activity.
+struct Candidates {
+  int n = 0;
+  int32_t par[kMaxCandidates][3];
+  int32_t fallback[3];
+  int activity = 0;
 };
 
-struct Context {
-  int npred_class;  // 0: no parallelogram, 1: one, 2: several
-  int activity;     // 0..kActivityBuckets-1
-};
-
-// Shared by encoder and decoder: predicts welded vertex w from the already
-// decoded vertices (welded ids < w).
+// Shared by encoder and decoder: predictions of a welded vertex from the
+// vertices already decoded.
 class Predictor {
  public:
   Predictor(const TgConnectivity& tg, const Layout& L, int bits)
-      : tg_(tg), L_(L), index_(tg, L), max_q_((1 << bits) - 1), res_len_(size_t(L.num_welded) * 3, 0) {}
+      : tg_(tg), L_(L), index_(tg, L), max_q_((1 << bits) - 1), res_len_(size_t(L.num_welded) * 3, 0),
+        done_(L.num_welded, 0) {
+    // Welded vertex -> its TG vertices (the master and glued copies).
+    copies_start_.assign(size_t(L.num_welded) + 1, 0);
+    for (VertexId d = 0; d < tg.num_vertices; ++d) {
+      if (L.welded_of[d] != kInvalidId) ++copies_start_[L.welded_of[d] + 1];
+    }
+    for (size_t w = 0; w < L.num_welded; ++w) copies_start_[w + 1] += copies_start_[w];
+    copies_.resize(copies_start_.back());
+    std::vector<uint32_t> fill(copies_start_.begin(), copies_start_.end() - 1);
+    for (VertexId d = 0; d < tg.num_vertices; ++d) {
+      if (L.welded_of[d] != kInvalidId) copies_[fill[L.welded_of[d]]++] = d;
+    }
+  }
 
-  Context Predict(uint32_t w, const std::vector<int32_t>& q, int32_t pred[3]) const {
-    int64_t sum[3] = {0, 0, 0};
-    int npar = 0;
+  void Gather(uint32_t w, const std::vector<int32_t>& q, Candidates* out) const {
+    Candidates& cd = *out;
+    cd.n = 0;
     int64_t nsum[3] = {0, 0, 0};
     int nnb = 0;
     int act_sum = 0;
-    const uint32_t d = L_.master[w];
-    if (d != kInvalidId) {
-      for (uint32_t i = index_.start[d]; i < index_.start[d + 1]; ++i) {
-        const CornerId c = index_.corners[i];
-        const uint32_t wa = L_.welded_of[tg_.faces[NextCorner(c)]];
-        const uint32_t wb = L_.welded_of[tg_.faces[PrevCorner(c)]];
-        // Neighbours through this corner's outgoing edge (each edge is seen
-        // once from each side, so count the `a` end only).
-        if (wa < w) {
-          for (int k = 0; k < 3; ++k) nsum[k] += q[3 * wa + k];
-          act_sum += res_len_[3 * wa] + res_len_[3 * wa + 1] + res_len_[3 * wa + 2];
-          ++nnb;
-        }
-        if (wa >= w || wb >= w) continue;
-        const CornerId o = tg_.opposite[c];
-        if (o == kInvalidId) continue;
-        const uint32_t wo = L_.welded_of[tg_.faces[o]];
-        if (wo >= w) continue;  // unknown, or a dummy (kInvalidId)
-        for (int k = 0; k < 3; ++k) sum[k] += int64_t(q[3 * wa + k]) + q[3 * wb + k] - q[3 * wo + k];
-        ++npar;
+    ForEachCorner(w, [&](CornerId c, uint32_t wa, uint32_t wb) {
+      // Neighbours through this corner's outgoing edge (each edge is seen
+      // once from each side, so count the `a` end only).
+      if (IsDone(wa)) {
+        for (int k = 0; k < 3; ++k) nsum[k] += q[3 * wa + k];
+        act_sum += res_len_[3 * wa] + res_len_[3 * wa + 1] + res_len_[3 * wa + 2];
+        ++nnb;
       }
-    }
-    Context ctx;
-    if (npar > 0) {
-      for (int k = 0; k < 3; ++k) pred[k] = Clamp(RoundDiv(sum[k], npar));
-      ctx.npred_class = npar == 1 ? 1 : 2;
-    } else if (nnb > 0) {
-      for (int k = 0; k < 3; ++k) pred[k] = Clamp(RoundDiv(nsum[k], nnb));
-      ctx.npred_class = 0;
-    } else if (w > 0) {
-      for (int k = 0; k < 3; ++k) pred[k] = q[3 * (w - 1) + k];
-      ctx.npred_class = 0;
-    } else {
-      for (int k = 0; k < 3; ++k) pred[k] = (max_q_ + 1) / 2;
-      ctx.npred_class = 0;
-    }
+      const uint32_t wo = Opposite(c);
+      if (cd.n == kMaxCandidates || !IsDone(wa) || !IsDone(wb) || !IsDone(wo)) return;
+      for (int k = 0; k < 3; ++k) cd.par[cd.n][k] = q[3 * wa + k] + q[3 * wb + k] - q[3 * wo + k];
+      ++cd.n;
+    });
     if (nnb > 0) {
-      // Mean residual length per coordinate of the neighbours, in 1/2 units.
-      ctx.activity = std::min(kActivityBuckets - 1, (2 * act_sum + 3 * nnb / 2) / (3 * nnb));
+      for (int k = 0; k < 3; ++k) cd.fallback[k] = Clamp(RoundDiv(nsum[k], nnb));
+      cd.activity = std::min(kActivityBuckets - 1, (2 * act_sum + 3 * nnb / 2) / (3 * nnb));
+    } else if (last_ != kInvalidId) {
+      for (int k = 0; k < 3; ++k) cd.fallback[k] = q[3 * last_ + k];
+      cd.activity = std::min(kActivityBuckets - 1,
+                             2 * (res_len_[3 * last_] + res_len_[3 * last_ + 1] + res_len_[3 * last_ + 2]) / 3);
     } else {
-      ctx.activity = w > 0 ? std::min(kActivityBuckets - 1, 2 * (res_len_[3 * (w - 1)] + res_len_[3 * (w - 1) + 1] +
-                                                                  res_len_[3 * (w - 1) + 2]) / 3)
-                           : kActivityBuckets - 1;
+      for (int k = 0; k < 3; ++k) cd.fallback[k] = (max_q_ + 1) / 2;
+      cd.activity = kActivityBuckets - 1;
     }
-    return ctx;
   }
 
-  void Record(uint32_t w, const int32_t r[3]) {
-    for (int k = 0; k < 3; ++k) res_len_[3 * w + k] = uint8_t(BitLength(uint32_t(std::abs(r[k]))));
+  // The mean of the parallelograms selected by `mask` (bit i = candidate i),
+  // or the fallback when none is.
+  void Predict(const Candidates& cd, uint32_t mask, int32_t pred[3]) const {
+    int used = 0;
+    int64_t sum[3] = {0, 0, 0};
+    for (int i = 0; i < cd.n; ++i) {
+      if (!(mask >> i & 1)) continue;
+      for (int k = 0; k < 3; ++k) sum[k] += cd.par[i][k];
+      ++used;
+    }
+    for (int k = 0; k < 3; ++k) pred[k] = used > 0 ? Clamp(RoundDiv(sum[k], used)) : cd.fallback[k];
   }
+
+  void Done(uint32_t w, const int32_t r[3]) {
+    for (int k = 0; k < 3; ++k) res_len_[3 * w + k] = uint8_t(BitLength(uint32_t(std::abs(r[k]))));
+    done_[w] = 1;
+    last_ = w;
+  }
+
   int32_t max_q() const { return max_q_; }
 
  private:
-  static int32_t RoundDiv(int64_t s, int n) {
-    return int32_t(s >= 0 ? (s + n / 2) / n : -((-s + n / 2) / n));
+  bool IsDone(uint32_t w) const { return w != kInvalidId && done_[w]; }
+  // Welded vertex across the edge opposite corner c, or kInvalidId.
+  uint32_t Opposite(CornerId c) const {
+    const CornerId o = tg_.opposite[c];
+    return o == kInvalidId ? kInvalidId : L_.welded_of[tg_.faces[o]];
   }
+  template <typename F>
+  void ForEachCorner(uint32_t w, F&& f) const {
+    for (uint32_t i = copies_start_[w]; i < copies_start_[w + 1]; ++i) {
+      const VertexId d = copies_[i];
+      for (uint32_t j = index_.start[d]; j < index_.start[d + 1]; ++j) {
+        const CornerId c = index_.corners[j];
+        f(c, L_.welded_of[tg_.faces[NextCorner(c)]], L_.welded_of[tg_.faces[PrevCorner(c)]]);
+      }
+    }
+  }
+  static int32_t RoundDiv(int64_t s, int n) { return int32_t(s >= 0 ? (s + n / 2) / n : -((-s + n / 2) / n)); }
   int32_t Clamp(int32_t v) const { return std::clamp<int32_t>(v, 0, max_q_); }
 
   const TgConnectivity& tg_;
@@ -136,12 +252,34 @@ class Predictor {
   CornerIndex index_;
   int32_t max_q_;
   std::vector<uint8_t> res_len_;
+  std::vector<uint8_t> done_;
+  std::vector<uint32_t> copies_start_, copies_;
+  uint32_t last_ = kInvalidId;
 };
 
-void EncodeResidual(RangeEncoder* e, ResidualModels* m, int k, const Context& ctx, int32_t r) {
+struct ResidualModels {
+  // Parallelogram selection: "all of them" per candidate count, then the
+  // subset as a binary tree per candidate count.
+  BitModel use_all[kMaxCandidates + 1];
+  BitModel subset[kMaxCandidates + 1][1 << kMaxCandidates];
+  BitTreeModel<5> length[3][kLengthContexts];
+  BitModel sign[3];
+  BitModel mantissa[3][kMaxLength + 1][4];
+};
+
+// The length context of coordinate k: the neighbours' activity blended with
+// the lengths of this vertex's coordinates already coded (weights 2 : 1 each).
+int LengthContext(int activity, int k, const int* prev_len) {
+  int num = 2 * activity;
+  const int den = 2 + k;
+  for (int i = 0; i < k; ++i) num += 2 * prev_len[i];
+  return std::min(kLengthContexts - 1, num / (3 * den));
+}
+
+void EncodeResidual(RangeEncoder* e, ResidualModels* m, int k, int len_ctx, int32_t r) {
   const uint32_t mag = uint32_t(std::abs(r));
   const int len = BitLength(mag);
-  m->length[k][ctx.npred_class][ctx.activity].Encode(e, uint32_t(len));
+  m->length[k][len_ctx].Encode(e, uint32_t(len));
   if (len == 0) return;
   e->EncodeBit(&m->sign[k], r < 0);
   // Bits below the leading one: the top two adaptive, the rest direct.
@@ -155,10 +293,11 @@ void EncodeResidual(RangeEncoder* e, ResidualModels* m, int k, const Context& ct
   if (i >= 0) e->EncodeDirectBits(mag & ((1u << (i + 1)) - 1), i + 1);
 }
 
-int32_t DecodeResidual(RangeDecoder* d, ResidualModels* m, int k, const Context& ctx) {
-  const int len = int(m->length[k][ctx.npred_class][ctx.activity].Decode(d));
+// Returns INT32_MIN on an impossible length.
+int32_t DecodeResidual(RangeDecoder* d, ResidualModels* m, int k, int len_ctx) {
+  const int len = int(m->length[k][len_ctx].Decode(d));
   if (len == 0) return 0;
-  if (len > kMaxLength) return INT32_MIN;  // corrupt
+  if (len > kMaxLength) return INT32_MIN;
   const bool neg = d->DecodeBit(&m->sign[k]) != 0;
   uint32_t mag = 1;
   int i = len - 2;
@@ -170,6 +309,80 @@ int32_t DecodeResidual(RangeDecoder* d, ResidualModels* m, int k, const Context&
   }
   if (i >= 0) mag = (mag << (i + 1)) | d->DecodeDirectBits(i + 1);
   return neg ? -int32_t(mag) : int32_t(mag);
+}
+
+void EncodeSelection(RangeEncoder* e, ResidualModels* m, int n, uint32_t mask) {
+  const uint32_t all = (1u << n) - 1;
+  e->EncodeBit(&m->use_all[n], mask == all);
+  if (mask == all) return;
+  uint32_t node = 1;
+  for (int i = 0; i < n; ++i) {
+    const int bit = (mask >> i) & 1;
+    e->EncodeBit(&m->subset[n][node], bit);
+    node = (node << 1) | uint32_t(bit);
+  }
+}
+
+uint32_t DecodeSelection(RangeDecoder* d, ResidualModels* m, int n) {
+  const uint32_t all = (1u << n) - 1;
+  if (d->DecodeBit(&m->use_all[n])) return all;
+  uint32_t node = 1, mask = 0;
+  for (int i = 0; i < n; ++i) {
+    const int bit = d->DecodeBit(&m->subset[n][node]);
+    mask |= uint32_t(bit) << i;
+    node = (node << 1) | uint32_t(bit);
+  }
+  return mask;
+}
+
+// Approximate bits of a residual vector, for choosing a selection.
+double ResidualCost(const int32_t r[3]) {
+  double c = 0;
+  for (int k = 0; k < 3; ++k) c += 2.0 * std::log2(1.0 + std::abs(double(r[k])));
+  return c;
+}
+
+constexpr uint8_t kFlagSelection = 1;
+
+// Range-coded residuals in geometry order. With `select`, every vertex with
+// two or more parallelograms also codes which of them its prediction
+// averages, chosen by the encoder for the cheapest residual (the idea of
+// Draco's constrained multi-parallelogram prediction).
+std::vector<uint8_t> CodeResiduals(const std::vector<int32_t>& q, bool select, int bits, const TgConnectivity& tg,
+                                   const Layout& layout) {
+  RangeEncoder enc;
+  auto models = std::make_unique<ResidualModels>();
+  Predictor pred(tg, layout, bits);
+  Candidates cd;
+  for (uint32_t w : GeometryOrder(tg, layout)) {
+    pred.Gather(w, q, &cd);
+    const uint32_t all = (1u << cd.n) - 1;
+    uint32_t mask = all;
+    if (select && cd.n >= 2) {
+      double best_cost = 1e30;
+      for (uint32_t m = 1; m <= all; ++m) {
+        int32_t p[3], r[3];
+        pred.Predict(cd, m, p);
+        for (int k = 0; k < 3; ++k) r[k] = q[3 * w + k] - p[k];
+        const double cost = ResidualCost(r);
+        if (cost < best_cost) {
+          best_cost = cost;
+          mask = m;
+        }
+      }
+      EncodeSelection(&enc, models.get(), cd.n, mask);
+    }
+    int32_t p[3], r[3];
+    int lens[3];
+    pred.Predict(cd, mask, p);
+    for (int k = 0; k < 3; ++k) {
+      r[k] = q[3 * w + k] - p[k];
+      EncodeResidual(&enc, models.get(), k, LengthContext(cd.activity, k, lens), r[k]);
+      lens[k] = BitLength(uint32_t(std::abs(r[k])));
+    }
+    pred.Done(w, r);
+  }
+  return enc.Finish();
 }
 
 struct Quantizer {
@@ -210,21 +423,12 @@ Status EncodeGeometryTg(const std::vector<float>& positions, int bits, const TgC
   out->PutU8(uint8_t(bits));
   for (int k = 0; k < 3; ++k) out->PutF32(qz.min[k]);
   out->PutF32(qz.range);
-
-  RangeEncoder enc;
-  auto models = std::make_unique<ResidualModels>();
-  Predictor pred(tg, layout, bits);
-  for (uint32_t w = 0; w < n; ++w) {
-    int32_t p[3];
-    const Context ctx = pred.Predict(w, q, p);
-    int32_t r[3];
-    for (int k = 0; k < 3; ++k) {
-      r[k] = q[3 * w + k] - p[k];
-      EncodeResidual(&enc, models.get(), k, ctx, r[k]);
-    }
-    pred.Record(w, r);
-  }
-  out->PutBytes(enc.Finish());
+  // Code with and without parallelogram selection; keep the smaller.
+  std::vector<uint8_t> plain = CodeResiduals(q, false, bits, tg, layout);
+  std::vector<uint8_t> selected = CodeResiduals(q, true, bits, tg, layout);
+  const bool use_selection = selected.size() < plain.size();
+  out->PutU8(use_selection ? kFlagSelection : 0);
+  out->PutBytes(use_selection ? selected : plain);
 
   decoded->resize(q.size());
   for (size_t i = 0; i < q.size(); ++i) (*decoded)[i] = qz.Dequantize(int(i % 3), q[i]);
@@ -244,27 +448,40 @@ Status DecodeGeometryTg(ByteReader* in, const TgConnectivity& tg, const Layout& 
       !std::isfinite(qz.min[2])) {
     return Corrupt("geometry: bad quantization box");
   }
+  uint8_t flags;
+  SM_RETURN_IF_ERROR(in->GetU8(&flags));
+  if (flags & ~kFlagSelection) return Corrupt("geometry: unknown flags " + std::to_string(flags));
+  const bool select = (flags & kFlagSelection) != 0;
   const uint32_t n = layout.num_welded;
   const size_t payload = in->remaining();
-  const uint8_t* bytes;
+  const uint8_t* bytes = nullptr;
   SM_RETURN_IF_ERROR(in->GetBytes(payload, &bytes));
   RangeDecoder dec(bytes, payload);
   auto models = std::make_unique<ResidualModels>();
   Predictor pred(tg, layout, bits);
   const int32_t max_q = pred.max_q();
   std::vector<int32_t> q(size_t(n) * 3);
-  for (uint32_t w = 0; w < n; ++w) {
-    int32_t p[3];
-    const Context ctx = pred.Predict(w, q, p);
-    int32_t r[3];
+  Candidates cd;
+  uint32_t count = 0;
+  for (uint32_t w : GeometryOrder(tg, layout)) {
+    pred.Gather(w, q, &cd);
+    uint32_t mask = (1u << cd.n) - 1;
+    if (select && cd.n >= 2) {
+      mask = DecodeSelection(&dec, models.get(), cd.n);
+      if (mask == 0) return Corrupt("geometry: empty parallelogram selection");
+    }
+    int32_t p[3], r[3];
+    int lens[3];
+    pred.Predict(cd, mask, p);
     for (int k = 0; k < 3; ++k) {
-      r[k] = DecodeResidual(&dec, models.get(), k, ctx);
+      r[k] = DecodeResidual(&dec, models.get(), k, LengthContext(cd.activity, k, lens));
       const int64_t v = int64_t(p[k]) + r[k];
       if (r[k] == INT32_MIN || v < 0 || v > max_q) return Corrupt("geometry: position outside the quantization box");
       q[3 * w + k] = int32_t(v);
+      lens[k] = BitLength(uint32_t(std::abs(r[k])));
     }
-    pred.Record(w, r);
-    if ((w & 1023) == 0 && dec.failed()) return Truncated("geometry: payload ended early or is corrupt");
+    pred.Done(w, r);
+    if ((++count & 1023) == 0 && dec.failed()) return Truncated("geometry: payload ended early or is corrupt");
   }
   if (dec.overrun()) return Truncated("geometry: payload ended early");
   if (dec.failed()) return Corrupt("geometry: payload is corrupt");

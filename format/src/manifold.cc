@@ -76,9 +76,10 @@ ManifoldMesh CutToManifold(uint32_t num_vertices, const std::vector<VertexId>& f
   // One vertex copy per fan: corners around a vertex joined through paired
   // edges. Then no two copies may be joined by two distinct edges (the
   // Touma-Gotsman decoder infers closures from the active lists, which is
-  // only sound on simple meshes): cut such edges and split the fans again
-  // until none is left. Every round removes pairings, so this terminates;
-  // on a clean mesh it is a single check.
+  // only sound on simple meshes): cut such edges, which splits the fans at
+  // both ends, and close the slits that leaves; repeat until no pair of
+  // copies has two edges. Cuts only split copies and closing a slit changes
+  // none, so this terminates; on a clean mesh it is a single check.
   m.corners.resize(num_corners);
   std::vector<std::pair<uint64_t, CornerId>> keys;
   for (;;) {
@@ -117,16 +118,19 @@ ManifoldMesh CutToManifold(uint32_t num_vertices, const std::vector<VertexId>& f
       size_t j = i;
       while (j < keys.size() && keys[j].first == keys[i].first) ++j;
       if (j - i > 1) {
-        for (size_t k = i; k < j; ++k) {
-          const CornerId h = keys[k].second;
-          // Cut the edge itself; if it is already a boundary, cut the face
-          // loose from its fans at both ends instead.
-          if (!unpair(h)) {
-            changed |= unpair(PrevCorner(h));
-            changed |= unpair(NextCorner(h));
-          } else {
-            changed = true;
-          }
+        bool any_paired = false;
+        for (size_t k = i; k < j; ++k) any_paired |= m.twin[keys[k].second] != kInvalidId;
+        if (any_paired) {
+          // Cut the paired edges: this splits the fans at both ends.
+          for (size_t k = i; k < j; ++k) changed |= unpair(keys[k].second);
+        } else if (j - i == 2) {
+          // Two boundary half-edges between the same copies can only run in
+          // opposite directions (a copy has one boundary edge out and one
+          // in): a slit left by an earlier cut. Close it; the copies stay.
+          const CornerId h = keys[i].second, t = keys[i + 1].second;
+          m.twin[h] = t;
+          m.twin[t] = h;
+          changed = true;
         }
       }
       i = j;

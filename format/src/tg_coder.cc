@@ -18,7 +18,7 @@ enum class Op { kAdd, kSplit, kMerge, kJump };
 // from the state, identically on both sides.
 struct TgModels {
   static constexpr int kOpContexts = 4;
-  static constexpr int kDegreeContexts = 6;
+  static constexpr int kDegreeContexts = 25;
   BitModel is_add[kOpContexts];
   BitModel is_split[2];
   BitModel is_merge[2];
@@ -37,9 +37,12 @@ struct TgModels {
     const int32_t free = s.free_edges(s.node(s.focus()).vertex);
     return std::min<int32_t>(free, kOpContexts) - 1;
   }
+  // The degrees of the two vertices the new one joins (focus and next).
   static int DegreeContext(const TgState& s) {
-    const uint32_t d = s.degree(s.node(s.focus()).vertex);
-    return int(std::clamp<uint32_t>(d, 3, 3 + kDegreeContexts - 1) - 3);
+    const TgState::Node& f = s.node(s.focus());
+    const uint32_t df = std::clamp<uint32_t>(s.degree(f.vertex), 4, 8) - 4;
+    const uint32_t dn = std::clamp<uint32_t>(s.degree(s.node(f.next).vertex), 4, 8) - 4;
+    return int(5 * df + dn);
   }
 };
 

@@ -230,6 +230,31 @@ void TgState::RelabelAfterSplit(uint32_t old_list, uint32_t node_a, uint32_t nod
   stack_.push_back(current);
 }
 
+// After the focus closes, the next focus is the node with the fewest free
+// edges within kFocusWindow places of the gap (ties: the previous node, then
+// nearer, then backwards): conquering the most constrained vertex first keeps
+// the active list from pinching, so splits become rare (the adaptive
+// conquest of Alliez and Desbrun, "Valence-Driven Connectivity Encoding for
+// 3D Meshes", 2001).
+uint32_t TgState::ChooseFocus(uint32_t prev, uint32_t next) const {
+  uint32_t best = free_[nodes_[next].vertex] < free_[nodes_[prev].vertex] ? next : prev;
+  int32_t best_free = free_[nodes_[best].vertex];
+  uint32_t a = prev, b = next;
+  for (uint32_t i = 0; i < kFocusWindow; ++i) {
+    a = nodes_[a].prev;
+    b = nodes_[b].next;
+    if (free_[nodes_[a].vertex] < best_free) {
+      best = a;
+      best_free = free_[nodes_[a].vertex];
+    }
+    if (free_[nodes_[b].vertex] < best_free) {
+      best = b;
+      best_free = free_[nodes_[b].vertex];
+    }
+  }
+  return best;
+}
+
 Status TgState::ConquerNode(uint32_t nw) {
   const uint32_t list = current_list();
   const uint32_t nf = lists_[list].focus;
@@ -275,7 +300,7 @@ Status TgState::ConquerNode(uint32_t nw) {
     nodes_[nw].inner = base + 0;
     if (enc) nodes_[nw].gate = (*mesh_twin_)[NextCorner(g)];
     --lists_[list].size;
-    lists_[list].focus = nw;
+    lists_[list].focus = ChooseFocus(nw, nn);
     SM_RETURN_IF_ERROR(Use(vn, 1));
     return Use(vw, 1);
   }

@@ -34,6 +34,8 @@ class TgState {
   // Nodes within this many steps of the focus are addressed by offset;
   // farther ones by vertex id and instance (keeps the decoder linear).
   static constexpr uint32_t kMaxWalk = 32;
+  // How far from a closed focus the next focus is looked for.
+  static constexpr uint32_t kFocusWindow = 4;
 
   struct Node {
     VertexId vertex;
@@ -111,6 +113,7 @@ class TgState {
     uint32_t stack_pos;
   };
 
+  uint32_t ChooseFocus(uint32_t prev, uint32_t next) const;
   uint32_t NewNode(VertexId v, uint32_t list);
   void KillNode(uint32_t n);
   void Link(CornerId a, CornerId b);
