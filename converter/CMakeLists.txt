@@ -1,4 +1,20 @@
+find_package(TinyGLTF REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(draco REQUIRED)
+find_package(CLI11 REQUIRED)
+
 # Mesh file I/O (OBJ / PLY / STL), used by the converter, tests and benchmarks.
 add_library(splinemesh_io mesh_io.cc)
 target_include_directories(splinemesh_io PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(splinemesh_io PUBLIC splinemesh_format)
+
+# glTF side: tinygltf I/O, transcoding, the subcommands.
+add_library(splinemesh_converter gltf_io.cc gltf_transcode.cc mesh_convert.cc commands.cc)
+target_include_directories(splinemesh_converter PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(splinemesh_converter
+  PUBLIC splinemesh_io splinemesh_format TinyGLTF::TinyGLTF
+  PRIVATE nlohmann_json::nlohmann_json draco::draco)
+
+add_executable(splinemesh main.cc)
+target_link_libraries(splinemesh PRIVATE splinemesh_converter splinemesh_validator CLI11::CLI11)
+install(TARGETS splinemesh)

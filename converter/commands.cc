@@ -1,0 +1,269 @@
+// Copyright 2026 The splinemesh Authors. Licensed under the Apache License 2.0.
+#include "commands.h"
+
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "gltf_io.h"
+#include "gltf_transcode.h"
+#include "mesh_convert.h"
+#include "mesh_io.h"
+
+namespace splinemesh {
+
+namespace fs = std::filesystem;
+using json = nlohmann::json;
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+std::string Fixed(double v, int digits) {
+  char buf[64];
+  std::snprintf(buf, sizeof(buf), "%.*f", digits, v);
+  return buf;
+}
+
+size_t FileSize(const std::string& path) {
+  std::error_code ec;
+  const auto n = fs::file_size(path, ec);
+  return ec ? 0 : size_t(n);
+}
+
+// The input as a glTF model, whatever its format.
+Result<LoadedModel> LoadAny(const std::string& path) {
+  if (IsGltfPath(path)) return LoadGltf(path);
+  SM_ASSIGN_OR_RETURN(MeshData mesh, ReadMeshFile(path));
+  LoadedModel lm;
+  lm.model = MeshToModel(mesh, fs::path(path).stem().string());
+  lm.base_dir = fs::path(path).parent_path().string();
+  lm.notes = mesh.notes;
+  return lm;
+}
+
+double SectionBits(const StreamStats& s, const std::string& name) {
+  for (const auto& sec : s.sections) {
+    if (sec.name == name) return 8.0 * double(sec.bytes);
+  }
+  return 0;
+}
+
+json StatsJson(const StreamStats& s) {
+  json sections = json::object();
+  for (const auto& sec : s.sections) sections[sec.name] = sec.bytes;
+  return {{"mode", GeometryModeName(s.mode)},
+          {"position_bits", s.position_bits},
+          {"sections", sections},
+          {"welded_vertices", s.welded_vertices},
+          {"manifold_vertices", s.manifold_vertices},
+          {"dummy_vertices", s.dummy_vertices},
+          {"components", s.components},
+          {"non_manifold_copies", s.non_manifold_copies},
+          {"degenerate_faces", s.degenerate_faces},
+          {"loose_vertices", s.loose_vertices},
+          {"seam_vertices", s.seam_vertices},
+          {"splits", s.splits},
+          {"merges", s.merges},
+          {"jumps", s.jumps}};
+}
+
+void PrintNotes(const std::vector<std::string>& notes, std::ostream& log) {
+  for (const std::string& n : notes) log << "  note: " << n << "\n";
+}
+
+}  // namespace
+
+bool IsGltfPath(const std::string& path) {
+  const std::string e = LowercaseExtension(path);
+  return e == ".gltf" || e == ".glb";
+}
+
+bool IsMeshPath(const std::string& path) {
+  const std::string e = LowercaseExtension(path);
+  return e == ".obj" || e == ".ply" || e == ".stl";
+}
+
+Status RunEncode(const EncodeJob& job, std::ostream& log) {
+  const auto t0 = Clock::now();
+  SM_ASSIGN_OR_RETURN(LoadedModel in, LoadAny(job.input));
+  const auto t1 = Clock::now();
+  TranscodeReport report;
+  SM_ASSIGN_OR_RETURN(tinygltf::Model out, EncodeModel(in.model, job.options, &report));
+  const auto t2 = Clock::now();
+  std::vector<std::string> notes = in.notes;
+  notes.insert(notes.end(), report.notes.begin(), report.notes.end());
+  SM_RETURN_IF_ERROR(SaveGltf(std::move(out), job.output, in.base_dir, &notes));
+  const auto t3 = Clock::now();
+
+  const size_t in_bytes = FileSize(job.input), out_bytes = FileSize(job.output);
+  size_t stream_bytes = 0, compressed = 0;
+  json prims = json::array();
+  for (const PrimitiveReport& p : report.primitives) {
+    json j = {{"mesh", p.mesh}, {"primitive", p.primitive}, {"compressed", p.compressed}};
+    if (!p.note.empty()) j["note"] = p.note;
+    if (p.compressed) {
+      ++compressed;
+      stream_bytes += p.stream_bytes;
+      const double nv = std::max<double>(1, p.vertices);
+      j["vertices"] = p.vertices;
+      j["faces"] = p.faces;
+      j["stream_bytes"] = p.stream_bytes;
+      j["raw_bytes"] = p.raw_bytes;
+      j["bits_per_vertex"] = 8.0 * double(p.stream_bytes) / nv;
+      j["connectivity_bits_per_vertex"] =
+          (SectionBits(p.stats, "connectivity") + SectionBits(p.stats, "topology")) / nv;
+      j["geometry_bits_per_vertex"] = SectionBits(p.stats, "geometry") / nv;
+      j["encode_ms"] = p.encode_ms;
+      j["verify_decode_ms"] = p.decode_ms;
+      j["stream"] = StatsJson(p.stats);
+    }
+    prims.push_back(j);
+  }
+  if (!job.quiet) {
+    log << "splinemesh encode: " << job.input << " -> " << job.output << " (mode " << GeometryModeName(job.options.mode)
+        << ", qp " << job.options.position_bits << ")\n";
+    for (const PrimitiveReport& p : report.primitives) {
+      log << "  mesh " << p.mesh << " primitive " << p.primitive << ": ";
+      if (p.compressed) {
+        const double nv = std::max<double>(1, p.vertices);
+        log << p.vertices << " vertices, " << p.faces << " faces -> " << p.stream_bytes << " bytes ("
+            << Fixed(8.0 * double(p.stream_bytes) / nv, 2) << " bits/vertex: connectivity "
+            << Fixed((SectionBits(p.stats, "connectivity") + SectionBits(p.stats, "topology")) / nv, 2)
+            << ", geometry " << Fixed(SectionBits(p.stats, "geometry") / nv, 2) << ")";
+        if (!p.note.empty()) log << "; " << p.note;
+      } else {
+        log << p.note;
+      }
+      log << "\n";
+    }
+    log << "  " << compressed << " of " << report.primitives.size() << " primitives compressed; file " << in_bytes
+        << " -> " << out_bytes << " bytes\n";
+    PrintNotes(notes, log);
+  }
+  if (!job.report.empty()) {
+    json r = {{"input", job.input},
+              {"output", job.output},
+              {"options", {{"mode", GeometryModeName(job.options.mode)}, {"qp", job.options.position_bits}}},
+              {"input_bytes", in_bytes},
+              {"output_bytes", out_bytes},
+              {"stream_bytes", stream_bytes},
+              {"primitives", prims},
+              {"notes", notes},
+              {"times_ms",
+               {{"read", std::chrono::duration<double, std::milli>(t1 - t0).count()},
+                {"encode", std::chrono::duration<double, std::milli>(t2 - t1).count()},
+                {"write", std::chrono::duration<double, std::milli>(t3 - t2).count()}}}};
+    std::ofstream f(job.report);
+    f << r.dump(2) << "\n";
+    if (!f) return IoError("cannot write report " + job.report);
+  }
+  return Status::Ok();
+}
+
+Status RunDecode(const DecodeJob& job, std::ostream& log) {
+  SM_ASSIGN_OR_RETURN(LoadedModel in, LoadGltf(job.input));
+  TranscodeReport report;
+  SM_ASSIGN_OR_RETURN(tinygltf::Model out, DecodeModel(in.model, &report));
+  std::vector<std::string> notes = in.notes;
+  notes.insert(notes.end(), report.notes.begin(), report.notes.end());
+  if (IsGltfPath(job.output)) {
+    SM_RETURN_IF_ERROR(SaveGltf(std::move(out), job.output, in.base_dir, &notes));
+  } else {
+    SM_ASSIGN_OR_RETURN(MeshData mesh, ModelToMesh(out, &notes));
+    SM_RETURN_IF_ERROR(WriteMeshFile(job.output, mesh));
+  }
+  if (!job.quiet) {
+    log << "splinemesh decode: " << job.input << " -> " << job.output << "\n";
+    for (const PrimitiveReport& p : report.primitives) {
+      log << "  mesh " << p.mesh << " primitive " << p.primitive << ": " << p.stream_bytes << " bytes -> "
+          << p.vertices << " vertices, " << p.faces << " faces (" << Fixed(p.decode_ms, 2) << " ms)\n";
+    }
+    if (report.primitives.empty()) log << "  no primitive uses " << kExtensionName << "\n";
+    PrintNotes(notes, log);
+  }
+  return Status::Ok();
+}
+
+Status RunInfo(const std::string& input, bool as_json, std::ostream& out) {
+  SM_ASSIGN_OR_RETURN(LoadedModel in, LoadGltf(input));
+  const tinygltf::Model& m = in.model;
+  json prims = json::array();
+  for (size_t mi = 0; mi < m.meshes.size(); ++mi) {
+    for (size_t pi = 0; pi < m.meshes[mi].primitives.size(); ++pi) {
+      const tinygltf::Primitive& p = m.meshes[mi].primitives[pi];
+      json j = {{"mesh", mi}, {"primitive", pi}};
+      auto it = p.extensions.find(kExtensionName);
+      if (it == p.extensions.end()) {
+        j["compressed"] = false;
+        prims.push_back(j);
+        continue;
+      }
+      j["compressed"] = true;
+      const tinygltf::Value& ext = it->second;
+      const int view = ext.Has("bufferView") && ext.Get("bufferView").IsInt() ? ext.Get("bufferView").Get<int>() : -1;
+      if (view < 0 || size_t(view) >= m.bufferViews.size()) {
+        j["error"] = "bad bufferView";
+        prims.push_back(j);
+        continue;
+      }
+      const tinygltf::BufferView& bv = m.bufferViews[view];
+      if (bv.buffer < 0 || size_t(bv.buffer) >= m.buffers.size() ||
+          bv.byteOffset + bv.byteLength > m.buffers[bv.buffer].data.size()) {
+        j["error"] = "bufferView outside its buffer";
+        prims.push_back(j);
+        continue;
+      }
+      const uint8_t* data = m.buffers[bv.buffer].data.data() + bv.byteOffset;
+      Result<StreamStats> st = Inspect(data, bv.byteLength);
+      if (!st.ok()) {
+        j["error"] = st.status().ToString();
+        prims.push_back(j);
+        continue;
+      }
+      const double nv = std::max<double>(1, st->num_vertices);
+      j["stream_bytes"] = bv.byteLength;
+      j["vertices"] = st->num_vertices;
+      j["faces"] = st->num_faces;
+      j["bits_per_vertex"] = 8.0 * double(bv.byteLength) / nv;
+      json secs = json::array();
+      for (const auto& s : st->sections) {
+        secs.push_back({{"name", s.name}, {"bytes", s.bytes}, {"bits_per_vertex", 8.0 * double(s.bytes) / nv}});
+      }
+      j["sections"] = secs;
+      j["stream"] = StatsJson(*st);
+      prims.push_back(j);
+    }
+  }
+  if (as_json) {
+    out << json({{"file", input}, {"bytes", FileSize(input)}, {"primitives", prims}}).dump(2) << "\n";
+    return Status::Ok();
+  }
+  out << input << ": " << FileSize(input) << " bytes, " << m.meshes.size() << " meshes\n";
+  for (const json& j : prims) {
+    out << "  mesh " << j["mesh"].get<int>() << " primitive " << j["primitive"].get<int>() << ": ";
+    if (!j["compressed"].get<bool>()) {
+      out << "not compressed\n";
+      continue;
+    }
+    if (j.contains("error")) {
+      out << "error: " << j["error"].get<std::string>() << "\n";
+      continue;
+    }
+    out << j["vertices"].get<uint32_t>() << " vertices, " << j["faces"].get<uint32_t>() << " faces, "
+        << j["stream_bytes"].get<size_t>() << " bytes, " << Fixed(j["bits_per_vertex"].get<double>(), 3)
+        << " bits/vertex (mode " << j["stream"]["mode"].get<std::string>() << ", qp "
+        << j["stream"]["position_bits"].get<int>() << ")\n";
+    for (const json& s : j["sections"]) {
+      char line[160];
+      std::snprintf(line, sizeof(line), "    %-14s %10zu bytes %8.3f bits/vertex\n", s["name"].get<std::string>().c_str(),
+                    s["bytes"].get<size_t>(), s["bits_per_vertex"].get<double>());
+      out << line;
+    }
+  }
+  return Status::Ok();
+}
+
+}  // namespace splinemesh

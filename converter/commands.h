@@ -1,0 +1,41 @@
+// Copyright 2026 The splinemesh Authors. Licensed under the Apache License 2.0.
+//
+// The work behind each `splinemesh` subcommand, as library functions that
+// return a Status (main.cc only parses arguments and maps the Status to an
+// exit code). Messages for the user go to `log`.
+#ifndef SPLINEMESH_CONVERTER_COMMANDS_H_
+#define SPLINEMESH_CONVERTER_COMMANDS_H_
+
+#include <ostream>
+#include <string>
+
+#include "splinemesh/splinemesh.h"
+
+namespace splinemesh {
+
+struct EncodeJob {
+  std::string input;   // .gltf .glb .obj .ply .stl
+  std::string output;  // .glb .gltf
+  std::string report;  // optional JSON report path
+  EncodeOptions options;
+  bool quiet = false;
+};
+Status RunEncode(const EncodeJob& job, std::ostream& log);
+
+struct DecodeJob {
+  std::string input;   // .gltf .glb
+  std::string output;  // .glb .gltf .obj .ply
+  bool quiet = false;
+};
+Status RunDecode(const DecodeJob& job, std::ostream& log);
+
+// Bytes and bits per vertex per section and per primitive.
+Status RunInfo(const std::string& input, bool json, std::ostream& out);
+
+// True for extensions a command accepts (lowercase, with the dot).
+bool IsGltfPath(const std::string& path);
+bool IsMeshPath(const std::string& path);
+
+}  // namespace splinemesh
+
+#endif  // SPLINEMESH_CONVERTER_COMMANDS_H_

@@ -1,0 +1,514 @@
+// Copyright 2026 The splinemesh Authors. Licensed under the Apache License 2.0.
+#include "gltf_io.h"
+
+#include <algorithm>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <iterator>
+#include <nlohmann/json.hpp>
+#include <set>
+
+namespace splinemesh {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+// tinygltf image callbacks: keep the encoded bytes, never decode; never
+// write image files (the URI stays as it was).
+bool KeepImageBytes(tinygltf::Image* image, const int, std::string*, std::string*, int, int,
+                    const unsigned char* bytes, int size, void*) {
+  image->image.assign(bytes, bytes + size);
+  image->as_is = true;
+  return true;
+}
+
+bool NoImageWrite(const std::string*, const std::string*, const tinygltf::Image*, bool, std::string*, void*) {
+  return false;
+}
+
+std::string MimeForPath(const std::string& uri) {
+  std::string ext = fs::path(uri).extension().string();
+  for (char& c : ext) c = char(std::tolower(static_cast<unsigned char>(c)));
+  if (ext == ".png") return "image/png";
+  if (ext == ".jpg" || ext == ".jpeg") return "image/jpeg";
+  if (ext == ".ktx2") return "image/ktx2";
+  if (ext == ".webp") return "image/webp";
+  return "";
+}
+
+bool IsDataUri(const std::string& uri) { return uri.compare(0, 5, "data:") == 0; }
+
+}  // namespace
+
+int ComponentSize(int component_type) {
+  switch (component_type) {
+    case TINYGLTF_COMPONENT_TYPE_BYTE:
+    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE: return 1;
+    case TINYGLTF_COMPONENT_TYPE_SHORT:
+    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: return 2;
+    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT:
+    case TINYGLTF_COMPONENT_TYPE_FLOAT: return 4;
+    default: return 0;
+  }
+}
+
+int ComponentCount(int type) {
+  switch (type) {
+    case TINYGLTF_TYPE_SCALAR: return 1;
+    case TINYGLTF_TYPE_VEC2: return 2;
+    case TINYGLTF_TYPE_VEC3: return 3;
+    case TINYGLTF_TYPE_VEC4: return 4;
+    case TINYGLTF_TYPE_MAT2: return 4;
+    case TINYGLTF_TYPE_MAT3: return 9;
+    case TINYGLTF_TYPE_MAT4: return 16;
+    default: return 0;
+  }
+}
+
+namespace {
+
+// tinygltf 2.7 (Debian 12) rejects an indices accessor without a bufferView,
+// which glTF allows and every KHR_draco_mesh_compression or
+// EXT_bspline_mesh_compression file has. Before parsing, such accessors get a
+// placeholder bufferView (appended last, on a placeholder buffer if there is
+// none); after parsing both are removed again.
+struct Placeholders {
+  std::vector<int> accessors;
+  bool added_buffer = false;
+};
+
+bool PatchIndicesWithoutView(nlohmann::json* j, Placeholders* ph) {
+  if (!j->is_object() || !j->contains("meshes") || !(*j)["meshes"].is_array()) return false;
+  nlohmann::json& accessors = (*j)["accessors"];
+  if (!accessors.is_array()) return false;
+  std::set<int> targets;
+  for (const auto& mesh : (*j)["meshes"]) {
+    if (!mesh.is_object() || !mesh.contains("primitives") || !mesh["primitives"].is_array()) continue;
+    for (const auto& p : mesh["primitives"]) {
+      if (!p.is_object() || !p.contains("indices") || !p["indices"].is_number_integer()) continue;
+      const int a = p["indices"].get<int>();
+      if (a >= 0 && size_t(a) < accessors.size() && accessors[a].is_object() && !accessors[a].contains("bufferView")) {
+        targets.insert(a);
+      }
+    }
+  }
+  if (targets.empty()) return false;
+  if (!j->contains("buffers") || !(*j)["buffers"].is_array() || (*j)["buffers"].empty()) {
+    (*j)["buffers"] = nlohmann::json::array({{{"byteLength", 4}, {"uri", "data:application/octet-stream;base64,AAAAAA=="}}});
+    ph->added_buffer = true;
+  }
+  if (!j->contains("bufferViews") || !(*j)["bufferViews"].is_array()) (*j)["bufferViews"] = nlohmann::json::array();
+  const int view = int((*j)["bufferViews"].size());
+  (*j)["bufferViews"].push_back({{"buffer", ph->added_buffer ? 0 : 0}, {"byteLength", 1}});
+  for (int a : targets) {
+    accessors[a]["bufferView"] = view;
+    ph->accessors.push_back(a);
+  }
+  return true;
+}
+
+void RemovePlaceholders(const Placeholders& ph, tinygltf::Model* m) {
+  if (ph.accessors.empty()) return;
+  for (int a : ph.accessors) m->accessors[a].bufferView = -1;
+  m->bufferViews.pop_back();
+  if (ph.added_buffer) m->buffers.pop_back();
+}
+
+void PutU32(std::string* s, uint32_t v) {
+  for (int i = 0; i < 4; ++i) s->push_back(char((v >> (8 * i)) & 0xff));
+}
+
+}  // namespace
+
+Result<LoadedModel> LoadGltf(const std::string& path) {
+  std::ifstream f(path, std::ios::binary);
+  if (!f) return IoError("cannot open " + path);
+  std::string bytes((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
+  if (f.bad()) return IoError("cannot read " + path);
+  const bool glb = bytes.size() >= 4 && std::memcmp(bytes.data(), "glTF", 4) == 0;
+  LoadedModel out;
+  out.base_dir = fs::path(path).parent_path().string();
+
+  // Find the JSON text (the first chunk of a GLB) and patch it if needed.
+  Placeholders ph;
+  std::string json_text;
+  size_t json_start = 0, json_len = 0;
+  if (glb && bytes.size() >= 20) {
+    uint32_t len0, type0;
+    std::memcpy(&len0, bytes.data() + 12, 4);
+    std::memcpy(&type0, bytes.data() + 16, 4);
+    if (type0 == 0x4E4F534Au && size_t(len0) <= bytes.size() - 20) {
+      json_start = 20;
+      json_len = len0;
+    }
+  } else if (!glb) {
+    json_start = 0;
+    json_len = bytes.size();
+  }
+  if (json_len > 0) {
+    nlohmann::json j = nlohmann::json::parse(bytes.begin() + json_start, bytes.begin() + json_start + json_len,
+                                             nullptr, false);
+    if (!j.is_discarded() && PatchIndicesWithoutView(&j, &ph)) {
+      json_text = j.dump();
+      if (glb) {
+        while (json_text.size() % 4) json_text.push_back(' ');
+        std::string rebuilt = bytes.substr(0, 12);
+        PutU32(&rebuilt, uint32_t(json_text.size()));
+        PutU32(&rebuilt, 0x4E4F534Au);
+        rebuilt += json_text;
+        const size_t rest = json_start + ((json_len + 3) & ~size_t(3));
+        if (rest < bytes.size()) rebuilt += bytes.substr(rest);
+        const uint32_t total = uint32_t(rebuilt.size());
+        std::memcpy(&rebuilt[8], &total, 4);
+        bytes.swap(rebuilt);
+      } else {
+        bytes.swap(json_text);
+      }
+    }
+  }
+
+  tinygltf::TinyGLTF loader;
+  loader.SetImageLoader(KeepImageBytes, nullptr);
+  std::string err, warn;
+  const bool ok =
+      glb ? loader.LoadBinaryFromMemory(&out.model, &err, &warn, reinterpret_cast<const unsigned char*>(bytes.data()),
+                                        unsigned(bytes.size()), out.base_dir)
+          : loader.LoadASCIIFromString(&out.model, &err, &warn, bytes.data(), unsigned(bytes.size()), out.base_dir);
+  if (!ok) {
+    std::string msg = err.empty() ? warn : err;
+    while (!msg.empty() && msg.back() == '\n') msg.pop_back();
+    return InvalidArgument("cannot read glTF " + path + ": " + msg);
+  }
+  RemovePlaceholders(ph, &out.model);
+  if (!warn.empty()) {
+    size_t start = 0;
+    while (start < warn.size()) {
+      size_t end = warn.find('\n', start);
+      if (end == std::string::npos) end = warn.size();
+      if (end > start) out.notes.push_back(warn.substr(start, end - start));
+      start = end + 1;
+    }
+  }
+  return out;
+}
+
+Status SaveGltf(tinygltf::Model model, const std::string& path, const std::string& source_dir,
+                std::vector<std::string>* notes) {
+  std::string ext = fs::path(path).extension().string();
+  for (char& c : ext) c = char(std::tolower(static_cast<unsigned char>(c)));
+  const bool binary = ext == ".glb";
+  if (!binary && ext != ".gltf") return InvalidArgument("cannot write '" + ext + "' as glTF (use .glb or .gltf)");
+  const fs::path out_dir = fs::path(path).parent_path();
+
+  // Images: embed what must be embedded, copy external files for .gltf.
+  if (model.buffers.empty() && !model.images.empty()) model.buffers.emplace_back();
+  for (size_t i = 0; i < model.images.size(); ++i) {
+    tinygltf::Image& img = model.images[i];
+    if (img.bufferView >= 0) continue;
+    const bool external = !img.uri.empty() && !IsDataUri(img.uri);
+    if (external && !binary) {
+      const fs::path src = fs::path(source_dir) / img.uri;
+      const fs::path dst = out_dir / img.uri;
+      std::error_code ec;
+      if (!fs::exists(src, ec)) {
+        notes->push_back("image " + std::to_string(i) + ": '" + img.uri + "' was not found; its URI was kept as it was");
+      } else if (!fs::equivalent(fs::absolute(src).parent_path(), fs::absolute(dst).parent_path(), ec) &&
+                 !fs::exists(dst, ec)) {
+        fs::create_directories(dst.parent_path(), ec);
+        fs::copy_file(src, dst, ec);
+        if (ec) notes->push_back("image " + std::to_string(i) + ": could not copy '" + img.uri + "': " + ec.message());
+      }
+      continue;
+    }
+    if (img.image.empty()) {
+      if (external) {
+        notes->push_back("image " + std::to_string(i) + ": '" + img.uri +
+                         "' was not found, so it cannot be embedded; its URI was kept as it was");
+      }
+      continue;
+    }
+    // Embed the image bytes as a bufferView of buffer 0.
+    tinygltf::Buffer& buf = model.buffers[0];
+    while (buf.data.size() % 4) buf.data.push_back(0);
+    tinygltf::BufferView view;
+    view.buffer = 0;
+    view.byteOffset = buf.data.size();
+    view.byteLength = img.image.size();
+    buf.data.insert(buf.data.end(), img.image.begin(), img.image.end());
+    img.bufferView = int(model.bufferViews.size());
+    model.bufferViews.push_back(view);
+    if (img.mimeType.empty()) img.mimeType = MimeForPath(img.uri);
+    if (img.mimeType.empty()) img.mimeType = "image/png";
+    img.uri.clear();
+  }
+  for (tinygltf::Image& img : model.images) img.image.clear();
+
+  if (!model.buffers.empty()) {
+    if (binary) {
+      model.buffers[0].uri.clear();
+    } else {
+      model.buffers[0].uri = fs::path(path).stem().string() + ".bin";
+    }
+  }
+  tinygltf::TinyGLTF writer;
+  writer.SetImageWriter(NoImageWrite, nullptr);
+  if (!writer.WriteGltfSceneToFile(&model, path, false, false, true, binary)) {
+    return IoError("cannot write " + path);
+  }
+  return Status::Ok();
+}
+
+Result<std::vector<uint8_t>> ReadAccessorBytes(const tinygltf::Model& m, int index) {
+  if (index < 0 || size_t(index) >= m.accessors.size()) return InvalidArgument("accessor " + std::to_string(index) + " does not exist");
+  const tinygltf::Accessor& a = m.accessors[index];
+  const std::string name = "accessor " + std::to_string(index);
+  const int csize = ComponentSize(a.componentType), ncomp = ComponentCount(a.type);
+  if (csize == 0 || ncomp == 0) return InvalidArgument(name + ": unknown component type or type");
+  const size_t elem = size_t(csize) * size_t(ncomp);
+  if (a.count > (size_t(1) << 28)) return InvalidArgument(name + ": count too large");
+  std::vector<uint8_t> out(a.count * elem, 0);
+  auto view_range = [&](int view_index, size_t offset, size_t stride, size_t count, size_t el,
+                        const uint8_t** base) -> Status {
+    if (view_index < 0 || size_t(view_index) >= m.bufferViews.size()) return InvalidArgument(name + ": bad bufferView");
+    const tinygltf::BufferView& v = m.bufferViews[view_index];
+    if (v.buffer < 0 || size_t(v.buffer) >= m.buffers.size()) return InvalidArgument(name + ": bad buffer");
+    const std::vector<unsigned char>& data = m.buffers[v.buffer].data;
+    if (v.byteOffset > data.size() || v.byteLength > data.size() - v.byteOffset) {
+      return InvalidArgument(name + ": bufferView " + std::to_string(view_index) + " exceeds its buffer");
+    }
+    if (count > 0) {
+      const size_t need = offset + (count - 1) * stride + el;
+      if (offset > v.byteLength || need > v.byteLength) return InvalidArgument(name + ": data exceeds its bufferView");
+    }
+    *base = data.data() + v.byteOffset + offset;
+    return Status::Ok();
+  };
+  if (a.bufferView >= 0) {
+    size_t stride = elem;
+    if (size_t(a.bufferView) < m.bufferViews.size() && m.bufferViews[a.bufferView].byteStride > 0) {
+      stride = m.bufferViews[a.bufferView].byteStride;
+      if (stride < elem) return InvalidArgument(name + ": byteStride smaller than the element");
+    }
+    const uint8_t* base;
+    SM_RETURN_IF_ERROR(view_range(a.bufferView, a.byteOffset, stride, a.count, elem, &base));
+    if (stride == elem) {
+      if (!out.empty()) std::memcpy(out.data(), base, out.size());
+    } else {
+      for (size_t i = 0; i < a.count; ++i) std::memcpy(&out[i * elem], base + i * stride, elem);
+    }
+  }
+  if (a.sparse.isSparse) {
+    const size_t n = size_t(a.sparse.count);
+    if (a.sparse.count < 0 || n > a.count) return InvalidArgument(name + ": bad sparse count");
+    const int ict = a.sparse.indices.componentType;
+    const int isize = ComponentSize(ict);
+    if (ict != TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE && ict != TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT &&
+        ict != TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT) {
+      return InvalidArgument(name + ": bad sparse index type");
+    }
+    const uint8_t *ib, *vb;
+    SM_RETURN_IF_ERROR(view_range(a.sparse.indices.bufferView, a.sparse.indices.byteOffset, isize, n, isize, &ib));
+    SM_RETURN_IF_ERROR(view_range(a.sparse.values.bufferView, a.sparse.values.byteOffset, elem, n, elem, &vb));
+    for (size_t i = 0; i < n; ++i) {
+      uint32_t idx = 0;
+      if (isize == 1) idx = ib[i];
+      else if (isize == 2) idx = uint32_t(ib[2 * i] | (ib[2 * i + 1] << 8));
+      else std::memcpy(&idx, ib + 4 * i, 4);
+      if (idx >= a.count) return InvalidArgument(name + ": sparse index out of range");
+      std::memcpy(&out[idx * elem], vb + i * elem, elem);
+    }
+  }
+  return out;
+}
+
+namespace {
+double ComponentValue(const uint8_t* p, int ct, bool normalized) {
+  switch (ct) {
+    case TINYGLTF_COMPONENT_TYPE_FLOAT: {
+      float f;
+      std::memcpy(&f, p, 4);
+      return f;
+    }
+    case TINYGLTF_COMPONENT_TYPE_BYTE: {
+      const double v = double(int8_t(*p));
+      return normalized ? std::max(v / 127.0, -1.0) : v;
+    }
+    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE: return normalized ? *p / 255.0 : double(*p);
+    case TINYGLTF_COMPONENT_TYPE_SHORT: {
+      int16_t v;
+      std::memcpy(&v, p, 2);
+      return normalized ? std::max(v / 32767.0, -1.0) : double(v);
+    }
+    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: {
+      uint16_t v;
+      std::memcpy(&v, p, 2);
+      return normalized ? v / 65535.0 : double(v);
+    }
+    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT: {
+      uint32_t v;
+      std::memcpy(&v, p, 4);
+      return double(v);
+    }
+  }
+  return 0;
+}
+}  // namespace
+
+Result<std::vector<float>> ReadAccessorFloats(const tinygltf::Model& m, int index) {
+  SM_ASSIGN_OR_RETURN(std::vector<uint8_t> bytes, ReadAccessorBytes(m, index));
+  const tinygltf::Accessor& a = m.accessors[index];
+  const int csize = ComponentSize(a.componentType);
+  std::vector<float> out(bytes.size() / size_t(csize));
+  for (size_t i = 0; i < out.size(); ++i) {
+    out[i] = float(ComponentValue(&bytes[i * size_t(csize)], a.componentType, a.normalized));
+  }
+  return out;
+}
+
+Result<std::vector<uint32_t>> ReadIndices(const tinygltf::Model& m, int index) {
+  SM_ASSIGN_OR_RETURN(std::vector<uint8_t> bytes, ReadAccessorBytes(m, index));
+  const tinygltf::Accessor& a = m.accessors[index];
+  if (a.type != TINYGLTF_TYPE_SCALAR) return InvalidArgument("indices accessor is not SCALAR");
+  const int ct = a.componentType;
+  if (ct != TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE && ct != TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT &&
+      ct != TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT) {
+    return InvalidArgument("indices accessor is not an unsigned integer type");
+  }
+  std::vector<uint32_t> out(a.count);
+  for (size_t i = 0; i < out.size(); ++i) out[i] = uint32_t(ComponentValue(&bytes[i * ComponentSize(ct)], ct, false));
+  return out;
+}
+
+void ComputeMinMax(const std::vector<float>& data, int n, std::vector<double>* min, std::vector<double>* max) {
+  min->assign(size_t(n), 0.0);
+  max->assign(size_t(n), 0.0);
+  for (size_t i = 0; i < data.size(); ++i) {
+    const int k = int(i % size_t(n));
+    if (i < size_t(n) || data[i] < (*min)[k]) (*min)[k] = data[i];
+    if (i < size_t(n) || data[i] > (*max)[k]) (*max)[k] = data[i];
+  }
+}
+
+void ComputeMinMaxBytes(const std::vector<uint8_t>& bytes, int component_type, int n, bool normalized,
+                        std::vector<double>* min, std::vector<double>* max) {
+  const int csize = ComponentSize(component_type);
+  min->assign(size_t(n), 0.0);
+  max->assign(size_t(n), 0.0);
+  const size_t count = bytes.size() / size_t(csize);
+  for (size_t i = 0; i < count; ++i) {
+    // min/max hold the stored values (not normalized) per the glTF spec.
+    const double v = ComponentValue(&bytes[i * size_t(csize)], component_type, false);
+    (void)normalized;
+    const int k = int(i % size_t(n));
+    if (i < size_t(n) || v < (*min)[k]) (*min)[k] = v;
+    if (i < size_t(n) || v > (*max)[k]) (*max)[k] = v;
+  }
+}
+
+Status Finalize(const tinygltf::Model& in, tinygltf::Model* out, PendingData pending) {
+  struct Piece {
+    const uint8_t* data;
+    size_t size;
+    std::vector<uint8_t> owned;
+    int byte_stride = 0;
+    int target = 0;
+    std::string name;
+  };
+  std::vector<Piece> pieces;
+  std::map<int, int> kept;  // old view -> new view
+  auto keep = [&](int old_view, int* ref) -> Status {
+    if (old_view < 0) return Status::Ok();
+    if (size_t(old_view) >= in.bufferViews.size()) return InvalidArgument("bufferView " + std::to_string(old_view) + " does not exist");
+    auto it = kept.find(old_view);
+    if (it == kept.end()) {
+      const tinygltf::BufferView& v = in.bufferViews[old_view];
+      if (v.buffer < 0 || size_t(v.buffer) >= in.buffers.size()) return InvalidArgument("bufferView " + std::to_string(old_view) + " has no buffer");
+      const auto& data = in.buffers[v.buffer].data;
+      if (v.byteOffset > data.size() || v.byteLength > data.size() - v.byteOffset) {
+        return InvalidArgument("bufferView " + std::to_string(old_view) + " exceeds its buffer");
+      }
+      Piece p;
+      p.data = data.data() + v.byteOffset;
+      p.size = v.byteLength;
+      p.byte_stride = v.byteStride;
+      p.target = v.target;
+      p.name = v.name;
+      pieces.push_back(std::move(p));
+      it = kept.emplace(old_view, int(pieces.size() - 1)).first;
+    }
+    *ref = it->second;
+    return Status::Ok();
+  };
+  auto add = [&](std::vector<uint8_t> bytes, int target, int stride) {
+    Piece p;
+    p.owned = std::move(bytes);
+    p.data = nullptr;
+    p.size = p.owned.size();
+    p.target = target;
+    p.byte_stride = stride;
+    pieces.push_back(std::move(p));
+    return int(pieces.size() - 1);
+  };
+
+  for (size_t i = 0; i < out->accessors.size(); ++i) {
+    tinygltf::Accessor& a = out->accessors[i];
+    auto it = pending.accessors.find(int(i));
+    if (it != pending.accessors.end()) {
+      const int elem = ComponentSize(a.componentType) * ComponentCount(a.type);
+      int stride = 0;
+      std::vector<uint8_t> bytes = std::move(it->second.bytes);
+      if (it->second.target == TINYGLTF_TARGET_ARRAY_BUFFER && elem % 4 != 0) {
+        // Vertex attribute elements must start on 4-byte boundaries.
+        stride = (elem + 3) & ~3;
+        std::vector<uint8_t> padded(a.count * size_t(stride), 0);
+        for (size_t e = 0; e < a.count; ++e) std::memcpy(&padded[e * stride], &bytes[e * elem], size_t(elem));
+        bytes = std::move(padded);
+      }
+      a.bufferView = add(std::move(bytes), it->second.target, stride);
+      a.byteOffset = 0;
+      a.sparse.isSparse = false;
+      continue;
+    }
+    SM_RETURN_IF_ERROR(keep(a.bufferView, &a.bufferView));
+    if (a.sparse.isSparse) {
+      SM_RETURN_IF_ERROR(keep(a.sparse.indices.bufferView, &a.sparse.indices.bufferView));
+      SM_RETURN_IF_ERROR(keep(a.sparse.values.bufferView, &a.sparse.values.bufferView));
+    }
+  }
+  for (tinygltf::Image& img : out->images) SM_RETURN_IF_ERROR(keep(img.bufferView, &img.bufferView));
+  for (PendingData::Stream& s : pending.streams) {
+    const int view = add(std::move(s.bytes), 0, 0);
+    tinygltf::Primitive& prim = out->meshes[s.mesh].primitives[s.primitive];
+    tinygltf::Value::Object obj = prim.extensions[s.extension].Get<tinygltf::Value::Object>();
+    obj["bufferView"] = tinygltf::Value(view);
+    prim.extensions[s.extension] = tinygltf::Value(obj);
+  }
+
+  // One buffer, 4-byte aligned pieces.
+  tinygltf::Buffer buffer;
+  size_t total = 0;
+  for (const Piece& p : pieces) total = ((total + 3) & ~size_t(3)) + p.size;
+  buffer.data.reserve(total);
+  out->bufferViews.clear();
+  for (const Piece& p : pieces) {
+    while (buffer.data.size() % 4) buffer.data.push_back(0);
+    tinygltf::BufferView v;
+    v.buffer = 0;
+    v.byteOffset = buffer.data.size();
+    v.byteLength = p.size;
+    v.byteStride = p.byte_stride;
+    v.target = p.target;
+    v.name = p.name;
+    const uint8_t* src = p.data != nullptr ? p.data : p.owned.data();
+    buffer.data.insert(buffer.data.end(), src, src + p.size);
+    out->bufferViews.push_back(v);
+  }
+  out->buffers.clear();
+  if (!pieces.empty()) out->buffers.push_back(std::move(buffer));
+  return Status::Ok();
+}
+
+}  // namespace splinemesh

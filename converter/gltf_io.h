@@ -1,0 +1,81 @@
+// Copyright 2026 The splinemesh Authors. Licensed under the Apache License 2.0.
+//
+// glTF / GLB reading and writing through tinygltf, and bounds-checked
+// accessor access. Images are never decoded or re-encoded: their bytes are
+// carried as they are (a dangling image URI is kept, with a note).
+#ifndef SPLINEMESH_CONVERTER_GLTF_IO_H_
+#define SPLINEMESH_CONVERTER_GLTF_IO_H_
+
+#include <tiny_gltf.h>
+
+#include <cstdint>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "splinemesh/status.h"
+
+namespace splinemesh {
+
+struct LoadedModel {
+  tinygltf::Model model;
+  std::string base_dir;             // directory of the input file, for external resources
+  std::vector<std::string> notes;   // warnings worth telling the user
+};
+
+// Reads .gltf or .glb (by content: GLB starts with "glTF").
+Result<LoadedModel> LoadGltf(const std::string& path);
+
+// Writes .glb or .gltf (by extension). A .gltf gets its buffer in
+// "<stem>.bin" next to it; external images are copied next to it when the
+// output directory differs from `source_dir`. A .glb embeds every image whose
+// bytes are known. Appends notes about anything it could not carry.
+Status SaveGltf(tinygltf::Model model, const std::string& path, const std::string& source_dir,
+                std::vector<std::string>* notes);
+
+// Bytes per component, components per element; 0 for an unknown value.
+int ComponentSize(int component_type);
+int ComponentCount(int type);
+
+// Dense element bytes of an accessor (count x element size), with
+// byteStride applied and sparse values substituted. Fails on any reference
+// or range that does not fit the buffers.
+Result<std::vector<uint8_t>> ReadAccessorBytes(const tinygltf::Model& m, int accessor);
+// The same as floats (normalized integers mapped as the glTF spec says).
+Result<std::vector<float>> ReadAccessorFloats(const tinygltf::Model& m, int accessor);
+// Index data as 32-bit values (scalar unsigned accessors only).
+Result<std::vector<uint32_t>> ReadIndices(const tinygltf::Model& m, int accessor);
+
+// Per-component min / max of dense float data with `n` components.
+void ComputeMinMax(const std::vector<float>& data, int n, std::vector<double>* min, std::vector<double>* max);
+// Per-component min / max of dense accessor bytes, as doubles.
+void ComputeMinMaxBytes(const std::vector<uint8_t>& bytes, int component_type, int n, bool normalized,
+                        std::vector<double>* min, std::vector<double>* max);
+
+// New data for an output model, attached when it is finalized.
+struct PendingData {
+  // Accessor -> its new dense bytes (the accessor's layout, tightly packed).
+  // Vertex attributes are padded to 4-byte elements when needed.
+  struct AccessorData {
+    std::vector<uint8_t> bytes;
+    int target = 0;  // 34962 vertex data, 34963 indices, 0 other
+  };
+  std::map<int, AccessorData> accessors;
+  // Streams for primitive extensions: the extension object gets "bufferView".
+  struct Stream {
+    int mesh, primitive;
+    std::string extension;
+    std::vector<uint8_t> bytes;
+  };
+  std::vector<Stream> streams;
+};
+
+// Rebuilds `out`'s bufferViews and buffers: one buffer holding the pending
+// data and every bufferView of `in` that `out` still references (through
+// accessors, sparse parts and images), 4-byte aligned. Views nothing
+// references any more are dropped. `out` must have been copied from `in`.
+Status Finalize(const tinygltf::Model& in, tinygltf::Model* out, PendingData pending);
+
+}  // namespace splinemesh
+
+#endif  // SPLINEMESH_CONVERTER_GLTF_IO_H_

@@ -1,0 +1,627 @@
+// Copyright 2026 The splinemesh Authors. Licensed under the Apache License 2.0.
+#include "gltf_transcode.h"
+
+#include <draco/compression/decode.h>
+#include <draco/mesh/mesh.h>
+
+#include <algorithm>
+#include <array>
+#include <chrono>
+#include <cstring>
+#include <map>
+#include <set>
+
+#include "gltf_io.h"
+
+namespace splinemesh {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double Ms(Clock::time_point a, Clock::time_point b) { return std::chrono::duration<double, std::milli>(b - a).count(); }
+
+std::string PrimName(int m, int p) { return "mesh " + std::to_string(m) + " primitive " + std::to_string(p); }
+
+void RemoveExtensionName(std::vector<std::string>* list, const std::string& name) {
+  list->erase(std::remove(list->begin(), list->end(), name), list->end());
+}
+
+void AddExtensionName(std::vector<std::string>* list, const std::string& name) {
+  if (std::find(list->begin(), list->end(), name) == list->end()) list->push_back(name);
+}
+
+bool AnyPrimitiveUses(const tinygltf::Model& m, const std::string& ext) {
+  for (const auto& mesh : m.meshes) {
+    for (const auto& p : mesh.primitives) {
+      if (p.extensions.count(ext)) return true;
+    }
+  }
+  return false;
+}
+
+// Copies the bytes of a bufferView (bounds-checked).
+Result<std::vector<uint8_t>> ViewBytes(const tinygltf::Model& m, int view) {
+  if (view < 0 || size_t(view) >= m.bufferViews.size()) return InvalidArgument("bufferView " + std::to_string(view) + " does not exist");
+  const tinygltf::BufferView& v = m.bufferViews[view];
+  if (v.buffer < 0 || size_t(v.buffer) >= m.buffers.size()) return InvalidArgument("bufferView " + std::to_string(view) + " has no buffer");
+  const auto& data = m.buffers[v.buffer].data;
+  if (v.byteOffset > data.size() || v.byteLength > data.size() - v.byteOffset) {
+    return InvalidArgument("bufferView " + std::to_string(view) + " exceeds its buffer");
+  }
+  return std::vector<uint8_t>(data.begin() + v.byteOffset, data.begin() + v.byteOffset + v.byteLength);
+}
+
+int ExtensionBufferView(const tinygltf::Value& ext) {
+  if (!ext.IsObject() || !ext.Has("bufferView") || !ext.Get("bufferView").IsInt()) return -1;
+  return ext.Get("bufferView").Get<int>();
+}
+
+std::vector<uint8_t> IndexBytes(const std::vector<uint32_t>& indices, int component_type) {
+  std::vector<uint8_t> out(indices.size() * (component_type == TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT ? 4 : 2));
+  for (size_t i = 0; i < indices.size(); ++i) {
+    if (component_type == TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT) {
+      std::memcpy(&out[4 * i], &indices[i], 4);
+    } else {
+      const uint16_t v = uint16_t(indices[i]);
+      std::memcpy(&out[2 * i], &v, 2);
+    }
+  }
+  return out;
+}
+
+int IndexType(uint32_t num_vertices) {
+  // glTF forbids the largest value of the index type, so u16 covers 65535 vertices.
+  return num_vertices <= 65535 ? TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT : TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT;
+}
+
+std::vector<uint8_t> FloatBytes(const std::vector<float>& f) {
+  std::vector<uint8_t> out(f.size() * 4);
+  if (!f.empty()) std::memcpy(out.data(), f.data(), out.size());
+  return out;
+}
+
+void SetPositionAccessor(tinygltf::Accessor* a, const std::vector<float>& positions) {
+  a->bufferView = -1;
+  a->byteOffset = 0;
+  a->componentType = TINYGLTF_COMPONENT_TYPE_FLOAT;
+  a->type = TINYGLTF_TYPE_VEC3;
+  a->normalized = false;
+  a->count = positions.size() / 3;
+  a->sparse.isSparse = false;
+  ComputeMinMax(positions, 3, &a->minValues, &a->maxValues);
+}
+
+// ------------------------------------------------------------------ decoding
+
+// Writes decoded positions and indices into the primitive's accessors.
+void StoreDecoded(tinygltf::Model* out, tinygltf::Primitive* prim, const std::vector<float>& positions,
+                  const std::vector<uint32_t>& indices, PendingData* pending) {
+  tinygltf::Accessor& pa = out->accessors[prim->attributes.at("POSITION")];
+  SetPositionAccessor(&pa, positions);
+  pending->accessors[prim->attributes.at("POSITION")] = {FloatBytes(positions), TINYGLTF_TARGET_ARRAY_BUFFER};
+  tinygltf::Accessor& ia = out->accessors[prim->indices];
+  ia.bufferView = -1;
+  ia.byteOffset = 0;
+  ia.type = TINYGLTF_TYPE_SCALAR;
+  ia.normalized = false;
+  ia.sparse.isSparse = false;
+  ia.componentType = IndexType(uint32_t(positions.size() / 3));
+  ia.count = indices.size();
+  ia.minValues.clear();
+  ia.maxValues.clear();
+  pending->accessors[prim->indices] = {IndexBytes(indices, ia.componentType), TINYGLTF_TARGET_ELEMENT_ARRAY_BUFFER};
+}
+
+Status DecodeOurPrimitive(const tinygltf::Model& in, tinygltf::Model* out, int mi, int pi, PendingData* pending,
+                          PrimitiveReport* rep) {
+  tinygltf::Primitive& prim = out->meshes[mi].primitives[pi];
+  const std::string name = PrimName(mi, pi);
+  const int view = ExtensionBufferView(prim.extensions.at(kExtensionName));
+  SM_ASSIGN_OR_RETURN(std::vector<uint8_t> bytes, ViewBytes(in, view));
+  const auto t0 = Clock::now();
+  Result<Mesh> mesh = Decode(bytes.data(), bytes.size());
+  const auto t1 = Clock::now();
+  if (!mesh.ok()) return Status(mesh.status().code(), name + ": " + mesh.status().message());
+  if (!prim.attributes.count("POSITION")) return InvalidArgument(name + ": the extension needs a POSITION attribute");
+  if (prim.indices < 0 || size_t(prim.indices) >= out->accessors.size()) {
+    return InvalidArgument(name + ": the extension needs an indices accessor");
+  }
+  if (size_t(prim.attributes.at("POSITION")) >= out->accessors.size()) return InvalidArgument(name + ": bad POSITION accessor");
+  for (const auto& [semantic, acc] : prim.attributes) {
+    if (semantic == "POSITION") continue;
+    if (acc < 0 || size_t(acc) >= out->accessors.size() || out->accessors[acc].count != mesh->num_vertices()) {
+      return InvalidArgument(name + ": attribute " + semantic + " does not have one value per decoded vertex");
+    }
+  }
+  StoreDecoded(out, &prim, mesh->positions, mesh->indices, pending);
+  prim.extensions.erase(kExtensionName);
+  rep->mesh = mi;
+  rep->primitive = pi;
+  rep->vertices = mesh->num_vertices();
+  rep->faces = mesh->num_faces();
+  rep->stream_bytes = bytes.size();
+  rep->decode_ms = Ms(t0, t1);
+  return Status::Ok();
+}
+
+// Converts the values of a Draco attribute to the layout of a glTF accessor.
+Status CopyDracoAttribute(const draco::Mesh& dm, const draco::PointAttribute& att, const tinygltf::Accessor& acc,
+                          std::vector<uint8_t>* out) {
+  const int ncomp = ComponentCount(acc.type), csize = ComponentSize(acc.componentType);
+  if (ncomp == 0 || csize == 0 || att.num_components() != ncomp) {
+    return InvalidArgument("Draco attribute does not match its accessor");
+  }
+  out->assign(size_t(dm.num_points()) * size_t(ncomp * csize), 0);
+  for (draco::PointIndex p(0); p < dm.num_points(); ++p) {
+    const draco::AttributeValueIndex avi = att.mapped_index(p);
+    uint8_t* dst = &(*out)[size_t(p.value()) * size_t(ncomp * csize)];
+    if (acc.componentType == TINYGLTF_COMPONENT_TYPE_FLOAT) {
+      att.ConvertValue<float>(avi, ncomp, reinterpret_cast<float*>(dst));
+      continue;
+    }
+    // Integer accessors: copy the stored integers (normalized or not) when
+    // the Draco type matches, else convert.
+    switch (acc.componentType) {
+      case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE: att.ConvertValue<uint8_t>(avi, ncomp, dst); break;
+      case TINYGLTF_COMPONENT_TYPE_BYTE: att.ConvertValue<int8_t>(avi, ncomp, reinterpret_cast<int8_t*>(dst)); break;
+      case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT:
+        att.ConvertValue<uint16_t>(avi, ncomp, reinterpret_cast<uint16_t*>(dst));
+        break;
+      case TINYGLTF_COMPONENT_TYPE_SHORT: att.ConvertValue<int16_t>(avi, ncomp, reinterpret_cast<int16_t*>(dst)); break;
+      case TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT:
+        att.ConvertValue<uint32_t>(avi, ncomp, reinterpret_cast<uint32_t*>(dst));
+        break;
+      default: return InvalidArgument("unsupported accessor component type");
+    }
+  }
+  return Status::Ok();
+}
+
+Status DecodeDracoPrimitive(const tinygltf::Model& in, tinygltf::Model* out, int mi, int pi, PendingData* pending) {
+  tinygltf::Primitive& prim = out->meshes[mi].primitives[pi];
+  const std::string name = PrimName(mi, pi);
+  const tinygltf::Value& ext = prim.extensions.at(kDracoExtensionName);
+  SM_ASSIGN_OR_RETURN(std::vector<uint8_t> bytes, ViewBytes(in, ExtensionBufferView(ext)));
+  draco::DecoderBuffer buf;
+  buf.Init(reinterpret_cast<const char*>(bytes.data()), bytes.size());
+  draco::Decoder decoder;
+  auto decoded = decoder.DecodeMeshFromBuffer(&buf);
+  if (!decoded.ok()) return InvalidArgument(name + ": Draco stream does not decode: " + decoded.status().error_msg_string());
+  const draco::Mesh& dm = *decoded.value();
+  if (!ext.Has("attributes") || !ext.Get("attributes").IsObject()) return InvalidArgument(name + ": Draco extension without attributes");
+  const tinygltf::Value& atts = ext.Get("attributes");
+  for (const std::string& semantic : atts.Keys()) {
+    if (!prim.attributes.count(semantic)) return InvalidArgument(name + ": Draco attribute " + semantic + " is not in the primitive");
+    const int acc = prim.attributes.at(semantic);
+    if (acc < 0 || size_t(acc) >= out->accessors.size()) return InvalidArgument(name + ": bad accessor for " + semantic);
+    const draco::PointAttribute* att = dm.GetAttributeByUniqueId(uint32_t(atts.Get(semantic).GetNumberAsInt()));
+    if (att == nullptr) return InvalidArgument(name + ": Draco stream has no attribute for " + semantic);
+    PendingData::AccessorData data;
+    data.target = TINYGLTF_TARGET_ARRAY_BUFFER;
+    SM_RETURN_IF_ERROR(CopyDracoAttribute(dm, *att, out->accessors[acc], &data.bytes));
+    tinygltf::Accessor& a = out->accessors[acc];
+    a.count = dm.num_points();
+    a.bufferView = -1;
+    a.byteOffset = 0;
+    a.sparse.isSparse = false;
+    if (!a.minValues.empty() || semantic == "POSITION") {
+      ComputeMinMaxBytes(data.bytes, a.componentType, ComponentCount(a.type), a.normalized, &a.minValues, &a.maxValues);
+    }
+    pending->accessors[acc] = std::move(data);
+  }
+  if (prim.indices < 0 || size_t(prim.indices) >= out->accessors.size()) return InvalidArgument(name + ": Draco primitive without indices");
+  std::vector<uint32_t> indices(size_t(dm.num_faces()) * 3);
+  for (draco::FaceIndex f(0); f < dm.num_faces(); ++f) {
+    for (int k = 0; k < 3; ++k) indices[3 * f.value() + k] = dm.face(f)[k].value();
+  }
+  tinygltf::Accessor& ia = out->accessors[prim.indices];
+  ia.componentType = IndexType(dm.num_points());
+  ia.count = indices.size();
+  ia.bufferView = -1;
+  ia.byteOffset = 0;
+  ia.sparse.isSparse = false;
+  pending->accessors[prim.indices] = {IndexBytes(indices, ia.componentType), TINYGLTF_TARGET_ELEMENT_ARRAY_BUFFER};
+  prim.extensions.erase(kDracoExtensionName);
+  return Status::Ok();
+}
+
+// Decodes our extension and Draco's into plain accessors.
+Result<tinygltf::Model> DecodeAll(const tinygltf::Model& in, TranscodeReport* report) {
+  tinygltf::Model out = in;
+  PendingData pending;
+  bool any = false;
+  for (size_t mi = 0; mi < out.meshes.size(); ++mi) {
+    for (size_t pi = 0; pi < out.meshes[mi].primitives.size(); ++pi) {
+      const tinygltf::Primitive& prim = out.meshes[mi].primitives[pi];
+      if (prim.extensions.count(kExtensionName)) {
+        PrimitiveReport rep;
+        SM_RETURN_IF_ERROR(DecodeOurPrimitive(in, &out, int(mi), int(pi), &pending, &rep));
+        rep.compressed = false;
+        report->primitives.push_back(rep);
+        any = true;
+      } else if (prim.extensions.count(kDracoExtensionName)) {
+        SM_RETURN_IF_ERROR(DecodeDracoPrimitive(in, &out, int(mi), int(pi), &pending));
+        report->notes.push_back(PrimName(int(mi), int(pi)) + ": KHR_draco_mesh_compression was decoded");
+        any = true;
+      }
+    }
+  }
+  if (!any) return out;
+  for (const char* ext : {kExtensionName, kDracoExtensionName}) {
+    if (!AnyPrimitiveUses(out, ext)) {
+      RemoveExtensionName(&out.extensionsUsed, ext);
+      RemoveExtensionName(&out.extensionsRequired, ext);
+    }
+  }
+  SM_RETURN_IF_ERROR(Finalize(in, &out, std::move(pending)));
+  return out;
+}
+
+// ------------------------------------------------------------------ encoding
+
+// How many places reference each accessor.
+std::vector<int> AccessorUses(const tinygltf::Model& m) {
+  std::vector<int> uses(m.accessors.size(), 0);
+  auto use = [&](int a) {
+    if (a >= 0 && size_t(a) < uses.size()) ++uses[a];
+  };
+  for (const auto& mesh : m.meshes) {
+    for (const auto& p : mesh.primitives) {
+      for (const auto& [k, a] : p.attributes) use(a);
+      use(p.indices);
+      for (const auto& t : p.targets) {
+        for (const auto& [k, a] : t) use(a);
+      }
+    }
+  }
+  for (const auto& s : m.skins) use(s.inverseBindMatrices);
+  for (const auto& an : m.animations) {
+    for (const auto& s : an.samplers) {
+      use(s.input);
+      use(s.output);
+    }
+  }
+  return uses;
+}
+
+// Triangle list indices from a primitive of mode 4, 5 or 6.
+Result<std::vector<uint32_t>> TriangleList(const tinygltf::Model& m, const tinygltf::Primitive& p, uint32_t num_vertices,
+                                           std::string* note) {
+  std::vector<uint32_t> idx;
+  if (p.indices >= 0) {
+    SM_ASSIGN_OR_RETURN(idx, ReadIndices(m, p.indices));
+  } else {
+    idx.resize(num_vertices);
+    for (uint32_t i = 0; i < num_vertices; ++i) idx[i] = i;
+    *note = "had no indices; they were generated";
+  }
+  const int mode = p.mode < 0 ? TINYGLTF_MODE_TRIANGLES : p.mode;
+  if (mode == TINYGLTF_MODE_TRIANGLE_STRIP || mode == TINYGLTF_MODE_TRIANGLE_FAN) {
+    std::vector<uint32_t> tri;
+    for (size_t i = 2; i < idx.size(); ++i) {
+      if (mode == TINYGLTF_MODE_TRIANGLE_FAN) tri.insert(tri.end(), {idx[0], idx[i - 1], idx[i]});
+      else if (i % 2 == 0) tri.insert(tri.end(), {idx[i - 2], idx[i - 1], idx[i]});
+      else tri.insert(tri.end(), {idx[i - 1], idx[i - 2], idx[i]});
+    }
+    idx.swap(tri);
+    *note += std::string(note->empty() ? "" : "; ") +
+             (mode == TINYGLTF_MODE_TRIANGLE_FAN ? "triangle fan" : "triangle strip") + " converted to a triangle list";
+  }
+  if (idx.size() % 3 != 0) return InvalidArgument("index count is not a multiple of 3");
+  for (uint32_t i : idx) {
+    if (i >= num_vertices) return InvalidArgument("index " + std::to_string(i) + " out of range");
+  }
+  return idx;
+}
+
+// Dense element bytes reordered: element i of the result is element order[i].
+std::vector<uint8_t> Permute(const std::vector<uint8_t>& bytes, size_t elem, const std::vector<uint32_t>& order) {
+  std::vector<uint8_t> out(order.size() * elem);
+  for (size_t i = 0; i < order.size(); ++i) std::memcpy(&out[i * elem], &bytes[order[i] * elem], elem);
+  return out;
+}
+
+// Rewrites an attribute accessor of a compressed primitive in decoded order;
+// returns the accessor index the primitive should use.
+Result<int> RewriteAttribute(const tinygltf::Model& in, tinygltf::Model* out, int acc, bool shared,
+                             const std::vector<uint32_t>& order, PendingData* pending) {
+  SM_ASSIGN_OR_RETURN(std::vector<uint8_t> bytes, ReadAccessorBytes(in, acc));
+  const tinygltf::Accessor& src = in.accessors[acc];
+  const size_t elem = size_t(ComponentSize(src.componentType) * ComponentCount(src.type));
+  std::vector<uint8_t> permuted = Permute(bytes, elem, order);
+  int target = acc;
+  if (shared) {
+    target = int(out->accessors.size());
+    out->accessors.push_back(src);
+  }
+  tinygltf::Accessor& a = out->accessors[target];
+  a.count = order.size();
+  a.bufferView = -1;
+  a.byteOffset = 0;
+  a.sparse.isSparse = false;
+  if (!a.minValues.empty() || !a.maxValues.empty()) {
+    ComputeMinMaxBytes(permuted, a.componentType, ComponentCount(a.type), a.normalized, &a.minValues, &a.maxValues);
+  }
+  pending->accessors[target] = {std::move(permuted), TINYGLTF_TARGET_ARRAY_BUFFER};
+  return target;
+}
+
+std::array<uint32_t, 3> Rotated(uint32_t a, uint32_t b, uint32_t c) {
+  if (b < a && b <= c) return {b, c, a};
+  if (c < a && c < b) return {c, a, b};
+  return {a, b, c};
+}
+
+Status EncodePrimitive(const tinygltf::Model& in, tinygltf::Model* out, int mi, int pi, const EncodeOptions& options,
+                       const std::vector<int>& uses, PendingData* pending, PrimitiveReport* rep) {
+  tinygltf::Primitive& prim = out->meshes[mi].primitives[pi];
+  rep->mesh = mi;
+  rep->primitive = pi;
+  const int mode = prim.mode < 0 ? TINYGLTF_MODE_TRIANGLES : prim.mode;
+  if (mode != TINYGLTF_MODE_TRIANGLES && mode != TINYGLTF_MODE_TRIANGLE_STRIP && mode != TINYGLTF_MODE_TRIANGLE_FAN) {
+    static const char* kModes[] = {"points", "lines", "line loop", "line strip"};
+    rep->note = std::string("left uncompressed: ") + (mode >= 0 && mode < 4 ? kModes[mode] : "unknown mode") +
+                " (the extension codes triangles)";
+    return Status::Ok();
+  }
+  if (!prim.attributes.count("POSITION")) {
+    rep->note = "left uncompressed: no POSITION attribute";
+    return Status::Ok();
+  }
+  const int pos_acc = prim.attributes.at("POSITION");
+  if (pos_acc < 0 || size_t(pos_acc) >= in.accessors.size() || in.accessors[pos_acc].type != TINYGLTF_TYPE_VEC3) {
+    rep->note = "left uncompressed: POSITION is not a VEC3 accessor";
+    return Status::Ok();
+  }
+  Result<std::vector<float>> positions = ReadAccessorFloats(in, pos_acc);
+  if (!positions.ok()) {
+    rep->note = "left uncompressed: " + positions.status().message();
+    return Status::Ok();
+  }
+  const uint32_t num_vertices = uint32_t(in.accessors[pos_acc].count);
+  std::string conversion;
+  Result<std::vector<uint32_t>> tri = TriangleList(in, prim, num_vertices, &conversion);
+  if (!tri.ok()) {
+    rep->note = "left uncompressed: " + tri.status().message();
+    return Status::Ok();
+  }
+
+  // Accessors shared with other primitives cannot be reordered for this one:
+  // the primitive then gets its own copies, holding only the vertices it uses.
+  bool shared = false;
+  auto check = [&](int a) { shared |= a >= 0 && size_t(a) < uses.size() && uses[a] > 1; };
+  for (const auto& [k, a] : prim.attributes) check(a);
+  for (const auto& t : prim.targets) {
+    for (const auto& [k, a] : t) check(a);
+  }
+  const bool indices_shared = prim.indices >= 0 && uses[prim.indices] > 1;
+  std::vector<uint32_t> vertex_set;  // codec vertex -> accessor vertex
+  Mesh mesh;
+  if (shared) {
+    std::vector<uint32_t> local(num_vertices, 0xFFFFFFFFu);
+    std::vector<uint8_t> used(num_vertices, 0);
+    for (uint32_t i : *tri) used[i] = 1;
+    for (uint32_t v = 0; v < num_vertices; ++v) {
+      if (!used[v]) continue;
+      local[v] = uint32_t(vertex_set.size());
+      vertex_set.push_back(v);
+    }
+    for (uint32_t i : *tri) mesh.indices.push_back(local[i]);
+    const size_t unused = num_vertices - vertex_set.size();
+    if (unused > 0) {
+      conversion += std::string(conversion.empty() ? "" : "; ") + std::to_string(unused) +
+                    " vertices of its shared accessors that it does not use are not stored with it";
+    }
+  } else {
+    vertex_set.resize(num_vertices);
+    for (uint32_t v = 0; v < num_vertices; ++v) vertex_set[v] = v;
+    mesh.indices = std::move(*tri);
+  }
+  mesh.positions.resize(vertex_set.size() * 3);
+  for (size_t i = 0; i < vertex_set.size(); ++i) {
+    for (int k = 0; k < 3; ++k) mesh.positions[3 * i + k] = (*positions)[3 * vertex_set[i] + k];
+  }
+
+  const auto t0 = Clock::now();
+  Result<EncodedMesh> enc = Encode(mesh, options);
+  const auto t1 = Clock::now();
+  if (!enc.ok()) {
+    rep->note = "left uncompressed: " + enc.status().ToString();
+    return Status::Ok();
+  }
+  Result<Mesh> dec = Decode(enc->bytes.data(), enc->bytes.size());
+  const auto t2 = Clock::now();
+  if (!dec.ok()) return Internal(PrimName(mi, pi) + ": the stream just written does not decode: " + dec.status().ToString());
+  // Self-check: the decoded triangles are the input's, face by face.
+  if (dec->num_faces() != mesh.num_faces() || dec->num_vertices() != mesh.num_vertices()) {
+    return Internal(PrimName(mi, pi) + ": decoded counts differ from the input");
+  }
+  for (uint32_t j = 0; j < dec->num_faces(); ++j) {
+    const uint32_t f = enc->face_map[j];
+    const uint32_t* d = &dec->indices[3 * j];
+    if (Rotated(enc->vertex_map[d[0]], enc->vertex_map[d[1]], enc->vertex_map[d[2]]) !=
+        Rotated(mesh.indices[3 * f], mesh.indices[3 * f + 1], mesh.indices[3 * f + 2])) {
+      return Internal(PrimName(mi, pi) + ": decoded face " + std::to_string(j) + " differs from the input");
+    }
+  }
+
+  // Decoded vertex i is accessor vertex order[i].
+  std::vector<uint32_t> order(enc->vertex_map.size());
+  for (size_t i = 0; i < order.size(); ++i) order[i] = vertex_set[enc->vertex_map[i]];
+
+  for (auto& [semantic, acc] : prim.attributes) {
+    if (semantic == "POSITION") continue;
+    SM_ASSIGN_OR_RETURN(acc, RewriteAttribute(in, out, acc, shared, order, pending));
+  }
+  for (auto& target : prim.targets) {
+    for (auto& [semantic, acc] : target) {
+      SM_ASSIGN_OR_RETURN(acc, RewriteAttribute(in, out, acc, shared, order, pending));
+    }
+  }
+  int pos_out = pos_acc;
+  if (shared) {
+    pos_out = int(out->accessors.size());
+    out->accessors.push_back(in.accessors[pos_acc]);
+    prim.attributes["POSITION"] = pos_out;
+  }
+  SetPositionAccessor(&out->accessors[pos_out], dec->positions);
+  out->accessors[pos_out].name = in.accessors[pos_acc].name;
+
+  int idx_out = prim.indices;
+  if (idx_out < 0 || indices_shared) {
+    idx_out = int(out->accessors.size());
+    out->accessors.emplace_back();
+    prim.indices = idx_out;
+  }
+  tinygltf::Accessor& ia = out->accessors[idx_out];
+  ia.bufferView = -1;
+  ia.byteOffset = 0;
+  ia.type = TINYGLTF_TYPE_SCALAR;
+  ia.componentType = IndexType(dec->num_vertices());
+  ia.normalized = false;
+  ia.count = dec->indices.size();
+  ia.sparse.isSparse = false;
+  ia.minValues.clear();
+  ia.maxValues.clear();
+  prim.mode = TINYGLTF_MODE_TRIANGLES;
+
+  tinygltf::Value::Object ext;
+  tinygltf::Value::Object atts;
+  atts["POSITION"] = tinygltf::Value(0);
+  ext["attributes"] = tinygltf::Value(atts);
+  ext["mode"] = tinygltf::Value(std::string(GeometryModeName(options.mode)));
+  prim.extensions[kExtensionName] = tinygltf::Value(ext);
+  pending->streams.push_back({mi, pi, kExtensionName, enc->bytes});
+
+  rep->compressed = true;
+  rep->note = conversion;
+  rep->vertices = dec->num_vertices();
+  rep->faces = dec->num_faces();
+  rep->stream_bytes = enc->bytes.size();
+  rep->raw_bytes = size_t(dec->num_vertices()) * 12 + size_t(dec->num_faces()) * 12;
+  rep->encode_ms = Ms(t0, t1);
+  rep->decode_ms = Ms(t1, t2);
+  rep->stats = enc->stats;
+  rep->vertex_order = std::move(order);
+  rep->face_map = enc->face_map;
+  return Status::Ok();
+}
+
+// Removes accessors nothing references and renumbers the references, when
+// the model holds no extension that could reference accessors unknown to us.
+void PruneAccessors(tinygltf::Model* m, PendingData* pending, TranscodeReport* report) {
+  static const std::set<std::string> kSafe = {
+      kExtensionName, "KHR_mesh_quantization", "KHR_texture_transform", "KHR_lights_punctual",
+      "KHR_materials_emissive_strength", "KHR_materials_clearcoat", "KHR_materials_ior", "KHR_materials_sheen",
+      "KHR_materials_specular", "KHR_materials_transmission", "KHR_materials_unlit", "KHR_materials_volume",
+      "KHR_materials_iridescence", "KHR_materials_anisotropy", "KHR_materials_variants", "KHR_texture_basisu",
+      "EXT_texture_webp", "KHR_materials_pbrSpecularGlossiness", "KHR_materials_dispersion"};
+  for (const std::string& e : m->extensionsUsed) {
+    if (!kSafe.count(e)) {
+      report->notes.push_back("unused accessors were kept because the model uses " + e);
+      return;
+    }
+  }
+  std::vector<int> uses = AccessorUses(*m);
+  std::vector<int> remap(m->accessors.size(), -1);
+  std::vector<tinygltf::Accessor> kept;
+  for (size_t i = 0; i < m->accessors.size(); ++i) {
+    if (uses[i] == 0) continue;
+    remap[i] = int(kept.size());
+    kept.push_back(std::move(m->accessors[i]));
+  }
+  m->accessors = std::move(kept);
+  std::map<int, PendingData::AccessorData> moved;
+  for (auto& [a, data] : pending->accessors) {
+    if (remap[a] >= 0) moved[remap[a]] = std::move(data);
+  }
+  pending->accessors = std::move(moved);
+  auto fix = [&](int& a) {
+    if (a >= 0 && size_t(a) < remap.size()) a = remap[a];
+  };
+  for (auto& mesh : m->meshes) {
+    for (auto& p : mesh.primitives) {
+      for (auto& [k, a] : p.attributes) fix(a);
+      fix(p.indices);
+      for (auto& t : p.targets) {
+        for (auto& [k, a] : t) fix(a);
+      }
+    }
+  }
+  for (auto& s : m->skins) fix(s.inverseBindMatrices);
+  for (auto& an : m->animations) {
+    for (auto& s : an.samplers) {
+      fix(s.input);
+      fix(s.output);
+    }
+  }
+}
+
+// Recomputes min / max of every accessor that declares them and has data,
+// so that bounds written imprecisely by another tool become exact.
+void RefreshBounds(tinygltf::Model* m, TranscodeReport* report) {
+  int fixed = 0;
+  for (size_t i = 0; i < m->accessors.size(); ++i) {
+    tinygltf::Accessor& a = m->accessors[i];
+    if (a.minValues.empty() && a.maxValues.empty()) continue;
+    if (a.bufferView < 0 && !a.sparse.isSparse) continue;
+    Result<std::vector<uint8_t>> bytes = ReadAccessorBytes(*m, int(i));
+    if (!bytes.ok() || a.count == 0) continue;
+    std::vector<double> mn, mx;
+    ComputeMinMaxBytes(*bytes, a.componentType, ComponentCount(a.type), a.normalized, &mn, &mx);
+    if (mn != a.minValues || mx != a.maxValues) {
+      ++fixed;
+      a.minValues = std::move(mn);
+      a.maxValues = std::move(mx);
+    }
+  }
+  if (fixed > 0) report->notes.push_back("corrected the min / max bounds of " + std::to_string(fixed) + " accessors");
+}
+
+}  // namespace
+
+Result<tinygltf::Model> DecodeModel(const tinygltf::Model& in, TranscodeReport* report) {
+  SM_ASSIGN_OR_RETURN(tinygltf::Model out, DecodeAll(in, report));
+  RefreshBounds(&out, report);
+  return out;
+}
+
+Result<tinygltf::Model> EncodeModel(const tinygltf::Model& original, const EncodeOptions& options,
+                                    TranscodeReport* report) {
+  for (const std::string& e : original.extensionsUsed) {
+    if (e == "EXT_meshopt_compression" || e == "KHR_meshopt_compression") {
+      return Unsupported("the input uses " + e + ", which splinemesh cannot decode; decompress it first "
+                         "(for example with gltf-transform or gltfpack)");
+    }
+  }
+  // Plain data first: decode Draco and our own extension.
+  TranscodeReport decode_report;
+  SM_ASSIGN_OR_RETURN(tinygltf::Model in, DecodeAll(original, &decode_report));
+  report->notes.insert(report->notes.end(), decode_report.notes.begin(), decode_report.notes.end());
+  if (!decode_report.primitives.empty()) {
+    report->notes.push_back(std::to_string(decode_report.primitives.size()) +
+                            " primitives already used EXT_bspline_mesh_compression; they were decoded and re-encoded");
+  }
+
+  tinygltf::Model out = in;
+  PendingData pending;
+  const std::vector<int> uses = AccessorUses(in);
+  for (size_t mi = 0; mi < in.meshes.size(); ++mi) {
+    for (size_t pi = 0; pi < in.meshes[mi].primitives.size(); ++pi) {
+      PrimitiveReport rep;
+      SM_RETURN_IF_ERROR(EncodePrimitive(in, &out, int(mi), int(pi), options, uses, &pending, &rep));
+      report->primitives.push_back(rep);
+    }
+  }
+  if (AnyPrimitiveUses(out, kExtensionName)) {
+    AddExtensionName(&out.extensionsUsed, kExtensionName);
+    AddExtensionName(&out.extensionsRequired, kExtensionName);
+  }
+  PruneAccessors(&out, &pending, report);
+  SM_RETURN_IF_ERROR(Finalize(in, &out, std::move(pending)));
+  RefreshBounds(&out, report);
+  return out;
+}
+
+}  // namespace splinemesh

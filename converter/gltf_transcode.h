@@ -1,0 +1,60 @@
+// Copyright 2026 The splinemesh Authors. Licensed under the Apache License 2.0.
+//
+// glTF models in and out of EXT_bspline_mesh_compression.
+//
+// Encoding compresses the positions and triangles of every triangle
+// primitive into a stream; the other attributes (and morph targets) stay
+// ordinary accessors, rewritten in decoded vertex order. Primitives that are
+// not triangles (points, lines) or have no POSITION are left as they were,
+// with a note. Strips and fans become triangle lists, primitives without
+// indices get them. KHR_draco_mesh_compression input is decoded (libdraco)
+// first, and so is EXT_bspline_mesh_compression input.
+//
+// Every compressed primitive is decoded again before the model is returned
+// and its triangles compared with the input's: a mismatch is an internal
+// error, never silently wrong output.
+#ifndef SPLINEMESH_CONVERTER_GLTF_TRANSCODE_H_
+#define SPLINEMESH_CONVERTER_GLTF_TRANSCODE_H_
+
+#include <tiny_gltf.h>
+
+#include <string>
+#include <vector>
+
+#include "splinemesh/splinemesh.h"
+
+namespace splinemesh {
+
+constexpr const char* kExtensionName = "EXT_bspline_mesh_compression";
+constexpr const char* kDracoExtensionName = "KHR_draco_mesh_compression";
+
+struct PrimitiveReport {
+  int mesh = 0, primitive = 0;
+  bool compressed = false;
+  std::string note;             // why it was left alone, if it was
+  uint32_t vertices = 0, faces = 0;
+  size_t stream_bytes = 0;      // compressed stream
+  size_t raw_bytes = 0;         // float positions + 32-bit indices it replaces
+  double encode_ms = 0, decode_ms = 0;
+  StreamStats stats;
+  // Encoding only: decoded vertex i is vertex vertex_order[i] of the input
+  // accessors; decoded triangle j is input triangle face_map[j] (counted in
+  // the input's triangle list, after any strip or fan conversion).
+  std::vector<uint32_t> vertex_order;
+  std::vector<uint32_t> face_map;
+};
+
+struct TranscodeReport {
+  std::vector<PrimitiveReport> primitives;
+  std::vector<std::string> notes;  // model-level notes for the user
+};
+
+Result<tinygltf::Model> EncodeModel(const tinygltf::Model& in, const EncodeOptions& options,
+                                    TranscodeReport* report);
+
+// Decodes every primitive that uses the extension (and KHR_draco_mesh_compression).
+Result<tinygltf::Model> DecodeModel(const tinygltf::Model& in, TranscodeReport* report);
+
+}  // namespace splinemesh
+
+#endif  // SPLINEMESH_CONVERTER_GLTF_TRANSCODE_H_

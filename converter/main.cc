@@ -1,0 +1,114 @@
+// Copyright 2026 The splinemesh Authors. Licensed under the Apache License 2.0.
+//
+// splinemesh: the command line. Parses arguments (CLI11) and calls the
+// library; exit status 0 on success, 1 on bad input, 2 on bad usage.
+#include <CLI/CLI.hpp>
+
+#include <iostream>
+#include <string>
+
+#include "commands.h"
+#include "mesh_io.h"
+#include "validate.h"
+
+namespace {
+
+constexpr int kExitOk = 0;
+constexpr int kExitBadInput = 1;
+constexpr int kExitUsage = 2;
+
+int Fail(const splinemesh::Status& s) {
+  std::cerr << "splinemesh: error: " << s.message() << "\n";
+  return s.code() == splinemesh::StatusCode::kInvalidArgument && s.message().rfind("usage:", 0) == 0 ? kExitUsage
+                                                                                                   : kExitBadInput;
+}
+
+int Usage(const std::string& message) {
+  std::cerr << "splinemesh: " << message << "\n";
+  return kExitUsage;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"splinemesh: glTF mesh compression with EXT_bspline_mesh_compression"};
+  app.require_subcommand(1);
+  app.set_version_flag("--version", "splinemesh 0.1.0 (stream version " +
+                                        std::to_string(splinemesh::kStreamVersionMajor) + "." +
+                                        std::to_string(splinemesh::kStreamVersionMinor) + ")");
+
+  splinemesh::EncodeJob enc;
+  std::string mode = "tg";
+  CLI::App* encode = app.add_subcommand("encode", "Compress the triangle meshes of a glTF/GLB, OBJ, PLY or STL file");
+  encode->add_option("input", enc.input, "Input .gltf, .glb, .obj, .ply or .stl")->required();
+  encode->add_option("output", enc.output, "Output .glb or .gltf")->required();
+  encode->add_option("--mode", mode, "Geometry mode")->check(CLI::IsMember({"tg"}))->capture_default_str();
+  encode->add_option("--qp", enc.options.position_bits, "Position bits on the largest side of the bounding box")
+      ->check(CLI::Range(1, 16))
+      ->capture_default_str();
+  encode->add_option("--report", enc.report, "Write a JSON report of sizes and times");
+  encode->add_flag("-q,--quiet", enc.quiet, "Print nothing on success");
+
+  splinemesh::DecodeJob dec;
+  CLI::App* decode = app.add_subcommand("decode", "Decode EXT_bspline_mesh_compression to plain glTF, OBJ or PLY");
+  decode->add_option("input", dec.input, "Input .gltf or .glb")->required();
+  decode->add_option("output", dec.output, "Output .glb, .gltf, .obj or .ply")->required();
+  decode->add_flag("-q,--quiet", dec.quiet, "Print nothing on success");
+
+  std::string info_input;
+  bool info_json = false;
+  CLI::App* info = app.add_subcommand("info", "Bytes and bits per vertex per section and per primitive");
+  info->add_option("input", info_input, "Input .gltf or .glb")->required();
+  info->add_flag("--json", info_json, "Print JSON");
+
+  std::string validate_input;
+  bool validate_json = false, list_issues = false;
+  CLI::App* validate = app.add_subcommand("validate", "Check a file that uses EXT_bspline_mesh_compression");
+  validate->add_option("input", validate_input, "Input .gltf or .glb");
+  validate->add_flag("--json", validate_json, "Print the report as JSON (glTF-Validator format)");
+  validate->add_flag("--list-issues", list_issues, "Print the catalogue of issue codes (Markdown) and exit");
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int code = app.exit(e);
+    return code == 0 ? kExitOk : kExitUsage;
+  }
+
+  if (encode->parsed()) {
+    if (!splinemesh::IsGltfPath(enc.input) && !splinemesh::IsMeshPath(enc.input)) {
+      return Usage("encode: input must be .gltf, .glb, .obj, .ply or .stl: " + enc.input);
+    }
+    if (!splinemesh::IsGltfPath(enc.output)) return Usage("encode: output must be .glb or .gltf: " + enc.output);
+    enc.options.mode = splinemesh::GeometryMode::kTg;
+    const splinemesh::Status s = splinemesh::RunEncode(enc, std::cout);
+    return s.ok() ? kExitOk : Fail(s);
+  }
+  if (decode->parsed()) {
+    if (!splinemesh::IsGltfPath(dec.input)) return Usage("decode: input must be .gltf or .glb: " + dec.input);
+    const std::string e = splinemesh::LowercaseExtension(dec.output);
+    if (!splinemesh::IsGltfPath(dec.output) && e != ".obj" && e != ".ply") {
+      return Usage("decode: output must be .glb, .gltf, .obj or .ply: " + dec.output);
+    }
+    const splinemesh::Status s = splinemesh::RunDecode(dec, std::cout);
+    return s.ok() ? kExitOk : Fail(s);
+  }
+  if (info->parsed()) {
+    if (!splinemesh::IsGltfPath(info_input)) return Usage("info: input must be .gltf or .glb: " + info_input);
+    const splinemesh::Status s = splinemesh::RunInfo(info_input, info_json, std::cout);
+    return s.ok() ? kExitOk : Fail(s);
+  }
+  if (validate->parsed()) {
+    if (list_issues) {
+      std::cout << splinemesh::IssueCatalogMarkdown();
+      return kExitOk;
+    }
+    if (validate_input.empty()) return Usage("validate: an input file is required");
+    splinemesh::ValidateOptions options;
+    auto report = splinemesh::ValidateFile(validate_input, options);
+    if (!report.ok()) return Fail(report.status());
+    std::cout << (validate_json ? splinemesh::ReportToJson(*report) + "\n" : splinemesh::ReportToText(*report));
+    return splinemesh::HasErrors(*report) ? kExitBadInput : kExitOk;
+  }
+  return kExitUsage;
+}
