@@ -100,15 +100,15 @@ int main(int argc, char** argv) {
   }
   if (validate->parsed()) {
     if (list_issues) {
-      std::cout << splinemesh::IssueCatalogMarkdown();
+      std::cout << splinemesh::validator::IssueCatalogMarkdown();
       return kExitOk;
     }
     if (validate_input.empty()) return Usage("validate: an input file is required");
-    splinemesh::ValidateOptions options;
-    auto report = splinemesh::ValidateFile(validate_input, options);
+    splinemesh::validator::ValidateOptions options;
+    auto report = splinemesh::validator::ValidateFile(validate_input, options);
     if (!report.ok()) return Fail(report.status());
-    std::cout << (validate_json ? splinemesh::ReportToJson(*report) + "\n" : splinemesh::ReportToText(*report));
-    return splinemesh::HasErrors(*report) ? kExitBadInput : kExitOk;
+    std::cout << (validate_json ? splinemesh::validator::ReportToJson(*report) + "\n" : splinemesh::validator::ReportToText(*report));
+    return splinemesh::validator::HasErrors(*report) ? kExitBadInput : kExitOk;
   }
   return kExitUsage;
 }

@@ -1,9 +1,33 @@
 find_package(GTest REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
 include(GoogleTest)
 
-add_library(splinemesh_test_meshes STATIC test_meshes.cc)
-target_link_libraries(splinemesh_test_meshes PUBLIC splinemesh_format)
+set(SPLINEMESH_TEST_DEFINES
+  SPLINEMESH_SHARED_DIR="${SPLINEMESH_SHARED_DIR}"
+  SPLINEMESH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
-add_executable(format_test format_test.cc)
-target_link_libraries(format_test PRIVATE splinemesh_test_meshes splinemesh_format_internal GTest::gtest_main)
+add_library(splinemesh_test_support STATIC test_meshes.cc khronos_validator.cc)
+target_link_libraries(splinemesh_test_support PUBLIC splinemesh_format PRIVATE nlohmann_json::nlohmann_json)
+target_compile_definitions(splinemesh_test_support PUBLIC ${SPLINEMESH_TEST_DEFINES})
+target_include_directories(splinemesh_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+
+# Codec library only: fast, and what the sanitizer job builds.
+add_executable(format_test format_test.cc robustness_test.cc)
+target_link_libraries(format_test PRIVATE splinemesh_test_support splinemesh_format_internal GTest::gtest_main)
 gtest_discover_tests(format_test DISCOVERY_TIMEOUT 60)
+
+if(TARGET splinemesh_converter)
+  add_executable(io_test mesh_io_test.cc shared_meshes_test.cc)
+  target_link_libraries(io_test PRIVATE splinemesh_test_support splinemesh_io GTest::gtest_main)
+  gtest_discover_tests(io_test DISCOVERY_TIMEOUT 60)
+
+  add_executable(converter_test converter_test.cc)
+  target_link_libraries(converter_test PRIVATE splinemesh_test_support splinemesh_converter GTest::gtest_main)
+  gtest_discover_tests(converter_test DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+
+  add_executable(cli_test cli_test.cc)
+  target_link_libraries(cli_test PRIVATE splinemesh_test_support splinemesh_io GTest::gtest_main)
+  target_compile_definitions(cli_test PRIVATE SPLINEMESH_CLI="$<TARGET_FILE:splinemesh>")
+  add_dependencies(cli_test splinemesh)
+  gtest_discover_tests(cli_test DISCOVERY_TIMEOUT 60)
+endif()

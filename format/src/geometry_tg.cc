@@ -17,6 +17,7 @@ constexpr int kActivityBuckets = 16;  // neighbour activity, in 1/2 bit-length u
 constexpr int kLengthContexts = 6;    // residual length contexts per coordinate
 constexpr int kMaxLength = 18;        // bit length of |residual| for bits <= 16, plus slack
 constexpr int kMaxCandidates = 4;     // parallelograms considered per vertex
+constexpr int kMaxAdaptiveMantissa = 6;  // mantissa bits below the leading one coded adaptively, at most
 
 int BitLength(uint32_t v) {
   int n = 0;
@@ -264,7 +265,7 @@ struct ResidualModels {
   BitModel subset[kMaxCandidates + 1][1 << kMaxCandidates];
   BitTreeModel<5> length[3][kLengthContexts];
   BitModel sign[3];
-  BitModel mantissa[3][kMaxLength + 1][4];
+  BitModel mantissa[3][kMaxLength + 1][1 << kMaxAdaptiveMantissa];
 };
 
 // The length context of coordinate k: the neighbours' activity blended with
@@ -276,16 +277,17 @@ int LengthContext(int activity, int k, const int* prev_len) {
   return std::min(kLengthContexts - 1, num / (3 * den));
 }
 
-void EncodeResidual(RangeEncoder* e, ResidualModels* m, int k, int len_ctx, int32_t r) {
+void EncodeResidual(RangeEncoder* e, ResidualModels* m, int k, int len_ctx, int adaptive, int32_t r) {
   const uint32_t mag = uint32_t(std::abs(r));
   const int len = BitLength(mag);
   m->length[k][len_ctx].Encode(e, uint32_t(len));
   if (len == 0) return;
   e->EncodeBit(&m->sign[k], r < 0);
-  // Bits below the leading one: the top two adaptive, the rest direct.
+  // Bits below the leading one: the top `adaptive` ones adaptive (a binary
+  // tree per length), the rest direct.
   int i = len - 2;
   uint32_t node = 1;
-  for (int j = 0; j < 2 && i >= 0; ++j, --i) {
+  for (int j = 0; j < adaptive && i >= 0; ++j, --i) {
     const int bit = (mag >> i) & 1;
     e->EncodeBit(&m->mantissa[k][len][node], bit);
     node = (node << 1) | uint32_t(bit);
@@ -294,7 +296,7 @@ void EncodeResidual(RangeEncoder* e, ResidualModels* m, int k, int len_ctx, int3
 }
 
 // Returns INT32_MIN on an impossible length.
-int32_t DecodeResidual(RangeDecoder* d, ResidualModels* m, int k, int len_ctx) {
+int32_t DecodeResidual(RangeDecoder* d, ResidualModels* m, int k, int len_ctx, int adaptive) {
   const int len = int(m->length[k][len_ctx].Decode(d));
   if (len == 0) return 0;
   if (len > kMaxLength) return INT32_MIN;
@@ -302,7 +304,7 @@ int32_t DecodeResidual(RangeDecoder* d, ResidualModels* m, int k, int len_ctx) {
   uint32_t mag = 1;
   int i = len - 2;
   uint32_t node = 1;
-  for (int j = 0; j < 2 && i >= 0; ++j, --i) {
+  for (int j = 0; j < adaptive && i >= 0; ++j, --i) {
     const int bit = d->DecodeBit(&m->mantissa[k][len][node]);
     mag = (mag << 1) | uint32_t(bit);
     node = (node << 1) | uint32_t(bit);
@@ -342,14 +344,18 @@ double ResidualCost(const int32_t r[3]) {
   return c;
 }
 
+// Flags byte: bit 0 parallelogram selection; bits 1-3 the number of
+// adaptive mantissa bits.
 constexpr uint8_t kFlagSelection = 1;
+constexpr int kMantissaShift = 1;
+constexpr uint8_t kMantissaMask = 7 << kMantissaShift;
 
 // Range-coded residuals in geometry order. With `select`, every vertex with
 // two or more parallelograms also codes which of them its prediction
 // averages, chosen by the encoder for the cheapest residual (the idea of
 // Draco's constrained multi-parallelogram prediction).
-std::vector<uint8_t> CodeResiduals(const std::vector<int32_t>& q, bool select, int bits, const TgConnectivity& tg,
-                                   const Layout& layout) {
+std::vector<uint8_t> CodeResiduals(const std::vector<int32_t>& q, bool select, int adaptive, int bits,
+                                   const TgConnectivity& tg, const Layout& layout) {
   RangeEncoder enc;
   auto models = std::make_unique<ResidualModels>();
   Predictor pred(tg, layout, bits);
@@ -377,7 +383,7 @@ std::vector<uint8_t> CodeResiduals(const std::vector<int32_t>& q, bool select, i
     pred.Predict(cd, mask, p);
     for (int k = 0; k < 3; ++k) {
       r[k] = q[3 * w + k] - p[k];
-      EncodeResidual(&enc, models.get(), k, LengthContext(cd.activity, k, lens), r[k]);
+      EncodeResidual(&enc, models.get(), k, LengthContext(cd.activity, k, lens), adaptive, r[k]);
       lens[k] = BitLength(uint32_t(std::abs(r[k])));
     }
     pred.Done(w, r);
@@ -389,8 +395,11 @@ struct Quantizer {
   float min[3];
   float range;
   int bits;
-  float Step() const { return range > 0 ? range / float((1 << bits) - 1) : 0.0f; }
-  float Dequantize(int k, int32_t q) const { return min[k] + float(q) * Step(); }
+  // In double, then rounded once to float.
+  float Dequantize(int k, int32_t q) const {
+    const double step = range > 0 ? double(range) / double((1 << bits) - 1) : 0.0;
+    return float(double(min[k]) + double(q) * step);
+  }
 };
 
 }  // namespace
@@ -423,12 +432,22 @@ Status EncodeGeometryTg(const std::vector<float>& positions, int bits, const TgC
   out->PutU8(uint8_t(bits));
   for (int k = 0; k < 3; ++k) out->PutF32(qz.min[k]);
   out->PutF32(qz.range);
-  // Code with and without parallelogram selection; keep the smaller.
-  std::vector<uint8_t> plain = CodeResiduals(q, false, bits, tg, layout);
-  std::vector<uint8_t> selected = CodeResiduals(q, true, bits, tg, layout);
-  const bool use_selection = selected.size() < plain.size();
-  out->PutU8(use_selection ? kFlagSelection : 0);
-  out->PutBytes(use_selection ? selected : plain);
+  // Code with and without parallelogram selection, with 3 or 5 adaptive
+  // mantissa bits (5 pays on coarse meshes with large residuals); keep the
+  // smallest.
+  std::vector<uint8_t> best;
+  uint8_t best_flags = 0;
+  for (int select = 0; select <= 1; ++select) {
+    for (int adaptive : {3, 5}) {
+      std::vector<uint8_t> coded = CodeResiduals(q, select != 0, adaptive, bits, tg, layout);
+      if (best.empty() || coded.size() < best.size()) {
+        best = std::move(coded);
+        best_flags = uint8_t((select ? kFlagSelection : 0) | (adaptive << kMantissaShift));
+      }
+    }
+  }
+  out->PutU8(best_flags);
+  out->PutBytes(best);
 
   decoded->resize(q.size());
   for (size_t i = 0; i < q.size(); ++i) (*decoded)[i] = qz.Dequantize(int(i % 3), q[i]);
@@ -450,8 +469,10 @@ Status DecodeGeometryTg(ByteReader* in, const TgConnectivity& tg, const Layout& 
   }
   uint8_t flags;
   SM_RETURN_IF_ERROR(in->GetU8(&flags));
-  if (flags & ~kFlagSelection) return Corrupt("geometry: unknown flags " + std::to_string(flags));
+  if (flags & ~(kFlagSelection | kMantissaMask)) return Corrupt("geometry: unknown flags " + std::to_string(flags));
   const bool select = (flags & kFlagSelection) != 0;
+  const int adaptive = (flags & kMantissaMask) >> kMantissaShift;
+  if (adaptive > kMaxAdaptiveMantissa) return Corrupt("geometry: " + std::to_string(adaptive) + " adaptive mantissa bits");
   const uint32_t n = layout.num_welded;
   const size_t payload = in->remaining();
   const uint8_t* bytes = nullptr;
@@ -474,7 +495,7 @@ Status DecodeGeometryTg(ByteReader* in, const TgConnectivity& tg, const Layout& 
     int lens[3];
     pred.Predict(cd, mask, p);
     for (int k = 0; k < 3; ++k) {
-      r[k] = DecodeResidual(&dec, models.get(), k, LengthContext(cd.activity, k, lens));
+      r[k] = DecodeResidual(&dec, models.get(), k, LengthContext(cd.activity, k, lens), adaptive);
       const int64_t v = int64_t(p[k]) + r[k];
       if (r[k] == INT32_MIN || v < 0 || v > max_q) return Corrupt("geometry: position outside the quantization box");
       q[3 * w + k] = int32_t(v);

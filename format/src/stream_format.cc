@@ -64,13 +64,23 @@ Status ReadSections(const uint8_t* data, size_t size, std::vector<Section>* sect
   }
   uint8_t last_id = 0;
   while (r.remaining() > 0) {
+    // Bytes after the last section that do not even form a section header
+    // and payload are trailing data, not a truncated section.
+    const size_t start = r.position();
     uint8_t id;
-    SM_RETURN_IF_ERROR(r.GetU8(&id));
-    uint64_t length;
-    SM_RETURN_IF_ERROR(r.GetVarint(&length));
-    if (length > r.remaining()) {
-      return Truncated(std::string("stream: section ") + SectionName(id) + " declares " + std::to_string(length) +
-                       " bytes, " + std::to_string(r.remaining()) + " remain");
+    uint64_t length = 0;
+    Status header = r.GetU8(&id);
+    if (header.ok()) header = r.GetVarint(&length);
+    if (header.ok() && length > r.remaining()) {
+      header = Truncated(std::string("stream: section ") + SectionName(id) + " declares " + std::to_string(length) +
+                         " bytes, " + std::to_string(r.remaining()) + " remain");
+    }
+    if (!header.ok()) {
+      if (last_id == kSectionGeometryTg) {
+        return Status(StatusCode::kTrailingData,
+                      "stream: " + std::to_string(size - start) + " bytes after the last section");
+      }
+      return header;
     }
     const size_t offset = r.position();
     const uint8_t* payload;

@@ -1,0 +1,91 @@
+// Copyright 2026 The splinemesh Authors. Licensed under the Apache License 2.0.
+//
+// The splinemesh executable: exit status 0 on success, 1 on bad input, 2 on
+// bad usage; --help for every subcommand.
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sys/wait.h>
+
+#include "mesh_io.h"
+#include "test_meshes.h"
+
+namespace splinemesh {
+namespace {
+
+namespace fs = std::filesystem;
+
+int RunCli(const std::string& args) {
+  const std::string cmd = std::string(SPLINEMESH_CLI) + " " + args + " > /dev/null 2>&1";
+  const int rc = std::system(cmd.c_str());
+  return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
+}
+
+class Cli : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = (fs::temp_directory_path() / "splinemesh_cli_test").string();
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+    MeshData m;
+    const Mesh t = test::Torus(24, 12);
+    m.positions = t.positions;
+    m.indices = t.indices;
+    ASSERT_TRUE(WriteMeshFile(dir_ + "/torus.obj", m).ok());
+  }
+  std::string dir_;
+};
+
+TEST_F(Cli, HelpAndUsage) {
+  EXPECT_EQ(RunCli("--help"), 0);
+  for (const char* sub : {"encode", "decode", "info", "validate"}) EXPECT_EQ(RunCli(std::string(sub) + " --help"), 0) << sub;
+  EXPECT_EQ(RunCli(""), 2);
+  EXPECT_EQ(RunCli("frobnicate"), 2);
+  EXPECT_EQ(RunCli("encode " + dir_ + "/torus.obj"), 2);                      // missing output
+  EXPECT_EQ(RunCli("encode " + dir_ + "/torus.obj " + dir_ + "/x.obj"), 2);  // not a glTF output
+  EXPECT_EQ(RunCli("encode " + dir_ + "/torus.obj " + dir_ + "/x.glb --qp 0"), 2);
+  EXPECT_EQ(RunCli("encode " + dir_ + "/torus.obj " + dir_ + "/x.glb --qp 17"), 2);
+  EXPECT_EQ(RunCli("encode " + dir_ + "/torus.obj " + dir_ + "/x.glb --mode nope"), 2);
+  EXPECT_EQ(RunCli("decode " + dir_ + "/torus.obj " + dir_ + "/x.glb"), 2);    // not a glTF input
+}
+
+TEST_F(Cli, EncodeDecodeInfoValidate) {
+  EXPECT_EQ(RunCli("encode " + dir_ + "/torus.obj " + dir_ + "/t.glb --qp 10 --report " + dir_ + "/r.json"), 0);
+  EXPECT_TRUE(fs::exists(dir_ + "/t.glb"));
+  EXPECT_GT(fs::file_size(dir_ + "/r.json"), 100u);
+  EXPECT_EQ(RunCli("info " + dir_ + "/t.glb"), 0);
+  EXPECT_EQ(RunCli("info --json " + dir_ + "/t.glb"), 0);
+  EXPECT_EQ(RunCli("validate " + dir_ + "/t.glb"), 0);
+  EXPECT_EQ(RunCli("validate --json " + dir_ + "/t.glb"), 0);
+  EXPECT_EQ(RunCli("decode " + dir_ + "/t.glb " + dir_ + "/t.obj"), 0);
+  EXPECT_EQ(RunCli("decode " + dir_ + "/t.glb " + dir_ + "/t.gltf"), 0);
+  EXPECT_EQ(RunCli("decode " + dir_ + "/t.glb " + dir_ + "/t.ply"), 0);
+  EXPECT_EQ(RunCli("encode " + dir_ + "/t.gltf " + dir_ + "/t2.gltf"), 0);
+}
+
+TEST_F(Cli, BadInputIsExitOne) {
+  EXPECT_EQ(RunCli("encode " + dir_ + "/missing.obj " + dir_ + "/x.glb"), 1);
+  std::ofstream(dir_ + "/junk.glb") << "glTF this is not a binary glTF";
+  EXPECT_EQ(RunCli("decode " + dir_ + "/junk.glb " + dir_ + "/x.gltf"), 1);
+  EXPECT_EQ(RunCli("info " + dir_ + "/junk.glb"), 1);
+  EXPECT_EQ(RunCli("validate " + dir_ + "/junk.glb"), 1);
+  std::ofstream(dir_ + "/bad.obj") << "v 0 0 0\nf 1 2 3\n";
+  EXPECT_EQ(RunCli("encode " + dir_ + "/bad.obj " + dir_ + "/x.glb"), 1);
+  // A stream whose bytes were damaged: decode fails cleanly.
+  ASSERT_EQ(RunCli("encode " + dir_ + "/torus.obj " + dir_ + "/t.glb"), 0);
+  std::fstream f(dir_ + "/t.glb", std::ios::in | std::ios::out | std::ios::binary);
+  std::string bytes((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
+  const size_t at = bytes.find("SPLM");
+  ASSERT_NE(at, std::string::npos);
+  bytes[at + 4] = 9;  // unknown major version
+  f.seekp(0);
+  f.write(bytes.data(), std::streamsize(bytes.size()));
+  f.close();
+  EXPECT_EQ(RunCli("decode " + dir_ + "/t.glb " + dir_ + "/x.gltf"), 1);
+  EXPECT_EQ(RunCli("validate " + dir_ + "/t.glb"), 1);
+}
+
+}  // namespace
+}  // namespace splinemesh

@@ -1,0 +1,287 @@
+// Copyright 2026 The splinemesh Authors. Licensed under the Apache License 2.0.
+//
+// glTF round trips of every asset in ../shared/gltf and of every mesh in
+// ../shared/meshes: same primitives, materials, nodes, animations and skins;
+// every attribute preserved per vertex; every file written passes the
+// Khronos glTF-Validator with no error the input did not already have.
+#include <gtest/gtest.h>
+
+#include <array>
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+
+#include "commands.h"
+#include "gltf_io.h"
+#include "gltf_transcode.h"
+#include "khronos_validator.h"
+#include "mesh_io.h"
+#include "test_paths.h"
+
+namespace splinemesh {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string TempDir(const std::string& name) {
+  const fs::path p = fs::temp_directory_path() / ("splinemesh_test_" + name);
+  fs::remove_all(p);
+  fs::create_directories(p);
+  return p.string();
+}
+
+std::array<uint32_t, 3> Rotated(uint32_t a, uint32_t b, uint32_t c) {
+  if (b < a && b <= c) return {b, c, a};
+  if (c < a && c < b) return {c, a, b};
+  return {a, b, c};
+}
+
+size_t ElementSize(const tinygltf::Accessor& a) { return size_t(ComponentSize(a.componentType) * ComponentCount(a.type)); }
+
+// Compares one primitive of the reference (plain input) with the decoded one.
+void ComparePrimitive(const tinygltf::Model& ref, const tinygltf::Primitive& rp, const tinygltf::Model& got,
+                      const tinygltf::Primitive& gp, const PrimitiveReport& rep) {
+  EXPECT_EQ(rp.material, gp.material);
+  ASSERT_EQ(rp.attributes.size(), gp.attributes.size());
+  ASSERT_EQ(rp.targets.size(), gp.targets.size());
+  if (!rep.compressed) {
+    EXPECT_EQ(rp.mode, gp.mode);
+    for (const auto& [name, acc] : rp.attributes) {
+      ASSERT_TRUE(gp.attributes.count(name)) << name;
+      EXPECT_EQ(*ReadAccessorBytes(ref, acc), *ReadAccessorBytes(got, gp.attributes.at(name))) << name;
+    }
+    return;
+  }
+  const std::vector<uint32_t>& order = rep.vertex_order;
+  // Every attribute, per vertex, exactly (POSITION within the quantization step).
+  auto check_attributes = [&](const std::map<std::string, int>& ra, const std::map<std::string, int>& ga) {
+    for (const auto& [name, acc] : ra) {
+      ASSERT_TRUE(ga.count(name)) << name;
+      const tinygltf::Accessor& a = ref.accessors[acc];
+      const tinygltf::Accessor& b = got.accessors[ga.at(name)];
+      ASSERT_EQ(b.count, order.size()) << name;
+      if (name == "POSITION" && &ra == &rp.attributes) {
+        auto pr = ReadAccessorFloats(ref, acc);
+        auto pg = ReadAccessorFloats(got, ga.at(name));
+        ASSERT_TRUE(pr.ok() && pg.ok());
+        float extent = 0;
+        for (int k = 0; k < 3; ++k) extent = std::max(extent, float(a.maxValues[k] - a.minValues[k]));
+        const float tol = 0.5f * extent / 4095.0f + 1e-6f;
+        for (size_t i = 0; i < order.size(); ++i) {
+          for (int k = 0; k < 3; ++k) ASSERT_NEAR((*pg)[3 * i + k], (*pr)[3 * order[i] + k], tol) << "vertex " << i;
+        }
+        continue;
+      }
+      auto br = ReadAccessorBytes(ref, acc);
+      auto bg = ReadAccessorBytes(got, ga.at(name));
+      ASSERT_TRUE(br.ok() && bg.ok());
+      ASSERT_EQ(a.componentType, b.componentType);
+      ASSERT_EQ(a.type, b.type);
+      const size_t e = ElementSize(a);
+      for (size_t i = 0; i < order.size(); ++i) {
+        ASSERT_EQ(std::memcmp(&(*bg)[i * e], &(*br)[order[i] * e], e), 0) << name << " vertex " << i;
+      }
+    }
+  };
+  check_attributes(rp.attributes, gp.attributes);
+  for (size_t t = 0; t < rp.targets.size(); ++t) check_attributes(rp.targets[t], gp.targets[t]);
+  // Triangles, exactly.
+  std::vector<uint32_t> ri;
+  if (rp.indices >= 0) {
+    ri = *ReadIndices(ref, rp.indices);
+  } else {
+    for (uint32_t i = 0; i < ref.accessors[rp.attributes.at("POSITION")].count; ++i) ri.push_back(i);
+  }
+  const std::vector<uint32_t> gi = *ReadIndices(got, gp.indices);
+  ASSERT_EQ(gi.size(), rep.face_map.size() * 3);
+  if (rp.mode == TINYGLTF_MODE_TRIANGLES || rp.mode < 0) {
+    ASSERT_EQ(gi.size(), ri.size());
+  }
+  for (size_t j = 0; j < rep.face_map.size(); ++j) {
+    const uint32_t f = rep.face_map[j];
+    ASSERT_EQ(Rotated(order[gi[3 * j]], order[gi[3 * j + 1]], order[gi[3 * j + 2]]),
+              Rotated(ri[3 * f], ri[3 * f + 1], ri[3 * f + 2]))
+        << "face " << j;
+  }
+}
+
+// Field by field: tinygltf's operator== also compares its legacy parameter
+// maps, which depend on how the JSON spelled default values.
+void CompareMaterials(const tinygltf::Model& ref, const tinygltf::Model& got) {
+  ASSERT_EQ(ref.materials.size(), got.materials.size());
+  for (size_t i = 0; i < ref.materials.size(); ++i) {
+    SCOPED_TRACE("material " + std::to_string(i));
+    const tinygltf::Material& a = ref.materials[i];
+    const tinygltf::Material& b = got.materials[i];
+    EXPECT_EQ(a.name, b.name);
+    EXPECT_EQ(a.pbrMetallicRoughness.baseColorFactor, b.pbrMetallicRoughness.baseColorFactor);
+    EXPECT_EQ(a.pbrMetallicRoughness.metallicFactor, b.pbrMetallicRoughness.metallicFactor);
+    EXPECT_EQ(a.pbrMetallicRoughness.roughnessFactor, b.pbrMetallicRoughness.roughnessFactor);
+    EXPECT_EQ(a.pbrMetallicRoughness.baseColorTexture.index, b.pbrMetallicRoughness.baseColorTexture.index);
+    EXPECT_EQ(a.pbrMetallicRoughness.baseColorTexture.texCoord, b.pbrMetallicRoughness.baseColorTexture.texCoord);
+    EXPECT_EQ(a.pbrMetallicRoughness.metallicRoughnessTexture.index,
+              b.pbrMetallicRoughness.metallicRoughnessTexture.index);
+    EXPECT_EQ(a.normalTexture.index, b.normalTexture.index);
+    EXPECT_EQ(a.normalTexture.scale, b.normalTexture.scale);
+    EXPECT_EQ(a.occlusionTexture.index, b.occlusionTexture.index);
+    EXPECT_EQ(a.emissiveTexture.index, b.emissiveTexture.index);
+    EXPECT_EQ(a.emissiveFactor, b.emissiveFactor);
+    EXPECT_EQ(a.alphaMode, b.alphaMode);
+    EXPECT_EQ(a.alphaCutoff, b.alphaCutoff);
+    EXPECT_EQ(a.doubleSided, b.doubleSided);
+    EXPECT_TRUE(a.extensions == b.extensions);
+    EXPECT_TRUE(a.extras == b.extras);
+  }
+}
+
+void CompareModels(const tinygltf::Model& ref, const tinygltf::Model& got, const TranscodeReport& report) {
+  ASSERT_EQ(ref.meshes.size(), got.meshes.size());
+  size_t k = 0;
+  for (size_t m = 0; m < ref.meshes.size(); ++m) {
+    ASSERT_EQ(ref.meshes[m].primitives.size(), got.meshes[m].primitives.size());
+    EXPECT_EQ(ref.meshes[m].weights, got.meshes[m].weights);
+    for (size_t p = 0; p < ref.meshes[m].primitives.size(); ++p, ++k) {
+      SCOPED_TRACE("mesh " + std::to_string(m) + " primitive " + std::to_string(p));
+      ASSERT_LT(k, report.primitives.size());
+      ComparePrimitive(ref, ref.meshes[m].primitives[p], got, got.meshes[m].primitives[p], report.primitives[k]);
+    }
+  }
+  CompareMaterials(ref, got);
+  EXPECT_TRUE(ref.nodes == got.nodes);
+  EXPECT_TRUE(ref.scenes == got.scenes);
+  EXPECT_EQ(ref.defaultScene, got.defaultScene);
+  EXPECT_TRUE(ref.textures == got.textures);
+  EXPECT_TRUE(ref.samplers == got.samplers);
+  EXPECT_TRUE(ref.cameras == got.cameras);
+  EXPECT_EQ(ref.images.size(), got.images.size());
+  ASSERT_EQ(ref.skins.size(), got.skins.size());
+  for (size_t s = 0; s < ref.skins.size(); ++s) {
+    EXPECT_EQ(ref.skins[s].joints, got.skins[s].joints);
+    EXPECT_EQ(ref.skins[s].skeleton, got.skins[s].skeleton);
+    if (ref.skins[s].inverseBindMatrices >= 0) {
+      EXPECT_EQ(*ReadAccessorBytes(ref, ref.skins[s].inverseBindMatrices),
+                *ReadAccessorBytes(got, got.skins[s].inverseBindMatrices));
+    }
+  }
+  ASSERT_EQ(ref.animations.size(), got.animations.size());
+  for (size_t a = 0; a < ref.animations.size(); ++a) {
+    const auto& ra = ref.animations[a];
+    const auto& ga = got.animations[a];
+    ASSERT_EQ(ra.channels.size(), ga.channels.size());
+    ASSERT_EQ(ra.samplers.size(), ga.samplers.size());
+    for (size_t c = 0; c < ra.channels.size(); ++c) {
+      EXPECT_EQ(ra.channels[c].sampler, ga.channels[c].sampler);
+      EXPECT_EQ(ra.channels[c].target_node, ga.channels[c].target_node);
+      EXPECT_EQ(ra.channels[c].target_path, ga.channels[c].target_path);
+    }
+    for (size_t s = 0; s < ra.samplers.size(); ++s) {
+      EXPECT_EQ(ra.samplers[s].interpolation, ga.samplers[s].interpolation);
+      EXPECT_EQ(*ReadAccessorBytes(ref, ra.samplers[s].input), *ReadAccessorBytes(got, ga.samplers[s].input));
+      EXPECT_EQ(*ReadAccessorBytes(ref, ra.samplers[s].output), *ReadAccessorBytes(got, ga.samplers[s].output));
+    }
+  }
+}
+
+// Errors of the Khronos validator on `files`, minus those it also reports
+// on `input` (an input's own faults, such as a missing image, carry over).
+void ExpectKhronosClean(const std::string& input, const std::vector<std::string>& files) {
+  if (!test::KhronosValidatorAvailable()) {
+    if (test::KhronosValidatorRequired()) FAIL() << "the Khronos glTF-Validator is required but not installed";
+    return;
+  }
+  std::vector<std::string> all = files;
+  all.push_back(input);
+  auto reports = test::RunKhronosValidator(all);
+  const test::KhronosReport& in = reports[input];
+  for (const std::string& f : files) {
+    for (const std::string& e : reports[f].errors) {
+      EXPECT_TRUE(in.errors.count(e)) << f << ": " << e;
+    }
+  }
+}
+
+TEST(Converter, SharedGltfAssetsRoundTrip) {
+  const std::vector<std::string> assets = test::FilesWithExtensions(test::SharedDir() + "/gltf", {".gltf", ".glb"});
+  if (assets.empty()) GTEST_SKIP() << "no glTF assets in " << test::SharedDir() << "/gltf";
+  const std::string dir = TempDir("gltf");
+  int converted = 0;
+  for (const std::string& path : assets) {
+    SCOPED_TRACE(path);
+    auto loaded = LoadGltf(path);
+    if (!loaded.ok()) {
+      // Assets whose buffers are missing from ../shared cannot be read; the
+      // error must say which file is missing.
+      EXPECT_NE(loaded.status().message().find("not found"), std::string::npos) << loaded.status().ToString();
+      continue;
+    }
+    TranscodeReport ref_report;
+    auto reference = DecodeModel(loaded->model, &ref_report);
+    ASSERT_TRUE(reference.ok()) << reference.status().ToString();
+
+    TranscodeReport report;
+    auto encoded = EncodeModel(loaded->model, EncodeOptions(), &report);
+    ASSERT_TRUE(encoded.ok()) << encoded.status().ToString();
+    const std::string stem = dir + "/" + fs::path(path).stem().string();
+    std::vector<std::string> notes;
+    ASSERT_TRUE(SaveGltf(*encoded, stem + ".glb", loaded->base_dir, &notes).ok());
+    ASSERT_TRUE(SaveGltf(*encoded, stem + ".gltf", loaded->base_dir, &notes).ok());
+
+    for (const std::string& written : {stem + ".glb", stem + ".gltf"}) {
+      auto back = LoadGltf(written);
+      ASSERT_TRUE(back.ok()) << back.status().ToString();
+      TranscodeReport dec_report;
+      auto decoded = DecodeModel(back->model, &dec_report);
+      ASSERT_TRUE(decoded.ok()) << decoded.status().ToString();
+      CompareModels(*reference, *decoded, report);
+      ASSERT_TRUE(SaveGltf(*decoded, stem + "_decoded.glb", back->base_dir, &notes).ok());
+    }
+    ExpectKhronosClean(path, {stem + ".glb", stem + ".gltf", stem + "_decoded.glb"});
+    ++converted;
+  }
+  EXPECT_GE(converted, 8);
+}
+
+TEST(Converter, SharedMeshesThroughTheCommandLineLibrary) {
+  const std::vector<std::string> meshes = test::SharedMeshes();
+  if (meshes.empty()) GTEST_SKIP() << "no meshes in ../shared/meshes";
+  const std::string dir = TempDir("meshes");
+  std::vector<std::string> written;
+  for (const std::string& path : meshes) {
+    SCOPED_TRACE(path);
+    const std::string stem = dir + "/" + fs::path(path).stem().string();
+    std::ostringstream log;
+    EncodeJob job;
+    job.input = path;
+    job.output = stem + ".glb";
+    job.report = stem + ".json";
+    ASSERT_TRUE(RunEncode(job, log).ok());
+    DecodeJob dj;
+    dj.input = stem + ".glb";
+    for (const char* ext : {".obj", ".ply", "_decoded.glb"}) {
+      dj.output = stem + ext;
+      ASSERT_TRUE(RunDecode(dj, log).ok()) << ext;
+    }
+    // The mesh written back has the input's triangles and vertex count.
+    auto in = ReadMeshFile(path);
+    for (const char* ext : {".obj", ".ply"}) {
+      auto out = ReadMeshFile(stem + ext);
+      ASSERT_TRUE(out.ok()) << out.status().ToString();
+      EXPECT_EQ(out->num_faces(), in->num_faces()) << ext;
+      EXPECT_EQ(out->num_vertices(), in->num_vertices()) << ext;
+      EXPECT_EQ(out->normals.empty(), in->normals.empty()) << ext;
+      EXPECT_EQ(out->texcoords.empty(), in->texcoords.empty()) << ext;
+    }
+    written.push_back(stem + ".glb");
+    written.push_back(stem + "_decoded.glb");
+  }
+  if (!test::KhronosValidatorAvailable()) {
+    if (test::KhronosValidatorRequired()) FAIL() << "the Khronos glTF-Validator is required but not installed";
+    return;
+  }
+  for (const auto& [file, r] : test::RunKhronosValidator(written)) {
+    EXPECT_EQ(r.num_errors, 0) << file << ": " << (r.errors.empty() ? "" : *r.errors.begin());
+  }
+}
+
+}  // namespace
+}  // namespace splinemesh

@@ -1,0 +1,135 @@
+// Copyright 2026 The splinemesh Authors. Licensed under the Apache License 2.0.
+//
+// Untrusted streams: every strict prefix, hundreds of bit-flipped copies,
+// appended bytes, wrong magic and version give a Status or a valid mesh,
+// never a crash or a hang. CI runs this suite under ASan and UBSan too.
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "splinemesh/splinemesh.h"
+#include "test_meshes.h"
+
+namespace splinemesh {
+namespace {
+
+// A decoded mesh must at least be internally consistent.
+void ExpectValid(const Result<Mesh>& m) {
+  if (!m.ok()) return;
+  const uint32_t n = m->num_vertices();
+  ASSERT_EQ(m->positions.size() % 3, 0u);
+  ASSERT_EQ(m->indices.size() % 3, 0u);
+  for (uint32_t i : m->indices) ASSERT_LT(i, n);
+}
+
+std::vector<uint8_t> EncodeOrDie(const Mesh& mesh) {
+  auto e = Encode(mesh, EncodeOptions());
+  EXPECT_TRUE(e.ok()) << e.status().ToString();
+  return e.ok() ? e->bytes : std::vector<uint8_t>();
+}
+
+TEST(Robustness, EveryStrictPrefixIsAnError) {
+  // Several kinds of streams: closed, open with seams, non-manifold.
+  for (const Mesh& mesh : {test::Icosphere(2), test::SplitSeams(), test::WithDegenerateFaces(), test::Bowtie()}) {
+    const std::vector<uint8_t> bytes = EncodeOrDie(mesh);
+    ASSERT_TRUE(Decode(bytes.data(), bytes.size()).ok());
+    for (size_t n = 0; n < bytes.size(); ++n) {
+      auto r = Decode(bytes.data(), n);
+      EXPECT_FALSE(r.ok()) << "prefix of " << n << " of " << bytes.size() << " bytes decoded";
+      ExpectValid(r);
+      auto info = Inspect(bytes.data(), n);
+      (void)info;
+    }
+  }
+}
+
+TEST(Robustness, BitFlipsNeverCrash) {
+  const Mesh mesh = test::Concat({test::Icosphere(3), test::HolePlate(2), test::Disc(5, 12)});
+  const std::vector<uint8_t> bytes = EncodeOrDie(mesh);
+  std::mt19937 rng(12345);
+  int errors = 0;
+  for (int trial = 0; trial < 400; ++trial) {
+    std::vector<uint8_t> bad = bytes;
+    const int flips = 1 + int(rng() % 4);
+    for (int f = 0; f < flips; ++f) bad[rng() % bad.size()] ^= uint8_t(1u << (rng() % 8));
+    auto r = Decode(bad.data(), bad.size());
+    ExpectValid(r);
+    errors += !r.ok();
+  }
+  // Most flips must be detected; a flip in a coded residual may still
+  // decode to a valid (different) mesh, which is allowed.
+  EXPECT_GT(errors, 100);
+}
+
+TEST(Robustness, RandomBytesNeverCrash) {
+  std::mt19937 rng(7);
+  for (int trial = 0; trial < 300; ++trial) {
+    std::vector<uint8_t> bytes(6 + rng() % 200);
+    for (auto& b : bytes) b = uint8_t(rng());
+    // A valid preamble so that the section parsers are reached.
+    const uint8_t pre[6] = {'S', 'P', 'L', 'M', kStreamVersionMajor, 0};
+    std::copy(pre, pre + 6, bytes.begin());
+    ExpectValid(Decode(bytes.data(), bytes.size()));
+  }
+}
+
+TEST(Robustness, DistinctErrorCodes) {
+  const std::vector<uint8_t> good = EncodeOrDie(test::Icosphere(1));
+  auto code = [](const std::vector<uint8_t>& b) { return Decode(b.data(), b.size()).status().code(); };
+
+  EXPECT_EQ(Decode(nullptr, 0).status().code(), StatusCode::kTruncated);
+  std::vector<uint8_t> b = good;
+  b[0] = 'X';
+  EXPECT_EQ(code(b), StatusCode::kCorrupt);  // not a splinemesh stream
+  b = good;
+  b[4] = kStreamVersionMajor + 1;
+  EXPECT_EQ(code(b), StatusCode::kUnsupportedVersion);
+  b = good;
+  b[5] = kStreamVersionMinor + 1;
+  EXPECT_EQ(code(b), StatusCode::kUnsupportedVersion);
+  b = good;
+  b.resize(b.size() - 1);
+  EXPECT_EQ(code(b), StatusCode::kTruncated);
+  b = good;
+  b.push_back(0);  // a byte after the last section
+  EXPECT_EQ(code(b), StatusCode::kTrailingData);
+  b = good;
+  b.insert(b.end(), {0x85, 0x01, 0x00});  // an optional section is skipped
+  EXPECT_TRUE(Decode(b.data(), b.size()).ok());
+  b = good;
+  b.insert(b.end(), {0x09, 0x01, 0x00});  // an unknown required section
+  EXPECT_EQ(code(b), StatusCode::kCorrupt);
+}
+
+TEST(Robustness, AbsurdCountsAreRejectedBeforeAllocating) {
+  // A valid stream whose header declares 2^40 vertices: a limit error, not
+  // an allocation.
+  const std::vector<uint8_t> good = EncodeOrDie(test::Icosphere(1));
+  ASSERT_EQ(good[6], 1);  // the header section comes first
+  const size_t header_end = 8 + good[7];
+  std::vector<uint8_t> s(good.begin(), good.begin() + 6);
+  const std::vector<uint8_t> header = {0x00, 0x80, 0x80, 0x80, 0x80, 0x80, 0x20, 0x01, 0x01};
+  s.push_back(1);
+  s.push_back(uint8_t(header.size()));
+  s.insert(s.end(), header.begin(), header.end());
+  s.insert(s.end(), good.begin() + header_end, good.end());
+  EXPECT_EQ(Decode(s.data(), s.size()).status().code(), StatusCode::kLimitExceeded);
+  // A connectivity section declaring far more faces than its bytes can hold
+  // (the sections after it kept as they were).
+  ASSERT_EQ(good[header_end], 2);
+  size_t pos = header_end + 1, length = 0;
+  for (int shift = 0;; shift += 7) {
+    length |= size_t(good[pos] & 0x7f) << shift;
+    if (!(good[pos++] & 0x80)) break;
+  }
+  std::vector<uint8_t> t(good.begin(), good.begin() + header_end);
+  const std::vector<uint8_t> conn = {0x04, 0x00, 0x80, 0x80, 0x80, 0x80, 0x01, 0x01, 0x00};
+  t.push_back(2);
+  t.push_back(uint8_t(conn.size()));
+  t.insert(t.end(), conn.begin(), conn.end());
+  t.insert(t.end(), good.begin() + pos + length, good.end());
+  EXPECT_EQ(Decode(t.data(), t.size()).status().code(), StatusCode::kLimitExceeded);
+}
+
+}  // namespace
+}  // namespace splinemesh
