@@ -450,14 +450,21 @@ Status EncodePrimitive(const tinygltf::Model& in, tinygltf::Model* out, int mi, 
   std::vector<uint32_t> order(enc->vertex_map.size());
   for (size_t i = 0; i < order.size(); ++i) order[i] = vertex_set[enc->vertex_map[i]];
 
+  int dense = 0;
   for (auto& [semantic, acc] : prim.attributes) {
     if (semantic == "POSITION") continue;
+    dense += in.accessors[acc].sparse.isSparse;
     SM_ASSIGN_OR_RETURN(acc, RewriteAttribute(in, out, acc, shared, order, pending));
   }
   for (auto& target : prim.targets) {
     for (auto& [semantic, acc] : target) {
+      dense += in.accessors[acc].sparse.isSparse;
       SM_ASSIGN_OR_RETURN(acc, RewriteAttribute(in, out, acc, shared, order, pending));
     }
+  }
+  if (dense > 0) {
+    conversion += std::string(conversion.empty() ? "" : "; ") + std::to_string(dense) +
+                  " sparse accessors were written dense, in decoded vertex order";
   }
   int pos_out = pos_acc;
   if (shared) {

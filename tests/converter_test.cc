@@ -92,6 +92,14 @@ void ComparePrimitive(const tinygltf::Model& ref, const tinygltf::Primitive& rp,
   } else {
     for (uint32_t i = 0; i < ref.accessors[rp.attributes.at("POSITION")].count; ++i) ri.push_back(i);
   }
+  if (rp.mode == TINYGLTF_MODE_TRIANGLE_STRIP) {
+    std::vector<uint32_t> list;
+    for (size_t i = 2; i < ri.size(); ++i) {
+      if (i % 2 == 0) list.insert(list.end(), {ri[i - 2], ri[i - 1], ri[i]});
+      else list.insert(list.end(), {ri[i - 1], ri[i - 2], ri[i]});
+    }
+    ri.swap(list);
+  }
   const std::vector<uint32_t> gi = *ReadIndices(got, gp.indices);
   ASSERT_EQ(gi.size(), rep.face_map.size() * 3);
   if (rp.mode == TINYGLTF_MODE_TRIANGLES || rp.mode < 0) {
@@ -239,6 +247,158 @@ TEST(Converter, SharedGltfAssetsRoundTrip) {
     ++converted;
   }
   EXPECT_GE(converted, 8);
+}
+
+// Appends `data` as a new accessor (and bufferView) of buffer 0.
+template <typename T>
+int AddAccessor(tinygltf::Model* m, const std::vector<T>& data, int component_type, int type, size_t count) {
+  auto& buf = m->buffers[0].data;
+  while (buf.size() % 4) buf.push_back(0);
+  tinygltf::BufferView v;
+  v.buffer = 0;
+  v.byteOffset = buf.size();
+  v.byteLength = data.size() * sizeof(T);
+  const uint8_t* p = reinterpret_cast<const uint8_t*>(data.data());
+  buf.insert(buf.end(), p, p + v.byteLength);
+  m->bufferViews.push_back(v);
+  tinygltf::Accessor a;
+  a.bufferView = int(m->bufferViews.size() - 1);
+  a.componentType = component_type;
+  a.type = type;
+  a.count = count;
+  m->accessors.push_back(a);
+  return int(m->accessors.size() - 1);
+}
+
+// A grid primitive with normals, a sparse texture coordinate accessor, a
+// morph target, a second primitive sharing its vertex accessors, a triangle
+// strip without indices and a point primitive.
+tinygltf::Model EverythingModel() {
+  tinygltf::Model m;
+  m.asset.version = "2.0";
+  m.buffers.emplace_back();
+  const int n = 12;
+  std::vector<float> pos, nrm, uv, dpos;
+  for (int y = 0; y <= n; ++y) {
+    for (int x = 0; x <= n; ++x) {
+      pos.insert(pos.end(), {float(x), float(y), 0.1f * float((x * y) % 7)});
+      nrm.insert(nrm.end(), {0.0f, 0.0f, 1.0f});
+      uv.insert(uv.end(), {float(x) / n, float(y) / n});
+      dpos.insert(dpos.end(), {0.0f, 0.0f, 0.01f * float(x)});
+    }
+  }
+  const size_t nv = pos.size() / 3;
+  std::vector<uint16_t> idx, half;
+  for (int y = 0; y < n; ++y) {
+    for (int x = 0; x < n; ++x) {
+      const uint16_t a = uint16_t(y * (n + 1) + x), b = uint16_t(a + 1), c = uint16_t(a + n + 2), d = uint16_t(a + n + 1);
+      idx.insert(idx.end(), {a, b, c, a, c, d});
+      if (y < n / 2) half.insert(half.end(), {a, c, b, a, d, c});  // reversed, a different surface
+    }
+  }
+  const int p = AddAccessor(&m, pos, TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_VEC3, nv);
+  m.accessors[p].minValues = {0, 0, 0};
+  m.accessors[p].maxValues = {double(n), double(n), 0.6};
+  const int no = AddAccessor(&m, nrm, TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_VEC3, nv);
+  const int t = AddAccessor(&m, uv, TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_VEC2, nv);
+  // Sparse overrides of three texture coordinates.
+  const std::vector<uint16_t> si = {3, 50, 100};
+  const std::vector<float> sv = {0.5f, 0.5f, 0.25f, 0.75f, 1.0f, 0.0f};
+  const int sia = AddAccessor(&m, si, TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT, TINYGLTF_TYPE_SCALAR, si.size());
+  const int sva = AddAccessor(&m, sv, TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_VEC2, 3);
+  m.accessors[t].sparse.isSparse = true;
+  m.accessors[t].sparse.count = 3;
+  m.accessors[t].sparse.indices.bufferView = m.accessors[sia].bufferView;
+  m.accessors[t].sparse.indices.byteOffset = 0;
+  m.accessors[t].sparse.indices.componentType = TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT;
+  m.accessors[t].sparse.values.bufferView = m.accessors[sva].bufferView;
+  m.accessors[t].sparse.values.byteOffset = 0;
+  m.accessors.resize(m.accessors.size() - 2);  // the helper accessors are not needed
+  const int dp = AddAccessor(&m, dpos, TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_VEC3, nv);
+  m.accessors[dp].minValues = {0, 0, 0};
+  m.accessors[dp].maxValues = {0, 0, 0.12};
+  const int ia = AddAccessor(&m, idx, TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT, TINYGLTF_TYPE_SCALAR, idx.size());
+  const int ha = AddAccessor(&m, half, TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT, TINYGLTF_TYPE_SCALAR, half.size());
+
+  tinygltf::Mesh mesh;
+  tinygltf::Primitive a;
+  a.mode = TINYGLTF_MODE_TRIANGLES;
+  a.attributes = {{"POSITION", p}, {"NORMAL", no}, {"TEXCOORD_0", t}};
+  a.indices = ia;
+  a.targets.push_back({{"POSITION", dp}});
+  a.material = -1;
+  tinygltf::Primitive b = a;
+  b.indices = ha;
+  mesh.primitives = {a, b};
+  mesh.weights = {0.5};
+  m.meshes.push_back(mesh);
+
+  // A strip without indices.
+  std::vector<float> sp;
+  for (int i = 0; i < 10; ++i) sp.insert(sp.end(), {float(i / 2), float(i % 2), 0.0f});
+  const int spa = AddAccessor(&m, sp, TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_VEC3, 10);
+  m.accessors[spa].minValues = {0, 0, 0};
+  m.accessors[spa].maxValues = {4, 1, 0};
+  tinygltf::Mesh strip;
+  tinygltf::Primitive s;
+  s.mode = TINYGLTF_MODE_TRIANGLE_STRIP;
+  s.attributes = {{"POSITION", spa}};
+  strip.primitives = {s};
+  m.meshes.push_back(strip);
+
+  // Points.
+  tinygltf::Mesh points;
+  tinygltf::Primitive pt;
+  pt.mode = TINYGLTF_MODE_POINTS;
+  pt.attributes = {{"POSITION", spa}};
+  points.primitives = {pt};
+  m.meshes.push_back(points);
+
+  for (int i = 0; i < 3; ++i) {
+    tinygltf::Node node;
+    node.mesh = i;
+    node.translation = {double(20 * i), 0, 0};
+    m.nodes.push_back(node);
+  }
+  tinygltf::Scene scene;
+  scene.nodes = {0, 1, 2};
+  m.scenes.push_back(scene);
+  m.defaultScene = 0;
+  return m;
+}
+
+TEST(Converter, MorphTargetsSparseSharedStripsAndPoints) {
+  const tinygltf::Model original = EverythingModel();
+  TranscodeReport ref_report;
+  auto reference = DecodeModel(original, &ref_report);
+  ASSERT_TRUE(reference.ok()) << reference.status().ToString();
+  TranscodeReport report;
+  auto encoded = EncodeModel(original, EncodeOptions(), &report);
+  ASSERT_TRUE(encoded.ok()) << encoded.status().ToString();
+  ASSERT_EQ(report.primitives.size(), 4u);
+  EXPECT_TRUE(report.primitives[0].compressed);
+  EXPECT_TRUE(report.primitives[1].compressed);
+  EXPECT_TRUE(report.primitives[2].compressed);
+  EXPECT_NE(report.primitives[2].note.find("strip"), std::string::npos);
+  EXPECT_FALSE(report.primitives[3].compressed);
+  EXPECT_NE(report.primitives[3].note.find("points"), std::string::npos);
+  const std::string dir = TempDir("everything");
+  std::vector<std::string> notes;
+  ASSERT_TRUE(SaveGltf(*encoded, dir + "/e.glb", dir, &notes).ok());
+  auto back = LoadGltf(dir + "/e.glb");
+  ASSERT_TRUE(back.ok()) << back.status().ToString();
+  TranscodeReport dec_report;
+  auto decoded = DecodeModel(back->model, &dec_report);
+  ASSERT_TRUE(decoded.ok()) << decoded.status().ToString();
+  CompareModels(*reference, *decoded, report);
+  ASSERT_TRUE(SaveGltf(*decoded, dir + "/e_decoded.glb", dir, &notes).ok());
+  if (test::KhronosValidatorAvailable()) {
+    for (const auto& [file, r] : test::RunKhronosValidator({dir + "/e.glb", dir + "/e_decoded.glb"})) {
+      EXPECT_EQ(r.num_errors, 0) << file << ": " << (r.errors.empty() ? "" : *r.errors.begin());
+    }
+  } else if (test::KhronosValidatorRequired()) {
+    FAIL() << "the Khronos glTF-Validator is required but not installed";
+  }
 }
 
 TEST(Converter, SharedMeshesThroughTheCommandLineLibrary) {
