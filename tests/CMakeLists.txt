@@ -22,7 +22,7 @@ if(TARGET splinemesh_converter)
   gtest_discover_tests(io_test DISCOVERY_TIMEOUT 60)
 
   add_executable(converter_test converter_test.cc)
-  target_link_libraries(converter_test PRIVATE splinemesh_test_support splinemesh_converter GTest::gtest_main)
+  target_link_libraries(converter_test PRIVATE splinemesh_test_support splinemesh_converter splinemesh_validator GTest::gtest_main)
   gtest_discover_tests(converter_test DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 
   add_executable(cli_test cli_test.cc)

@@ -17,6 +17,7 @@
 #include "khronos_validator.h"
 #include "mesh_io.h"
 #include "test_paths.h"
+#include "validate.h"
 
 namespace splinemesh {
 namespace {
@@ -190,6 +191,15 @@ void CompareModels(const tinygltf::Model& ref, const tinygltf::Model& got, const
   }
 }
 
+// Our own validator finds no error in what the converter wrote.
+void ExpectOwnValidatorClean(const std::vector<std::string>& files) {
+  for (const std::string& f : files) {
+    auto report = validator::ValidateFile(f);
+    ASSERT_TRUE(report.ok()) << report.status().ToString();
+    EXPECT_FALSE(validator::HasErrors(*report)) << validator::ReportToText(*report);
+  }
+}
+
 // Errors of the Khronos validator on `files`, minus those it also reports
 // on `input` (an input's own faults, such as a missing image, carry over).
 void ExpectKhronosClean(const std::string& input, const std::vector<std::string>& files) {
@@ -244,6 +254,7 @@ TEST(Converter, SharedGltfAssetsRoundTrip) {
       ASSERT_TRUE(SaveGltf(*decoded, stem + "_decoded.glb", back->base_dir, &notes).ok());
     }
     ExpectKhronosClean(path, {stem + ".glb", stem + ".gltf", stem + "_decoded.glb"});
+    ExpectOwnValidatorClean({stem + ".glb", stem + ".gltf"});
     ++converted;
   }
   EXPECT_GE(converted, 8);
@@ -392,6 +403,7 @@ TEST(Converter, MorphTargetsSparseSharedStripsAndPoints) {
   ASSERT_TRUE(decoded.ok()) << decoded.status().ToString();
   CompareModels(*reference, *decoded, report);
   ASSERT_TRUE(SaveGltf(*decoded, dir + "/e_decoded.glb", dir, &notes).ok());
+  ExpectOwnValidatorClean({dir + "/e.glb"});
   if (test::KhronosValidatorAvailable()) {
     for (const auto& [file, r] : test::RunKhronosValidator({dir + "/e.glb", dir + "/e_decoded.glb"})) {
       EXPECT_EQ(r.num_errors, 0) << file << ": " << (r.errors.empty() ? "" : *r.errors.begin());
@@ -433,6 +445,7 @@ TEST(Converter, SharedMeshesThroughTheCommandLineLibrary) {
     }
     written.push_back(stem + ".glb");
     written.push_back(stem + "_decoded.glb");
+    ExpectOwnValidatorClean({stem + ".glb"});
   }
   if (!test::KhronosValidatorAvailable()) {
     if (test::KhronosValidatorRequired()) FAIL() << "the Khronos glTF-Validator is required but not installed";

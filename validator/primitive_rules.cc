@@ -1,0 +1,296 @@
+// Copyright 2026 The splinemesh Authors. Licensed under the Apache License 2.0.
+//
+// Rules for one primitive with EXT_bspline_mesh_compression: the extension
+// object (schema: spec/schema/mesh.primitive.EXT_bspline_mesh_compression
+// .schema.json), the primitive's mode / indices / attributes, and the stream
+// in the extension's buffer view, read with Inspect() and Decode().
+#include <algorithm>
+#include <utility>
+
+#include "rules.h"
+
+namespace splinemesh::validator {
+
+namespace {
+
+constexpr uint64_t kTriangles = 4;
+
+// Checks extension.attributes: an object with POSITION = 0 and nothing else.
+void CheckExtensionAttributes(RuleContext* ctx, const Json& ext, const std::string& ext_pointer) {
+  const Json* attributes = Member(ext, "attributes");
+  if (attributes == nullptr) {
+    ctx->sink->Add(IssueCode::kExtMissingAttributes, ext_pointer);
+    return;
+  }
+  const std::string pointer = PointerAppend(ext_pointer, "attributes");
+  if (!attributes->is_object()) {
+    ctx->sink->Add(IssueCode::kExtInvalidAttributes, pointer, {{"value", ValueForMessage(*attributes)}});
+    return;
+  }
+  if (Member(*attributes, "POSITION") == nullptr) ctx->sink->Add(IssueCode::kExtMissingPosition, pointer);
+  for (auto it = attributes->begin(); it != attributes->end(); ++it) {
+    const std::string semantic = it.key();
+    const std::string at = PointerAppend(pointer, semantic);
+    uint64_t id = 0;
+    const bool is_id = AsUint(it.value(), &id);
+    if (semantic == "POSITION") {
+      if (!is_id || id != 0) {
+        ctx->sink->Add(IssueCode::kExtInvalidAttributeId, at,
+                       {{"semantic", semantic}, {"value", ValueForMessage(it.value())}, {"expected", "0"}});
+      }
+    } else if (!is_id) {
+      ctx->sink->Add(IssueCode::kExtInvalidAttributeId, at,
+                     {{"semantic", semantic}, {"value", ValueForMessage(it.value())}, {"expected", "a non-negative integer"}});
+    } else {
+      ctx->sink->Add(IssueCode::kExtAttributeNotInStream, at, {{"semantic", semantic}});
+    }
+  }
+}
+
+// The extension's bufferView, resolved and checked; false if unusable.
+bool ResolveStreamView(RuleContext* ctx, const Json& ext, const std::string& ext_pointer, uint64_t* index) {
+  const Json* ref = Member(ext, "bufferView");
+  if (ref == nullptr) {
+    ctx->sink->Add(IssueCode::kExtMissingBufferView, ext_pointer);
+    return false;
+  }
+  const std::string pointer = PointerAppend(ext_pointer, "bufferView");
+  const uint64_t count = CollectionSize(ctx->root, "bufferViews");
+  if (!AsUint(*ref, index) || *index >= count) {
+    ctx->sink->Add(IssueCode::kExtInvalidBufferView, pointer,
+                   {{"value", ValueForMessage(*ref)}, {"count", std::to_string(count)}});
+    return false;
+  }
+  const Json& view = (*Member(ctx->root, "bufferViews"))[size_t(*index)];
+  if (!view.is_object()) {
+    ctx->sink->Add(IssueCode::kTypeMismatch, PointerAppend("/bufferViews", *index),
+                   {{"value", ValueForMessage(view)}, {"type", "object"}});
+    return false;
+  }
+  if (Member(view, "byteStride") != nullptr) {
+    ctx->sink->Add(IssueCode::kExtBufferViewByteStride, pointer, {{"bufferView", std::to_string(*index)}});
+  }
+  if (Member(view, "target") != nullptr) {
+    ctx->sink->Add(IssueCode::kExtBufferViewTarget, pointer, {{"bufferView", std::to_string(*index)}});
+  }
+  return true;
+}
+
+// "stream at byte 40 of buffer 0 (byte 1064 of the file); section
+// 'connectivity' starts at stream byte 12", for decode failures.
+std::string DescribeFailure(const DecodedStream& s, const Status& status) {
+  std::string where = "stream at byte " + std::to_string(s.bytes.offset_in_buffer) + " of buffer " +
+                      std::to_string(s.bytes.buffer);
+  if (s.bytes.file_offset) where += ", byte " + std::to_string(*s.bytes.file_offset) + " of the file";
+  if (!s.inspected) return where;
+  // Decoder messages start with the name of the part that failed.
+  std::string part = status.message().substr(0, status.message().find(':'));
+  if (part == "geometry") part = "geometry_tg";
+  uint64_t start = 0;
+  for (const SectionSize& section : s.stats.sections) {
+    if (section.name == part) {
+      return where + "; section '" + part + "' starts at stream byte " + std::to_string(start);
+    }
+    start += section.bytes;
+  }
+  return where;
+}
+
+void ReportDecodeFailure(RuleContext* ctx, const DecodedStream& s, const Status& status, uint64_t view,
+                         const std::string& pointer) {
+  ctx->sink->Add(IssueCode::kExtStreamDecodeFailed, pointer,
+                 {{"bufferView", std::to_string(view)},
+                  {"status", StatusCodeName(status.code())},
+                  {"detail", status.message()},
+                  {"where", DescribeFailure(s, status)}});
+}
+
+void RecordStreamInfo(const DecodedStream& s, uint64_t view, CompressedPrimitiveInfo* ci) {
+  ci->buffer_view = int64_t(view);
+  ci->stream_bytes = s.bytes.size;
+  ci->stream_version = s.version;
+  ci->inspected = s.inspected;
+  ci->decoded = s.decoded;
+  if (!s.inspected) return;
+  ci->mode = GeometryModeName(s.stats.mode);
+  ci->position_bits = s.stats.position_bits;
+  ci->vertices = s.stats.num_vertices;
+  ci->faces = s.stats.num_faces;
+  ci->welded_vertices = s.stats.welded_vertices;
+  ci->components = s.stats.components;
+  for (const SectionSize& section : s.stats.sections) ci->sections.push_back({section.name, section.bytes});
+  if (ci->vertices > 0) ci->bits_per_vertex = 8.0 * double(ci->stream_bytes) / ci->vertices;
+  if (ci->faces > 0) ci->bits_per_triangle = 8.0 * double(ci->stream_bytes) / ci->faces;
+}
+
+// The primitive's accessors: attributes, indices, morph targets. `stream`
+// is null when the stream did not decode. Returns whether both the POSITION
+// and the indices accessor have a bufferView (an uncompressed fallback).
+bool CheckPrimitiveAccessors(RuleContext* ctx, const Json& prim, const std::string& base,
+                             const DecodedStream* stream) {
+  IssueSink* sink = ctx->sink;
+  bool position_view = false, indices_view = false;
+  const Json* attributes = Member(prim, "attributes");
+  const std::string attributes_pointer = PointerAppend(base, "attributes");
+  if (attributes == nullptr) {
+    sink->Add(IssueCode::kUndefinedProperty, base, {{"property", "attributes"}});
+  } else if (!attributes->is_object()) {
+    sink->Add(IssueCode::kTypeMismatch, attributes_pointer,
+              {{"value", ValueForMessage(*attributes)}, {"type", "object"}});
+  } else {
+    if (Member(*attributes, "POSITION") == nullptr) {
+      sink->Add(IssueCode::kExtMissingPositionAccessor, attributes_pointer);
+    }
+    for (auto it = attributes->begin(); it != attributes->end(); ++it) {
+      const std::string ref = PointerAppend(attributes_pointer, it.key());
+      AccessorFacts a = ReadAccessor(ctx, it.value(), ref);
+      if (!a.ok) continue;
+      if (it.key() == "POSITION") {
+        CheckPositionAccessor(ctx, a, ref, stream);
+        position_view = a.has_buffer_view;
+      } else {
+        CheckVertexCountAccessor(ctx, a, ref, stream);
+      }
+    }
+  }
+  if (const Json* indices = Member(prim, "indices")) {
+    const std::string ref = PointerAppend(base, "indices");
+    AccessorFacts a = ReadAccessor(ctx, *indices, ref);
+    if (a.ok) {
+      CheckIndicesAccessor(ctx, a, ref, stream);
+      indices_view = a.has_buffer_view;
+    }
+  } else {
+    sink->Add(IssueCode::kExtMissingIndices, base);
+  }
+  const Json* targets = Member(prim, "targets");
+  const std::string targets_pointer = PointerAppend(base, "targets");
+  if (targets != nullptr && !targets->is_array()) {
+    sink->Add(IssueCode::kTypeMismatch, targets_pointer, {{"value", ValueForMessage(*targets)}, {"type", "array"}});
+  } else if (targets != nullptr) {
+    for (size_t t = 0; t < targets->size(); ++t) {
+      const Json& target = (*targets)[t];
+      const std::string target_pointer = PointerAppend(targets_pointer, t);
+      if (!target.is_object()) {
+        sink->Add(IssueCode::kTypeMismatch, target_pointer, {{"value", ValueForMessage(target)}, {"type", "object"}});
+        continue;
+      }
+      for (auto it = target.begin(); it != target.end(); ++it) {
+        const std::string ref = PointerAppend(target_pointer, it.key());
+        AccessorFacts a = ReadAccessor(ctx, it.value(), ref);
+        if (a.ok) CheckVertexCountAccessor(ctx, a, ref, stream);
+      }
+    }
+  }
+  return position_view && indices_view;
+}
+
+}  // namespace
+
+const DecodedStream& DecodeView(RuleContext* ctx, uint64_t view_index) {
+  auto known = ctx->views.find(view_index);
+  if (known != ctx->views.end()) return *known->second;
+  ViewBytes bytes;
+  if (!ctx->resources->BufferViewBytes(view_index, &bytes)) {
+    ctx->views[view_index] = &ctx->unavailable;
+    return ctx->unavailable;
+  }
+  const auto key = std::make_tuple(bytes.buffer, bytes.offset_in_buffer, uint64_t(bytes.size));
+  const bool seen = ctx->streams.count(key) != 0;
+  DecodedStream& s = ctx->streams[key];
+  ctx->views[view_index] = &s;
+  if (seen) return s;
+  s.bytes = bytes;
+  s.have_bytes = true;
+  static const uint8_t kNoBytes[1] = {0};
+  const uint8_t* data = s.bytes.data != nullptr ? s.bytes.data : kNoBytes;
+  const size_t size = s.bytes.size;
+  if (size >= 6 && std::equal(data, data + 4, "SPLM")) {
+    s.version = std::to_string(data[4]) + "." + std::to_string(data[5]);
+  }
+  Result<StreamStats> stats = Inspect(data, size);
+  if (!stats.ok()) {
+    s.inspect_status = stats.status();
+    return s;
+  }
+  s.inspected = true;
+  s.stats = stats.value();
+  Result<Mesh> mesh = Decode(data, size);
+  if (!mesh.ok()) {
+    s.decode_status = mesh.status();
+    return s;
+  }
+  s.decoded = true;
+  s.vertices = mesh->num_vertices();
+  s.faces = mesh->num_faces();
+  for (uint32_t v = 0; v < s.vertices; ++v) {
+    for (int k = 0; k < 3; ++k) {
+      const float x = mesh->positions[3 * size_t(v) + k];
+      s.min[k] = v == 0 ? x : std::min(s.min[k], x);
+      s.max[k] = v == 0 ? x : std::max(s.max[k], x);
+    }
+  }
+  for (uint32_t i : mesh->indices) s.max_index = std::max(s.max_index, i);
+  FindIndexOutOfRange(mesh.value(), &s);
+  s.mesh = std::move(mesh.value());
+  return s;
+}
+
+void CheckCompressedPrimitive(RuleContext* ctx, uint64_t mesh, uint64_t primitive, const Json& prim,
+                              const Json& ext) {
+  IssueSink* sink = ctx->sink;
+  const std::string base = PointerAppend(PointerAppend(PointerAppend("/meshes", mesh), "primitives"), primitive);
+  const std::string ext_pointer = PointerAppend(PointerAppend(base, "extensions"), kExtensionName);
+  std::vector<CompressedPrimitiveInfo>& infos = ctx->info->compressed_primitives;
+  infos.emplace_back();
+  infos.back().pointer = base;
+  if (!ext.is_object()) {
+    sink->Add(IssueCode::kExtInvalidExtensionObject, ext_pointer, {{"value", ValueForMessage(ext)}});
+    return;
+  }
+  if (!ctx->ext_used) sink->Add(IssueCode::kExtUndeclaredExtension, ext_pointer);
+
+  // The extension object.
+  const Json* mode = Member(ext, "mode");
+  if (mode != nullptr && !mode->is_string()) {
+    sink->Add(IssueCode::kExtInvalidMode, PointerAppend(ext_pointer, "mode"), {{"value", ValueForMessage(*mode)}});
+  }
+  CheckExtensionAttributes(ctx, ext, ext_pointer);
+
+  // The primitive's mode.
+  if (const Json* prim_mode = Member(prim, "mode")) {
+    uint64_t m = 0;
+    if (!AsUint(*prim_mode, &m) || m != kTriangles) {
+      sink->Add(IssueCode::kExtPrimitiveNotTriangles, PointerAppend(base, "mode"),
+                {{"value", ValueForMessage(*prim_mode)}});
+    }
+  }
+
+  // The stream.
+  const DecodedStream* read = nullptr;  // set when the view resolved
+  uint64_t view = 0;
+  if (ResolveStreamView(ctx, ext, ext_pointer, &view)) {
+    read = &DecodeView(ctx, view);
+    const std::string view_pointer = PointerAppend(ext_pointer, "bufferView");
+    if (read->have_bytes && !read->inspected) ReportDecodeFailure(ctx, *read, read->inspect_status, view, view_pointer);
+    if (read->inspected && !read->decoded) ReportDecodeFailure(ctx, *read, read->decode_status, view, view_pointer);
+    if (read->index_out_of_range) {
+      sink->Add(IssueCode::kExtDecodedIndexOutOfRange, view_pointer,
+                {{"index", std::to_string(read->bad_index_position)},
+                 {"value", std::to_string(read->bad_index_value)},
+                 {"vertices", std::to_string(read->vertices)}});
+    }
+    RecordStreamInfo(*read, view, &infos.back());
+  }
+  if (mode != nullptr && mode->is_string() && mode->get_ref<const std::string&>() != "tg") {
+    const char* stream_mode = read != nullptr && read->inspected ? GeometryModeName(read->stats.mode) : "unknown";
+    sink->Add(IssueCode::kExtUnknownMode, PointerAppend(ext_pointer, "mode"),
+              {{"mode", mode->get<std::string>()}, {"stream_mode", stream_mode}});
+  }
+
+  const DecodedStream* decoded = read != nullptr && read->decoded ? read : nullptr;
+  const bool has_fallback = CheckPrimitiveAccessors(ctx, prim, base, decoded);
+  infos.back().has_fallback = has_fallback;
+}
+
+}  // namespace splinemesh::validator
