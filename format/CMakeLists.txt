@@ -25,6 +25,9 @@ add_library(splinemesh_format
 target_include_directories(splinemesh_format
   PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+# Decoded positions must not depend on whether the compiler fuses a multiply
+# and an add (the spec forbids fusing).
+target_compile_options(splinemesh_format PRIVATE -ffp-contract=off)
 # Internal headers, for the library's own tests.
 add_library(splinemesh_format_internal INTERFACE)
 target_include_directories(splinemesh_format_internal INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/src)

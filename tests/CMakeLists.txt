@@ -12,7 +12,7 @@ target_compile_definitions(splinemesh_test_support PUBLIC ${SPLINEMESH_TEST_DEFI
 target_include_directories(splinemesh_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 
 # Codec library only: fast, and what the sanitizer job builds.
-add_executable(format_test format_test.cc robustness_test.cc)
+add_executable(format_test format_test.cc robustness_test.cc golden_test.cc)
 target_link_libraries(format_test PRIVATE splinemesh_test_support splinemesh_format_internal GTest::gtest_main)
 gtest_discover_tests(format_test DISCOVERY_TIMEOUT 60)
 

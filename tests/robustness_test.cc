@@ -97,7 +97,14 @@ TEST(Robustness, DistinctErrorCodes) {
   b.insert(b.end(), {0x85, 0x01, 0x00});  // an optional section is skipped
   EXPECT_TRUE(Decode(b.data(), b.size()).ok());
   b = good;
-  b.insert(b.end(), {0x09, 0x01, 0x00});  // an unknown required section
+  b.insert(b.end(), {0x09, 0x01, 0x00});  // a required section after the last one
+  EXPECT_EQ(code(b), StatusCode::kTrailingData);
+  b = good;
+  b.insert(b.end(), {0x00, 0x00});
+  EXPECT_EQ(code(b), StatusCode::kTrailingData);
+  b = good;
+  const size_t after_header = 8 + good[7];
+  b.insert(b.begin() + after_header, {0x09, 0x01, 0x00});  // an unknown required section inside
   EXPECT_EQ(code(b), StatusCode::kCorrupt);
 }
 

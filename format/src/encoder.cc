@@ -101,6 +101,10 @@ Result<EncodedMesh> Encode(const Mesh& mesh, const EncodeOptions& options) {
   ManifoldMesh manifold = CutToManifold(num_input_welded, welded_faces);
   for (uint32_t& f : manifold.source_face) f = manifold_input_face[f];
   CloseBoundaries(&manifold);
+  if (manifold.num_vertices > kMaxVertices || manifold.num_faces() > kMaxFaces) {
+    return LimitExceeded("mesh too large: " + std::to_string(manifold.num_vertices) + " vertices and " +
+                         std::to_string(manifold.num_faces()) + " faces after closing its boundaries");
+  }
 
   ByteWriter connectivity;
   TgConnectivity tg;

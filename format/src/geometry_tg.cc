@@ -2,6 +2,7 @@
 #include "geometry_tg.h"
 
 #include <algorithm>
+#include <cfloat>
 #include <cmath>
 #include <memory>
 #include <string>
@@ -463,9 +464,12 @@ Status DecodeGeometryTg(ByteReader* in, const TgConnectivity& tg, const Layout& 
   qz.bits = bits;
   for (int k = 0; k < 3; ++k) SM_RETURN_IF_ERROR(in->GetF32(&qz.min[k]));
   SM_RETURN_IF_ERROR(in->GetF32(&qz.range));
-  if (!std::isfinite(qz.range) || qz.range < 0 || !std::isfinite(qz.min[0]) || !std::isfinite(qz.min[1]) ||
-      !std::isfinite(qz.min[2])) {
-    return Corrupt("geometry: bad quantization box");
+  // The whole box must be finite in float, so every decoded position is.
+  if (!std::isfinite(qz.range) || qz.range < 0) return Corrupt("geometry: bad quantization range");
+  for (int k = 0; k < 3; ++k) {
+    if (!std::isfinite(qz.min[k]) || !(std::abs(double(qz.min[k]) + double(qz.range)) <= double(FLT_MAX))) {
+      return Corrupt("geometry: quantization box outside the float range");
+    }
   }
   uint8_t flags;
   SM_RETURN_IF_ERROR(in->GetU8(&flags));
@@ -502,10 +506,9 @@ Status DecodeGeometryTg(ByteReader* in, const TgConnectivity& tg, const Layout& 
       lens[k] = BitLength(uint32_t(std::abs(r[k])));
     }
     pred.Done(w, r);
-    if ((++count & 1023) == 0 && dec.failed()) return Truncated("geometry: payload ended early or is corrupt");
+    if ((++count & 1023) == 0) SM_RETURN_IF_ERROR(DecoderStatus(dec, "geometry", false));
   }
-  if (dec.overrun()) return Truncated("geometry: payload ended early");
-  if (dec.failed()) return Corrupt("geometry: payload is corrupt");
+  SM_RETURN_IF_ERROR(DecoderStatus(dec, "geometry", true));
   positions->resize(q.size());
   for (size_t i = 0; i < q.size(); ++i) (*positions)[i] = qz.Dequantize(int(i % 3), q[i]);
   return Status::Ok();

@@ -93,6 +93,7 @@ int RangeDecoder::DecodeBit(BitModel* m) {
   }
   m->Update(bit);
   Normalize();
+  if (code_ >= range_) corrupt_ = true;  // no encoder leaves the code outside the range
   return bit;
 }
 
@@ -144,7 +145,6 @@ void UIntModel::Encode(RangeEncoder* e, uint32_t v) {
     const int bit = int((w >> i) & 1);
     e->EncodeBit(&mantissa_[len][ctx], bit);
     ctx = (ctx << 1) | uint32_t(bit);
-    if (ctx >= (1u << kAdaptiveBits)) ctx = (1u << kAdaptiveBits) - 1;
   }
   if (i >= 0) e->EncodeDirectBits(uint32_t(w & ((uint64_t(1) << (i + 1)) - 1)), i + 1);
 }
@@ -159,27 +159,16 @@ uint32_t UIntModel::Decode(RangeDecoder* d) {
     const int bit = d->DecodeBit(&mantissa_[len][ctx]);
     w = (w << 1) | uint64_t(bit);
     ctx = (ctx << 1) | uint32_t(bit);
-    if (ctx >= (1u << kAdaptiveBits)) ctx = (1u << kAdaptiveBits) - 1;
   }
   if (i >= 0) w = (w << (i + 1)) | d->DecodeDirectBits(i + 1);
   return uint32_t(w - 1);  // len == 32 with w = 2^33-1 would wrap; encoder never emits it.
 }
 
-void SIntModel::Encode(RangeEncoder* e, int32_t v) {
-  e->EncodeBit(&zero_, v == 0);
-  if (v == 0) return;
-  e->EncodeBit(&sign_, v < 0);
-  const uint32_t mag = v < 0 ? uint32_t(-(int64_t)v) : uint32_t(v);
-  magnitude_.Encode(e, mag - 1);
-}
-
-int32_t SIntModel::Decode(RangeDecoder* d) {
-  if (d->DecodeBit(&zero_)) return 0;
-  const int neg = d->DecodeBit(&sign_);
-  const uint32_t mag = magnitude_.Decode(d) + 1;
-  const int64_t v = neg ? -int64_t(mag) : int64_t(mag);
-  if (v > INT32_MAX || v < INT32_MIN) return 0;
-  return int32_t(v);
+Status DecoderStatus(const RangeDecoder& d, const std::string& what, bool finished) {
+  if (d.overrun()) return Truncated(what + ": payload ended early");
+  if (d.failed()) return Corrupt(what + ": payload is corrupt");
+  if (finished && d.unused() > 0) return Corrupt(what + ": " + std::to_string(d.unused()) + " payload bytes left unread");
+  return Status::Ok();
 }
 
 }  // namespace splinemesh

@@ -14,7 +14,10 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <string>
 #include <vector>
+
+#include "splinemesh/status.h"
 
 namespace splinemesh {
 
@@ -67,6 +70,8 @@ class RangeDecoder {
   // True once the decoder read past its data or met an impossible code.
   bool failed() const { return overrun_ > 0 || corrupt_; }
   bool overrun() const { return overrun_ > 0; }
+  // Bytes not read yet. A decoder reads exactly the bytes its encoder wrote.
+  size_t unused() const { return pos_ < size_ ? size_ - pos_ : 0; }
 
  private:
   uint8_t NextByte() {
@@ -122,16 +127,10 @@ class UIntModel {
   BitModel mantissa_[33][1 << kAdaptiveBits];
 };
 
-// Signed integers: zero flag, sign, then |v|-1 with a UIntModel.
-class SIntModel {
- public:
-  void Encode(RangeEncoder* e, int32_t v);
-  int32_t Decode(RangeDecoder* d);
-
- private:
-  BitModel zero_, sign_;
-  UIntModel magnitude_;
-};
+// The state of a decoder as a Status: kTruncated if it read past its data,
+// kCorrupt on an impossible code; with `finished`, also kCorrupt if bytes
+// are left unread.
+Status DecoderStatus(const RangeDecoder& d, const std::string& what, bool finished);
 
 }  // namespace splinemesh
 

@@ -82,6 +82,10 @@ Status ReadSections(const uint8_t* data, size_t size, std::vector<Section>* sect
       }
       return header;
     }
+    if (last_id == kSectionGeometryTg && !(id & kSectionOptionalFlag)) {
+      return Status(StatusCode::kTrailingData,
+                    "stream: " + std::to_string(size - start) + " bytes after the last section");
+    }
     const size_t offset = r.position();
     const uint8_t* payload;
     SM_RETURN_IF_ERROR(r.GetBytes(size_t(length), &payload));
@@ -112,7 +116,8 @@ Status ReadHeader(const Section& s, StreamHeader* h) {
   uint64_t v, f, w;
   SM_RETURN_IF_ERROR(r.GetCount(kMaxVertices, &v, "vertex count"));
   SM_RETURN_IF_ERROR(r.GetCount(kMaxFaces, &f, "face count"));
-  SM_RETURN_IF_ERROR(r.GetCount(v, &w, "welded vertex count"));
+  SM_RETURN_IF_ERROR(r.GetVarint(&w));
+  if (w > v) return Corrupt("header: more welded vertices than vertices");
   if (r.remaining() != 0) return Corrupt("header: " + std::to_string(r.remaining()) + " unexpected bytes");
   h->num_vertices = uint32_t(v);
   h->num_faces = uint32_t(f);

@@ -20,9 +20,9 @@ struct TgModels {
   static constexpr int kOpContexts = 4;
   static constexpr int kDegreeContexts = 25;
   BitModel is_add[kOpContexts];
-  BitModel is_split[2];
-  BitModel is_merge[2];
-  BitModel is_dummy[2];
+  BitModel is_split;
+  BitModel is_merge;
+  BitModel is_dummy;
   BitTreeModel<4> degree[kDegreeContexts];
   UIntModel degree_escape;
   UIntModel dummy_degree;
@@ -58,8 +58,9 @@ void EncodeDegree(TgModels* m, RangeEncoder* e, int ctx, uint32_t degree) {
   }
 }
 
-uint32_t DecodeDegree(TgModels* m, RangeDecoder* d, int ctx) {
-  uint32_t s = m->degree[ctx].Decode(d);
+// 64-bit so that a corrupt escape cannot wrap around.
+uint64_t DecodeDegree(TgModels* m, RangeDecoder* d, int ctx) {
+  uint64_t s = m->degree[ctx].Decode(d);
   if (s == kDegreeEscape) s += m->degree_escape.Decode(d);
   return s + 2;
 }
@@ -139,7 +140,7 @@ Status EncodeTgConnectivity(const ManifoldMesh& mesh, ByteWriter* out, TgConnect
       if (decoded_of[wm] == kInvalidId) {
         enc.EncodeBit(&models.is_add[op_ctx], 1);
         const bool dummy = mesh.IsDummy(wm);
-        if (dummies_left > 0) enc.EncodeBit(&models.is_dummy[0], dummy);
+        if (dummies_left > 0) enc.EncodeBit(&models.is_dummy, dummy);
         if (dummy) {
           --dummies_left;
           models.dummy_degree.Encode(&enc, degree[wm] - 2);
@@ -175,21 +176,21 @@ Status EncodeTgConnectivity(const ManifoldMesh& mesh, ByteWriter* out, TgConnect
       const uint32_t list = state.node(target).list;
       int32_t offset = 0;
       if (list == state.current_list() && FindNear(state, nf, target, 2, &offset)) {
-        enc.EncodeBit(&models.is_split[0], 1);
+        enc.EncodeBit(&models.is_split, 1);
         enc.EncodeBit(&models.offset_backward, offset < 0);
         models.offset.Encode(&enc, offset < 0 ? uint32_t(-offset - 1) : uint32_t(offset - 2));
         ++r.num_splits;
       } else {
-        enc.EncodeBit(&models.is_split[0], 0);
+        enc.EncodeBit(&models.is_split, 0);
         if (list != state.current_list() && FindNear(state, state.list_focus(list), target, 0, &offset)) {
-          enc.EncodeBit(&models.is_merge[0], 1);
+          enc.EncodeBit(&models.is_merge, 1);
           const uint32_t depth = state.stack_depth() - 1 - state.stack_position(list);
           models.merge_depth.Encode(&enc, depth - 1);
           enc.EncodeBit(&models.merge_backward, offset < 0);
           models.merge_offset.Encode(&enc, offset < 0 ? uint32_t(-offset - 1) : uint32_t(offset));
           ++r.num_merges;
         } else {
-          enc.EncodeBit(&models.is_merge[0], 0);
+          enc.EncodeBit(&models.is_merge, 0);
           enc.EncodeUniform(w, state.num_vertices());
           uint32_t instance = 0;
           for (uint32_t n = state.first_node(w); n != target; n = state.node(n).vnext) ++instance;
@@ -248,21 +249,21 @@ Status DecodeTgConnectivity(ByteReader* in, TgConnectivity* result) {
   r.dummy.clear();
   r.dummy.reserve(num_vertices);
 
-  auto add_vertex = [&](uint32_t degree, bool dummy) -> Result<VertexId> {
+  auto add_vertex = [&](uint64_t degree, bool dummy) -> Result<VertexId> {
     if (state.num_vertices() >= num_vertices) return Corrupt("connectivity: more vertices than declared");
     if (degree < 2 || degree > num_faces * 3) return Corrupt("connectivity: impossible vertex degree");
     r.dummy.push_back(dummy ? 1 : 0);
-    return state.AddVertex(degree, dummy);
+    return state.AddVertex(uint32_t(degree), dummy);
   };
 
   for (uint64_t comp = 0; comp < num_components; ++comp) {
     VertexId tri[3];
     for (int i = 0; i < 3; ++i) {
-      SM_ASSIGN_OR_RETURN(tri[i], add_vertex(models.start_degree.Decode(&dec) + 2, false));
+      SM_ASSIGN_OR_RETURN(tri[i], add_vertex(uint64_t(models.start_degree.Decode(&dec)) + 2, false));
     }
     SM_RETURN_IF_ERROR(state.StartComponent(tri[0], tri[1], tri[2]));
     while (!state.done()) {
-      if (dec.failed()) return Truncated("connectivity: payload ended early or is corrupt");
+      SM_RETURN_IF_ERROR(DecoderStatus(dec, "connectivity", false));
       if (state.faces().size() >= 3 * num_faces) return Corrupt("connectivity: more faces than declared");
       Status st;
       if (state.ImplicitStep(&st)) {
@@ -273,11 +274,11 @@ Status DecodeTgConnectivity(ByteReader* in, TgConnectivity* result) {
       const int op_ctx = TgModels::OpContext(state);
       if (dec.DecodeBit(&models.is_add[op_ctx])) {
         bool dummy = false;
-        if (dummies_left > 0) dummy = dec.DecodeBit(&models.is_dummy[0]) != 0;
-        uint32_t degree;
+        if (dummies_left > 0) dummy = dec.DecodeBit(&models.is_dummy) != 0;
+        uint64_t degree;
         if (dummy) {
           --dummies_left;
-          degree = models.dummy_degree.Decode(&dec) + 2;
+          degree = uint64_t(models.dummy_degree.Decode(&dec)) + 2;
         } else {
           degree = DecodeDegree(&models, &dec, TgModels::DegreeContext(state));
         }
@@ -286,18 +287,24 @@ Status DecodeTgConnectivity(ByteReader* in, TgConnectivity* result) {
         continue;
       }
       uint32_t target;
-      if (dec.DecodeBit(&models.is_split[0])) {
+      // Offsets: forward 2..kMaxWalk (split) or 0..kMaxWalk (merge),
+      // backward 1..kMaxWalk, exactly as the encoder writes them.
+      if (dec.DecodeBit(&models.is_split)) {
         const bool backward = dec.DecodeBit(&models.offset_backward);
         const uint32_t mag = models.offset.Decode(&dec);
-        if (mag >= TgState::kMaxWalk) return Corrupt("connectivity: split offset out of range");
+        if (mag > (backward ? TgState::kMaxWalk - 1 : TgState::kMaxWalk - 2)) {
+          return Corrupt("connectivity: split offset out of range");
+        }
         target = state.Walk(nf, backward ? -int32_t(mag + 1) : int32_t(mag + 2));
-      } else if (dec.DecodeBit(&models.is_merge[0])) {
-        const uint32_t depth = models.merge_depth.Decode(&dec) + 1;
+      } else if (dec.DecodeBit(&models.is_merge)) {
+        const uint64_t depth = uint64_t(models.merge_depth.Decode(&dec)) + 1;
         if (depth >= state.stack_depth()) return Corrupt("connectivity: merge with a list not on the stack");
-        const uint32_t list = state.list_below(depth);
+        const uint32_t list = state.list_below(uint32_t(depth));
         const bool backward = dec.DecodeBit(&models.merge_backward);
         const uint32_t mag = models.merge_offset.Decode(&dec);
-        if (mag > TgState::kMaxWalk) return Corrupt("connectivity: merge offset out of range");
+        if (mag > (backward ? TgState::kMaxWalk - 1 : TgState::kMaxWalk)) {
+          return Corrupt("connectivity: merge offset out of range");
+        }
         target = state.Walk(state.list_focus(list), backward ? -int32_t(mag + 1) : int32_t(mag));
       } else {
         const VertexId w = dec.DecodeUniform(state.num_vertices());
@@ -311,8 +318,7 @@ Status DecodeTgConnectivity(ByteReader* in, TgConnectivity* result) {
       SM_RETURN_IF_ERROR(state.ConquerNode(target));
     }
   }
-  if (dec.overrun()) return Truncated("connectivity: payload ended early");
-  if (dec.failed()) return Corrupt("connectivity: payload is corrupt");
+  SM_RETURN_IF_ERROR(DecoderStatus(dec, "connectivity", true));
   if (state.num_vertices() != num_vertices || state.faces().size() != 3 * num_faces || dummies_left != 0) {
     return Corrupt("connectivity: decoded counts differ from the declared ones");
   }

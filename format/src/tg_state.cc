@@ -300,9 +300,10 @@ Status TgState::ConquerNode(uint32_t nw) {
     nodes_[nw].inner = base + 0;
     if (enc) nodes_[nw].gate = (*mesh_twin_)[NextCorner(g)];
     --lists_[list].size;
-    lists_[list].focus = ChooseFocus(nw, nn);
     SM_RETURN_IF_ERROR(Use(vn, 1));
-    return Use(vw, 1);
+    SM_RETURN_IF_ERROR(Use(vw, 1));
+    lists_[list].focus = ChooseFocus(nw, nn);  // with the counts after this face
+    return Status::Ok();
   }
 
   // Split or merge: w gets a second node. A keeps w's incoming gate and now

@@ -258,7 +258,7 @@ Status DecodeTopology(ByteReader* in, const TgConnectivity& tg, uint32_t num_ver
         L.welded_of[d] = uint32_t(L.master.size());
         L.master.push_back(d);
       }
-      if (dec.failed()) return Truncated("topology: payload ended early or is corrupt");
+      SM_RETURN_IF_ERROR(DecoderStatus(dec, "topology", false));
     }
     if (glue_left != 0) return Corrupt("topology: glue runs past the last vertex");
   }
@@ -277,22 +277,22 @@ Status DecodeTopology(ByteReader* in, const TgConnectivity& tg, uint32_t num_ver
   if (L.tg_face.size() + num_degenerate != num_faces) {
     return Corrupt("topology: face count differs from the header");
   }
+  if (num_degenerate > 0 && num_welded == 0) return Corrupt("topology: degenerate faces without vertices");
   for (uint64_t f = 0; f < num_degenerate; ++f) {
     for (int k = 0; k < 3; ++k) L.welded_faces.push_back(dec.DecodeUniform(num_welded));
     L.tg_face.push_back(kInvalidId);
-    if (dec.failed()) return Truncated("topology: payload ended early or is corrupt");
+    SM_RETURN_IF_ERROR(DecoderStatus(dec, "topology", false));
   }
 
   // Copies.
   std::vector<uint32_t> copies(num_welded);
   L.first_output.assign(size_t(num_welded) + 1, 0);
   for (uint32_t w = 0; w < num_welded; ++w) {
-    copies[w] = dec.DecodeBit(&models.single_copy) ? 1 : models.extra_copies.Decode(&dec) + 2;
-    if (copies[w] > num_vertices || L.first_output[w] + uint64_t(copies[w]) > num_vertices) {
-      return Corrupt("topology: more vertex copies than declared vertices");
-    }
+    const uint64_t c = dec.DecodeBit(&models.single_copy) ? 1 : uint64_t(models.extra_copies.Decode(&dec)) + 2;
+    if (L.first_output[w] + c > num_vertices) return Corrupt("topology: more vertex copies than declared vertices");
+    copies[w] = uint32_t(c);
     L.first_output[w + 1] = L.first_output[w] + copies[w];
-    if (dec.failed()) return Truncated("topology: payload ended early or is corrupt");
+    SM_RETURN_IF_ERROR(DecoderStatus(dec, "topology", false));
   }
   if (L.first_output.back() != num_vertices) return Corrupt("topology: vertex copies differ from the header");
 
@@ -304,9 +304,7 @@ Status DecodeTopology(ByteReader* in, const TgConnectivity& tg, uint32_t num_ver
     if (copy == kInvalidId || copy >= copies[w]) return Corrupt("topology: corner uses a copy that does not exist");
     L.output_faces[k] = L.first_output[w] + copy;
   }
-  if (dec.overrun()) return Truncated("topology: payload ended early");
-  if (dec.failed()) return Corrupt("topology: payload is corrupt");
-  return Status::Ok();
+  return DecoderStatus(dec, "topology", true);
 }
 
 }  // namespace splinemesh

@@ -19,7 +19,7 @@ enum class StatusCode {
   kTruncated,           // The stream ended before a declared structure did.
   kCorrupt,             // The stream contradicts itself or the format.
   kLimitExceeded,       // A declared count is absurd for the bytes that remain or a hard cap.
-  kUnsupportedVersion,  // Stream version newer than this decoder, or bad magic.
+  kUnsupportedVersion,  // Stream version this decoder does not read (bad magic is kCorrupt).
   kUnsupported,         // Valid input using a feature this build does not implement.
   kTrailingData,        // Bytes left over after the last section.
   kIoError,             // File system failure.
