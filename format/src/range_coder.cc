@@ -23,21 +23,6 @@ void RangeEncoder::ShiftLow() {
   low_ = (low_ & 0x00FFFFFFu) << 8;
 }
 
-void RangeEncoder::EncodeBit(BitModel* m, int bit) {
-  const uint32_t bound = (range_ >> 16) * m->p0;
-  if (bit == 0) {
-    range_ = bound;
-  } else {
-    low_ += bound;
-    range_ -= bound;
-  }
-  m->Update(bit);
-  while (range_ < kTop) {
-    range_ <<= 8;
-    ShiftLow();
-  }
-}
-
 void RangeEncoder::EncodeDirectBits(uint32_t value, int nbits) {
   assert(nbits >= 0 && nbits <= 32);
   for (int i = nbits - 1; i >= 0; --i) {
@@ -78,23 +63,6 @@ std::vector<uint8_t> RangeEncoder::Finish() {
 
 RangeDecoder::RangeDecoder(const uint8_t* data, size_t size) : data_(data), size_(size) {
   for (int i = 0; i < 4; ++i) code_ = (code_ << 8) | NextByte();
-}
-
-int RangeDecoder::DecodeBit(BitModel* m) {
-  const uint32_t bound = (range_ >> 16) * m->p0;
-  int bit;
-  if (code_ < bound) {
-    range_ = bound;
-    bit = 0;
-  } else {
-    code_ -= bound;
-    range_ -= bound;
-    bit = 1;
-  }
-  m->Update(bit);
-  Normalize();
-  if (code_ >= range_) corrupt_ = true;  // no encoder leaves the code outside the range
-  return bit;
 }
 
 uint32_t RangeDecoder::DecodeDirectBits(int nbits) {
@@ -164,11 +132,11 @@ uint32_t UIntModel::Decode(RangeDecoder* d) {
   return uint32_t(w - 1);  // len == 32 with w = 2^33-1 would wrap; encoder never emits it.
 }
 
-Status DecoderStatus(const RangeDecoder& d, const std::string& what, bool finished) {
-  if (d.overrun()) return Truncated(what + ": payload ended early");
-  if (d.failed()) return Corrupt(what + ": payload is corrupt");
-  if (finished && d.unused() > 0) return Corrupt(what + ": " + std::to_string(d.unused()) + " payload bytes left unread");
-  return Status::Ok();
+Status DecoderStatus(const RangeDecoder& d, const char* what, bool finished) {
+  if (!d.failed() && (!finished || d.unused() == 0)) return Status::Ok();
+  if (d.overrun()) return Truncated(std::string(what) + ": payload ended early");
+  if (d.failed()) return Corrupt(std::string(what) + ": payload is corrupt");
+  return Corrupt(std::string(what) + ": " + std::to_string(d.unused()) + " payload bytes left unread");
 }
 
 }  // namespace splinemesh

@@ -44,7 +44,20 @@ struct BitModel {
 
 class RangeEncoder {
  public:
-  void EncodeBit(BitModel* m, int bit);
+  void EncodeBit(BitModel* m, int bit) {
+    const uint32_t bound = (range_ >> 16) * m->p0;
+    if (bit == 0) {
+      range_ = bound;
+    } else {
+      low_ += bound;
+      range_ -= bound;
+    }
+    m->Update(bit);
+    while (range_ < (1u << 24)) {
+      range_ <<= 8;
+      ShiftLow();
+    }
+  }
   // `nbits` (<= 32) equiprobable bits, most significant first.
   void EncodeDirectBits(uint32_t value, int nbits);
   // A value uniformly distributed in [0, n), n >= 1.
@@ -64,7 +77,22 @@ class RangeEncoder {
 class RangeDecoder {
  public:
   RangeDecoder(const uint8_t* data, size_t size);
-  int DecodeBit(BitModel* m);
+  int DecodeBit(BitModel* m) {
+    const uint32_t bound = (range_ >> 16) * m->p0;
+    int bit;
+    if (code_ < bound) {
+      range_ = bound;
+      bit = 0;
+    } else {
+      code_ -= bound;
+      range_ -= bound;
+      bit = 1;
+    }
+    m->Update(bit);
+    Normalize();
+    if (code_ >= range_) corrupt_ = true;  // no encoder leaves the code outside the range
+    return bit;
+  }
   uint32_t DecodeDirectBits(int nbits);
   uint32_t DecodeUniform(uint32_t n);
   // True once the decoder read past its data or met an impossible code.
@@ -130,7 +158,7 @@ class UIntModel {
 // The state of a decoder as a Status: kTruncated if it read past its data,
 // kCorrupt on an impossible code; with `finished`, also kCorrupt if bytes
 // are left unread.
-Status DecoderStatus(const RangeDecoder& d, const std::string& what, bool finished);
+Status DecoderStatus(const RangeDecoder& d, const char* what, bool finished);
 
 }  // namespace splinemesh
 
