@@ -8,23 +8,36 @@ set(SPLINEMESH_FORMAT_COMMON
 )
 set(SPLINEMESH_FORMAT_DECODER
   src/decoder.cc
+  src/surface.cc
+  src/parameterization.cc
+  src/bspline.cc
+  src/j2k.cc
 )
 set(SPLINEMESH_FORMAT_ENCODER
   src/encoder.cc
   src/manifold.cc
+  src/segmentation.cc
 )
 # Coders whose encoder and decoder share one file (shared models and contexts).
 set(SPLINEMESH_FORMAT_CODERS
   src/tg_coder.cc
   src/topology.cc
   src/geometry_tg.cc
+  src/geometry_bspline.cc
 )
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(OPENJPEG REQUIRED IMPORTED_TARGET libopenjp2)
+find_path(METIS_INCLUDE_DIR metis.h REQUIRED)
+find_library(METIS_LIBRARY metis REQUIRED)
 
 add_library(splinemesh_format
   ${SPLINEMESH_FORMAT_COMMON} ${SPLINEMESH_FORMAT_DECODER} ${SPLINEMESH_FORMAT_ENCODER} ${SPLINEMESH_FORMAT_CODERS})
 target_include_directories(splinemesh_format
   PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
-  PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+  PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src ${METIS_INCLUDE_DIR})
+target_link_libraries(splinemesh_format PRIVATE Eigen3::Eigen PkgConfig::OPENJPEG ${METIS_LIBRARY})
 # Decoded positions must not depend on whether the compiler fuses a multiply
 # and an add (the spec forbids fusing).
 target_compile_options(splinemesh_format PRIVATE -ffp-contract=off)

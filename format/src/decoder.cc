@@ -4,6 +4,7 @@
 #include <string>
 
 #include "byte_io.h"
+#include "geometry_bspline.h"
 #include "geometry_tg.h"
 #include "splinemesh/splinemesh.h"
 #include "stream_format.h"
@@ -31,7 +32,7 @@ Status CheckConsumed(const ByteReader& r, const char* name) {
 
 }  // namespace
 
-Result<Mesh> Decode(const uint8_t* data, size_t size) {
+Result<Mesh> Decode(const uint8_t* data, size_t size, const DecodeOptions& options) {
   std::vector<Section> sections;
   SM_RETURN_IF_ERROR(ReadSections(data, size, &sections));
   StreamHeader header;
@@ -50,12 +51,21 @@ Result<Mesh> Decode(const uint8_t* data, size_t size) {
   SM_RETURN_IF_ERROR(CheckConsumed(tr, "topology"));
 
   std::vector<float> welded_positions;
-  const Section* gs = Find(sections, kSectionGeometryTg);
-  if (gs == nullptr) {
-    if (layout.num_welded > 0) return Corrupt("stream: missing section geometry_tg");
+  if (header.mode == GeometryMode::kBspline) {
+    const Section* ps = Find(sections, kSectionPatches);
+    const Section* ks = Find(sections, kSectionControl);
+    if (ps == nullptr || ks == nullptr) return Corrupt("stream: missing B-spline sections");
+    ByteReader pr(ps->data, ps->size, "patches");
+    ByteReader kr(ks->data, ks->size, "control");
+    SM_RETURN_IF_ERROR(DecodeGeometryBspline(&pr, &kr, tg, layout, options.layers, &welded_positions));
   } else {
-    ByteReader gr(gs->data, gs->size, "geometry");
-    SM_RETURN_IF_ERROR(DecodeGeometryTg(&gr, tg, layout, &welded_positions));
+    const Section* gs = Find(sections, kSectionGeometryTg);
+    if (gs == nullptr) {
+      if (layout.num_welded > 0) return Corrupt("stream: missing section geometry_tg");
+    } else {
+      ByteReader gr(gs->data, gs->size, "geometry");
+      SM_RETURN_IF_ERROR(DecodeGeometryTg(&gr, tg, layout, &welded_positions));
+    }
   }
 
   Mesh mesh;

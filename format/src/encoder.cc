@@ -8,6 +8,7 @@
 #include <unordered_map>
 
 #include "byte_io.h"
+#include "geometry_bspline.h"
 #include "geometry_tg.h"
 #include "manifold.h"
 #include "splinemesh/splinemesh.h"
@@ -61,7 +62,9 @@ Result<EncodedMesh> Encode(const Mesh& mesh, const EncodeOptions& options) {
   if (options.position_bits < 1 || options.position_bits > 16) {
     return InvalidArgument("position bits must be in 1..16, got " + std::to_string(options.position_bits));
   }
-  if (options.mode != GeometryMode::kTg) return Unsupported("geometry mode not implemented");
+  if (options.mode != GeometryMode::kTg && options.mode != GeometryMode::kBspline) {
+    return InvalidArgument("unknown geometry mode");
+  }
   for (size_t i = 0; i < mesh.positions.size(); ++i) {
     if (!std::isfinite(mesh.positions[i])) {
       return InvalidArgument("vertex " + std::to_string(i / 3) + " has a non-finite coordinate");
@@ -128,8 +131,13 @@ Result<EncodedMesh> Encode(const Mesh& mesh, const EncodeOptions& options) {
   }
   ByteWriter geometry;
   std::vector<float> decoded_positions;
-  SM_RETURN_IF_ERROR(
-      EncodeGeometryTg(welded_positions, options.position_bits, tg, layout, &geometry, &decoded_positions));
+  BsplineEncoding bspline;
+  if (options.mode == GeometryMode::kTg) {
+    SM_RETURN_IF_ERROR(
+        EncodeGeometryTg(welded_positions, options.position_bits, tg, layout, &geometry, &decoded_positions));
+  } else {
+    SM_RETURN_IF_ERROR(EncodeGeometryBspline(welded_positions, tg, layout, options, &bspline));
+  }
 
   StreamHeader header;
   header.mode = options.mode;
@@ -140,16 +148,38 @@ Result<EncodedMesh> Encode(const Mesh& mesh, const EncodeOptions& options) {
   WriteHeader(header, &header_bytes);
 
   ByteWriter out;
-  WriteStreamStart(&out);
+  WriteStreamStart(&out, options.mode);
   WriteSection(&out, kSectionHeader, header_bytes.bytes());
   const size_t after_header = out.size();
   WriteSection(&out, kSectionConnectivity, connectivity.bytes());
   const size_t after_connectivity = out.size();
   WriteSection(&out, kSectionTopology, topology.bytes());
   const size_t after_topology = out.size();
-  WriteSection(&out, kSectionGeometryTg, geometry.bytes());
+  size_t after_patches = after_topology;
+  if (options.mode == GeometryMode::kTg) {
+    WriteSection(&out, kSectionGeometryTg, geometry.bytes());
+  } else {
+    WriteSection(&out, kSectionPatches, bspline.patches);
+    after_patches = out.size();
+    WriteSection(&out, kSectionControl, bspline.control);
+  }
   const size_t total = out.size();
   result.bytes = out.Take();
+  if (options.mode == GeometryMode::kBspline) {
+    // The prefix that holds k layers ends inside the control section.
+    const size_t codestream_start = total - (bspline.control.size() - bspline.codestream_offset);
+    for (size_t k = 0; k < bspline.layer_end.size(); ++k) {
+      result.layer_prefix.push_back(codestream_start + bspline.layer_end[k]);
+      std::vector<float> pos(size_t(num_vertices) * 3);
+      for (uint32_t w = 0; w < layout.num_welded; ++w) {
+        for (uint32_t v = layout.first_output[w]; v < layout.first_output[w + 1]; ++v) {
+          for (int c = 0; c < 3; ++c) pos[3 * size_t(v) + c] = bspline.decoded[k][3 * size_t(w) + c];
+        }
+      }
+      result.layer_positions.push_back(std::move(pos));
+    }
+    stats.bspline = bspline.stats;
+  }
 
   stats.num_vertices = num_vertices;
   stats.num_faces = mesh.num_faces();
@@ -168,8 +198,13 @@ Result<EncodedMesh> Encode(const Mesh& mesh, const EncodeOptions& options) {
   stats.position_bits = options.position_bits;
   stats.sections = {{"header", after_header},
                     {"connectivity", after_connectivity - after_header},
-                    {"topology", after_topology - after_connectivity},
-                    {"geometry", total - after_topology}};
+                    {"topology", after_topology - after_connectivity}};
+  if (options.mode == GeometryMode::kTg) {
+    stats.sections.push_back({"geometry", total - after_topology});
+  } else {
+    stats.sections.push_back({"patches", after_patches - after_topology});
+    stats.sections.push_back({"control", total - after_patches});
+  }
   return result;
 }
 

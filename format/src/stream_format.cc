@@ -13,6 +13,8 @@ const char* SectionName(uint8_t id) {
     case kSectionConnectivity: return "connectivity";
     case kSectionTopology: return "topology";
     case kSectionGeometryTg: return "geometry_tg";
+    case kSectionPatches: return "patches";
+    case kSectionControl: return "control";
     default: return "unknown";
   }
 }
@@ -20,14 +22,15 @@ const char* SectionName(uint8_t id) {
 const char* GeometryModeName(GeometryMode mode) {
   switch (mode) {
     case GeometryMode::kTg: return "tg";
+    case GeometryMode::kBspline: return "bspline";
   }
   return "unknown";
 }
 
-void WriteStreamStart(ByteWriter* out) {
+void WriteStreamStart(ByteWriter* out, GeometryMode mode) {
   out->PutBytes(kMagic, 4);
   out->PutU8(kStreamVersionMajor);
-  out->PutU8(kStreamVersionMinor);
+  out->PutU8(mode == GeometryMode::kTg ? 0 : 1);
 }
 
 void WriteSection(ByteWriter* out, uint8_t id, const std::vector<uint8_t>& payload) {
@@ -43,7 +46,7 @@ void WriteHeader(const StreamHeader& h, ByteWriter* out) {
   out->PutVarint(h.num_welded);
 }
 
-Status ReadSections(const uint8_t* data, size_t size, std::vector<Section>* sections) {
+Status ReadSections(const uint8_t* data, size_t size, std::vector<Section>* sections, int* minor_out) {
   sections->clear();
   if (data == nullptr && size != 0) return InvalidArgument("null stream");
   ByteReader r(data, size, "stream");
@@ -62,7 +65,9 @@ Status ReadSections(const uint8_t* data, size_t size, std::vector<Section>* sect
                               ".0 to " + std::to_string(kStreamVersionMajor) + "." +
                               std::to_string(kStreamVersionMinor) + ")");
   }
+  if (minor_out) *minor_out = minor;
   uint8_t last_id = 0;
+  uint8_t final_id = kSectionGeometryTg;  // known once the header is read
   while (r.remaining() > 0) {
     // Bytes after the last section that do not even form a section header
     // and payload are trailing data, not a truncated section.
@@ -76,13 +81,13 @@ Status ReadSections(const uint8_t* data, size_t size, std::vector<Section>* sect
                          " bytes, " + std::to_string(r.remaining()) + " remain");
     }
     if (!header.ok()) {
-      if (last_id == kSectionGeometryTg) {
+      if (last_id == final_id) {
         return Status(StatusCode::kTrailingData,
                       "stream: " + std::to_string(size - start) + " bytes after the last section");
       }
       return header;
     }
-    if (last_id == kSectionGeometryTg && !(id & kSectionOptionalFlag)) {
+    if (last_id == final_id && !(id & kSectionOptionalFlag)) {
       return Status(StatusCode::kTrailingData,
                     "stream: " + std::to_string(size - start) + " bytes after the last section");
     }
@@ -91,11 +96,20 @@ Status ReadSections(const uint8_t* data, size_t size, std::vector<Section>* sect
     SM_RETURN_IF_ERROR(r.GetBytes(size_t(length), &payload));
     if (id & kSectionOptionalFlag) continue;
     if (id <= last_id) return Corrupt("stream: sections out of order or repeated");
-    if (id > kSectionGeometryTg) return Corrupt("stream: unknown required section id " + std::to_string(id));
+    if (id > kSectionControl) return Corrupt("stream: unknown required section id " + std::to_string(id));
+    if (id == kSectionHeader && length > 0) {
+      final_id = payload[0] == uint8_t(GeometryMode::kBspline) ? kSectionControl : kSectionGeometryTg;
+    }
     last_id = id;
     sections->push_back(Section{id, offset, payload, size_t(length)});
   }
-  for (uint8_t id : {kSectionHeader, kSectionConnectivity, kSectionTopology}) {
+  std::vector<uint8_t> required = {kSectionHeader, kSectionConnectivity, kSectionTopology};
+  if (final_id == kSectionControl) {
+    if (minor < 1) return Corrupt("stream: mode bspline in a version 1.0 stream");
+    required.push_back(kSectionPatches);
+    required.push_back(kSectionControl);
+  }
+  for (uint8_t id : required) {
     bool found = false;
     for (const Section& s : *sections) found |= s.id == id;
     if (!found) {
@@ -111,7 +125,7 @@ Status ReadHeader(const Section& s, StreamHeader* h) {
   ByteReader r(s.data, s.size, "header");
   uint8_t mode;
   SM_RETURN_IF_ERROR(r.GetU8(&mode));
-  if (mode != uint8_t(GeometryMode::kTg)) return Unsupported("header: unknown geometry mode " + std::to_string(mode));
+  if (mode > uint8_t(GeometryMode::kBspline)) return Unsupported("header: unknown geometry mode " + std::to_string(mode));
   h->mode = GeometryMode(mode);
   uint64_t v, f, w;
   SM_RETURN_IF_ERROR(r.GetCount(kMaxVertices, &v, "vertex count"));

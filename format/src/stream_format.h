@@ -25,7 +25,9 @@ enum SectionId : uint8_t {
   kSectionHeader = 1,
   kSectionConnectivity = 2,
   kSectionTopology = 3,
-  kSectionGeometryTg = 4,
+  kSectionGeometryTg = 4,   // mode tg
+  kSectionPatches = 5,      // mode bspline (version 1.1)
+  kSectionControl = 6,      // mode bspline (version 1.1)
   kSectionOptionalFlag = 0x80,
 };
 const char* SectionName(uint8_t id);
@@ -44,13 +46,16 @@ struct Section {
   size_t size;
 };
 
-void WriteStreamStart(ByteWriter* out);
+// Version 1.0 for mode tg (so that 1.0 decoders read it), 1.1 for bspline.
+void WriteStreamStart(ByteWriter* out, GeometryMode mode);
 void WriteSection(ByteWriter* out, uint8_t id, const std::vector<uint8_t>& payload);
 void WriteHeader(const StreamHeader& h, ByteWriter* out);
 
 // Checks magic and version and splits the stream into its known sections
-// (optional unknown ones are skipped). Fails on a missing required section.
-Status ReadSections(const uint8_t* data, size_t size, std::vector<Section>* sections);
+// (optional unknown ones are skipped). Fails on a missing required section;
+// anything but optional sections after the mode's last section is
+// kTrailingData.
+Status ReadSections(const uint8_t* data, size_t size, std::vector<Section>* sections, int* minor = nullptr);
 Status ReadHeader(const Section& s, StreamHeader* h);
 
 }  // namespace splinemesh

@@ -31,7 +31,7 @@ namespace splinemesh {
 // The stream version this library writes. It decodes every version with the
 // same major number and a minor number up to this one.
 constexpr int kStreamVersionMajor = 1;
-constexpr int kStreamVersionMinor = 0;
+constexpr int kStreamVersionMinor = 1;  // 1.1 adds geometry mode bspline
 
 struct Mesh {
   std::vector<float> positions;   // #V by 3, x y z
@@ -42,13 +42,34 @@ struct Mesh {
 };
 
 enum class GeometryMode : uint8_t {
-  kTg = 0,  // quantization + parallelogram prediction in Touma-Gotsman order
+  kTg = 0,       // quantization + parallelogram prediction in Touma-Gotsman order
+  kBspline = 1,  // multi-patch B-spline surfaces, JPEG 2000 control points, quality layers
 };
 const char* GeometryModeName(GeometryMode mode);
 
 struct EncodeOptions {
   GeometryMode mode = GeometryMode::kTg;
-  int position_bits = 12;  // 1..16
+  int position_bits = 12;  // 1..16 (mode tg)
+
+  // Mode bspline.
+  uint32_t patches = 50;      // requested patch count (more result from splits)
+  int grid = 24;              // control points per side
+  int degree = 2;             // B-spline degree
+  int layers = 4;             // JPEG 2000 quality layers
+  std::vector<uint32_t> layer_bytes;  // cumulative codestream bytes per layer; empty: from control_bytes
+  uint32_t control_bytes = 0;         // codestream bytes of the last layer; 0: 4 bits per vertex
+  double smoothing = 1e-3;            // fit regularization (relative)
+  double cap_cut_curvature = 1.0;     // radians; < 0 disables the cap cuts
+  int stretch_steps = 2;              // stretch-reducing steps after Tutte
+};
+
+struct BsplineStats {
+  uint32_t patches = 0;
+  std::vector<uint32_t> patch_faces;     // per patch
+  std::vector<uint32_t> patch_boundary;  // per patch: wedges on its boundary loop
+  uint32_t cut_paths = 0, cut_edges = 0;
+  std::vector<uint32_t> layer_bytes;     // codestream bytes up to each layer
+  double segment_ms = 0, parameterize_ms = 0, fit_ms = 0, image_ms = 0, verify_ms = 0;
 };
 
 // Sizes of the parts of a stream, for reports.
@@ -72,6 +93,7 @@ struct StreamStats {
   GeometryMode mode = GeometryMode::kTg;
   int position_bits = 0;
   std::vector<SectionSize> sections;  // in stream order; header bytes included in "header"
+  BsplineStats bspline;               // mode bspline only
 };
 
 struct EncodedMesh {
@@ -82,6 +104,15 @@ struct EncodedMesh {
   std::vector<uint32_t> vertex_map;
   std::vector<uint32_t> face_map;
   StreamStats stats;
+  // Mode bspline: for each layer count k = 1..K, the stream prefix (bytes)
+  // that decodes with k layers, and the positions of the decoded vertices
+  // (#V by 3, decoded order) it gives.
+  std::vector<size_t> layer_prefix;
+  std::vector<std::vector<float>> layer_positions;
+};
+
+struct DecodeOptions {
+  int layers = 0;  // mode bspline: quality layers to use; 0 = all
 };
 
 // Fails with kInvalidArgument on an index out of range, a non-finite position,
@@ -92,7 +123,7 @@ Result<EncodedMesh> Encode(const Mesh& mesh, const EncodeOptions& options);
 // (kTruncated, kCorrupt, kLimitExceeded, kUnsupportedVersion, kTrailingData),
 // never a crash; memory stays proportional to the declared counts, which are
 // checked against the stream size first.
-Result<Mesh> Decode(const uint8_t* data, size_t size);
+Result<Mesh> Decode(const uint8_t* data, size_t size, const DecodeOptions& options = DecodeOptions());
 
 // Reads only the header and section table. Safe on untrusted input.
 Result<StreamStats> Inspect(const uint8_t* data, size_t size);

@@ -1,0 +1,36 @@
+// Copyright 2026 The splinemesh Authors. Licensed under the Apache License 2.0.
+//
+// Tensor-product B-spline surfaces on [0, 1]^2 with n x n control points,
+// degree p, uniform clamped knots (L. Piegl and W. Tiller, "The NURBS
+// Book", 1997, algorithms A2.1 and A2.2), and their least-squares fit.
+#ifndef SPLINEMESH_BSPLINE_H_
+#define SPLINEMESH_BSPLINE_H_
+
+#include <vector>
+
+#include "splinemesh/status.h"
+
+namespace splinemesh {
+
+constexpr int kMaxDegree = 5;
+
+struct BSplineBasis {
+  int n = 0;  // control points per direction
+  int p = 0;  // degree
+  // The first non-zero basis function at t and the p + 1 values from it.
+  int Evaluate(double t, double* values) const;
+};
+
+// Control points: n * n, row v-major: index (j * n + i) for u index i, v
+// index j; 3 doubles each.
+void EvaluateSurface(const BSplineBasis& b, const double* control, double u, double v, double out[3]);
+
+// Least-squares fit of samples xyz (3 per sample) at uv (2 per sample),
+// plus `smoothing` times the summed squared second differences of the
+// control grid (which also fixes control points no sample reaches).
+Status FitSurface(const BSplineBasis& b, const std::vector<double>& uv, const std::vector<double>& xyz,
+                  double smoothing, std::vector<double>* control);
+
+}  // namespace splinemesh
+
+#endif  // SPLINEMESH_BSPLINE_H_

@@ -1,0 +1,49 @@
+// Copyright 2026 The splinemesh Authors. Licensed under the Apache License 2.0.
+//
+// Geometry mode `bspline`: the method of A. Gribok et al. (../shared/seed/):
+// the surface is cut into disc patches (segmentation.h), each parameterized
+// from connectivity alone (parameterization.h) and approximated by a
+// B-spline surface (bspline.h) whose control points are coded as JPEG 2000
+// images with quality layers (j2k.h). The decoder recomputes the
+// parameterization and samples each surface at its vertices; a vertex in
+// several patches (a border) or on a cut gets the mean of its evaluations,
+// so there are no cracks.
+//
+// Two sections: `patches` (patch of every face, cut paths, patch grid
+// parameters, loose vertex positions) and `control` (quantization box, image
+// layout, layer table, the codestream).
+#ifndef SPLINEMESH_GEOMETRY_BSPLINE_H_
+#define SPLINEMESH_GEOMETRY_BSPLINE_H_
+
+#include <cstdint>
+#include <vector>
+
+#include "splinemesh/splinemesh.h"
+#include "splinemesh/status.h"
+#include "tg_coder.h"
+#include "topology.h"
+
+namespace splinemesh {
+
+class ByteReader;
+
+struct BsplineEncoding {
+  std::vector<uint8_t> patches;  // section payloads
+  std::vector<uint8_t> control;
+  std::vector<uint32_t> layer_end;            // codestream bytes up to each layer
+  size_t codestream_offset = 0;               // of the codestream within `control`
+  std::vector<std::vector<float>> decoded;    // welded positions for 1..K layers
+  BsplineStats stats;
+};
+
+// `positions`: welded positions (3 floats each) in welded order.
+Status EncodeGeometryBspline(const std::vector<float>& positions, const TgConnectivity& tg, const Layout& layout,
+                             const EncodeOptions& options, BsplineEncoding* out);
+
+// Decodes with the first `layers` quality layers (0: all). Safe on untrusted input.
+Status DecodeGeometryBspline(ByteReader* patches, ByteReader* control, const TgConnectivity& tg, const Layout& layout,
+                             int layers, std::vector<float>* positions);
+
+}  // namespace splinemesh
+
+#endif  // SPLINEMESH_GEOMETRY_BSPLINE_H_
