@@ -45,16 +45,20 @@ Result<LoadedModel> LoadAny(const std::string& path) {
 }
 
 double SectionBits(const StreamStats& s, const std::string& name) {
+  double bits = 0;
   for (const auto& sec : s.sections) {
-    if (sec.name == name) return 8.0 * double(sec.bytes);
+    // "geometry" stands for whatever codes positions in either mode.
+    if (sec.name == name || (name == "geometry" && (sec.name == "patches" || sec.name == "control"))) {
+      bits += 8.0 * double(sec.bytes);
+    }
   }
-  return 0;
+  return bits;
 }
 
 json StatsJson(const StreamStats& s) {
   json sections = json::object();
   for (const auto& sec : s.sections) sections[sec.name] = sec.bytes;
-  return {{"mode", GeometryModeName(s.mode)},
+  json j = {{"mode", GeometryModeName(s.mode)},
           {"position_bits", s.position_bits},
           {"sections", sections},
           {"welded_vertices", s.welded_vertices},
@@ -68,6 +72,22 @@ json StatsJson(const StreamStats& s) {
           {"splits", s.splits},
           {"merges", s.merges},
           {"jumps", s.jumps}};
+  if (s.mode == GeometryMode::kBspline) {
+    const BsplineStats& b = s.bspline;
+    j["bspline"] = {{"patches", b.patches},
+                    {"patch_faces", b.patch_faces},
+                    {"patch_boundary", b.patch_boundary},
+                    {"cut_paths", b.cut_paths},
+                    {"cut_edges", b.cut_edges},
+                    {"layer_codestream_bytes", b.layer_bytes},
+                    {"times_ms",
+                     {{"segment", b.segment_ms},
+                      {"parameterize", b.parameterize_ms},
+                      {"fit", b.fit_ms},
+                      {"images", b.image_ms},
+                      {"decode_layers", b.verify_ms}}}};
+  }
+  return j;
 }
 
 void PrintNotes(const std::vector<std::string>& notes, std::ostream& log) {
@@ -91,7 +111,10 @@ Status RunEncode(const EncodeJob& job, std::ostream& log) {
   SM_ASSIGN_OR_RETURN(LoadedModel in, LoadAny(job.input));
   const auto t1 = Clock::now();
   TranscodeReport report;
-  SM_ASSIGN_OR_RETURN(tinygltf::Model out, EncodeModel(in.model, job.options, &report));
+  ModelEncodeOptions mo;
+  mo.codec = job.options;
+  mo.keep_unused = job.keep_unused;
+  SM_ASSIGN_OR_RETURN(tinygltf::Model out, EncodeModel(in.model, mo, &report));
   const auto t2 = Clock::now();
   std::vector<std::string> notes = in.notes;
   notes.insert(notes.end(), report.notes.begin(), report.notes.end());
@@ -119,12 +142,28 @@ Status RunEncode(const EncodeJob& job, std::ostream& log) {
       j["encode_ms"] = p.encode_ms;
       j["verify_decode_ms"] = p.decode_ms;
       j["stream"] = StatsJson(p.stats);
+      if (!p.layer_prefix.empty()) {
+        json layers = json::array();
+        for (size_t k = 0; k < p.layer_prefix.size(); ++k) {
+          layers.push_back({{"layer", k + 1},
+                            {"prefix_bytes", p.layer_prefix[k]},
+                            {"bits_per_vertex", 8.0 * double(p.layer_prefix[k]) / nv},
+                            {"vertex_max_error", p.layer_max_error[k]},
+                            {"vertex_rms_error", p.layer_rms_error[k]}});
+        }
+        j["layers"] = layers;
+      }
     }
     prims.push_back(j);
   }
   if (!job.quiet) {
-    log << "splinemesh encode: " << job.input << " -> " << job.output << " (mode " << GeometryModeName(job.options.mode)
-        << ", qp " << job.options.position_bits << ")\n";
+    log << "splinemesh encode: " << job.input << " -> " << job.output << " (mode " << GeometryModeName(job.options.mode);
+    if (job.options.mode == GeometryMode::kTg) {
+      log << ", qp " << job.options.position_bits << ")\n";
+    } else {
+      log << ", " << job.options.patches << " patches, " << job.options.grid << "x" << job.options.grid
+          << " degree " << job.options.degree << ", " << job.options.layers << " layers)\n";
+    }
     for (const PrimitiveReport& p : report.primitives) {
       log << "  mesh " << p.mesh << " primitive " << p.primitive << ": ";
       if (p.compressed) {
@@ -134,6 +173,12 @@ Status RunEncode(const EncodeJob& job, std::ostream& log) {
             << Fixed((SectionBits(p.stats, "connectivity") + SectionBits(p.stats, "topology")) / nv, 2)
             << ", geometry " << Fixed(SectionBits(p.stats, "geometry") / nv, 2) << ")";
         if (!p.note.empty()) log << "; " << p.note;
+        for (size_t k = 0; k < p.layer_prefix.size(); ++k) {
+          log << "\n    layer " << k + 1 << ": " << p.layer_prefix[k] << " bytes ("
+              << Fixed(8.0 * double(p.layer_prefix[k]) / nv, 2) << " bits/vertex), vertex error max "
+              << Fixed(100 * p.layer_max_error[k], 3) << "% rms " << Fixed(100 * p.layer_rms_error[k], 4)
+              << "% of the diagonal";
+        }
       } else {
         log << p.note;
       }
@@ -166,7 +211,7 @@ Status RunEncode(const EncodeJob& job, std::ostream& log) {
 Status RunDecode(const DecodeJob& job, std::ostream& log) {
   SM_ASSIGN_OR_RETURN(LoadedModel in, LoadGltf(job.input));
   TranscodeReport report;
-  SM_ASSIGN_OR_RETURN(tinygltf::Model out, DecodeModel(in.model, &report));
+  SM_ASSIGN_OR_RETURN(tinygltf::Model out, DecodeModel(in.model, &report, job.layers));
   std::vector<std::string> notes = in.notes;
   notes.insert(notes.end(), report.notes.begin(), report.notes.end());
   if (IsGltfPath(job.output)) {

@@ -18,6 +18,7 @@ struct EncodeJob {
   std::string output;  // .glb .gltf
   std::string report;  // optional JSON report path
   EncodeOptions options;
+  bool keep_unused = false;
   bool quiet = false;
 };
 Status RunEncode(const EncodeJob& job, std::ostream& log);
@@ -25,6 +26,7 @@ Status RunEncode(const EncodeJob& job, std::ostream& log);
 struct DecodeJob {
   std::string input;   // .gltf .glb
   std::string output;  // .glb .gltf .obj .ply
+  int layers = 0;      // bspline: quality layers to decode; 0: all
   bool quiet = false;
 };
 Status RunDecode(const DecodeJob& job, std::ostream& log);

@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <array>
 #include <chrono>
+#include <cmath>
 #include <cstring>
 #include <map>
 #include <set>
@@ -113,14 +114,16 @@ void StoreDecoded(tinygltf::Model* out, tinygltf::Primitive* prim, const std::ve
   pending->accessors[prim->indices] = {IndexBytes(indices, ia.componentType), TINYGLTF_TARGET_ELEMENT_ARRAY_BUFFER};
 }
 
-Status DecodeOurPrimitive(const tinygltf::Model& in, tinygltf::Model* out, int mi, int pi, PendingData* pending,
-                          PrimitiveReport* rep) {
+Status DecodeOurPrimitive(const tinygltf::Model& in, tinygltf::Model* out, int mi, int pi, int layers,
+                          PendingData* pending, PrimitiveReport* rep) {
   tinygltf::Primitive& prim = out->meshes[mi].primitives[pi];
   const std::string name = PrimName(mi, pi);
   const int view = ExtensionBufferView(prim.extensions.at(kExtensionName));
   SM_ASSIGN_OR_RETURN(std::vector<uint8_t> bytes, ViewBytes(in, view));
   const auto t0 = Clock::now();
-  Result<Mesh> mesh = Decode(bytes.data(), bytes.size());
+  DecodeOptions dopt;
+  dopt.layers = layers;
+  Result<Mesh> mesh = Decode(bytes.data(), bytes.size(), dopt);
   const auto t1 = Clock::now();
   if (!mesh.ok()) return Status(mesh.status().code(), name + ": " + mesh.status().message());
   if (!prim.attributes.count("POSITION")) return InvalidArgument(name + ": the extension needs a POSITION attribute");
@@ -227,7 +230,7 @@ Status DecodeDracoPrimitive(const tinygltf::Model& in, tinygltf::Model* out, int
 }
 
 // Decodes our extension and Draco's into plain accessors.
-Result<tinygltf::Model> DecodeAll(const tinygltf::Model& in, TranscodeReport* report) {
+Result<tinygltf::Model> DecodeAll(const tinygltf::Model& in, TranscodeReport* report, int layers) {
   tinygltf::Model out = in;
   PendingData pending;
   bool any = false;
@@ -236,7 +239,7 @@ Result<tinygltf::Model> DecodeAll(const tinygltf::Model& in, TranscodeReport* re
       const tinygltf::Primitive& prim = out.meshes[mi].primitives[pi];
       if (prim.extensions.count(kExtensionName)) {
         PrimitiveReport rep;
-        SM_RETURN_IF_ERROR(DecodeOurPrimitive(in, &out, int(mi), int(pi), &pending, &rep));
+        SM_RETURN_IF_ERROR(DecodeOurPrimitive(in, &out, int(mi), int(pi), layers, &pending, &rep));
         rep.compressed = false;
         report->primitives.push_back(rep);
         any = true;
@@ -353,8 +356,10 @@ std::array<uint32_t, 3> Rotated(uint32_t a, uint32_t b, uint32_t c) {
   return {a, b, c};
 }
 
-Status EncodePrimitive(const tinygltf::Model& in, tinygltf::Model* out, int mi, int pi, const EncodeOptions& options,
-                       const std::vector<int>& uses, PendingData* pending, PrimitiveReport* rep) {
+Status EncodePrimitive(const tinygltf::Model& in, tinygltf::Model* out, int mi, int pi,
+                       const ModelEncodeOptions& model_options, const std::vector<int>& uses, PendingData* pending,
+                       PrimitiveReport* rep) {
+  const EncodeOptions& options = model_options.codec;
   tinygltf::Primitive& prim = out->meshes[mi].primitives[pi];
   rep->mesh = mi;
   rep->primitive = pi;
@@ -398,7 +403,13 @@ Status EncodePrimitive(const tinygltf::Model& in, tinygltf::Model* out, int mi, 
   const bool indices_shared = prim.indices >= 0 && uses[prim.indices] > 1;
   std::vector<uint32_t> vertex_set;  // codec vertex -> accessor vertex
   Mesh mesh;
-  if (shared) {
+  bool compact = shared;
+  if (!model_options.keep_unused) {
+    std::vector<uint8_t> used(num_vertices, 0);
+    for (uint32_t i : *tri) used[i] = 1;
+    compact |= std::find(used.begin(), used.end(), 0) != used.end();
+  }
+  if (compact) {
     std::vector<uint32_t> local(num_vertices, 0xFFFFFFFFu);
     std::vector<uint8_t> used(num_vertices, 0);
     for (uint32_t i : *tri) used[i] = 1;
@@ -411,7 +422,8 @@ Status EncodePrimitive(const tinygltf::Model& in, tinygltf::Model* out, int mi, 
     const size_t unused = num_vertices - vertex_set.size();
     if (unused > 0) {
       conversion += std::string(conversion.empty() ? "" : "; ") + std::to_string(unused) +
-                    " vertices of its shared accessors that it does not use are not stored with it";
+                    (shared ? " vertices of its shared accessors that it does not use are not stored with it"
+                            : " vertices that no triangle uses were removed (--keep-unused keeps them)");
     }
   } else {
     vertex_set.resize(num_vertices);
@@ -498,6 +510,41 @@ Status EncodePrimitive(const tinygltf::Model& in, tinygltf::Model* out, int mi, 
   atts["POSITION"] = tinygltf::Value(0);
   ext["attributes"] = tinygltf::Value(atts);
   ext["mode"] = tinygltf::Value(std::string(GeometryModeName(options.mode)));
+  if (options.mode == GeometryMode::kBspline) {
+    // Where each quality layer ends in the bufferView: a loader may fetch a
+    // prefix and decode the layers it holds.
+    tinygltf::Value::Array layers;
+    for (size_t end : enc->layer_prefix) layers.push_back(tinygltf::Value(int(end)));
+    ext["layers"] = tinygltf::Value(layers);
+    double diag = 0;
+    {
+      float lo[3], hi[3];
+      for (int k = 0; k < 3; ++k) lo[k] = hi[k] = mesh.positions.empty() ? 0 : mesh.positions[k];
+      for (size_t i = 0; i < mesh.positions.size(); ++i) {
+        lo[i % 3] = std::min(lo[i % 3], mesh.positions[i]);
+        hi[i % 3] = std::max(hi[i % 3], mesh.positions[i]);
+      }
+      for (int k = 0; k < 3; ++k) diag += double(hi[k] - lo[k]) * double(hi[k] - lo[k]);
+      diag = std::sqrt(diag);
+    }
+    for (size_t k = 0; k < enc->layer_positions.size(); ++k) {
+      const std::vector<float>& pos = enc->layer_positions[k];
+      double mx = 0, ss = 0;
+      for (uint32_t v = 0; v < dec->num_vertices(); ++v) {
+        const uint32_t src = enc->vertex_map[v];
+        double d2 = 0;
+        for (int c = 0; c < 3; ++c) {
+          const double d = double(pos[3 * v + c]) - double(mesh.positions[3 * src + c]);
+          d2 += d * d;
+        }
+        mx = std::max(mx, d2);
+        ss += d2;
+      }
+      rep->layer_prefix.push_back(enc->layer_prefix[k]);
+      rep->layer_max_error.push_back(diag > 0 ? std::sqrt(mx) / diag : 0.0);
+      rep->layer_rms_error.push_back(diag > 0 && dec->num_vertices() ? std::sqrt(ss / dec->num_vertices()) / diag : 0.0);
+    }
+  }
   prim.extensions[kExtensionName] = tinygltf::Value(ext);
   pending->streams.push_back({mi, pi, kExtensionName, enc->bytes});
 
@@ -588,13 +635,13 @@ void RefreshBounds(tinygltf::Model* m, TranscodeReport* report) {
 
 }  // namespace
 
-Result<tinygltf::Model> DecodeModel(const tinygltf::Model& in, TranscodeReport* report) {
-  SM_ASSIGN_OR_RETURN(tinygltf::Model out, DecodeAll(in, report));
+Result<tinygltf::Model> DecodeModel(const tinygltf::Model& in, TranscodeReport* report, int layers) {
+  SM_ASSIGN_OR_RETURN(tinygltf::Model out, DecodeAll(in, report, layers));
   RefreshBounds(&out, report);
   return out;
 }
 
-Result<tinygltf::Model> EncodeModel(const tinygltf::Model& original, const EncodeOptions& options,
+Result<tinygltf::Model> EncodeModel(const tinygltf::Model& original, const ModelEncodeOptions& options,
                                     TranscodeReport* report) {
   for (const std::string& e : original.extensionsUsed) {
     if (e == "EXT_meshopt_compression" || e == "KHR_meshopt_compression") {
@@ -604,7 +651,7 @@ Result<tinygltf::Model> EncodeModel(const tinygltf::Model& original, const Encod
   }
   // Plain data first: decode Draco and our own extension.
   TranscodeReport decode_report;
-  SM_ASSIGN_OR_RETURN(tinygltf::Model in, DecodeAll(original, &decode_report));
+  SM_ASSIGN_OR_RETURN(tinygltf::Model in, DecodeAll(original, &decode_report, 0));
   report->notes.insert(report->notes.end(), decode_report.notes.begin(), decode_report.notes.end());
   if (!decode_report.primitives.empty()) {
     report->notes.push_back(std::to_string(decode_report.primitives.size()) +

@@ -37,6 +37,11 @@ struct PrimitiveReport {
   size_t raw_bytes = 0;         // float positions + 32-bit indices it replaces
   double encode_ms = 0, decode_ms = 0;
   StreamStats stats;
+  // Mode bspline: stream prefix bytes holding layers 1..K, and per layer the
+  // largest and RMS distance of a decoded vertex from its input position,
+  // relative to the diagonal of the input's bounding box.
+  std::vector<size_t> layer_prefix;
+  std::vector<double> layer_max_error, layer_rms_error;
   // Encoding only: decoded vertex i is vertex vertex_order[i] of the input
   // accessors; decoded triangle j is input triangle face_map[j] (counted in
   // the input's triangle list, after any strip or fan conversion).
@@ -49,11 +54,19 @@ struct TranscodeReport {
   std::vector<std::string> notes;  // model-level notes for the user
 };
 
-Result<tinygltf::Model> EncodeModel(const tinygltf::Model& in, const EncodeOptions& options,
+struct ModelEncodeOptions {
+  EncodeOptions codec;
+  // Keep vertices that no triangle of their primitive uses (by default they
+  // are removed, and the report says how many).
+  bool keep_unused = false;
+};
+
+Result<tinygltf::Model> EncodeModel(const tinygltf::Model& in, const ModelEncodeOptions& options,
                                     TranscodeReport* report);
 
 // Decodes every primitive that uses the extension (and KHR_draco_mesh_compression).
-Result<tinygltf::Model> DecodeModel(const tinygltf::Model& in, TranscodeReport* report);
+// `layers`: bspline quality layers to decode (0: all).
+Result<tinygltf::Model> DecodeModel(const tinygltf::Model& in, TranscodeReport* report, int layers = 0);
 
 }  // namespace splinemesh
 

@@ -42,18 +42,35 @@ int main(int argc, char** argv) {
   CLI::App* encode = app.add_subcommand("encode", "Compress the triangle meshes of a glTF/GLB, OBJ, PLY or STL file");
   encode->add_option("input", enc.input, "Input .gltf, .glb, .obj, .ply or .stl")->required();
   encode->add_option("output", enc.output, "Output .glb or .gltf")->required();
-  encode->add_option("--mode", mode, "Geometry mode")->check(CLI::IsMember({"tg"}))->capture_default_str();
+  encode->add_option("--mode", mode, "Geometry mode: tg (quantized, predicted) or bspline (progressive B-spline patches)")
+      ->check(CLI::IsMember({"tg", "bspline"}))
+      ->capture_default_str();
+  encode->add_option("--patches", enc.options.patches, "bspline: patches requested")->check(CLI::Range(1, 100000))
+      ->capture_default_str();
+  encode->add_option("--grid", enc.options.grid, "bspline: control points per side")->check(CLI::Range(2, 64))
+      ->capture_default_str();
+  encode->add_option("--degree", enc.options.degree, "bspline: B-spline degree")->check(CLI::Range(1, 5))
+      ->capture_default_str();
+  encode->add_option("--layers", enc.options.layers, "bspline: JPEG 2000 quality layers")->check(CLI::Range(1, 16))
+      ->capture_default_str();
+  encode->add_option("--bytes", enc.options.target_bytes, "bspline: stream bytes per primitive to aim at")
+      ->check(CLI::PositiveNumber);
+  encode->add_option("--bpv", enc.options.target_bpv, "bspline: stream bits per vertex to aim at")
+      ->check(CLI::PositiveNumber);
   encode->add_option("--qp", enc.options.position_bits, "Position bits on the largest side of the bounding box")
       ->check(CLI::Range(1, 16))
       ->capture_default_str();
   encode->add_option("--report", enc.report, "Write a JSON report of sizes and times");
   encode->add_flag("-q,--quiet", enc.quiet, "Print nothing on success");
+  encode->add_flag("--keep-unused", enc.keep_unused, "Keep vertices that no triangle uses");
 
   splinemesh::DecodeJob dec;
   CLI::App* decode = app.add_subcommand("decode", "Decode EXT_bspline_mesh_compression to plain glTF, OBJ or PLY");
   decode->add_option("input", dec.input, "Input .gltf or .glb")->required();
   decode->add_option("output", dec.output, "Output .glb, .gltf, .obj or .ply")->required();
   decode->add_flag("-q,--quiet", dec.quiet, "Print nothing on success");
+  decode->add_option("--layers", dec.layers, "bspline: decode the first K quality layers (0: all)")
+      ->check(CLI::Range(0, 16));
 
   std::string info_input;
   bool info_json = false;
@@ -80,7 +97,10 @@ int main(int argc, char** argv) {
       return Usage("encode: input must be .gltf, .glb, .obj, .ply or .stl: " + enc.input);
     }
     if (!splinemesh::IsGltfPath(enc.output)) return Usage("encode: output must be .glb or .gltf: " + enc.output);
-    enc.options.mode = splinemesh::GeometryMode::kTg;
+    enc.options.mode = mode == "bspline" ? splinemesh::GeometryMode::kBspline : splinemesh::GeometryMode::kTg;
+    if (enc.options.mode == splinemesh::GeometryMode::kTg && (enc.options.target_bytes > 0 || enc.options.target_bpv > 0)) {
+      return Usage("encode: --bytes and --bpv need --mode bspline");
+    }
     const splinemesh::Status s = splinemesh::RunEncode(enc, std::cout);
     return s.ok() ? kExitOk : Fail(s);
   }

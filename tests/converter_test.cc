@@ -237,7 +237,7 @@ TEST(Converter, SharedGltfAssetsRoundTrip) {
     ASSERT_TRUE(reference.ok()) << reference.status().ToString();
 
     TranscodeReport report;
-    auto encoded = EncodeModel(loaded->model, EncodeOptions(), &report);
+    auto encoded = EncodeModel(loaded->model, ModelEncodeOptions(), &report);
     ASSERT_TRUE(encoded.ok()) << encoded.status().ToString();
     const std::string stem = dir + "/" + fs::path(path).stem().string();
     std::vector<std::string> notes;
@@ -378,13 +378,33 @@ tinygltf::Model EverythingModel() {
   return m;
 }
 
+TEST(Converter, UnusedVerticesAreRemovedAndSaid) {
+  const std::string path = test::SharedDir() + "/meshes/stanford-bunny.obj";
+  if (!std::filesystem::exists(path)) GTEST_SKIP() << path << " not available";
+  const std::string dir = TempDir("unused");
+  std::ostringstream log;
+  EncodeJob job;
+  job.input = path;
+  job.output = dir + "/b.glb";
+  ASSERT_TRUE(RunEncode(job, log).ok());
+  EXPECT_NE(log.str().find("1113 vertices that no triangle uses were removed"), std::string::npos) << log.str();
+  DecodeJob dj;
+  dj.input = job.output;
+  dj.output = dir + "/b.obj";
+  ASSERT_TRUE(RunDecode(dj, log).ok());
+  auto out = ReadMeshFile(dj.output);
+  ASSERT_TRUE(out.ok());
+  EXPECT_EQ(out->num_vertices(), 34834u);
+  EXPECT_EQ(out->num_faces(), 69451u);
+}
+
 TEST(Converter, MorphTargetsSparseSharedStripsAndPoints) {
   const tinygltf::Model original = EverythingModel();
   TranscodeReport ref_report;
   auto reference = DecodeModel(original, &ref_report);
   ASSERT_TRUE(reference.ok()) << reference.status().ToString();
   TranscodeReport report;
-  auto encoded = EncodeModel(original, EncodeOptions(), &report);
+  auto encoded = EncodeModel(original, ModelEncodeOptions(), &report);
   ASSERT_TRUE(encoded.ok()) << encoded.status().ToString();
   ASSERT_EQ(report.primitives.size(), 4u);
   EXPECT_TRUE(report.primitives[0].compressed);
@@ -426,6 +446,7 @@ TEST(Converter, SharedMeshesThroughTheCommandLineLibrary) {
     job.input = path;
     job.output = stem + ".glb";
     job.report = stem + ".json";
+    job.keep_unused = true;  // so that the vertex count round-trips exactly
     ASSERT_TRUE(RunEncode(job, log).ok());
     DecodeJob dj;
     dj.input = stem + ".glb";

@@ -34,7 +34,7 @@ Status CheckConsumed(const ByteReader& r, const char* name) {
 
 Result<Mesh> Decode(const uint8_t* data, size_t size, const DecodeOptions& options) {
   std::vector<Section> sections;
-  SM_RETURN_IF_ERROR(ReadSections(data, size, &sections));
+  SM_RETURN_IF_ERROR(ReadSections(data, size, &sections, nullptr, options.allow_prefix));
   StreamHeader header;
   SM_RETURN_IF_ERROR(ReadHeader(*Find(sections, kSectionHeader), &header));
 
@@ -57,7 +57,8 @@ Result<Mesh> Decode(const uint8_t* data, size_t size, const DecodeOptions& optio
     if (ps == nullptr || ks == nullptr) return Corrupt("stream: missing B-spline sections");
     ByteReader pr(ps->data, ps->size, "patches");
     ByteReader kr(ks->data, ks->size, "control");
-    SM_RETURN_IF_ERROR(DecodeGeometryBspline(&pr, &kr, tg, layout, options.layers, &welded_positions));
+    SM_RETURN_IF_ERROR(
+        DecodeGeometryBspline(&pr, &kr, ks->truncated, tg, layout, options.layers, &welded_positions));
   } else {
     const Section* gs = Find(sections, kSectionGeometryTg);
     if (gs == nullptr) {

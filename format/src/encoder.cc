@@ -34,7 +34,8 @@ struct PositionHash {
   }
 };
 
-// Input vertex -> welded id (first occurrence order) for bitwise-equal positions.
+// Input vertex -> welded id (first occurrence order) for equal positions
+// (bitwise, except that -0 and +0 are one).
 uint32_t Weld(const std::vector<float>& positions, std::vector<uint32_t>* welded_of,
               std::vector<float>* welded_positions) {
   const uint32_t n = uint32_t(positions.size() / 3);
@@ -45,6 +46,9 @@ uint32_t Weld(const std::vector<float>& positions, std::vector<uint32_t>* welded
   for (uint32_t v = 0; v < n; ++v) {
     PositionKey key;
     std::memcpy(key.bits, &positions[3 * v], 12);
+    for (uint32_t& b : key.bits) {
+      if (b == 0x80000000u) b = 0;  // -0 and +0 are the same place
+    }
     auto [it, inserted] = ids.emplace(key, uint32_t(ids.size()));
     if (inserted) welded_positions->insert(welded_positions->end(), &positions[3 * v], &positions[3 * v] + 3);
     (*welded_of)[v] = it->second;
@@ -136,7 +140,15 @@ Result<EncodedMesh> Encode(const Mesh& mesh, const EncodeOptions& options) {
     SM_RETURN_IF_ERROR(
         EncodeGeometryTg(welded_positions, options.position_bits, tg, layout, &geometry, &decoded_positions));
   } else {
-    SM_RETURN_IF_ERROR(EncodeGeometryBspline(welded_positions, tg, layout, options, &bspline));
+    // Bytes before the patches section: preamble, then three sections of
+    // id + length + payload.
+    auto framed = [](size_t n) {
+      size_t v = 1;
+      for (size_t x = n; x >= 0x80; x >>= 7) ++v;
+      return 1 + v + n;
+    };
+    const size_t fixed = 6 + framed(4 + 5 * 3) + framed(connectivity.size()) + framed(topology.size());
+    SM_RETURN_IF_ERROR(EncodeGeometryBspline(welded_positions, tg, layout, options, fixed, num_vertices, &bspline));
   }
 
   StreamHeader header;

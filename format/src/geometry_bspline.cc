@@ -241,7 +241,8 @@ Status Evaluate(const Patches& P, const std::vector<std::vector<FaceId>>& faces,
 }  // namespace
 
 Status EncodeGeometryBspline(const std::vector<float>& positions, const TgConnectivity& tg, const Layout& layout,
-                             const EncodeOptions& options, BsplineEncoding* out) {
+                             const EncodeOptions& options, size_t fixed_bytes, uint32_t num_vertices,
+                             BsplineEncoding* out) {
   if (options.grid < options.degree + 1 || options.grid > int(kMaxGrid)) {
     return InvalidArgument("grid must be in degree + 1 .. " + std::to_string(kMaxGrid));
   }
@@ -409,11 +410,28 @@ Status EncodeGeometryBspline(const std::vector<float>& positions, const TgConnec
   const GridLayout g = MakeLayout(P.num_patches, P.grid);
   const std::vector<int32_t> image = ToImage(g, grids);
   std::vector<uint32_t> targets = options.layer_bytes;
+  uint64_t control_bytes = options.control_bytes;
+  const uint64_t total = options.target_bytes > 0 ? options.target_bytes
+                         : options.target_bpv > 0 ? uint64_t(std::llround(options.target_bpv * num_vertices / 8.0))
+                                                  : 0;
+  if (total > 0) {
+    // Everything but the codestream: the stream so far, the patches section,
+    // the control header (with its layer table, bounded by 5 bytes a layer)
+    // and two section headers.
+    const uint64_t fixed = fixed_bytes + out->patches.size() + 28 + 24ull * P.num_patches +
+                           5ull * uint64_t(options.layers) + 12;
+    if (total < fixed + 64) {
+      return InvalidArgument("a " + std::to_string(total) + "-byte stream is too small for mode bspline here: " +
+                             "connectivity and patches alone take " + std::to_string(fixed) +
+                             " bytes; ask for at least " + std::to_string(fixed + 64));
+    }
+    control_bytes = total - fixed;
+  }
   if (targets.empty()) {
     // Default: the last layer at `control_bytes` (or 4 bits per vertex),
     // each earlier layer half the next.
-    const uint32_t last = options.control_bytes > 0 ? options.control_bytes
-                                                    : std::max<uint32_t>(256, layout.num_welded / 2);
+    const uint32_t last = control_bytes > 0 ? uint32_t(std::min<uint64_t>(control_bytes, 1u << 30))
+                                            : std::max<uint32_t>(256, layout.num_welded / 2);
     targets.resize(size_t(options.layers));
     for (int k = options.layers - 1; k >= 0; --k) {
       targets[size_t(k)] = std::max<uint32_t>(64, last >> (options.layers - 1 - k));
@@ -421,7 +439,10 @@ Status EncodeGeometryBspline(const std::vector<float>& positions, const TgConnec
   }
   if (targets.size() > kMaxLayers) return InvalidArgument("at most 16 layers");
   ImageShape shape{g.width(), g.height(), 3, kPrecision};
-  SM_ASSIGN_OR_RETURN(J2kStream j2k, EncodeJ2k(image, shape, targets, 5));
+  J2kStream j2k;  // empty when there is no patch
+  if (P.num_patches > 0) {
+    SM_ASSIGN_OR_RETURN(j2k, EncodeJ2k(image, shape, targets, 5));
+  }
   ByteWriter cw;
   cw.PutU8(0);  // flags
   cw.PutU8(kGutter);
@@ -480,8 +501,8 @@ Status EncodeGeometryBspline(const std::vector<float>& positions, const TgConnec
   return Status::Ok();
 }
 
-Status DecodeGeometryBspline(ByteReader* pr, ByteReader* cr, const TgConnectivity& tg, const Layout& layout,
-                             int layers, std::vector<float>* positions) {
+Status DecodeGeometryBspline(ByteReader* pr, ByteReader* cr, bool truncated, const TgConnectivity& tg,
+                             const Layout& layout, int layers, std::vector<float>* positions) {
   Patches P;
   P.surface = BuildSurface(tg, layout);
   const uint32_t nf = P.surface.num_faces();
@@ -603,18 +624,27 @@ Status DecodeGeometryBspline(ByteReader* pr, ByteReader* cr, const TgConnectivit
   }
   uint64_t num_layers;
   SM_RETURN_IF_ERROR(cr->GetCount(kMaxLayers, &num_layers, "layer count"));
-  if (num_layers == 0) return Corrupt("control: no layer");
+  if ((num_layers == 0) != (P.num_patches == 0)) return Corrupt("control: layer count does not fit the patches");
   std::vector<uint32_t> layer_end(num_layers);
   uint64_t prev = 0;
   for (auto& e : layer_end) {
     uint64_t v;
     SM_RETURN_IF_ERROR(cr->GetVarint(&v));
-    if (v < prev || v > cr->remaining()) return Corrupt("control: bad layer table");
+    if (v < prev || v > (uint64_t(1) << 31)) return Corrupt("control: bad layer table");
     e = uint32_t(v);
     prev = v;
   }
-  if (layer_end.back() != cr->remaining()) return Corrupt("control: codestream length differs from the layer table");
-  const int use = layers <= 0 || uint64_t(layers) > num_layers ? int(num_layers) : layers;
+  int available = int(num_layers);
+  if (num_layers == 0) {
+    if (cr->remaining() != 0) return Corrupt("control: a codestream without patches");
+  } else if (truncated) {
+    while (available > 0 && layer_end[size_t(available) - 1] > cr->remaining()) --available;
+    if (available == 0) return Truncated("control: the prefix holds no complete layer");
+  } else if (layer_end.back() != cr->remaining()) {
+    return Corrupt("control: codestream length differs from the layer table");
+  }
+  const int use = layers <= 0 || layers > available ? available : layers;
+  if (use == 0 && P.num_patches > 0) return Corrupt("control: no layer");
   const uint8_t* cs;
   SM_RETURN_IF_ERROR(cr->GetBytes(cr->remaining(), &cs));
 

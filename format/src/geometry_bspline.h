@@ -37,12 +37,17 @@ struct BsplineEncoding {
 };
 
 // `positions`: welded positions (3 floats each) in welded order.
+// `fixed_bytes`: the stream bytes before the patches section, for targets
+// on the whole stream (options.target_bytes / target_bpv).
 Status EncodeGeometryBspline(const std::vector<float>& positions, const TgConnectivity& tg, const Layout& layout,
-                             const EncodeOptions& options, BsplineEncoding* out);
+                             const EncodeOptions& options, size_t fixed_bytes, uint32_t num_vertices,
+                             BsplineEncoding* out);
 
-// Decodes with the first `layers` quality layers (0: all). Safe on untrusted input.
-Status DecodeGeometryBspline(ByteReader* patches, ByteReader* control, const TgConnectivity& tg, const Layout& layout,
-                             int layers, std::vector<float>* positions);
+// Decodes with the first `layers` quality layers (0: all). `truncated`: the
+// control section was cut short; decode the complete layers it holds. Safe
+// on untrusted input.
+Status DecodeGeometryBspline(ByteReader* patches, ByteReader* control, bool truncated, const TgConnectivity& tg,
+                             const Layout& layout, int layers, std::vector<float>* positions);
 
 }  // namespace splinemesh
 

@@ -94,7 +94,10 @@ Result<std::vector<uint8_t>> EncodeOnce(const std::vector<int32_t>& samples, con
     p.tcp_rates[k] = float(raw / std::max(1.0, budget));
   }
   p.irreversible = 1;
-  p.numresolution = resolutions;
+  // Every resolution level needs at least one sample in each direction.
+  int levels = resolutions;
+  while (levels > 1 && ((shape.width >> (levels - 1)) == 0 || (shape.height >> (levels - 1)) == 0)) --levels;
+  p.numresolution = levels;
   p.prog_order = OPJ_LRCP;
   p.tcp_mct = 0;
   p.cblockw_init = p.cblockh_init = 64;

@@ -301,7 +301,12 @@ Result<Segmentation> SegmentSurface(const Surface& s, const std::vector<float>& 
       SM_ASSIGN_OR_RETURN(std::vector<idx_t> halves, Partition(s, faces, seg.face_patch, tmp, face_gauss, cost, 2, false));
       std::vector<FaceId> a, b;
       for (size_t i = 0; i < faces.size(); ++i) (halves[i] == 0 ? a : b).push_back(faces[i]);
-      if (a.empty() || b.empty()) return Internal("segmentation: cannot split a closed or handled patch");
+      if (a.empty() || b.empty()) {
+        // METIS declined (tiny patches): the first face alone, the rest.
+        if (faces.size() < 2) return Internal("segmentation: a one-face patch is closed");
+        a = {faces[0]};
+        b.assign(faces.begin() + 1, faces.end());
+      }
       work.push_back(std::move(a));
       work.push_back(std::move(b));
       continue;

@@ -46,7 +46,8 @@ void WriteHeader(const StreamHeader& h, ByteWriter* out) {
   out->PutVarint(h.num_welded);
 }
 
-Status ReadSections(const uint8_t* data, size_t size, std::vector<Section>* sections, int* minor_out) {
+Status ReadSections(const uint8_t* data, size_t size, std::vector<Section>* sections, int* minor_out,
+                    bool allow_prefix) {
   sections->clear();
   if (data == nullptr && size != 0) return InvalidArgument("null stream");
   ByteReader r(data, size, "stream");
@@ -76,6 +77,12 @@ Status ReadSections(const uint8_t* data, size_t size, std::vector<Section>* sect
     uint64_t length = 0;
     Status header = r.GetU8(&id);
     if (header.ok()) header = r.GetVarint(&length);
+    if (header.ok() && length > r.remaining() && allow_prefix && id == kSectionControl &&
+        final_id == kSectionControl && last_id == kSectionPatches) {
+      sections->push_back(Section{id, r.position(), data + r.position(), r.remaining(), true});
+      last_id = id;
+      break;
+    }
     if (header.ok() && length > r.remaining()) {
       header = Truncated(std::string("stream: section ") + SectionName(id) + " declares " + std::to_string(length) +
                          " bytes, " + std::to_string(r.remaining()) + " remain");

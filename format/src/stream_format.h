@@ -44,6 +44,7 @@ struct Section {
   size_t offset;  // of the payload, from the start of the stream
   const uint8_t* data;
   size_t size;
+  bool truncated = false;  // a control section cut short (prefix decoding)
 };
 
 // Version 1.0 for mode tg (so that 1.0 decoders read it), 1.1 for bspline.
@@ -55,7 +56,9 @@ void WriteHeader(const StreamHeader& h, ByteWriter* out);
 // (optional unknown ones are skipped). Fails on a missing required section;
 // anything but optional sections after the mode's last section is
 // kTrailingData.
-Status ReadSections(const uint8_t* data, size_t size, std::vector<Section>* sections, int* minor = nullptr);
+// With `allow_prefix`, a control section (mode bspline) may end early.
+Status ReadSections(const uint8_t* data, size_t size, std::vector<Section>* sections, int* minor = nullptr,
+                    bool allow_prefix = false);
 Status ReadHeader(const Section& s, StreamHeader* h);
 
 }  // namespace splinemesh

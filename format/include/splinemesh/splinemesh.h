@@ -57,7 +57,9 @@ struct EncodeOptions {
   int degree = 2;             // B-spline degree
   int layers = 4;             // JPEG 2000 quality layers
   std::vector<uint32_t> layer_bytes;  // cumulative codestream bytes per layer; empty: from control_bytes
-  uint32_t control_bytes = 0;         // codestream bytes of the last layer; 0: 4 bits per vertex
+  uint32_t control_bytes = 0;         // codestream bytes of the last layer; 0: see target_*
+  uint64_t target_bytes = 0;          // whole stream; sets control_bytes (met from below, about 3%)
+  double target_bpv = 0;              // whole stream, bits per decoded vertex; same
   double smoothing = 1e-3;            // fit regularization (relative)
   double cap_cut_curvature = 1.0;     // radians; < 0 disables the cap cuts
   int stretch_steps = 2;              // stretch-reducing steps after Tutte
@@ -112,7 +114,10 @@ struct EncodedMesh {
 };
 
 struct DecodeOptions {
-  int layers = 0;  // mode bspline: quality layers to use; 0 = all
+  int layers = 0;  // mode bspline: quality layers to use; 0 = all there are
+  // Mode bspline: accept a stream cut short inside its last (control)
+  // section, as a progressive loader has it, and decode the layers it holds.
+  bool allow_prefix = false;
 };
 
 // Fails with kInvalidArgument on an index out of range, a non-finite position,

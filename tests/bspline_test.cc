@@ -1,0 +1,207 @@
+// Copyright 2026 The splinemesh Authors. Licensed under the Apache License 2.0.
+//
+// Geometry mode bspline: exact connectivity, no cracks at any layer, every
+// layer prefix decodes to what the encoder predicted, error falling with the
+// layers, discs, determinism, rate targets, damaged streams.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <array>
+#include <cstring>
+#include <map>
+#include <random>
+
+#include "mesh_io.h"
+#include "segmentation.h"
+#include "splinemesh/splinemesh.h"
+#include "surface.h"
+#include "test_meshes.h"
+#include "test_paths.h"
+
+namespace splinemesh {
+namespace {
+
+EncodeOptions Bspline(uint32_t patches = 12, int grid = 10) {
+  EncodeOptions o;
+  o.mode = GeometryMode::kBspline;
+  o.patches = patches;
+  o.grid = grid;
+  return o;
+}
+
+double Diagonal(const Mesh& m) {
+  double lo[3] = {1e300, 1e300, 1e300}, hi[3] = {-1e300, -1e300, -1e300};
+  for (size_t i = 0; i < m.positions.size(); ++i) {
+    lo[i % 3] = std::min(lo[i % 3], double(m.positions[i]));
+    hi[i % 3] = std::max(hi[i % 3], double(m.positions[i]));
+  }
+  return std::sqrt((hi[0] - lo[0]) * (hi[0] - lo[0]) + (hi[1] - lo[1]) * (hi[1] - lo[1]) + (hi[2] - lo[2]) * (hi[2] - lo[2]));
+}
+
+double RmsError(const Mesh& in, const std::vector<float>& pos, const std::vector<uint32_t>& vertex_map) {
+  double s = 0;
+  for (size_t v = 0; v < vertex_map.size(); ++v) {
+    for (int k = 0; k < 3; ++k) {
+      const double d = double(pos[3 * v + k]) - in.positions[3 * vertex_map[v] + k];
+      s += d * d;
+    }
+  }
+  return std::sqrt(s / double(std::max<size_t>(1, vertex_map.size())));
+}
+
+// Vertices that shared a position in the input share one after decoding.
+void ExpectNoCracks(const Mesh& in, const std::vector<float>& pos, const std::vector<uint32_t>& vertex_map) {
+  std::map<std::array<float, 3>, std::array<float, 3>> seen;
+  for (size_t v = 0; v < vertex_map.size(); ++v) {
+    const uint32_t s = vertex_map[v];
+    const std::array<float, 3> key = {in.positions[3 * s], in.positions[3 * s + 1], in.positions[3 * s + 2]};
+    const std::array<float, 3> got = {pos[3 * v], pos[3 * v + 1], pos[3 * v + 2]};
+    auto [it, inserted] = seen.emplace(key, got);
+    ASSERT_TRUE(inserted || it->second == got) << "vertex " << v << " cracks away from its twin";
+  }
+}
+
+class BsplineGenerated : public ::testing::TestWithParam<std::pair<std::string, Mesh>> {};
+
+TEST_P(BsplineGenerated, RoundTripEveryLayerPrefix) {
+  const Mesh& input = GetParam().second;
+  auto enc = Encode(input, Bspline());
+  ASSERT_TRUE(enc.ok()) << enc.status().ToString();
+  auto dec = Decode(enc->bytes.data(), enc->bytes.size());
+  ASSERT_TRUE(dec.ok()) << dec.status().ToString();
+  EXPECT_EQ(test::CompareConnectivity(input, *dec, enc->vertex_map, enc->face_map), "");
+  if (input.num_faces() == 0) return;
+  ASSERT_FALSE(enc->layer_prefix.empty());
+  ASSERT_EQ(enc->layer_prefix.size(), enc->layer_positions.size());
+  EXPECT_EQ(enc->layer_prefix.back(), enc->bytes.size());
+  EXPECT_EQ(dec->positions, enc->layer_positions.back());
+  for (size_t k = 0; k < enc->layer_prefix.size(); ++k) {
+    SCOPED_TRACE("layer " + std::to_string(k + 1));
+    DecodeOptions by_count;
+    by_count.layers = int(k + 1);
+    auto a = Decode(enc->bytes.data(), enc->bytes.size(), by_count);
+    ASSERT_TRUE(a.ok()) << a.status().ToString();
+    EXPECT_EQ(a->positions, enc->layer_positions[k]);
+    EXPECT_EQ(a->indices, dec->indices);  // full connectivity at every layer
+    DecodeOptions prefix;
+    prefix.allow_prefix = true;
+    auto b = Decode(enc->bytes.data(), enc->layer_prefix[k], prefix);
+    ASSERT_TRUE(b.ok()) << b.status().ToString();
+    EXPECT_EQ(b->positions, enc->layer_positions[k]);
+    ExpectNoCracks(input, enc->layer_positions[k], enc->vertex_map);
+    // A prefix is not a stream without allow_prefix.
+    if (enc->layer_prefix[k] < enc->bytes.size()) {
+      EXPECT_FALSE(Decode(enc->bytes.data(), enc->layer_prefix[k]).ok());
+    }
+  }
+}
+
+TEST_P(BsplineGenerated, Deterministic) {
+  const Mesh& input = GetParam().second;
+  auto a = Encode(input, Bspline());
+  auto b = Encode(input, Bspline());
+  ASSERT_TRUE(a.ok()) << a.status().ToString();
+  ASSERT_TRUE(b.ok()) << b.status().ToString();
+  EXPECT_EQ(a->bytes, b->bytes);
+}
+
+std::vector<std::pair<std::string, Mesh>> BsplineMeshes() {
+  std::vector<std::pair<std::string, Mesh>> all;
+  for (auto& [name, mesh] : test::AllGeneratedMeshes()) {
+    // Each kind once: closed, open, genus, components, non-manifold, seams.
+    if (name == "uv_sphere" || name == "torus" || name == "genus3" || name == "disc" || name == "components" ||
+        name == "bowtie" || name == "fin_edge3" || name == "degenerate" || name == "seams" ||
+        name == "single_triangle" || name == "multi_edge" || name == "isolated" || name == "empty") {
+      all.emplace_back(name, mesh);
+    }
+  }
+  return all;
+}
+
+INSTANTIATE_TEST_SUITE_P(Generated, BsplineGenerated, ::testing::ValuesIn(BsplineMeshes()),
+                         [](const auto& info) { return info.param.first; });
+
+TEST(Bspline, ErrorFallsWithEveryLayer) {
+  const Mesh mesh = test::Icosphere(4);
+  EncodeOptions o = Bspline(20, 12);
+  o.layers = 5;
+  o.control_bytes = 6000;
+  auto enc = Encode(mesh, o);
+  ASSERT_TRUE(enc.ok()) << enc.status().ToString();
+  ASSERT_EQ(enc->layer_positions.size(), 5u);
+  double prev = 1e300;
+  for (size_t k = 0; k < enc->layer_positions.size(); ++k) {
+    const double e = RmsError(mesh, enc->layer_positions[k], enc->vertex_map);
+    EXPECT_LE(e, prev) << "layer " << k + 1;
+    prev = e;
+  }
+  // The last layer is a close fit of a sphere.
+  EXPECT_LT(prev / Diagonal(mesh), 0.002);
+}
+
+TEST(Bspline, EveryPatchIsADiscOnSharedMeshes) {
+  const std::vector<std::string> files = test::SharedMeshes();
+  if (files.empty()) GTEST_SKIP() << "no shared meshes";
+  for (const std::string& path : files) {
+    SCOPED_TRACE(path);
+    auto data = ReadMeshFile(path);
+    ASSERT_TRUE(data.ok());
+    Mesh mesh;
+    mesh.positions = data->positions;
+    mesh.indices = data->indices;
+    EncodeOptions o = Bspline(50, 16);
+    auto enc = Encode(mesh, o);
+    ASSERT_TRUE(enc.ok()) << enc.status().ToString();
+    // The decoder rejects a stream whose patch is not a disc; decoding it
+    // back checks every patch of every mesh.
+    auto dec = Decode(enc->bytes.data(), enc->bytes.size());
+    ASSERT_TRUE(dec.ok()) << dec.status().ToString();
+    EXPECT_EQ(test::CompareConnectivity(mesh, *dec, enc->vertex_map, enc->face_map), "");
+    ExpectNoCracks(mesh, dec->positions, enc->vertex_map);
+    EXPECT_GE(enc->stats.bspline.patches, 40u);  // about the 50 asked for
+  }
+}
+
+TEST(Bspline, ByteTargetsAreMetWithinThreePercent) {
+  const Mesh mesh = test::Concat({test::Icosphere(5), test::Torus(80, 40)});
+  for (double bpv : {3.0, 5.0, 8.0}) {
+    EncodeOptions o = Bspline(30, 16);
+    o.target_bpv = bpv;
+    auto enc = Encode(mesh, o);
+    ASSERT_TRUE(enc.ok()) << enc.status().ToString();
+    const double target = bpv * mesh.num_vertices() / 8.0;
+    EXPECT_LE(std::abs(double(enc->bytes.size()) - target), 0.03 * target) << bpv << " bpv";
+  }
+  // Too small a target is a clear error.
+  EncodeOptions tiny = Bspline(30, 16);
+  tiny.target_bytes = 100;
+  auto r = Encode(mesh, tiny);
+  ASSERT_FALSE(r.ok());
+  EXPECT_NE(r.status().message().find("too small"), std::string::npos);
+}
+
+TEST(Bspline, DamagedStreamsNeverCrash) {
+  const Mesh mesh = test::Concat({test::Icosphere(2), test::Disc(4, 10)});
+  auto enc = Encode(mesh, Bspline(6, 6));
+  ASSERT_TRUE(enc.ok());
+  const std::vector<uint8_t>& bytes = enc->bytes;
+  for (size_t n = 0; n < bytes.size(); n += 3) {
+    auto r = Decode(bytes.data(), n);
+    EXPECT_FALSE(r.ok());
+    DecodeOptions p;
+    p.allow_prefix = true;
+    (void)Decode(bytes.data(), n, p);
+  }
+  std::mt19937 rng(99);
+  for (int trial = 0; trial < 150; ++trial) {
+    std::vector<uint8_t> bad = bytes;
+    for (int f = 0; f < 3; ++f) bad[rng() % bad.size()] ^= uint8_t(1u << (rng() % 8));
+    auto r = Decode(bad.data(), bad.size());
+    if (r.ok()) {
+      for (uint32_t i : r->indices) ASSERT_LT(i, r->num_vertices());
+    }
+  }
+}
+
+}  // namespace
+}  // namespace splinemesh
