@@ -33,7 +33,7 @@ std::vector<Golden> Goldens() {
 }
 
 uint64_t Digest(const Mesh& m) {
-  uint64_t h = 1469598103934665603ull;  // FNV-1a
+  uint64_t h = 14695981039346656037ull;  // FNV-1a
   auto add = [&](const void* p, size_t n) {
     const uint8_t* b = static_cast<const uint8_t*>(p);
     for (size_t i = 0; i < n; ++i) h = (h ^ b[i]) * 1099511628211ull;

@@ -79,6 +79,10 @@ enum class IssueCode : int {
   kExtAttributeNotInStream,
   kExtInvalidMode,
   kExtUnknownMode,
+  kExtModeMismatch,
+  kExtInvalidLayers,
+  kExtLayersMissing,
+  kExtLayerPrefixInvalid,
   // The primitive.
   kExtPrimitiveNotTriangles,
   kExtMissingIndices,

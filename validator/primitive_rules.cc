@@ -123,6 +123,61 @@ void RecordStreamInfo(const DecodedStream& s, uint64_t view, CompressedPrimitive
   if (ci->faces > 0) ci->bits_per_triangle = 8.0 * double(ci->stream_bytes) / ci->faces;
 }
 
+// The extension's "layers": where each quality layer ends in the bufferView.
+void CheckLayers(RuleContext* ctx, const Json& ext, const std::string& ext_pointer, const DecodedStream* read) {
+  const Json* layers = Member(ext, "layers");
+  const bool bspline = read != nullptr && read->inspected && read->stats.mode == GeometryMode::kBspline;
+  const size_t stream_layers = bspline ? read->stats.bspline.layer_bytes.size() : 0;
+  if (layers == nullptr) {
+    if (bspline && stream_layers > 1) {
+      ctx->sink->Add(IssueCode::kExtLayersMissing, ext_pointer, {{"count", std::to_string(stream_layers)}});
+    }
+    return;
+  }
+  const std::string pointer = PointerAppend(ext_pointer, "layers");
+  const std::string length = read != nullptr && read->have_bytes ? std::to_string(read->bytes.size) : "?";
+  std::vector<uint64_t> ends;
+  bool ok = layers->is_array() && !layers->empty();
+  if (ok) {
+    for (const Json& e : *layers) {
+      uint64_t v = 0;
+      if (!AsUint(e, &v) || (!ends.empty() && v <= ends.back()) || v == 0) {
+        ok = false;
+        break;
+      }
+      ends.push_back(v);
+    }
+  }
+  if (ok && read != nullptr && read->have_bytes) {
+    ok = ends.back() == read->bytes.size && (!bspline || ends.size() == stream_layers);
+  }
+  if (!ok) {
+    ctx->sink->Add(IssueCode::kExtInvalidLayers, pointer, {{"value", ValueForMessage(*layers)}, {"length", length}});
+    return;
+  }
+  if (!bspline || !read->decoded) return;
+  // Each prefix decodes, with exactly its number of layers.
+  for (size_t k = 0; k + 1 < ends.size(); ++k) {
+    DecodeOptions options;
+    options.allow_prefix = true;
+    auto prefix = Decode(read->bytes.data, size_t(ends[k]), options);
+    std::string detail;
+    if (!prefix.ok()) {
+      detail = prefix.status().ToString();
+    } else {
+      options.allow_prefix = false;
+      options.layers = int(k + 1);
+      auto full = Decode(read->bytes.data, read->bytes.size, options);
+      if (full.ok() && full->positions != prefix->positions) detail = "it decodes to other positions than layer " +
+                                                                      std::to_string(k + 1) + " of the whole stream";
+    }
+    if (!detail.empty()) {
+      ctx->sink->Add(IssueCode::kExtLayerPrefixInvalid, PointerAppend(pointer, k),
+                     {{"bytes", std::to_string(ends[k])}, {"layer", std::to_string(k + 1)}, {"detail", detail}});
+    }
+  }
+}
+
 // The primitive's accessors: attributes, indices, morph targets. `stream`
 // is null when the stream did not decode. Returns whether both the POSITION
 // and the indices accessor have a bufferView (an uncompressed fallback).
@@ -282,11 +337,18 @@ void CheckCompressedPrimitive(RuleContext* ctx, uint64_t mesh, uint64_t primitiv
     }
     RecordStreamInfo(*read, view, &infos.back());
   }
-  if (mode != nullptr && mode->is_string() && mode->get_ref<const std::string&>() != "tg") {
+  if (mode != nullptr && mode->is_string()) {
+    const std::string& m = mode->get_ref<const std::string&>();
     const char* stream_mode = read != nullptr && read->inspected ? GeometryModeName(read->stats.mode) : "unknown";
-    sink->Add(IssueCode::kExtUnknownMode, PointerAppend(ext_pointer, "mode"),
-              {{"mode", mode->get<std::string>()}, {"stream_mode", stream_mode}});
+    if (m != "tg" && m != "bspline") {
+      sink->Add(IssueCode::kExtUnknownMode, PointerAppend(ext_pointer, "mode"),
+                {{"mode", m}, {"stream_mode", stream_mode}});
+    } else if (read != nullptr && read->inspected && m != stream_mode) {
+      sink->Add(IssueCode::kExtModeMismatch, PointerAppend(ext_pointer, "mode"),
+                {{"mode", m}, {"stream_mode", stream_mode}});
+    }
   }
+  CheckLayers(ctx, ext, ext_pointer, read);
 
   const DecodedStream* decoded = read != nullptr && read->decoded ? read : nullptr;
   const bool has_fallback = CheckPrimitiveAccessors(ctx, prim, base, decoded);

@@ -121,6 +121,33 @@ Result<StreamStats> Inspect(const uint8_t* data, size_t size) {
     stats.manifold_vertices -= uint32_t(g);
   }
   stats.seam_vertices = header.num_vertices - header.num_welded;
+  if (header.mode == GeometryMode::kBspline) {
+    // The layer table: patches count from the patches section, then the
+    // control header (flags, gutter, box, residual range, 4 corners of 3
+    // u16 per patch) and the table itself.
+    const Section* ps = Find(sections, kSectionPatches);
+    const Section* ks = Find(sections, kSectionControl);
+    ByteReader pr(ps->data, ps->size, "patches");
+    uint64_t patches = 0;
+    SM_RETURN_IF_ERROR(pr.GetVarint(&patches));
+    ByteReader kr(ks->data, ks->size, "control");
+    const uint8_t* skip;
+    if (patches > ks->size) return Corrupt("control: more patches than bytes");
+    SM_RETURN_IF_ERROR(kr.GetBytes(2 + 16 + 4 + 24 * size_t(patches), &skip));
+    uint64_t layers = 0;
+    SM_RETURN_IF_ERROR(kr.GetVarint(&layers));
+    if (layers > 16) return Corrupt("control: bad layer count");
+    std::vector<uint32_t> ends;
+    for (uint64_t k = 0; k < layers; ++k) {
+      uint64_t e = 0;
+      SM_RETURN_IF_ERROR(kr.GetVarint(&e));
+      ends.push_back(uint32_t(std::min<uint64_t>(e, UINT32_MAX)));
+    }
+    const size_t codestream = ks->offset + kr.position();
+    stats.bspline.layer_bytes = ends;
+    for (uint32_t e : ends) stats.bspline.layer_prefix.push_back(codestream + e);
+    stats.bspline.patches = uint32_t(patches);
+  }
   if (const Section* gs = Find(sections, kSectionGeometryTg); gs != nullptr && gs->size > 0) {
     stats.position_bits = gs->data[0];
   }

@@ -191,6 +191,7 @@ Result<EncodedMesh> Encode(const Mesh& mesh, const EncodeOptions& options) {
       result.layer_positions.push_back(std::move(pos));
     }
     stats.bspline = bspline.stats;
+    stats.bspline.layer_prefix = result.layer_prefix;
   }
 
   stats.num_vertices = num_vertices;

@@ -421,6 +421,12 @@ Status EncodeGeometryTg(const std::vector<float>& positions, int bits, const TgC
     }
     for (int k = 0; k < 3; ++k) qz.range = std::max(qz.range, mx[k] - qz.min[k]);
     if (!std::isfinite(qz.range)) return InvalidArgument("positions span more than the float range");
+    for (int k = 0; k < 3; ++k) {
+      // The decoder requires |min + range| to be a float (spec: geometry_tg).
+      if (!(std::abs(double(qz.min[k]) + double(qz.range)) <= double(FLT_MAX))) {
+        return InvalidArgument("positions too large for mode tg (|min + range| exceeds the float range)");
+      }
+    }
   }
   const int32_t max_q = (1 << bits) - 1;
   const double scale = qz.range > 0 ? double(max_q) / double(qz.range) : 0.0;

@@ -91,7 +91,7 @@ Mesh Grid(int nx, int ny) {
 
 Asset MakeAsset(const Mesh& mesh, const AssetOptions& options) {
   Asset a;
-  auto encoded = Encode(mesh, EncodeOptions());
+  auto encoded = Encode(mesh, options.codec);
   EXPECT_TRUE(encoded.ok()) << encoded.status().ToString();
   a.stream = encoded->bytes;
   auto decoded = Decode(a.stream.data(), a.stream.size());

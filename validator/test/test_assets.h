@@ -25,6 +25,7 @@ Mesh Icosahedron();
 Mesh Grid(int nx, int ny);  // (nx + 1) * (ny + 1) vertices, open
 
 struct AssetOptions {
+  EncodeOptions codec;  // how the stream is encoded
   bool required = true;   // list the extension in extensionsRequired
   bool fallback = false;  // POSITION and indices accessors get bufferViews of raw decoded data
   bool normals = true;    // add a NORMAL accessor (bufferView 1) in decoded vertex order

@@ -237,12 +237,64 @@ TEST(ExtensionObject, ModeMustBeAString) {
 
 TEST(ExtensionObject, UnknownModeIsInformation) {
   Asset a = MakeAsset(Tetrahedron());
-  Ext(&a)["mode"] = "bspline";
+  Ext(&a)["mode"] = "voxels";
   ValidationReport r = ValidateGltf(a);
   EXPECT_EQ(Issues(r), Codes{"EXT_BSPLINE_UNKNOWN_MODE@" + kExt + "/mode"});
   EXPECT_EQ(r.num_infos, 1);
   EXPECT_FALSE(HasErrors(r));
   EXPECT_NE(r.messages[0].message.find("'tg'"), std::string::npos) << r.messages[0].message;
+}
+
+TEST(ExtensionObject, ModeDifferentFromTheStreamIsAWarning) {
+  Asset a = MakeAsset(Tetrahedron());
+  Ext(&a)["mode"] = "bspline";
+  ValidationReport r = ValidateGltf(a);
+  EXPECT_EQ(Issues(r), Codes{"EXT_BSPLINE_MODE_MISMATCH@" + kExt + "/mode"});
+  EXPECT_FALSE(HasErrors(r));
+}
+
+AssetOptions BsplineAsset() {
+  AssetOptions o;
+  o.codec.mode = GeometryMode::kBspline;
+  o.codec.patches = 4;
+  o.codec.grid = 6;
+  o.codec.layers = 3;
+  return o;
+}
+
+TEST(Layers, BsplineStreamWithItsLayersIsValid) {
+  const AssetOptions o = BsplineAsset();
+  Asset a = MakeAsset(Grid(20, 20), o);
+  auto enc = Encode(Grid(20, 20), o.codec);
+  ASSERT_TRUE(enc.ok());
+  Ext(&a)["mode"] = "bspline";
+  Ext(&a)["layers"] = enc->layer_prefix;
+  EXPECT_EQ(Issues(ValidateGltf(a)), Codes{});
+}
+
+TEST(Layers, MissingLayersIsAWarning) {
+  Asset a = MakeAsset(Grid(20, 20), BsplineAsset());
+  Ext(&a)["mode"] = "bspline";
+  EXPECT_EQ(Issues(ValidateGltf(a)), Codes{"EXT_BSPLINE_LAYERS_MISSING@" + kExt});
+}
+
+TEST(Layers, BadLayersAreErrors) {
+  const AssetOptions o = BsplineAsset();
+  auto enc = Encode(Grid(20, 20), o.codec);
+  ASSERT_TRUE(enc.ok());
+  for (Json bad : {Json("x"), Json::array(), Json({5, 3}), Json({1, 2})}) {
+    Asset a = MakeAsset(Grid(20, 20), o);
+    Ext(&a)["mode"] = "bspline";
+    Ext(&a)["layers"] = bad;
+    EXPECT_EQ(Issues(ValidateGltf(a)), Codes{"EXT_BSPLINE_INVALID_LAYERS@" + kExt + "/layers"}) << bad.dump();
+  }
+  // Right count and end, but a first layer boundary that is not one.
+  std::vector<size_t> ends = enc->layer_prefix;
+  ends[0] -= 1;
+  Asset a = MakeAsset(Grid(20, 20), o);
+  Ext(&a)["mode"] = "bspline";
+  Ext(&a)["layers"] = ends;
+  EXPECT_EQ(Issues(ValidateGltf(a)), Codes{"EXT_BSPLINE_LAYER_PREFIX_INVALID@" + kExt + "/layers/0"});
 }
 
 TEST(ExtensionObject, ModeIsOptional) {

@@ -71,6 +71,7 @@ struct BsplineStats {
   std::vector<uint32_t> patch_boundary;  // per patch: wedges on its boundary loop
   uint32_t cut_paths = 0, cut_edges = 0;
   std::vector<uint32_t> layer_bytes;     // codestream bytes up to each layer
+  std::vector<size_t> layer_prefix;      // stream bytes up to each layer (what a loader fetches)
   double segment_ms = 0, parameterize_ms = 0, fit_ms = 0, image_ms = 0, verify_ms = 0;
 };
 
