@@ -22,6 +22,7 @@ add_compile_options(-Wall -Wextra)
 set(SPLINEMESH_SHARED_DIR "${CMAKE_CURRENT_SOURCE_DIR}/../shared" CACHE PATH "Shared meshes and glTF assets")
 
 add_subdirectory(format)
+add_subdirectory(metrics)
 add_subdirectory(converter)
 add_subdirectory(validator)
 add_subdirectory(samples)

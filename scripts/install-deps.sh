@@ -11,7 +11,7 @@ PACKAGES=(
   build-essential cmake pkg-config
   libtinygltf-dev nlohmann-json3-dev libcli11-dev
   libdraco-dev draco
-  libopenjp2-7-dev libeigen3-dev libmetis-dev libmeshoptimizer-dev
+  libopenjp2-7-dev libeigen3-dev libmetis-dev libmeshoptimizer-dev libembree-dev
   libgtest-dev libgmock-dev libbenchmark-dev
 )
 command -v node > /dev/null 2>&1 && command -v npm > /dev/null 2>&1 || PACKAGES+=(nodejs npm)

@@ -35,3 +35,7 @@ if(TARGET splinemesh_converter)
   add_dependencies(cli_test splinemesh)
   gtest_discover_tests(cli_test DISCOVERY_TIMEOUT 60)
 endif()
+
+add_executable(metrics_test metrics_test.cc)
+target_link_libraries(metrics_test PRIVATE splinemesh_test_support splinemesh_metrics GTest::gtest_main)
+gtest_discover_tests(metrics_test DISCOVERY_TIMEOUT 60)

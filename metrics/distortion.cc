@@ -1,0 +1,246 @@
+// Copyright 2026 The splinemesh Authors. Licensed under the Apache License 2.0.
+#include "distortion.h"
+
+#include <embree3/rtcore.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace splinemesh {
+
+namespace {
+
+struct V3 {
+  double x, y, z;
+};
+V3 Sub(const V3& a, const V3& b) { return {a.x - b.x, a.y - b.y, a.z - b.z}; }
+double Dot(const V3& a, const V3& b) { return a.x * b.x + a.y * b.y + a.z * b.z; }
+V3 Cross(const V3& a, const V3& b) { return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x}; }
+V3 Mad(const V3& a, const V3& b, double s) { return {a.x + s * b.x, a.y + s * b.y, a.z + s * b.z}; }
+
+// Closest point on triangle abc to p (C. Ericson, "Real-Time Collision
+// Detection", 2005, section 5.1.5).
+V3 ClosestOnTriangle(const V3& p, const V3& a, const V3& b, const V3& c) {
+  const V3 ab = Sub(b, a), ac = Sub(c, a), ap = Sub(p, a);
+  const double d1 = Dot(ab, ap), d2 = Dot(ac, ap);
+  if (d1 <= 0 && d2 <= 0) return a;
+  const V3 bp = Sub(p, b);
+  const double d3 = Dot(ab, bp), d4 = Dot(ac, bp);
+  if (d3 >= 0 && d4 <= d3) return b;
+  const double vc = d1 * d4 - d3 * d2;
+  if (vc <= 0 && d1 >= 0 && d3 <= 0) return Mad(a, ab, d1 / (d1 - d3));
+  const V3 cp = Sub(p, c);
+  const double d5 = Dot(ab, cp), d6 = Dot(ac, cp);
+  if (d6 >= 0 && d5 <= d6) return c;
+  const double vb = d5 * d2 - d1 * d6;
+  if (vb <= 0 && d2 >= 0 && d6 <= 0) return Mad(a, ac, d2 / (d2 - d6));
+  const double va = d3 * d6 - d5 * d4;
+  if (va <= 0 && (d4 - d3) >= 0 && (d5 - d6) >= 0) return Mad(b, Sub(c, b), (d4 - d3) / ((d4 - d3) + (d5 - d6)));
+  const double denom = va + vb + vc;
+  if (!(std::abs(denom) > 0)) return a;  // degenerate triangle
+  const double v = vb / denom, w = vc / denom;
+  return Mad(Mad(a, ab, v), ac, w);
+}
+
+struct DeviceDeleter {
+  void operator()(RTCDevice d) const { rtcReleaseDevice(d); }
+};
+struct SceneDeleter {
+  void operator()(RTCScene s) const { rtcReleaseScene(s); }
+};
+
+// A BVH over a mesh's triangles that answers exact nearest distances.
+class Surface {
+ public:
+  Status Build(const Mesh& m) {
+    mesh_ = &m;
+    device_.reset(rtcNewDevice("threads=1"));
+    if (!device_) return Internal("Embree: cannot create a device");
+    scene_.reset(rtcNewScene(device_.get()));
+    RTCGeometry geom = rtcNewGeometry(device_.get(), RTC_GEOMETRY_TYPE_TRIANGLE);
+    float* vb = static_cast<float*>(rtcSetNewGeometryBuffer(geom, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3,
+                                                            3 * sizeof(float), std::max<size_t>(1, m.num_vertices())));
+    unsigned* ib = static_cast<unsigned*>(rtcSetNewGeometryBuffer(geom, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3,
+                                                                  3 * sizeof(unsigned), m.num_faces()));
+    if (vb == nullptr || ib == nullptr) {
+      rtcReleaseGeometry(geom);
+      return Internal("Embree: cannot allocate buffers");
+    }
+    std::copy(m.positions.begin(), m.positions.end(), vb);
+    std::copy(m.indices.begin(), m.indices.end(), ib);
+    rtcCommitGeometry(geom);
+    rtcAttachGeometry(scene_.get(), geom);
+    rtcReleaseGeometry(geom);
+    rtcCommitScene(scene_.get());
+    return Status::Ok();
+  }
+
+  double Distance(const V3& p) const {
+    Query q{this, p, std::numeric_limits<double>::infinity()};
+    RTCPointQuery query;
+    query.x = float(p.x);
+    query.y = float(p.y);
+    query.z = float(p.z);
+    query.time = 0;
+    query.radius = std::numeric_limits<float>::infinity();
+    RTCPointQueryContext ctx;
+    rtcInitPointQueryContext(&ctx);
+    rtcPointQuery(scene_.get(), &query, &ctx, Callback, &q);
+    return q.best;
+  }
+
+ private:
+  struct Query {
+    const Surface* self;
+    V3 p;
+    double best;
+  };
+  V3 P(uint32_t v) const {
+    return {mesh_->positions[3 * v], mesh_->positions[3 * v + 1], mesh_->positions[3 * v + 2]};
+  }
+  static bool Callback(RTCPointQueryFunctionArguments* args) {
+    Query* q = static_cast<Query*>(args->userPtr);
+    const Mesh& m = *q->self->mesh_;
+    const uint32_t f = args->primID;
+    const V3 c = ClosestOnTriangle(q->p, q->self->P(m.indices[3 * f]), q->self->P(m.indices[3 * f + 1]),
+                                   q->self->P(m.indices[3 * f + 2]));
+    const V3 d = Sub(c, q->p);
+    const double dist = std::sqrt(Dot(d, d));
+    if (dist < q->best) {
+      q->best = dist;
+      // Shrink the search, with a margin for the float query radius.
+      args->query->radius = std::nextafter(float(dist), std::numeric_limits<float>::infinity()) * 1.0000001f;
+      return true;
+    }
+    return false;
+  }
+
+  const Mesh* mesh_ = nullptr;
+  std::unique_ptr<RTCDeviceTy, DeviceDeleter> device_;
+  std::unique_ptr<RTCSceneTy, SceneDeleter> scene_;
+};
+
+Status CheckMesh(const Mesh& m, const char* what) {
+  if (m.num_faces() == 0) return InvalidArgument(std::string(what) + " has no triangles");
+  for (uint32_t i : m.indices) {
+    if (i >= m.num_vertices()) return InvalidArgument(std::string(what) + " has an index out of range");
+  }
+  return Status::Ok();
+}
+
+// Area-uniform samples of a mesh: its vertices, then for each triangle the
+// centroids of an m x m subdivision with m^2 about its share of `count`.
+std::vector<V3> Samples(const Mesh& m, size_t count) {
+  std::vector<V3> out;
+  out.reserve(m.num_vertices() + count + m.num_faces());
+  auto P = [&](uint32_t v) { return V3{m.positions[3 * v], m.positions[3 * v + 1], m.positions[3 * v + 2]}; };
+  for (uint32_t v = 0; v < m.num_vertices(); ++v) out.push_back(P(v));
+  double total = 0;
+  std::vector<double> area(m.num_faces());
+  for (uint32_t f = 0; f < m.num_faces(); ++f) {
+    const V3 a = P(m.indices[3 * f]), b = P(m.indices[3 * f + 1]), c = P(m.indices[3 * f + 2]);
+    const V3 n = Cross(Sub(b, a), Sub(c, a));
+    area[f] = 0.5 * std::sqrt(Dot(n, n));
+    total += area[f];
+  }
+  if (!(total > 0)) return out;
+  for (uint32_t f = 0; f < m.num_faces(); ++f) {
+    const double share = double(count) * area[f] / total;
+    const int k = std::max(1, int(std::lround(std::sqrt(share))));
+    if (share < 0.5) continue;
+    const V3 a = P(m.indices[3 * f]), b = P(m.indices[3 * f + 1]), c = P(m.indices[3 * f + 2]);
+    const V3 u = Sub(b, a), v = Sub(c, a);
+    // Sub-triangle centroids of the k x k subdivision: (i + 1/3, j + 1/3)
+    // and (i + 2/3, j + 2/3) in units of 1/k, inside i + j < k.
+    for (int i = 0; i < k; ++i) {
+      for (int j = 0; i + j < k; ++j) {
+        out.push_back(Mad(Mad(a, u, (i + 1.0 / 3) / k), v, (j + 1.0 / 3) / k));
+        if (i + j + 1 < k) out.push_back(Mad(Mad(a, u, (i + 2.0 / 3) / k), v, (j + 2.0 / 3) / k));
+      }
+    }
+  }
+  return out;
+}
+
+OneSided Measure(const std::vector<V3>& samples, const Surface& to) {
+  OneSided r;
+  double sum = 0, sum2 = 0;
+  for (const V3& p : samples) {
+    const double d = to.Distance(p);
+    r.max = std::max(r.max, d);
+    sum += d;
+    sum2 += d * d;
+  }
+  r.samples = samples.size();
+  if (!samples.empty()) {
+    r.mean = sum / double(samples.size());
+    r.rms = std::sqrt(sum2 / double(samples.size()));
+  }
+  return r;
+}
+
+std::vector<V3> VertexNormals(const Mesh& m) {
+  std::vector<V3> n(m.num_vertices(), V3{0, 0, 0});
+  auto P = [&](uint32_t v) { return V3{m.positions[3 * v], m.positions[3 * v + 1], m.positions[3 * v + 2]}; };
+  for (uint32_t f = 0; f < m.num_faces(); ++f) {
+    const uint32_t* t = &m.indices[3 * f];
+    const V3 fn = Cross(Sub(P(t[1]), P(t[0])), Sub(P(t[2]), P(t[0])));
+    for (int k = 0; k < 3; ++k) n[t[k]] = Mad(n[t[k]], fn, 1.0);
+  }
+  return n;
+}
+
+}  // namespace
+
+double PointTriangleDistance(const double p[3], const double a[3], const double b[3], const double c[3]) {
+  const V3 q = ClosestOnTriangle({p[0], p[1], p[2]}, {a[0], a[1], a[2]}, {b[0], b[1], b[2]}, {c[0], c[1], c[2]});
+  const V3 d = Sub(q, {p[0], p[1], p[2]});
+  return std::sqrt(Dot(d, d));
+}
+
+Result<Distortion> MeasureDistortion(const Mesh& reference, const Mesh& test, const DistortionOptions& options) {
+  SM_RETURN_IF_ERROR(CheckMesh(reference, "the reference mesh"));
+  SM_RETURN_IF_ERROR(CheckMesh(test, "the test mesh"));
+  Distortion d;
+  double lo[3], hi[3];
+  for (int k = 0; k < 3; ++k) lo[k] = hi[k] = reference.positions[k];
+  for (size_t i = 0; i < reference.positions.size(); ++i) {
+    lo[i % 3] = std::min(lo[i % 3], double(reference.positions[i]));
+    hi[i % 3] = std::max(hi[i % 3], double(reference.positions[i]));
+  }
+  d.diagonal = std::sqrt((hi[0] - lo[0]) * (hi[0] - lo[0]) + (hi[1] - lo[1]) * (hi[1] - lo[1]) +
+                         (hi[2] - lo[2]) * (hi[2] - lo[2]));
+  const size_t count = options.samples > 0
+                           ? options.samples
+                           : std::max<size_t>(100000, 10 * std::max(reference.num_vertices(), test.num_vertices()));
+  Surface ref_surface, test_surface;
+  SM_RETURN_IF_ERROR(ref_surface.Build(reference));
+  SM_RETURN_IF_ERROR(test_surface.Build(test));
+  d.forward = Measure(Samples(reference, count), test_surface);
+  d.backward = Measure(Samples(test, count), ref_surface);
+  const double diag = d.diagonal > 0 ? d.diagonal : 1.0;
+  d.hausdorff = std::max(d.forward.max, d.backward.max) / diag;
+  d.mean = std::max(d.forward.mean, d.backward.mean) / diag;
+  const double rms = std::max(d.forward.rms, d.backward.rms);
+  d.rms = rms / diag;
+  d.psnr = rms > 0 ? 20.0 * std::log10(diag / rms) : std::numeric_limits<double>::infinity();
+  if (reference.num_vertices() == test.num_vertices()) {
+    const std::vector<V3> na = VertexNormals(reference), nb = VertexNormals(test);
+    double sum = 0;
+    size_t n = 0;
+    for (size_t v = 0; v < na.size(); ++v) {
+      const double la = std::sqrt(Dot(na[v], na[v])), lb = std::sqrt(Dot(nb[v], nb[v]));
+      if (!(la > 0) || !(lb > 0)) continue;
+      sum += std::acos(std::clamp(Dot(na[v], nb[v]) / (la * lb), -1.0, 1.0));
+      ++n;
+    }
+    d.normal_angle = n ? sum / double(n) * 180.0 / 3.14159265358979323846 : 0.0;
+  }
+  return d;
+}
+
+}  // namespace splinemesh

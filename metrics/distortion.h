@@ -1,0 +1,53 @@
+// Copyright 2026 The splinemesh Authors. Licensed under the Apache License 2.0.
+//
+// Surface distortion between two triangle meshes, in the style of MESH
+// (N. Aspert, D. Santa-Cruz and T. Ebrahimi, "MESH: Measuring errors between
+// surfaces using the Hausdorff distance", 2002) and Metro (P. Cignoni, C.
+// Rocchini and R. Scopigno, 1998): both surfaces are sampled densely and
+// uniformly by area (plus their vertices), and every sample's exact distance
+// to the other surface is found through a BVH (Embree's point queries).
+// Figures are relative to the diagonal of the reference's bounding box.
+#ifndef SPLINEMESH_METRICS_DISTORTION_H_
+#define SPLINEMESH_METRICS_DISTORTION_H_
+
+#include <cstddef>
+#include <cstdint>
+
+#include "splinemesh/splinemesh.h"
+#include "splinemesh/status.h"
+
+namespace splinemesh {
+
+struct DistortionOptions {
+  // Area samples per surface (spread over the triangles by area), on top of
+  // the vertices. 0: 10 per vertex of the larger mesh, at least 100000.
+  size_t samples = 0;
+};
+
+struct OneSided {
+  double max = 0, mean = 0, rms = 0;  // absolute distances
+  size_t samples = 0;
+};
+
+struct Distortion {
+  double diagonal = 0;     // of the reference's bounding box
+  OneSided forward;        // reference samples to the test surface
+  OneSided backward;       // test samples to the reference surface
+  // Relative to the diagonal. Symmetric: the larger of the two directions.
+  double hausdorff = 0, mean = 0, rms = 0;
+  double psnr = 0;         // 20 log10(diagonal / RMS distance); +inf if 0
+  // Mean angle (degrees) between area-weighted vertex normals of vertices
+  // with the same index; only when both meshes have the same vertex count.
+  double normal_angle = -1;
+};
+
+// Fails on meshes without triangles or with indices out of range.
+Result<Distortion> MeasureDistortion(const Mesh& reference, const Mesh& test,
+                                     const DistortionOptions& options = DistortionOptions());
+
+// Distance from a point to a triangle (exact, double precision).
+double PointTriangleDistance(const double p[3], const double a[3], const double b[3], const double c[3]);
+
+}  // namespace splinemesh
+
+#endif  // SPLINEMESH_METRICS_DISTORTION_H_

@@ -1,0 +1,104 @@
+// Copyright 2026 The splinemesh Authors. Licensed under the Apache License 2.0.
+//
+// Distortion metrics: exact point-triangle distances, and surface distances
+// on meshes whose true distance is known in closed form.
+#include "distortion.h"
+
+#include <cmath>
+
+#include <gtest/gtest.h>
+
+#include "test_meshes.h"
+
+namespace splinemesh {
+namespace {
+
+TEST(PointTriangleDistance, RegionsOfTheTriangle) {
+  const double a[3] = {0, 0, 0}, b[3] = {1, 0, 0}, c[3] = {0, 1, 0};
+  const double inside[3] = {0.25, 0.25, 2};
+  EXPECT_DOUBLE_EQ(PointTriangleDistance(inside, a, b, c), 2.0);
+  const double past_vertex[3] = {-3, -4, 0};
+  EXPECT_DOUBLE_EQ(PointTriangleDistance(past_vertex, a, b, c), 5.0);
+  const double past_edge[3] = {0.5, -1, 1};  // closest point (0.5, 0, 0)
+  EXPECT_DOUBLE_EQ(PointTriangleDistance(past_edge, a, b, c), std::sqrt(2.0));
+  const double past_hypotenuse[3] = {1, 1, 0};  // closest (0.5, 0.5, 0)
+  EXPECT_NEAR(PointTriangleDistance(past_hypotenuse, a, b, c), std::sqrt(0.5), 1e-15);
+  const double on_it[3] = {0.1, 0.2, 0};
+  EXPECT_NEAR(PointTriangleDistance(on_it, a, b, c), 0.0, 1e-15);
+}
+
+TEST(Distortion, IdenticalMeshesAreZero) {
+  Mesh m = test::Icosphere(3);
+  auto d = MeasureDistortion(m, m);
+  ASSERT_TRUE(d.ok()) << d.status().message();
+  // Exact up to the rounding of the distance computation itself.
+  EXPECT_LT(d->hausdorff, 1e-12);
+  EXPECT_LT(d->rms, 1e-12);
+  EXPECT_GT(d->psnr, 200);
+  EXPECT_NEAR(d->normal_angle, 0.0, 1e-5);
+}
+
+TEST(Distortion, OffsetPlaneGivesTheOffset) {
+  // Two parallel unit squares 0.01 apart: every sample is exactly 0.01 away
+  // in both directions (no boundary effects since they overlap exactly).
+  Mesh a = test::Grid(10, 10);
+  for (size_t i = 2; i < a.positions.size(); i += 3) a.positions[i] = 0;
+  Mesh b = a;
+  for (size_t i = 2; i < b.positions.size(); i += 3) b.positions[i] += 0.01f;
+  auto d = MeasureDistortion(a, b);
+  ASSERT_TRUE(d.ok()) << d.status().message();
+  ASSERT_GT(d->diagonal, 0);
+  EXPECT_NEAR(d->forward.max, 0.01, 1e-6);
+  EXPECT_NEAR(d->forward.mean, 0.01, 1e-6);
+  EXPECT_NEAR(d->backward.rms, 0.01, 1e-6);
+  EXPECT_NEAR(d->hausdorff, 0.01 / d->diagonal, 1e-6);
+  EXPECT_NEAR(d->psnr, 20 * std::log10(d->diagonal / 0.01), 1e-3);
+}
+
+TEST(Distortion, HausdorffIsSymmetric) {
+  // The test surface has an extra far-away triangle: the forward distance
+  // (reference to test) stays 0, the backward one sees the triangle.
+  Mesh a = test::Grid(4, 4);
+  for (size_t i = 2; i < a.positions.size(); i += 3) a.positions[i] = 0;
+  Mesh b = a;
+  uint32_t base = b.num_vertices();
+  // 16 to 17 units right of the grid's edge at x = 4.
+  for (float p : {20.f, 0.f, 0.f, 21.f, 0.f, 0.f, 20.f, 1.f, 0.f}) b.positions.push_back(p);
+  for (uint32_t i = 0; i < 3; ++i) b.indices.push_back(base + i);
+  auto d = MeasureDistortion(a, b);
+  ASSERT_TRUE(d.ok()) << d.status().message();
+  EXPECT_NEAR(d->forward.max, 0.0, 1e-7);
+  EXPECT_NEAR(d->backward.max, 17.0, 1e-4);  // vertex (21,0,0) to the corner (4,0,0)
+  EXPECT_NEAR(d->hausdorff * d->diagonal, d->backward.max, 1e-9);
+  EXPECT_LT(d->normal_angle, 0);  // vertex counts differ
+}
+
+TEST(Distortion, SphereApproximationErrorMatchesGeometry) {
+  // An icosphere's vertices lie on the unit sphere; a denser one is a good
+  // reference for the sphere. The coarse one's worst point (face centroid)
+  // sits 1 - |centroid| inside it.
+  Mesh fine = test::Icosphere(6), coarse = test::Icosphere(1);
+  auto d = MeasureDistortion(fine, coarse);
+  ASSERT_TRUE(d.ok()) << d.status().message();
+  // Max sagitta of an icosphere(1) face, from its vertices.
+  double worst = 0;
+  for (uint32_t f = 0; f < coarse.num_faces(); ++f) {
+    double c[3] = {0, 0, 0};
+    for (int k = 0; k < 3; ++k)
+      for (int j = 0; j < 3; ++j) c[j] += coarse.positions[3 * coarse.indices[3 * f + k] + j] / 3.0;
+    worst = std::max(worst, 1 - std::sqrt(c[0] * c[0] + c[1] * c[1] + c[2] * c[2]));
+  }
+  EXPECT_NEAR(d->backward.max, worst, 0.05 * worst);
+}
+
+TEST(Distortion, RejectsBadMeshes) {
+  Mesh empty;
+  Mesh m = test::Tetrahedron();
+  EXPECT_FALSE(MeasureDistortion(empty, m).ok());
+  Mesh bad = m;
+  bad.indices[0] = 1000;
+  EXPECT_FALSE(MeasureDistortion(m, bad).ok());
+}
+
+}  // namespace
+}  // namespace splinemesh
