@@ -4,12 +4,21 @@
 // edgebreaker, -cl 10) on every mesh of a directory.
 //
 //   splinemesh_bench tg [--meshes DIR] [--qp 8,10,12,14] [--repeat N] [--json FILE]
+//   splinemesh_bench bspline [--meshes DIR] [--names a,b,...] [--bpv 2,2.5,3,4,6,8] [--json FILE]
+//
+// The bspline bench encodes each mesh at every total rate (--bpv), decodes
+// it, and measures the symmetric Hausdorff and RMS surface distance to the
+// input (metrics/, relative to the diagonal); Draco is swept over qp 3..14
+// and interpolated, in log-error, to the same error, which gives the bits
+// Draco needs for our quality. The floor is the error with near-lossless
+// control points.
 //
 // Both codecs get the same input: positions welded (bitwise-equal positions
 // become one vertex) and vertices no face uses removed, since Draco drops
 // them. Times are the best of N in-process runs.
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
@@ -19,6 +28,7 @@
 #include <string>
 #include <vector>
 
+#include "distortion.h"
 #include "draco_baseline.h"
 #include "mesh_io.h"
 #include "splinemesh/splinemesh.h"
@@ -167,12 +177,190 @@ int RunTg(int argc, char** argv) {
   return 0;
 }
 
+
+std::vector<double> ParseDoubles(const std::string& s) {
+  std::vector<double> out;
+  size_t start = 0;
+  while (start < s.size()) {
+    size_t comma = s.find(',', start);
+    out.push_back(std::stod(s.substr(start, comma - start)));
+    if (comma == std::string::npos) break;
+    start = comma + 1;
+  }
+  return out;
+}
+
+std::vector<std::string> ParseNames(const std::string& s) {
+  std::vector<std::string> out;
+  size_t start = 0;
+  while (start <= s.size()) {
+    size_t comma = s.find(',', start);
+    out.push_back(s.substr(start, comma == std::string::npos ? std::string::npos : comma - start));
+    if (comma == std::string::npos) break;
+    start = comma + 1;
+  }
+  return out;
+}
+
+struct RdPoint {
+  double bpv = 0, hausdorff = 0, rms = 0;
+};
+
+// Bits per vertex a curve of (bpv, error) points needs to reach `error`,
+// interpolating linearly in (bpv, log error) between the two points whose
+// errors bracket it; < 0 if the curve never gets there or always beats it.
+double BpvAtError(std::vector<RdPoint> curve, double error, bool use_rms) {
+  std::sort(curve.begin(), curve.end(), [](const RdPoint& a, const RdPoint& b) { return a.bpv < b.bpv; });
+  auto e = [&](const RdPoint& p) { return std::log(std::max(use_rms ? p.rms : p.hausdorff, 1e-12)); };
+  const double target = std::log(error);
+  for (size_t i = 0; i + 1 < curve.size(); ++i) {
+    const double e0 = e(curve[i]), e1 = e(curve[i + 1]);
+    if (e0 >= target && e1 <= target && e0 > e1) {
+      const double t = (e0 - target) / (e0 - e1);
+      return curve[i].bpv + t * (curve[i + 1].bpv - curve[i].bpv);
+    }
+  }
+  return -1;
+}
+
+int RunBspline(int argc, char** argv) {
+  std::string dir = "../shared/meshes";
+  std::vector<std::string> names = {"stanford-bunny", "fandisk", "rocker-arm", "cheburashka", "homer"};
+  std::vector<double> rates = {2, 2.5, 3, 4, 6, 8};
+  std::string json_path;
+  EncodeOptions base;
+  base.mode = GeometryMode::kBspline;
+  for (int i = 0; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (a == "--meshes" && i + 1 < argc) dir = argv[++i];
+    else if (a == "--names" && i + 1 < argc) names = ParseNames(argv[++i]);
+    else if (a == "--bpv" && i + 1 < argc) rates = ParseDoubles(argv[++i]);
+    else if (a == "--json" && i + 1 < argc) json_path = argv[++i];
+    else if (a == "--patches" && i + 1 < argc) base.patches = uint32_t(std::stoi(argv[++i]));
+    else if (a == "--grid" && i + 1 < argc) base.grid = std::stoi(argv[++i]);
+    else if (a == "--corner-bits" && i + 1 < argc) base.corner_bits = std::stoi(argv[++i]);
+    else if (a == "--layers" && i + 1 < argc) base.layers = std::stoi(argv[++i]);
+    else {
+      std::fprintf(stderr, "unknown argument %s\n", a.c_str());
+      return 2;
+    }
+  }
+  std::printf("| mesh | bpv | Hausdorff %% | RMS %% | Draco bpv at equal Hausdorff | saving | Draco bpv at equal RMS | saving |\n");
+  std::printf("|---|---|---|---|---|---|---|---|\n");
+  std::string json = "[\n";
+  for (const std::string& name : names) {
+    std::string path;
+    for (const char* ext : {".obj", ".ply", ".stl"}) {
+      if (std::filesystem::exists(dir + "/" + name + ext)) path = dir + "/" + name + ext;
+    }
+    if (path.empty()) {
+      std::fprintf(stderr, "%s: not found in %s\n", name.c_str(), dir.c_str());
+      return 1;
+    }
+    auto data = ReadMeshFile(path);
+    if (!data.ok()) {
+      std::fprintf(stderr, "%s: %s\n", path.c_str(), data.status().ToString().c_str());
+      return 1;
+    }
+    const Mesh mesh = Prepare(*data);
+    const double nv = mesh.num_vertices();
+    std::vector<RdPoint> draco;
+    std::string dj;
+    for (int q = 3; q <= 14; ++q) {
+      const auto bytes = DracoEncode(mesh, 10, q);
+      Mesh dm;
+      if (bytes.empty() || !DracoDecode(bytes, &dm)) {
+        std::fprintf(stderr, "%s: Draco failed at qp %d\n", name.c_str(), q);
+        return 1;
+      }
+      auto d = MeasureDistortion(mesh, dm);
+      if (!d.ok()) {
+        std::fprintf(stderr, "%s: %s\n", name.c_str(), d.status().ToString().c_str());
+        return 1;
+      }
+      draco.push_back({8.0 * bytes.size() / nv, d->hausdorff, d->rms});
+      dj += std::string(dj.empty() ? "" : ", ") + "{\"qp\": " + std::to_string(q) + ", \"bpv\": " +
+            std::to_string(draco.back().bpv) + ", \"hausdorff\": " + std::to_string(d->hausdorff) +
+            ", \"rms\": " + std::to_string(d->rms) + "}";
+    }
+    auto run = [&](const EncodeOptions& o, RdPoint* pt, double* encode_ms, double* decode_ms) -> bool {
+      const auto t0 = std::chrono::steady_clock::now();
+      auto enc = Encode(mesh, o);
+      const auto t1 = std::chrono::steady_clock::now();
+      if (!enc.ok()) {
+        std::fprintf(stderr, "%s: %s\n", name.c_str(), enc.status().ToString().c_str());
+        return false;
+      }
+      auto dec = Decode(enc->bytes.data(), enc->bytes.size());
+      const auto t2 = std::chrono::steady_clock::now();
+      if (!dec.ok()) {
+        std::fprintf(stderr, "%s: %s\n", name.c_str(), dec.status().ToString().c_str());
+        return false;
+      }
+      auto d = MeasureDistortion(mesh, *dec);
+      if (!d.ok()) return false;
+      *pt = {8.0 * enc->bytes.size() / nv, d->hausdorff, d->rms};
+      *encode_ms = std::chrono::duration<double, std::milli>(t1 - t0).count();
+      *decode_ms = std::chrono::duration<double, std::milli>(t2 - t1).count();
+      return true;
+    };
+    std::string oj;
+    for (double r : rates) {
+      EncodeOptions o = base;
+      o.target_bpv = r;
+      RdPoint pt;
+      double te = 0, td = 0;
+      if (!run(o, &pt, &te, &td)) {
+        std::printf("| %s | %.2f | (cannot reach this rate) | | | | | |\n", name.c_str(), r);
+        continue;
+      }
+      const double dh = BpvAtError(draco, pt.hausdorff, false), dr = BpvAtError(draco, pt.rms, true);
+      auto cell = [](double draco_bpv, double ours) {
+        char buf[64];
+        if (draco_bpv < 0) std::snprintf(buf, sizeof buf, "out of Draco's range | -");
+        else std::snprintf(buf, sizeof buf, "%.2f | %.0f%%", draco_bpv, 100.0 * (1 - ours / draco_bpv));
+        return std::string(buf);
+      };
+      std::printf("| %s | %.2f | %.3f | %.4f | %s | %s |\n", name.c_str(), pt.bpv, 100 * pt.hausdorff, 100 * pt.rms,
+                  cell(dh, pt.bpv).c_str(), cell(dr, pt.bpv).c_str());
+      std::fflush(stdout);
+      oj += std::string(oj.empty() ? "" : ", ") + "{\"target_bpv\": " + std::to_string(r) + ", \"bpv\": " +
+            std::to_string(pt.bpv) + ", \"hausdorff\": " + std::to_string(pt.hausdorff) + ", \"rms\": " +
+            std::to_string(pt.rms) + ", \"draco_bpv_equal_hausdorff\": " + std::to_string(dh) +
+            ", \"draco_bpv_equal_rms\": " + std::to_string(dr) + ", \"encode_ms\": " + std::to_string(te) +
+            ", \"decode_ms\": " + std::to_string(td) + "}";
+    }
+    // Floor: control points at (nearly) full precision.
+    EncodeOptions o = base;
+    o.control_bytes = 1u << 24;
+    o.layers = 1;
+    RdPoint floor;
+    double te = 0, td = 0;
+    if (run(o, &floor, &te, &td)) {
+      std::printf("| %s | floor %.2f | %.3f | %.4f | encode %.0f ms | | decode %.0f ms | |\n", name.c_str(), floor.bpv,
+                  100 * floor.hausdorff, 100 * floor.rms, te, td);
+    }
+    json += "  {\"mesh\": \"" + name + "\", \"vertices\": " + std::to_string(mesh.num_vertices()) + ", \"ours\": [" + oj +
+            "], \"floor\": {\"bpv\": " + std::to_string(floor.bpv) + ", \"hausdorff\": " +
+            std::to_string(floor.hausdorff) + ", \"rms\": " + std::to_string(floor.rms) + "}, \"draco\": [" + dj +
+            "]},\n";
+    std::fflush(stdout);
+  }
+  if (json.size() > 2) json.erase(json.size() - 2, 1);
+  json += "]\n";
+  if (!json_path.empty()) std::ofstream(json_path) << json;
+  return 0;
+}
+
 }  // namespace
 }  // namespace splinemesh
 
 int main(int argc, char** argv) {
   if (argc >= 2 && std::strcmp(argv[1], "tg") == 0) return splinemesh::RunTg(argc - 2, argv + 2);
+  if (argc >= 2 && std::strcmp(argv[1], "bspline") == 0) return splinemesh::RunBspline(argc - 2, argv + 2);
   std::fprintf(stderr,
-               "usage: splinemesh_bench tg [--meshes DIR] [--qp 8,10,12,14] [--repeat N] [--json FILE]\n");
+               "usage: splinemesh_bench tg [--meshes DIR] [--qp 8,10,12,14] [--repeat N] [--json FILE]\n"
+               "       splinemesh_bench bspline [--meshes DIR] [--names a,b] [--bpv 2,3,4] [--patches N] [--grid N]"
+               " [--json FILE]\n");
   return 2;
 }

@@ -123,8 +123,8 @@ Result<StreamStats> Inspect(const uint8_t* data, size_t size) {
   stats.seam_vertices = header.num_vertices - header.num_welded;
   if (header.mode == GeometryMode::kBspline) {
     // The layer table: patches count from the patches section, then the
-    // control header (flags, gutter, box, residual range, 4 corners of 3
-    // u16 per patch) and the table itself.
+    // control header (flags, gutter, box, residual range, corner precision,
+    // length-prefixed corner payload) and the table itself.
     const Section* ps = Find(sections, kSectionPatches);
     const Section* ks = Find(sections, kSectionControl);
     ByteReader pr(ps->data, ps->size, "patches");
@@ -133,7 +133,10 @@ Result<StreamStats> Inspect(const uint8_t* data, size_t size) {
     ByteReader kr(ks->data, ks->size, "control");
     const uint8_t* skip;
     if (patches > ks->size) return Corrupt("control: more patches than bytes");
-    SM_RETURN_IF_ERROR(kr.GetBytes(2 + 16 + 4 + 24 * size_t(patches), &skip));
+    SM_RETURN_IF_ERROR(kr.GetBytes(2 + 16 + 4 + 1, &skip));
+    uint64_t corner_size = 0;
+    SM_RETURN_IF_ERROR(kr.GetCount(kr.remaining(), &corner_size, "corner bytes"));
+    SM_RETURN_IF_ERROR(kr.GetBytes(size_t(corner_size), &skip));
     uint64_t layers = 0;
     SM_RETURN_IF_ERROR(kr.GetVarint(&layers));
     if (layers > 16) return Corrupt("control: bad layer count");

@@ -148,15 +148,34 @@ std::vector<int32_t> FromImage(const GridLayout& g, const std::vector<int32_t>& 
 struct Box {
   float min[3] = {0, 0, 0};
   float range = 0;
+  int bits = kPrecision;
   double Dequantize(int k, int32_t q) const {
-    return double(min[k]) + double(q) * (range > 0 ? double(range) / double((1 << kPrecision) - 1) : 0.0);
+    return double(min[k]) + double(q) * (range > 0 ? double(range) / double((1 << bits) - 1) : 0.0);
   }
   int32_t Quantize(int k, double v) const {
     if (range <= 0) return 0;
-    const double t = std::floor((v - double(min[k])) * double((1 << kPrecision) - 1) / double(range) + 0.5);
-    return int32_t(std::clamp(t, 0.0, double((1 << kPrecision) - 1)));
+    const double t = std::floor((v - double(min[k])) * double((1 << bits) - 1) / double(range) + 0.5);
+    return int32_t(std::clamp(t, 0.0, double((1 << bits) - 1)));
   }
 };
+
+// Corner control points, quantized to `bits` on their box: each value is
+// coded as the difference to a prediction (the same coordinate of the
+// patch's previous corner, or of the previous patch's first corner; 0 for
+// the very first), zigzag-mapped, with one adaptive integer model per
+// coordinate.
+struct CornerModels {
+  UIntModel delta[3];
+};
+
+int32_t CornerPrediction(const std::vector<std::vector<int32_t>>& q, uint32_t p, int k, int c) {
+  if (k > 0) return q[p][size_t(3 * (k - 1) + c)];
+  if (p > 0) return q[p - 1][size_t(c)];
+  return 0;
+}
+
+uint32_t ZigZag(int32_t v) { return v >= 0 ? uint32_t(v) << 1 : (uint32_t(-(v + 1)) << 1) | 1; }
+int32_t UnZigZag(uint32_t u) { return (u & 1) ? -int32_t(u >> 1) - 1 : int32_t(u >> 1); }
 
 Box BoxOf(const std::vector<double>& values) {
   Box b;
@@ -243,6 +262,9 @@ Status Evaluate(const Patches& P, const std::vector<std::vector<FaceId>>& faces,
 Status EncodeGeometryBspline(const std::vector<float>& positions, const TgConnectivity& tg, const Layout& layout,
                              const EncodeOptions& options, size_t fixed_bytes, uint32_t num_vertices,
                              BsplineEncoding* out) {
+  if (options.corner_bits < 1 || options.corner_bits > kPrecision) {
+    return InvalidArgument("corner_bits must be 1 to 16");
+  }
   if (options.grid < options.degree + 1 || options.grid > int(kMaxGrid)) {
     return InvalidArgument("grid must be in degree + 1 .. " + std::to_string(kMaxGrid));
   }
@@ -362,12 +384,15 @@ Status EncodeGeometryBspline(const std::vector<float>& positions, const TgConnec
   out->patches = pw.Take();
 
   // ------------------------------------------------------------ control section
-  // Each patch: its four corner control points (16 bits on the box of all
-  // control points), and the grid minus the bilinear surface through the
-  // decoded corners, as a residual image (16 bits on the residuals' box).
+  // Each patch: its four corner control points (corner_bits on the box of
+  // all control points, predictively coded), and the grid minus the bilinear
+  // surface through the decoded corners, as a residual image (16 bits on the
+  // residuals' box). The residual absorbs the corners' quantization error,
+  // so coarse corners cost little precision.
   std::vector<double> all;
   for (const auto& c : control) all.insert(all.end(), c.begin(), c.end());
-  const Box box = BoxOf(all);
+  Box box = BoxOf(all);
+  box.bits = options.corner_bits;
   const uint32_t n = P.grid;
   const uint32_t corner_index[4] = {0, n - 1, (n - 1) * n, n * n - 1};
   std::vector<std::vector<int32_t>> corner_q(P.num_patches);
@@ -392,6 +417,19 @@ Status EncodeGeometryBspline(const std::vector<float>& positions, const TgConnec
       }
     }
     residuals.insert(residuals.end(), residual[p].begin(), residual[p].end());
+  }
+  std::vector<uint8_t> corner_coded;
+  {
+    RangeEncoder ce;
+    auto cm = std::make_unique<CornerModels>();
+    for (uint32_t p = 0; p < P.num_patches; ++p) {
+      for (int k = 0; k < 4; ++k) {
+        for (int c = 0; c < 3; ++c) {
+          cm->delta[c].Encode(&ce, ZigZag(corner_q[p][size_t(3 * k + c)] - CornerPrediction(corner_q, p, k, c)));
+        }
+      }
+    }
+    corner_coded = ce.Finish();
   }
   // The residual box is centred on zero so that zero sits on a sample.
   Box rbox;
@@ -418,7 +456,7 @@ Status EncodeGeometryBspline(const std::vector<float>& positions, const TgConnec
     // Everything but the codestream: the stream so far, the patches section,
     // the control header (with its layer table, bounded by 5 bytes a layer)
     // and two section headers.
-    const uint64_t fixed = fixed_bytes + out->patches.size() + 28 + 24ull * P.num_patches +
+    const uint64_t fixed = fixed_bytes + out->patches.size() + 34 + corner_coded.size() +
                            5ull * uint64_t(options.layers) + 12;
     if (total < fixed + 64) {
       return InvalidArgument("a " + std::to_string(total) + "-byte stream is too small for mode bspline here: " +
@@ -449,9 +487,9 @@ Status EncodeGeometryBspline(const std::vector<float>& positions, const TgConnec
   for (int k = 0; k < 3; ++k) cw.PutF32(box.min[k]);
   cw.PutF32(box.range);
   cw.PutF32(rbox.range);
-  for (uint32_t p = 0; p < P.num_patches; ++p) {
-    for (int32_t q : corner_q[p]) cw.PutU16(uint16_t(q));
-  }
+  cw.PutU8(uint8_t(box.bits));
+  cw.PutVarint(corner_coded.size());
+  cw.PutBytes(corner_coded);
   cw.PutVarint(j2k.layer_end.size());
   for (uint32_t e : j2k.layer_end) cw.PutVarint(e);
   out->codestream_offset = cw.size();
@@ -613,14 +651,31 @@ Status DecodeGeometryBspline(ByteReader* pr, ByteReader* cr, bool truncated, con
   SM_RETURN_IF_ERROR(cr->GetF32(&rbox.range));
   if (!std::isfinite(rbox.range) || rbox.range < 0) return Corrupt("control: bad residual range");
   for (int k = 0; k < 3; ++k) rbox.min[k] = -rbox.range / 2;
-  if (cr->remaining() < size_t(P.num_patches) * 24) return Truncated("control: corner control points cut short");
+  uint8_t corner_bits;
+  SM_RETURN_IF_ERROR(cr->GetU8(&corner_bits));
+  if (corner_bits < 1 || corner_bits > kPrecision) return Corrupt("control: bad corner precision");
+  box.bits = corner_bits;
+  uint64_t corner_size;
+  SM_RETURN_IF_ERROR(cr->GetCount(cr->remaining(), &corner_size, "corner bytes"));
+  const uint8_t* corner_bytes;
+  SM_RETURN_IF_ERROR(cr->GetBytes(size_t(corner_size), &corner_bytes));
   std::vector<std::vector<double>> corners(P.num_patches, std::vector<double>(12));
-  for (uint32_t p = 0; p < P.num_patches; ++p) {
-    for (int i = 0; i < 12; ++i) {
-      uint16_t q = 0;
-      SM_RETURN_IF_ERROR(cr->GetU16(&q));
-      corners[p][size_t(i)] = box.Dequantize(i % 3, q);
+  {
+    RangeDecoder cd(corner_bytes, size_t(corner_size));
+    auto cm = std::make_unique<CornerModels>();
+    std::vector<std::vector<int32_t>> cq(P.num_patches, std::vector<int32_t>(12));
+    const int64_t top = (int64_t(1) << corner_bits) - 1;
+    for (uint32_t p = 0; p < P.num_patches && !cd.failed(); ++p) {
+      for (int k = 0; k < 4; ++k) {
+        for (int c = 0; c < 3; ++c) {
+          const int64_t q = int64_t(CornerPrediction(cq, p, k, c)) + UnZigZag(cm->delta[c].Decode(&cd));
+          if (q < 0 || q > top) return Corrupt("control: corner control point outside its box");
+          cq[p][size_t(3 * k + c)] = int32_t(q);
+          corners[p][size_t(3 * k + c)] = box.Dequantize(c, int32_t(q));
+        }
+      }
     }
+    SM_RETURN_IF_ERROR(DecoderStatus(cd, "control corners", true));
   }
   uint64_t num_layers;
   SM_RETURN_IF_ERROR(cr->GetCount(kMaxLayers, &num_layers, "layer count"));

@@ -63,6 +63,7 @@ struct EncodeOptions {
   double smoothing = 1e-3;            // fit regularization (relative)
   double cap_cut_curvature = 1.0;     // radians; < 0 disables the cap cuts
   int stretch_steps = 2;              // stretch-reducing steps after Tutte
+  int corner_bits = 8;                // patch corner control points: bits on their box (1..16)
 };
 
 struct BsplineStats {
