@@ -132,13 +132,25 @@ Status CheckMesh(const Mesh& m, const char* what) {
   return Status::Ok();
 }
 
-// Area-uniform samples of a mesh: its vertices, then for each triangle the
-// centroids of an m x m subdivision with m^2 about its share of `count`.
-std::vector<V3> Samples(const Mesh& m, size_t count) {
-  std::vector<V3> out;
+// Samples of a mesh: the vertices that some triangle uses (weight 0: they
+// count for the maximum only), then for each triangle the centroids of a
+// k x k subdivision with k^2 about its share of `count`, each weighted by
+// its area, so that mean and RMS are integrals over the surface whatever the
+// rounding of k. Triangles too small for a share get their centroid.
+struct Sample {
+  V3 p;
+  double weight;
+};
+
+std::vector<Sample> Samples(const Mesh& m, size_t count) {
+  std::vector<Sample> out;
   out.reserve(m.num_vertices() + count + m.num_faces());
   auto P = [&](uint32_t v) { return V3{m.positions[3 * v], m.positions[3 * v + 1], m.positions[3 * v + 2]}; };
-  for (uint32_t v = 0; v < m.num_vertices(); ++v) out.push_back(P(v));
+  std::vector<char> used(m.num_vertices(), 0);
+  for (uint32_t i : m.indices) used[i] = 1;
+  for (uint32_t v = 0; v < m.num_vertices(); ++v) {
+    if (used[v]) out.push_back({P(v), 0.0});
+  }
   double total = 0;
   std::vector<double> area(m.num_faces());
   for (uint32_t f = 0; f < m.num_faces(); ++f) {
@@ -149,36 +161,38 @@ std::vector<V3> Samples(const Mesh& m, size_t count) {
   }
   if (!(total > 0)) return out;
   for (uint32_t f = 0; f < m.num_faces(); ++f) {
+    if (!(area[f] > 0)) continue;
     const double share = double(count) * area[f] / total;
     const int k = std::max(1, int(std::lround(std::sqrt(share))));
-    if (share < 0.5) continue;
+    const double w = area[f] / (double(k) * double(k));
     const V3 a = P(m.indices[3 * f]), b = P(m.indices[3 * f + 1]), c = P(m.indices[3 * f + 2]);
     const V3 u = Sub(b, a), v = Sub(c, a);
     // Sub-triangle centroids of the k x k subdivision: (i + 1/3, j + 1/3)
     // and (i + 2/3, j + 2/3) in units of 1/k, inside i + j < k.
     for (int i = 0; i < k; ++i) {
       for (int j = 0; i + j < k; ++j) {
-        out.push_back(Mad(Mad(a, u, (i + 1.0 / 3) / k), v, (j + 1.0 / 3) / k));
-        if (i + j + 1 < k) out.push_back(Mad(Mad(a, u, (i + 2.0 / 3) / k), v, (j + 2.0 / 3) / k));
+        out.push_back({Mad(Mad(a, u, (i + 1.0 / 3) / k), v, (j + 1.0 / 3) / k), w});
+        if (i + j + 1 < k) out.push_back({Mad(Mad(a, u, (i + 2.0 / 3) / k), v, (j + 2.0 / 3) / k), w});
       }
     }
   }
   return out;
 }
 
-OneSided Measure(const std::vector<V3>& samples, const Surface& to) {
+OneSided Measure(const std::vector<Sample>& samples, const Surface& to) {
   OneSided r;
-  double sum = 0, sum2 = 0;
-  for (const V3& p : samples) {
-    const double d = to.Distance(p);
+  double sum = 0, sum2 = 0, weight = 0;
+  for (const Sample& s : samples) {
+    const double d = to.Distance(s.p);
     r.max = std::max(r.max, d);
-    sum += d;
-    sum2 += d * d;
+    sum += s.weight * d;
+    sum2 += s.weight * d * d;
+    weight += s.weight;
   }
   r.samples = samples.size();
-  if (!samples.empty()) {
-    r.mean = sum / double(samples.size());
-    r.rms = std::sqrt(sum2 / double(samples.size()));
+  if (weight > 0) {
+    r.mean = sum / weight;
+    r.rms = std::sqrt(sum2 / weight);
   }
   return r;
 }
@@ -206,11 +220,14 @@ Result<Distortion> MeasureDistortion(const Mesh& reference, const Mesh& test, co
   SM_RETURN_IF_ERROR(CheckMesh(reference, "the reference mesh"));
   SM_RETURN_IF_ERROR(CheckMesh(test, "the test mesh"));
   Distortion d;
+  // The box of the vertices the triangles use.
   double lo[3], hi[3];
-  for (int k = 0; k < 3; ++k) lo[k] = hi[k] = reference.positions[k];
-  for (size_t i = 0; i < reference.positions.size(); ++i) {
-    lo[i % 3] = std::min(lo[i % 3], double(reference.positions[i]));
-    hi[i % 3] = std::max(hi[i % 3], double(reference.positions[i]));
+  for (int k = 0; k < 3; ++k) lo[k] = hi[k] = reference.positions[3 * size_t(reference.indices[0]) + k];
+  for (uint32_t i : reference.indices) {
+    for (int k = 0; k < 3; ++k) {
+      lo[k] = std::min(lo[k], double(reference.positions[3 * size_t(i) + k]));
+      hi[k] = std::max(hi[k], double(reference.positions[3 * size_t(i) + k]));
+    }
   }
   d.diagonal = std::sqrt((hi[0] - lo[0]) * (hi[0] - lo[0]) + (hi[1] - lo[1]) * (hi[1] - lo[1]) +
                          (hi[2] - lo[2]) * (hi[2] - lo[2]));

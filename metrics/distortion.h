@@ -6,6 +6,8 @@
 // Rocchini and R. Scopigno, 1998): both surfaces are sampled densely and
 // uniformly by area (plus their vertices), and every sample's exact distance
 // to the other surface is found through a BVH (Embree's point queries).
+// Mean and RMS are area-weighted (surface integrals); the maximum also sees
+// the vertices. Vertices no triangle uses are ignored, for the box too.
 // Figures are relative to the diagonal of the reference's bounding box.
 #ifndef SPLINEMESH_METRICS_DISTORTION_H_
 #define SPLINEMESH_METRICS_DISTORTION_H_

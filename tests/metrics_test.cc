@@ -91,6 +91,55 @@ TEST(Distortion, SphereApproximationErrorMatchesGeometry) {
   EXPECT_NEAR(d->backward.max, worst, 0.05 * worst);
 }
 
+TEST(Distortion, UnusedVerticesDoNotCount) {
+  // A vertex no triangle uses, far away, changes neither the distance nor
+  // the diagonal.
+  Mesh a = test::Icosphere(2);
+  Mesh b = a;
+  for (float p : {50.f, 50.f, 50.f}) b.positions.push_back(p);
+  auto plain = MeasureDistortion(a, a);
+  auto with_loose = MeasureDistortion(b, b);
+  ASSERT_TRUE(plain.ok() && with_loose.ok());
+  EXPECT_DOUBLE_EQ(plain->diagonal, with_loose->diagonal);
+  EXPECT_LT(with_loose->hausdorff, 1e-12);
+  auto across = MeasureDistortion(a, b);
+  ASSERT_TRUE(across.ok());
+  EXPECT_LT(across->hausdorff, 1e-12);
+}
+
+TEST(Distortion, MeanIsAreaWeighted) {
+  // Test surface: a unit square whose left half is 16 small triangles at
+  // z = 0 and whose right half is 2 large ones at z = 0.1; reference: the
+  // plane z = 0 under it. Test-to-reference distances are 0 on the left
+  // and 0.1 on the right, so the area-weighted mean is 0.05 and the RMS
+  // sqrt(0.005), although most samples fall on the left.
+  Mesh ref;
+  ref.positions = {-1, -1, 0, 2, -1, 0, 2, 2, 0, -1, 2, 0};
+  ref.indices = {0, 1, 2, 0, 2, 3};
+  Mesh test;
+  auto add = [&](float x, float y, float z) {
+    test.positions.insert(test.positions.end(), {x, y, z});
+    return test.num_vertices() - 1;
+  };
+  for (int j = 0; j < 4; ++j) {
+    for (int i = 0; i < 2; ++i) {
+      const float x = 0.25f * float(i), y = 0.25f * float(j);
+      const uint32_t a = add(x, y, 0), b = add(x + 0.25f, y, 0), c = add(x + 0.25f, y + 0.25f, 0),
+                     d = add(x, y + 0.25f, 0);
+      test.indices.insert(test.indices.end(), {a, b, c, a, c, d});
+    }
+  }
+  const uint32_t a = add(0.5f, 0, 0.1f), b = add(1, 0, 0.1f), c = add(1, 1, 0.1f), d = add(0.5f, 1, 0.1f);
+  test.indices.insert(test.indices.end(), {a, b, c, a, c, d});
+  DistortionOptions o;
+  o.samples = 18;
+  auto r = MeasureDistortion(ref, test, o);
+  ASSERT_TRUE(r.ok()) << r.status().message();
+  EXPECT_NEAR(r->backward.mean, 0.05, 1e-6);
+  EXPECT_NEAR(r->backward.rms, std::sqrt(0.005), 1e-6);
+  EXPECT_NEAR(r->backward.max, 0.1, 1e-6);
+}
+
 TEST(Distortion, RejectsBadMeshes) {
   Mesh empty;
   Mesh m = test::Tetrahedron();
