@@ -9,10 +9,10 @@ target_include_directories(splinemesh_io PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(splinemesh_io PUBLIC splinemesh_format)
 
 # glTF side: tinygltf I/O, transcoding, the subcommands.
-add_library(splinemesh_converter gltf_io.cc gltf_transcode.cc mesh_convert.cc commands.cc)
+add_library(splinemesh_converter gltf_io.cc gltf_transcode.cc geometry_choice.cc mesh_convert.cc commands.cc)
 target_include_directories(splinemesh_converter PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(splinemesh_converter
-  PUBLIC splinemesh_io splinemesh_format TinyGLTF::TinyGLTF
+  PUBLIC splinemesh_io splinemesh_format splinemesh_metrics TinyGLTF::TinyGLTF
   PRIVATE nlohmann_json::nlohmann_json draco::draco)
 
 add_executable(splinemesh main.cc)

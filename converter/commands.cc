@@ -114,6 +114,8 @@ Status RunEncode(const EncodeJob& job, std::ostream& log) {
   ModelEncodeOptions mo;
   mo.codec = job.options;
   mo.keep_unused = job.keep_unused;
+  mo.goal = job.goal;
+  mo.goal.measure |= !job.report.empty();
   SM_ASSIGN_OR_RETURN(tinygltf::Model out, EncodeModel(in.model, mo, &report));
   const auto t2 = Clock::now();
   std::vector<std::string> notes = in.notes;
@@ -139,17 +141,29 @@ Status RunEncode(const EncodeJob& job, std::ostream& log) {
       j["connectivity_bits_per_vertex"] =
           (SectionBits(p.stats, "connectivity") + SectionBits(p.stats, "topology")) / nv;
       j["geometry_bits_per_vertex"] = SectionBits(p.stats, "geometry") / nv;
+      j["mode"] = GeometryModeName(p.mode);
+      if (p.mode == GeometryMode::kTg) j["qp"] = p.position_bits;
+      if (!p.choice.empty()) j["choice"] = p.choice;
       j["encode_ms"] = p.encode_ms;
+      j["choose_ms"] = p.choose_ms;
       j["verify_decode_ms"] = p.decode_ms;
       j["stream"] = StatsJson(p.stats);
+      auto distortion_json = [](const Distortion& d) {
+        return json{{"hausdorff", d.hausdorff}, {"mean", d.mean},     {"rms", d.rms},
+                    {"psnr", d.psnr},           {"diagonal", d.diagonal}, {"samples", d.forward.samples + d.backward.samples},
+                    {"normal_angle_degrees", d.normal_angle}};
+      };
+      if (!p.distortion.empty()) j["distortion"] = distortion_json(p.distortion.back());
       if (!p.layer_prefix.empty()) {
         json layers = json::array();
         for (size_t k = 0; k < p.layer_prefix.size(); ++k) {
-          layers.push_back({{"layer", k + 1},
-                            {"prefix_bytes", p.layer_prefix[k]},
-                            {"bits_per_vertex", 8.0 * double(p.layer_prefix[k]) / nv},
-                            {"vertex_max_error", p.layer_max_error[k]},
-                            {"vertex_rms_error", p.layer_rms_error[k]}});
+          json l = {{"layer", k + 1},
+                    {"prefix_bytes", p.layer_prefix[k]},
+                    {"bits_per_vertex", 8.0 * double(p.layer_prefix[k]) / nv},
+                    {"vertex_max_error", p.layer_max_error[k]},
+                    {"vertex_rms_error", p.layer_rms_error[k]}};
+          if (p.distortion.size() == p.layer_prefix.size()) l["distortion"] = distortion_json(p.distortion[k]);
+          layers.push_back(l);
         }
         j["layers"] = layers;
       }
@@ -157,27 +171,39 @@ Status RunEncode(const EncodeJob& job, std::ostream& log) {
     prims.push_back(j);
   }
   if (!job.quiet) {
-    log << "splinemesh encode: " << job.input << " -> " << job.output << " (mode " << GeometryModeName(job.options.mode);
-    if (job.options.mode == GeometryMode::kTg) {
-      log << ", qp " << job.options.position_bits << ")\n";
-    } else {
-      log << ", " << job.options.patches << " patches, " << job.options.grid << "x" << job.options.grid
-          << " degree " << job.options.degree << ", " << job.options.layers << " layers)\n";
+    log << "splinemesh encode: " << job.input << " -> " << job.output << " (mode "
+        << (job.goal.auto_mode ? "auto" : GeometryModeName(job.options.mode));
+    if (job.goal.auto_mode || job.options.mode == GeometryMode::kBspline) {
+      log << "; bspline: " << job.options.patches << " patches, " << job.options.grid << "x" << job.options.grid
+          << " degree " << job.options.degree << ", " << job.options.layers << " layers";
     }
+    if (job.goal.max_error > 0) log << "; max error " << Fixed(100 * job.goal.max_error, 4) << "% of the diagonal";
+    log << ")\n";
     for (const PrimitiveReport& p : report.primitives) {
       log << "  mesh " << p.mesh << " primitive " << p.primitive << ": ";
       if (p.compressed) {
         const double nv = std::max<double>(1, p.vertices);
-        log << p.vertices << " vertices, " << p.faces << " faces -> " << p.stream_bytes << " bytes ("
+        log << p.vertices << " vertices, " << p.faces << " faces -> mode " << GeometryModeName(p.mode);
+        if (p.mode == GeometryMode::kTg) log << " qp " << p.position_bits;
+        log << ", " << p.stream_bytes << " bytes ("
             << Fixed(8.0 * double(p.stream_bytes) / nv, 2) << " bits/vertex: connectivity "
             << Fixed((SectionBits(p.stats, "connectivity") + SectionBits(p.stats, "topology")) / nv, 2)
             << ", geometry " << Fixed(SectionBits(p.stats, "geometry") / nv, 2) << ")";
         if (!p.note.empty()) log << "; " << p.note;
+        if (!p.distortion.empty() && p.distortion.size() != p.layer_prefix.size()) {
+          log << "\n    surface error: Hausdorff " << Fixed(100 * p.distortion.back().hausdorff, 4) << "% rms "
+              << Fixed(100 * p.distortion.back().rms, 5) << "% of the diagonal";
+        }
+        if (!p.choice.empty()) log << "\n    " << p.choice;
         for (size_t k = 0; k < p.layer_prefix.size(); ++k) {
           log << "\n    layer " << k + 1 << ": " << p.layer_prefix[k] << " bytes ("
               << Fixed(8.0 * double(p.layer_prefix[k]) / nv, 2) << " bits/vertex), vertex error max "
               << Fixed(100 * p.layer_max_error[k], 3) << "% rms " << Fixed(100 * p.layer_rms_error[k], 4)
               << "% of the diagonal";
+          if (p.distortion.size() == p.layer_prefix.size()) {
+            log << "; surface Hausdorff " << Fixed(100 * p.distortion[k].hausdorff, 4) << "% rms "
+                << Fixed(100 * p.distortion[k].rms, 5) << "%";
+          }
         }
       } else {
         log << p.note;
@@ -191,7 +217,16 @@ Status RunEncode(const EncodeJob& job, std::ostream& log) {
   if (!job.report.empty()) {
     json r = {{"input", job.input},
               {"output", job.output},
-              {"options", {{"mode", GeometryModeName(job.options.mode)}, {"qp", job.options.position_bits}}},
+              {"options",
+               {{"mode", job.goal.auto_mode ? "auto" : GeometryModeName(job.options.mode)},
+                {"qp", job.options.position_bits},
+                {"patches", job.options.patches},
+                {"grid", job.options.grid},
+                {"degree", job.options.degree},
+                {"layers", job.options.layers},
+                {"target_bytes", job.options.target_bytes},
+                {"target_bpv", job.options.target_bpv},
+                {"max_error", job.goal.max_error}}},
               {"input_bytes", in_bytes},
               {"output_bytes", out_bytes},
               {"stream_bytes", stream_bytes},

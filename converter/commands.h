@@ -9,6 +9,7 @@
 #include <ostream>
 #include <string>
 
+#include "geometry_choice.h"
 #include "splinemesh/splinemesh.h"
 
 namespace splinemesh {
@@ -18,6 +19,7 @@ struct EncodeJob {
   std::string output;  // .glb .gltf
   std::string report;  // optional JSON report path
   EncodeOptions options;
+  GeometryGoal goal;  // auto mode, --max-error
   bool keep_unused = false;
   bool quiet = false;
 };

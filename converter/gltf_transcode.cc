@@ -1,6 +1,8 @@
 // Copyright 2026 The splinemesh Authors. Licensed under the Apache License 2.0.
 #include "gltf_transcode.h"
 
+#include "geometry_choice.h"
+
 #include <draco/compression/decode.h>
 #include <draco/mesh/mesh.h>
 
@@ -436,15 +438,19 @@ Status EncodePrimitive(const tinygltf::Model& in, tinygltf::Model* out, int mi, 
   }
 
   const auto t0 = Clock::now();
-  Result<EncodedMesh> enc = Encode(mesh, options);
+  Result<ChosenGeometry> chosen = ChooseAndEncode(mesh, options, model_options.goal);
   const auto t1 = Clock::now();
-  if (!enc.ok()) {
-    rep->note = "left uncompressed: " + enc.status().ToString();
+  if (!chosen.ok()) {
+    const bool goal = TargetBytes(options, mesh.num_vertices()) > 0 || model_options.goal.max_error > 0;
+    if (goal && chosen.status().code() == StatusCode::kInvalidArgument) {
+      return InvalidArgument(PrimName(mi, pi) + " (" + std::to_string(mesh.num_vertices()) +
+                             " vertices): cannot meet the target: " + chosen.status().message());
+    }
+    rep->note = "left uncompressed: " + chosen.status().ToString();
     return Status::Ok();
   }
-  Result<Mesh> dec = Decode(enc->bytes.data(), enc->bytes.size());
-  const auto t2 = Clock::now();
-  if (!dec.ok()) return Internal(PrimName(mi, pi) + ": the stream just written does not decode: " + dec.status().ToString());
+  const EncodedMesh* enc = &chosen->encoded;
+  const Mesh* dec = &chosen->decoded;
   // Self-check: the decoded triangles are the input's, face by face.
   if (dec->num_faces() != mesh.num_faces() || dec->num_vertices() != mesh.num_vertices()) {
     return Internal(PrimName(mi, pi) + ": decoded counts differ from the input");
@@ -509,8 +515,9 @@ Status EncodePrimitive(const tinygltf::Model& in, tinygltf::Model* out, int mi, 
   tinygltf::Value::Object atts;
   atts["POSITION"] = tinygltf::Value(0);
   ext["attributes"] = tinygltf::Value(atts);
-  ext["mode"] = tinygltf::Value(std::string(GeometryModeName(options.mode)));
-  if (options.mode == GeometryMode::kBspline) {
+  const GeometryMode mode_used = chosen->options.mode;
+  ext["mode"] = tinygltf::Value(std::string(GeometryModeName(mode_used)));
+  if (mode_used == GeometryMode::kBspline) {
     // Where each quality layer ends in the bufferView: a loader may fetch a
     // prefix and decode the layers it holds.
     tinygltf::Value::Array layers;
@@ -554,8 +561,13 @@ Status EncodePrimitive(const tinygltf::Model& in, tinygltf::Model* out, int mi, 
   rep->faces = dec->num_faces();
   rep->stream_bytes = enc->bytes.size();
   rep->raw_bytes = size_t(dec->num_vertices()) * 12 + size_t(dec->num_faces()) * 12;
-  rep->encode_ms = Ms(t0, t1);
-  rep->decode_ms = Ms(t1, t2);
+  rep->encode_ms = chosen->encode_ms;
+  rep->decode_ms = chosen->decode_ms;
+  rep->choose_ms = Ms(t0, t1);
+  rep->mode = mode_used;
+  rep->position_bits = chosen->options.position_bits;
+  rep->choice = chosen->reason;
+  rep->distortion = chosen->distortion;
   rep->stats = enc->stats;
   rep->vertex_order = std::move(order);
   rep->face_map = enc->face_map;

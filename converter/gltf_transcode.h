@@ -21,6 +21,7 @@
 #include <string>
 #include <vector>
 
+#include "geometry_choice.h"
 #include "splinemesh/splinemesh.h"
 
 namespace splinemesh {
@@ -35,13 +36,20 @@ struct PrimitiveReport {
   uint32_t vertices = 0, faces = 0;
   size_t stream_bytes = 0;      // compressed stream
   size_t raw_bytes = 0;         // float positions + 32-bit indices it replaces
-  double encode_ms = 0, decode_ms = 0;
+  double encode_ms = 0, decode_ms = 0;  // of the stream written
+  double choose_ms = 0;                 // all the encodes and measurements that chose it
   StreamStats stats;
   // Mode bspline: stream prefix bytes holding layers 1..K, and per layer the
   // largest and RMS distance of a decoded vertex from its input position,
   // relative to the diagonal of the input's bounding box.
   std::vector<size_t> layer_prefix;
   std::vector<double> layer_max_error, layer_rms_error;
+  GeometryMode mode = GeometryMode::kTg;  // what the primitive was coded with
+  int position_bits = 0;                  // mode tg
+  std::string choice;                     // why that mode and rate (auto, --max-error)
+  // Surface distortion against the input, per layer (bspline) or one entry
+  // (tg), when it was measured (auto mode, --max-error, or a report).
+  std::vector<Distortion> distortion;
   // Encoding only: decoded vertex i is vertex vertex_order[i] of the input
   // accessors; decoded triangle j is input triangle face_map[j] (counted in
   // the input's triangle list, after any strip or fan conversion).
@@ -59,6 +67,7 @@ struct ModelEncodeOptions {
   // Keep vertices that no triangle of their primitive uses (by default they
   // are removed, and the report says how many).
   bool keep_unused = false;
+  GeometryGoal goal;  // auto mode, --max-error, measuring for reports
 };
 
 Result<tinygltf::Model> EncodeModel(const tinygltf::Model& in, const ModelEncodeOptions& options,

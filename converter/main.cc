@@ -38,12 +38,14 @@ int main(int argc, char** argv) {
                                         std::to_string(splinemesh::kStreamVersionMinor) + ")");
 
   splinemesh::EncodeJob enc;
-  std::string mode = "tg";
+  std::string mode = "auto";
   CLI::App* encode = app.add_subcommand("encode", "Compress the triangle meshes of a glTF/GLB, OBJ, PLY or STL file");
   encode->add_option("input", enc.input, "Input .gltf, .glb, .obj, .ply or .stl")->required();
   encode->add_option("output", enc.output, "Output .glb or .gltf")->required();
-  encode->add_option("--mode", mode, "Geometry mode: tg (quantized, predicted) or bspline (progressive B-spline patches)")
-      ->check(CLI::IsMember({"tg", "bspline"}))
+  encode->add_option("--mode", mode,
+                     "Geometry mode: tg (quantized, predicted), bspline (progressive B-spline patches), or auto "
+                     "(per primitive, whichever has the lower surface error at the rate)")
+      ->check(CLI::IsMember({"auto", "tg", "bspline"}))
       ->capture_default_str();
   encode->add_option("--patches", enc.options.patches, "bspline: patches requested")->check(CLI::Range(1, 100000))
       ->capture_default_str();
@@ -53,10 +55,18 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   encode->add_option("--layers", enc.options.layers, "bspline: JPEG 2000 quality layers")->check(CLI::Range(1, 16))
       ->capture_default_str();
-  encode->add_option("--bytes", enc.options.target_bytes, "bspline: stream bytes per primitive to aim at")
-      ->check(CLI::PositiveNumber);
-  encode->add_option("--bpv", enc.options.target_bpv, "bspline: stream bits per vertex to aim at")
-      ->check(CLI::PositiveNumber);
+  auto* bytes_opt = encode->add_option("--bytes", enc.options.target_bytes,
+                                       "Stream bytes per primitive to aim at (tg: the largest qp that fits)")
+                        ->check(CLI::PositiveNumber);
+  auto* bpv_opt = encode->add_option("--bpv", enc.options.target_bpv,
+                                     "Stream bits per vertex to aim at, connectivity included")
+                      ->check(CLI::PositiveNumber);
+  auto* err_opt = encode->add_option("--max-error", enc.goal.max_error,
+                                     "Largest symmetric Hausdorff error as a fraction of the bounding-box diagonal "
+                                     "(0.001 = 0.1%): the smallest stream within it")
+                      ->check(CLI::Range(1e-9, 1.0));
+  bytes_opt->excludes(bpv_opt);
+  err_opt->excludes(bytes_opt)->excludes(bpv_opt);
   encode->add_option("--qp", enc.options.position_bits, "Position bits on the largest side of the bounding box")
       ->check(CLI::Range(1, 16))
       ->capture_default_str();
@@ -98,9 +108,7 @@ int main(int argc, char** argv) {
     }
     if (!splinemesh::IsGltfPath(enc.output)) return Usage("encode: output must be .glb or .gltf: " + enc.output);
     enc.options.mode = mode == "bspline" ? splinemesh::GeometryMode::kBspline : splinemesh::GeometryMode::kTg;
-    if (enc.options.mode == splinemesh::GeometryMode::kTg && (enc.options.target_bytes > 0 || enc.options.target_bpv > 0)) {
-      return Usage("encode: --bytes and --bpv need --mode bspline");
-    }
+    enc.goal.auto_mode = mode == "auto";
     const splinemesh::Status s = splinemesh::RunEncode(enc, std::cout);
     return s.ok() ? kExitOk : Fail(s);
   }

@@ -8,6 +8,7 @@
 #include <limits>
 #include <memory>
 #include <string>
+#include <thread>
 #include <vector>
 
 namespace splinemesh {
@@ -79,14 +80,17 @@ class Surface {
     return Status::Ok();
   }
 
-  double Distance(const V3& p) const {
+  // `bound`: a distance known not to be exceeded (infinity if none); the
+  // tighter, the fewer triangles the BVH visits.
+  double Distance(const V3& p, double bound = std::numeric_limits<double>::infinity()) const {
     Query q{this, p, std::numeric_limits<double>::infinity()};
     RTCPointQuery query;
     query.x = float(p.x);
     query.y = float(p.y);
     query.z = float(p.z);
     query.time = 0;
-    query.radius = std::numeric_limits<float>::infinity();
+    query.radius = std::isfinite(bound) ? std::nextafter(float(bound), std::numeric_limits<float>::infinity()) * 1.000001f
+                                        : std::numeric_limits<float>::infinity();
     RTCPointQueryContext ctx;
     rtcInitPointQueryContext(&ctx);
     rtcPointQuery(scene_.get(), &query, &ctx, Callback, &q);
@@ -179,15 +183,51 @@ std::vector<Sample> Samples(const Mesh& m, size_t count) {
   return out;
 }
 
+// Distances of all samples, on up to as many threads as the machine has.
+// The samples go in a fixed number of chunks whose partial sums are added
+// in order, so the figures do not depend on the thread count.
 OneSided Measure(const std::vector<Sample>& samples, const Surface& to) {
+  constexpr size_t kChunks = 16;
+  struct Partial {
+    double max = 0, sum = 0, sum2 = 0, weight = 0;
+  };
+  std::vector<Partial> parts(kChunks);
+  auto run_chunk = [&](size_t c) {
+    Partial& r = parts[c];
+    const size_t begin = samples.size() * c / kChunks, end = samples.size() * (c + 1) / kChunks;
+    // Consecutive samples are close (same triangle): the previous distance
+    // plus the step between them bounds this one (triangle inequality).
+    double prev_d = std::numeric_limits<double>::infinity();
+    V3 prev_p{0, 0, 0};
+    for (size_t i = begin; i < end; ++i) {
+      const V3 step = Sub(samples[i].p, prev_p);
+      double d = to.Distance(samples[i].p, prev_d + std::sqrt(Dot(step, step)) * (1 + 1e-9) + 1e-30);
+      if (!std::isfinite(d)) d = to.Distance(samples[i].p);  // the bound was too tight for float rounding
+      prev_d = d;
+      prev_p = samples[i].p;
+      r.max = std::max(r.max, d);
+      r.sum += samples[i].weight * d;
+      r.sum2 += samples[i].weight * d * d;
+      r.weight += samples[i].weight;
+    }
+  };
+  const size_t threads =
+      samples.size() < 20000 ? 1 : std::clamp<size_t>(std::thread::hardware_concurrency(), 1, kChunks);
+  std::vector<std::thread> pool;
+  for (size_t t = 1; t < threads; ++t) {
+    pool.emplace_back([&, t] {
+      for (size_t c = t; c < kChunks; c += threads) run_chunk(c);
+    });
+  }
+  for (size_t c = 0; c < kChunks; c += threads) run_chunk(c);
+  for (std::thread& th : pool) th.join();
   OneSided r;
   double sum = 0, sum2 = 0, weight = 0;
-  for (const Sample& s : samples) {
-    const double d = to.Distance(s.p);
-    r.max = std::max(r.max, d);
-    sum += s.weight * d;
-    sum2 += s.weight * d * d;
-    weight += s.weight;
+  for (const Partial& p : parts) {
+    r.max = std::max(r.max, p.max);
+    sum += p.sum;
+    sum2 += p.sum2;
+    weight += p.weight;
   }
   r.samples = samples.size();
   if (weight > 0) {

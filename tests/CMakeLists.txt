@@ -29,8 +29,12 @@ if(TARGET splinemesh_converter)
   target_link_libraries(converter_test PRIVATE splinemesh_test_support splinemesh_converter splinemesh_validator GTest::gtest_main)
   gtest_discover_tests(converter_test DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 
+  add_executable(geometry_choice_test geometry_choice_test.cc)
+  target_link_libraries(geometry_choice_test PRIVATE splinemesh_test_support splinemesh_converter GTest::gtest_main)
+  gtest_discover_tests(geometry_choice_test DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+
   add_executable(cli_test cli_test.cc)
-  target_link_libraries(cli_test PRIVATE splinemesh_test_support splinemesh_io GTest::gtest_main)
+  target_link_libraries(cli_test PRIVATE splinemesh_test_support splinemesh_io nlohmann_json::nlohmann_json GTest::gtest_main)
   target_compile_definitions(cli_test PRIVATE SPLINEMESH_CLI="$<TARGET_FILE:splinemesh>")
   add_dependencies(cli_test splinemesh)
   gtest_discover_tests(cli_test DISCOVERY_TIMEOUT 60)

@@ -105,6 +105,26 @@ TEST_P(BsplineGenerated, Deterministic) {
   EXPECT_EQ(a->bytes, b->bytes);
 }
 
+TEST_P(BsplineGenerated, SessionEncodesLikeFreshEncodes) {
+  // One analysis, several rates: each stream is byte for byte what a fresh
+  // Encode with the same options writes.
+  const Mesh& input = GetParam().second;
+  auto session = EncoderSession::Create(input, Bspline());
+  ASSERT_TRUE(session.ok()) << session.status().ToString();
+  for (uint32_t control : {200u, 900u, 0u}) {
+    EncodeOptions o = Bspline();
+    o.control_bytes = control;
+    o.layers = control == 900 ? 2 : 4;
+    auto fresh = Encode(input, o);
+    auto again = (*session)->Encode(o);
+    ASSERT_TRUE(fresh.ok()) << fresh.status().ToString();
+    ASSERT_TRUE(again.ok()) << again.status().ToString();
+    EXPECT_EQ(again->bytes, fresh->bytes) << control;
+    EXPECT_EQ(again->layer_positions, fresh->layer_positions) << control;
+    EXPECT_EQ(again->vertex_map, fresh->vertex_map);
+  }
+}
+
 std::vector<std::pair<std::string, Mesh>> BsplineMeshes() {
   std::vector<std::pair<std::string, Mesh>> all;
   for (auto& [name, mesh] : test::AllGeneratedMeshes()) {

@@ -9,6 +9,8 @@
 #include <fstream>
 #include <sys/wait.h>
 
+#include <nlohmann/json.hpp>
+
 #include "mesh_io.h"
 #include "test_meshes.h"
 
@@ -49,6 +51,44 @@ TEST_F(Cli, HelpAndUsage) {
   EXPECT_EQ(RunCli("encode " + dir_ + "/torus.obj " + dir_ + "/x.glb --qp 17"), 2);
   EXPECT_EQ(RunCli("encode " + dir_ + "/torus.obj " + dir_ + "/x.glb --mode nope"), 2);
   EXPECT_EQ(RunCli("decode " + dir_ + "/torus.obj " + dir_ + "/x.glb"), 2);    // not a glTF input
+  // Rate and error goals exclude each other; errors are fractions in (0, 1].
+  EXPECT_EQ(RunCli("encode " + dir_ + "/torus.obj " + dir_ + "/x.glb --bytes 900 --max-error 0.01"), 2);
+  EXPECT_EQ(RunCli("encode " + dir_ + "/torus.obj " + dir_ + "/x.glb --bytes 900 --bpv 3"), 2);
+  EXPECT_EQ(RunCli("encode " + dir_ + "/torus.obj " + dir_ + "/x.glb --max-error 2"), 2);
+}
+
+TEST_F(Cli, GoalsAndReports) {
+  const std::string in = dir_ + "/torus.obj", out = dir_ + "/g.glb", rep = dir_ + "/g.json";
+  // bspline within an error: the report has every layer's surface distortion.
+  ASSERT_EQ(RunCli("encode " + in + " " + out + " --mode bspline --patches 6 --grid 8 --max-error 0.03 --report " + rep),
+            0);
+  nlohmann::json r = nlohmann::json::parse(std::ifstream(rep));
+  const auto& p = r["primitives"][0];
+  EXPECT_EQ(p["mode"], "bspline");
+  ASSERT_TRUE(p.contains("layers"));
+  for (const auto& l : p["layers"]) {
+    ASSERT_TRUE(l.contains("distortion")) << l.dump();
+    EXPECT_GT(l["distortion"]["hausdorff"].get<double>(), 0.0);
+  }
+  EXPECT_LE(p["layers"].back()["distortion"]["hausdorff"].get<double>(), 0.03);
+  EXPECT_TRUE(p["stream"]["bspline"].contains("times_ms"));
+  EXPECT_TRUE(p["stream"]["bspline"].contains("patch_faces"));
+  EXPECT_EQ(RunCli("validate " + out), 0);
+  // tg at a rate: the largest qp that fits.
+  ASSERT_EQ(RunCli("encode " + in + " " + out + " --mode tg --bytes 700 --report " + rep), 0);
+  r = nlohmann::json::parse(std::ifstream(rep));
+  EXPECT_LE(r["primitives"][0]["stream_bytes"].get<int>(), 700);
+  EXPECT_EQ(r["primitives"][0]["mode"], "tg");
+  EXPECT_TRUE(r["primitives"][0].contains("distortion"));
+  // The default is auto: the report says what it chose and why.
+  ASSERT_EQ(RunCli("encode " + in + " " + out + " --report " + rep), 0);
+  r = nlohmann::json::parse(std::ifstream(rep));
+  EXPECT_EQ(r["options"]["mode"], "auto");
+  EXPECT_TRUE(r["primitives"][0].contains("choice"));
+  // Goals nobody can meet are errors (exit 1), not silent misses.
+  EXPECT_EQ(RunCli("encode " + in + " " + out + " --mode bspline --max-error 0.0000001"), 1);
+  EXPECT_EQ(RunCli("encode " + in + " " + out + " --mode tg --bytes 20"), 1);
+  EXPECT_EQ(RunCli("encode " + in + " " + out + " --mode bspline --bytes 20"), 1);
 }
 
 TEST_F(Cli, EncodeDecodeInfoValidate) {

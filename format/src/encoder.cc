@@ -3,6 +3,7 @@
 // Encoder pipeline: weld -> set degenerate faces apart -> cut to a manifold
 // -> close boundaries -> Touma-Gotsman connectivity -> topology -> geometry.
 #include <cmath>
+#include <memory>
 #include <cstring>
 #include <string>
 #include <unordered_map>
@@ -58,14 +59,27 @@ uint32_t Weld(const std::vector<float>& positions, std::vector<uint32_t>* welded
 
 }  // namespace
 
-Result<EncodedMesh> Encode(const Mesh& mesh, const EncodeOptions& options) {
+// What Create computes once: everything but the geometry's rate.
+struct EncoderSession::State {
+  EncodeOptions options;
+  uint32_t num_vertices = 0, num_faces = 0;
+  std::vector<uint32_t> vertex_map, face_map;
+  ByteWriter connectivity, topology;
+  TgConnectivity tg;
+  Layout layout;
+  std::vector<float> welded_positions;
+  std::shared_ptr<const BsplineAnalysis> bspline;  // mode bspline
+};
+
+EncoderSession::EncoderSession() : state_(std::make_unique<State>()) {}
+EncoderSession::~EncoderSession() = default;
+const EncodeOptions& EncoderSession::options() const { return state_->options; }
+
+Result<std::unique_ptr<EncoderSession>> EncoderSession::Create(const Mesh& mesh, const EncodeOptions& options) {
   if (mesh.positions.size() % 3 != 0) return InvalidArgument("positions size is not a multiple of 3");
   if (mesh.indices.size() % 3 != 0) return InvalidArgument("indices size is not a multiple of 3");
   if (mesh.num_vertices() > kMaxVertices) return LimitExceeded("more than 2^28 vertices");
   if (mesh.num_faces() > kMaxFaces) return LimitExceeded("more than 2^29 faces");
-  if (options.position_bits < 1 || options.position_bits > 16) {
-    return InvalidArgument("position bits must be in 1..16, got " + std::to_string(options.position_bits));
-  }
   if (options.mode != GeometryMode::kTg && options.mode != GeometryMode::kBspline) {
     return InvalidArgument("unknown geometry mode");
   }
@@ -82,8 +96,11 @@ Result<EncodedMesh> Encode(const Mesh& mesh, const EncodeOptions& options) {
     }
   }
 
-  EncodedMesh result;
-  StreamStats& stats = result.stats;
+  std::unique_ptr<EncoderSession> session(new EncoderSession());
+  State& S = *session->state_;
+  S.options = options;
+  S.num_vertices = num_vertices;
+  S.num_faces = mesh.num_faces();
 
   std::vector<uint32_t> welded_of_input;
   std::vector<float> input_welded_positions;
@@ -113,32 +130,57 @@ Result<EncodedMesh> Encode(const Mesh& mesh, const EncodeOptions& options) {
                          std::to_string(manifold.num_faces()) + " faces after closing its boundaries");
   }
 
-  ByteWriter connectivity;
-  TgConnectivity tg;
-  SM_RETURN_IF_ERROR(EncodeTgConnectivity(manifold, &connectivity, &tg));
+  SM_RETURN_IF_ERROR(EncodeTgConnectivity(manifold, &S.connectivity, &S.tg));
 
-  ByteWriter topology;
-  Layout layout;
   std::vector<uint32_t> welded_input_of;
-  TopologyEncoderInput tin{&tg,
+  TopologyEncoderInput tin{&S.tg,
                            &manifold.source,
                            &welded_of_input,
                            num_input_welded,
                            &mesh.indices,
                            &manifold.source_face,
                            &degenerate};
-  SM_RETURN_IF_ERROR(EncodeTopology(tin, &topology, &layout, &result.vertex_map, &result.face_map, &welded_input_of));
+  SM_RETURN_IF_ERROR(EncodeTopology(tin, &S.topology, &S.layout, &S.vertex_map, &S.face_map, &welded_input_of));
 
-  std::vector<float> welded_positions(size_t(layout.num_welded) * 3);
-  for (uint32_t w = 0; w < layout.num_welded; ++w) {
-    for (int k = 0; k < 3; ++k) welded_positions[3 * w + k] = input_welded_positions[3 * welded_input_of[w] + k];
+  S.welded_positions.resize(size_t(S.layout.num_welded) * 3);
+  for (uint32_t w = 0; w < S.layout.num_welded; ++w) {
+    for (int k = 0; k < 3; ++k) S.welded_positions[3 * w + k] = input_welded_positions[3 * welded_input_of[w] + k];
   }
+  if (options.mode == GeometryMode::kBspline) {
+    SM_RETURN_IF_ERROR(AnalyzeBspline(S.welded_positions, S.tg, S.layout, options, &S.bspline));
+  }
+  return session;
+}
+
+Result<EncodedMesh> EncoderSession::Encode(const EncodeOptions& rate) const {
+  const State& S = *state_;
+  EncodeOptions options = S.options;
+  options.position_bits = rate.position_bits;
+  options.layers = rate.layers;
+  options.layer_bytes = rate.layer_bytes;
+  options.control_bytes = rate.control_bytes;
+  options.target_bytes = rate.target_bytes;
+  options.target_bpv = rate.target_bpv;
+  if (options.mode == GeometryMode::kTg && (options.position_bits < 1 || options.position_bits > 16)) {
+    return InvalidArgument("position bits must be in 1..16, got " + std::to_string(options.position_bits));
+  }
+  const uint32_t num_vertices = S.num_vertices;
+  const Layout& layout = S.layout;
+  const TgConnectivity& tg = S.tg;
+
+  EncodedMesh result;
+  result.vertex_map = S.vertex_map;
+  result.face_map = S.face_map;
+  StreamStats& stats = result.stats;
+  const ByteWriter& connectivity = S.connectivity;
+  const ByteWriter& topology = S.topology;
+
   ByteWriter geometry;
   std::vector<float> decoded_positions;
   BsplineEncoding bspline;
   if (options.mode == GeometryMode::kTg) {
     SM_RETURN_IF_ERROR(
-        EncodeGeometryTg(welded_positions, options.position_bits, tg, layout, &geometry, &decoded_positions));
+        EncodeGeometryTg(S.welded_positions, options.position_bits, tg, layout, &geometry, &decoded_positions));
   } else {
     // Bytes before the patches section: preamble, then three sections of
     // id + length + payload.
@@ -148,13 +190,13 @@ Result<EncodedMesh> Encode(const Mesh& mesh, const EncodeOptions& options) {
       return 1 + v + n;
     };
     const size_t fixed = 6 + framed(4 + 5 * 3) + framed(connectivity.size()) + framed(topology.size());
-    SM_RETURN_IF_ERROR(EncodeGeometryBspline(welded_positions, tg, layout, options, fixed, num_vertices, &bspline));
+    SM_RETURN_IF_ERROR(EncodeBsplineControl(*S.bspline, options, fixed, num_vertices, &bspline));
   }
 
   StreamHeader header;
   header.mode = options.mode;
   header.num_vertices = num_vertices;
-  header.num_faces = mesh.num_faces();
+  header.num_faces = S.num_faces;
   header.num_welded = layout.num_welded;
   ByteWriter header_bytes;
   WriteHeader(header, &header_bytes);
@@ -195,7 +237,7 @@ Result<EncodedMesh> Encode(const Mesh& mesh, const EncodeOptions& options) {
   }
 
   stats.num_vertices = num_vertices;
-  stats.num_faces = mesh.num_faces();
+  stats.num_faces = S.num_faces;
   stats.welded_vertices = layout.num_welded;
   stats.manifold_vertices = layout.num_welded - layout.num_loose;
   stats.dummy_vertices = tg.num_dummies;
@@ -219,6 +261,11 @@ Result<EncodedMesh> Encode(const Mesh& mesh, const EncodeOptions& options) {
     stats.sections.push_back({"control", total - after_patches});
   }
   return result;
+}
+
+Result<EncodedMesh> Encode(const Mesh& mesh, const EncodeOptions& options) {
+  SM_ASSIGN_OR_RETURN(std::unique_ptr<EncoderSession> session, EncoderSession::Create(mesh, options));
+  return session->Encode(options);
 }
 
 }  // namespace splinemesh

@@ -259,9 +259,26 @@ Status Evaluate(const Patches& P, const std::vector<std::vector<FaceId>>& faces,
 
 }  // namespace
 
-Status EncodeGeometryBspline(const std::vector<float>& positions, const TgConnectivity& tg, const Layout& layout,
-                             const EncodeOptions& options, size_t fixed_bytes, uint32_t num_vertices,
-                             BsplineEncoding* out) {
+// Everything about the surfaces that does not depend on the rate.
+struct BsplineAnalysis {
+  Patches P;
+  std::vector<std::vector<FaceId>> faces;          // per patch
+  std::vector<std::vector<double>> uv;             // per patch: (u, v) of every wedge
+  std::vector<std::vector<uint32_t>> wedge_welded; // per patch: welded vertex of every wedge
+  std::vector<uint8_t> patches;                    // patches section payload
+  std::vector<std::vector<double>> corner_d;       // per patch: decoded corner control points
+  std::vector<uint8_t> corner_coded;
+  Box box, rbox;
+  GridLayout g;
+  std::vector<int32_t> image;                      // residual image, 16-bit samples
+  std::vector<float> base_positions;               // welded; loose vertices as decoded
+  uint32_t num_welded = 0;
+  BsplineStats stats;                              // without layers
+};
+
+Status AnalyzeBspline(const std::vector<float>& positions, const TgConnectivity& tg, const Layout& layout,
+                      const EncodeOptions& options, std::shared_ptr<const BsplineAnalysis>* result) {
+  auto A = std::make_shared<BsplineAnalysis>();
   if (options.corner_bits < 1 || options.corner_bits > kPrecision) {
     return InvalidArgument("corner_bits must be 1 to 16");
   }
@@ -271,7 +288,7 @@ Status EncodeGeometryBspline(const std::vector<float>& positions, const TgConnec
   if (options.degree < 1 || options.degree > kMaxDegree) return InvalidArgument("degree must be in 1..5");
   if (options.layers < 1 || options.layers > int(kMaxLayers)) return InvalidArgument("layers must be in 1..16");
   const auto t0 = Clock::now();
-  Patches P;
+  Patches& P = A->P;
   P.surface = BuildSurface(tg, layout);
   P.degree = options.degree;
   P.grid = uint32_t(options.grid);
@@ -286,10 +303,13 @@ Status EncodeGeometryBspline(const std::vector<float>& positions, const TgConnec
   const auto t1 = Clock::now();
 
   // Fit each patch.
-  const std::vector<std::vector<FaceId>> faces = FacesByPatch(P.face_patch, P.num_patches);
+  A->faces = FacesByPatch(P.face_patch, P.num_patches);
+  const std::vector<std::vector<FaceId>>& faces = A->faces;
+  A->uv.resize(P.num_patches);
+  A->wedge_welded.resize(P.num_patches);
   BSplineBasis basis{int(P.grid), P.degree};
   std::vector<std::vector<double>> control(P.num_patches);
-  BsplineStats& st = out->stats;
+  BsplineStats& st = A->stats;
   st.patches = P.num_patches;
   double param_ms = 0;
   for (uint32_t p = 0; p < P.num_patches; ++p) {
@@ -306,6 +326,8 @@ Status EncodeGeometryBspline(const std::vector<float>& positions, const TgConnec
     }
     const double smoothing = options.smoothing * double(d.num_wedges()) / double(P.grid * P.grid);
     SM_RETURN_IF_ERROR(FitSurface(basis, uv, xyz, smoothing, &control[p]));
+    for (uint32_t w = 0; w < d.num_wedges(); ++w) A->wedge_welded[p].push_back(P.surface.welded_of[d.wedge_vertex[w]]);
+    A->uv[p] = std::move(uv);
     st.patch_faces.push_back(uint32_t(faces[p].size()));
     st.patch_boundary.push_back(uint32_t(d.loops[0].size()));
   }
@@ -381,7 +403,7 @@ Status EncodeGeometryBspline(const std::vector<float>& positions, const TgConnec
     }
   }
   pw.PutBytes(enc.Finish());
-  out->patches = pw.Take();
+  A->patches = pw.Take();
 
   // ------------------------------------------------------------ control section
   // Each patch: its four corner control points (corner_bits on the box of
@@ -391,12 +413,14 @@ Status EncodeGeometryBspline(const std::vector<float>& positions, const TgConnec
   // so coarse corners cost little precision.
   std::vector<double> all;
   for (const auto& c : control) all.insert(all.end(), c.begin(), c.end());
-  Box box = BoxOf(all);
+  A->box = BoxOf(all);
+  Box& box = A->box;
   box.bits = options.corner_bits;
   const uint32_t n = P.grid;
   const uint32_t corner_index[4] = {0, n - 1, (n - 1) * n, n * n - 1};
   std::vector<std::vector<int32_t>> corner_q(P.num_patches);
-  std::vector<std::vector<double>> corner_d(P.num_patches);
+  std::vector<std::vector<double>>& corner_d = A->corner_d;
+  corner_d.resize(P.num_patches);
   std::vector<double> residuals;
   std::vector<std::vector<double>> residual(P.num_patches);
   for (uint32_t p = 0; p < P.num_patches; ++p) {
@@ -418,7 +442,7 @@ Status EncodeGeometryBspline(const std::vector<float>& positions, const TgConnec
     }
     residuals.insert(residuals.end(), residual[p].begin(), residual[p].end());
   }
-  std::vector<uint8_t> corner_coded;
+  std::vector<uint8_t>& corner_coded = A->corner_coded;
   {
     RangeEncoder ce;
     auto cm = std::make_unique<CornerModels>();
@@ -432,7 +456,7 @@ Status EncodeGeometryBspline(const std::vector<float>& positions, const TgConnec
     corner_coded = ce.Finish();
   }
   // The residual box is centred on zero so that zero sits on a sample.
-  Box rbox;
+  Box& rbox = A->rbox;
   {
     double mag = 0;
     for (double r : residuals) mag = std::max(mag, std::abs(r));
@@ -445,8 +469,44 @@ Status EncodeGeometryBspline(const std::vector<float>& positions, const TgConnec
     grids[p].resize(residual[p].size());
     for (size_t i = 0; i < residual[p].size(); ++i) grids[p][i] = rbox.Quantize(int(i % 3), residual[p][i]);
   }
-  const GridLayout g = MakeLayout(P.num_patches, P.grid);
-  const std::vector<int32_t> image = ToImage(g, grids);
+  A->g = MakeLayout(P.num_patches, P.grid);
+  A->image = ToImage(A->g, grids);
+  // What the decoder has before any surface: the input positions, with the
+  // loose vertices as their 16 bits give them.
+  A->base_positions = positions;
+  if (!P.loose.empty()) {
+    std::vector<double> lp;
+    for (uint32_t w : P.loose) {
+      for (int k = 0; k < 3; ++k) lp.push_back(positions[3 * size_t(w) + k]);
+    }
+    const Box lb = BoxOf(lp);
+    for (size_t i = 0; i < P.loose.size(); ++i) {
+      for (int k = 0; k < 3; ++k) {
+        A->base_positions[3 * size_t(P.loose[i]) + k] = float(lb.Dequantize(k, lb.Quantize(k, lp[3 * i + k])));
+      }
+    }
+  }
+  A->num_welded = layout.num_welded;
+  st.segment_ms = Ms(t0, t1);
+  st.parameterize_ms = param_ms;
+  st.fit_ms = Ms(t1, t2) - param_ms;
+  st.image_ms = Ms(t2, Clock::now());
+  *result = std::move(A);
+  return Status::Ok();
+}
+
+Status EncodeBsplineControl(const BsplineAnalysis& A, const EncodeOptions& options, size_t fixed_bytes,
+                            uint32_t num_vertices, BsplineEncoding* out) {
+  if (options.layers < 1 || options.layers > int(kMaxLayers)) return InvalidArgument("layers must be in 1..16");
+  const auto t2 = Clock::now();
+  const Patches& P = A.P;
+  const GridLayout& g = A.g;
+  const Box& box = A.box;
+  const Box& rbox = A.rbox;
+  const uint32_t n = P.grid;
+  out->patches = A.patches;
+  out->stats = A.stats;
+  BsplineStats& st = out->stats;
   std::vector<uint32_t> targets = options.layer_bytes;
   uint64_t control_bytes = options.control_bytes;
   const uint64_t total = options.target_bytes > 0 ? options.target_bytes
@@ -456,7 +516,7 @@ Status EncodeGeometryBspline(const std::vector<float>& positions, const TgConnec
     // Everything but the codestream: the stream so far, the patches section,
     // the control header (with its layer table, bounded by 5 bytes a layer)
     // and two section headers.
-    const uint64_t fixed = fixed_bytes + out->patches.size() + 34 + corner_coded.size() +
+    const uint64_t fixed = fixed_bytes + out->patches.size() + 34 + A.corner_coded.size() +
                            5ull * uint64_t(options.layers) + 12;
     if (total < fixed + 64) {
       return InvalidArgument("a " + std::to_string(total) + "-byte stream is too small for mode bspline here: " +
@@ -469,7 +529,7 @@ Status EncodeGeometryBspline(const std::vector<float>& positions, const TgConnec
     // Default: the last layer at `control_bytes` (or 4 bits per vertex),
     // each earlier layer half the next.
     const uint32_t last = control_bytes > 0 ? uint32_t(std::min<uint64_t>(control_bytes, 1u << 30))
-                                            : std::max<uint32_t>(256, layout.num_welded / 2);
+                                            : std::max<uint32_t>(256, A.num_welded / 2);
     targets.resize(size_t(options.layers));
     for (int k = options.layers - 1; k >= 0; --k) {
       targets[size_t(k)] = std::max<uint32_t>(64, last >> (options.layers - 1 - k));
@@ -479,7 +539,7 @@ Status EncodeGeometryBspline(const std::vector<float>& positions, const TgConnec
   ImageShape shape{g.width(), g.height(), 3, kPrecision};
   J2kStream j2k;  // empty when there is no patch
   if (P.num_patches > 0) {
-    SM_ASSIGN_OR_RETURN(j2k, EncodeJ2k(image, shape, targets, 5));
+    SM_ASSIGN_OR_RETURN(j2k, EncodeJ2k(A.image, shape, targets, 5));
   }
   ByteWriter cw;
   cw.PutU8(0);  // flags
@@ -488,8 +548,8 @@ Status EncodeGeometryBspline(const std::vector<float>& positions, const TgConnec
   cw.PutF32(box.range);
   cw.PutF32(rbox.range);
   cw.PutU8(uint8_t(box.bits));
-  cw.PutVarint(corner_coded.size());
-  cw.PutBytes(corner_coded);
+  cw.PutVarint(A.corner_coded.size());
+  cw.PutBytes(A.corner_coded);
   cw.PutVarint(j2k.layer_end.size());
   for (uint32_t e : j2k.layer_end) cw.PutVarint(e);
   out->codestream_offset = cw.size();
@@ -499,44 +559,43 @@ Status EncodeGeometryBspline(const std::vector<float>& positions, const TgConnec
   st.layer_bytes = j2k.layer_end;
   const auto t3 = Clock::now();
 
-  // What the decoder reconstructs at every layer count.
+  // What the decoder reconstructs at every layer count (the same
+  // parameterization: it depends on the connectivity alone).
   out->decoded.clear();
+  BSplineBasis basis{int(P.grid), P.degree};
   for (size_t k = 0; k < j2k.layer_end.size(); ++k) {
     SM_ASSIGN_OR_RETURN(std::vector<int32_t> img, DecodeJ2k(j2k.bytes.data(), j2k.layer_end[k], shape));
-    std::vector<std::vector<double>> ctl(P.num_patches);
-    for (uint32_t p = 0; p < P.num_patches; ++p) ctl[p] = Reconstruct(FromImage(g, img, p), corner_d[p], rbox, n);
-    std::vector<double> sum(size_t(layout.num_welded) * 3, 0.0);
-    std::vector<uint32_t> count(layout.num_welded, 0);
-    SM_RETURN_IF_ERROR(Evaluate(P, faces, ctl, &sum, &count));
-    std::vector<float> pos(size_t(layout.num_welded) * 3);
-    for (uint32_t w = 0; w < layout.num_welded; ++w) {
+    std::vector<double> sum(size_t(A.num_welded) * 3, 0.0);
+    std::vector<uint32_t> count(A.num_welded, 0);
+    for (uint32_t p = 0; p < P.num_patches; ++p) {
+      const std::vector<double> ctl = Reconstruct(FromImage(g, img, p), A.corner_d[p], rbox, n);
+      for (size_t w = 0; w < A.wedge_welded[p].size(); ++w) {
+        double x[3];
+        EvaluateSurface(basis, ctl.data(), A.uv[p][2 * w], A.uv[p][2 * w + 1], x);
+        const uint32_t welded = A.wedge_welded[p][w];
+        for (int c = 0; c < 3; ++c) sum[3 * size_t(welded) + c] += x[c];
+        ++count[welded];
+      }
+    }
+    std::vector<float> pos(size_t(A.num_welded) * 3);
+    for (uint32_t w = 0; w < A.num_welded; ++w) {
       for (int c = 0; c < 3; ++c) {
-        pos[3 * size_t(w) + c] = count[w] ? float(sum[3 * size_t(w) + c] / count[w]) : positions[3 * size_t(w) + c];
+        pos[3 * size_t(w) + c] = count[w] ? float(sum[3 * size_t(w) + c] / count[w]) : A.base_positions[3 * size_t(w) + c];
       }
     }
     out->decoded.push_back(std::move(pos));
   }
-  // Loose vertices decode from 16 bits; record what the decoder sees.
-  if (!P.loose.empty()) {
-    std::vector<double> lp;
-    for (uint32_t w : P.loose) {
-      for (int k = 0; k < 3; ++k) lp.push_back(positions[3 * size_t(w) + k]);
-    }
-    const Box lb = BoxOf(lp);
-    for (auto& pos : out->decoded) {
-      for (size_t i = 0; i < P.loose.size(); ++i) {
-        for (int k = 0; k < 3; ++k) {
-          pos[3 * size_t(P.loose[i]) + k] = float(lb.Dequantize(k, lb.Quantize(k, lp[3 * i + k])));
-        }
-      }
-    }
-  }
-  st.segment_ms = Ms(t0, t1);
-  st.parameterize_ms = param_ms;
-  st.fit_ms = Ms(t1, t2) - param_ms;
-  st.image_ms = Ms(t2, t3);
+  st.image_ms += Ms(t2, t3);
   st.verify_ms = Ms(t3, Clock::now());
   return Status::Ok();
+}
+
+Status EncodeGeometryBspline(const std::vector<float>& positions, const TgConnectivity& tg, const Layout& layout,
+                             const EncodeOptions& options, size_t fixed_bytes, uint32_t num_vertices,
+                             BsplineEncoding* out) {
+  std::shared_ptr<const BsplineAnalysis> analysis;
+  SM_RETURN_IF_ERROR(AnalyzeBspline(positions, tg, layout, options, &analysis));
+  return EncodeBsplineControl(*analysis, options, fixed_bytes, num_vertices, out);
 }
 
 Status DecodeGeometryBspline(ByteReader* pr, ByteReader* cr, bool truncated, const TgConnectivity& tg,

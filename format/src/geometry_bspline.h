@@ -16,6 +16,7 @@
 #define SPLINEMESH_GEOMETRY_BSPLINE_H_
 
 #include <cstdint>
+#include <memory>
 #include <vector>
 
 #include "splinemesh/splinemesh.h"
@@ -36,7 +37,18 @@ struct BsplineEncoding {
   BsplineStats stats;
 };
 
-// `positions`: welded positions (3 floats each) in welded order.
+// The rate-independent part of the encoder: segmentation, parameterization,
+// fits, the patches section and the residual image. Encoding the control
+// section at several rates from one analysis repeats none of it.
+struct BsplineAnalysis;
+Status AnalyzeBspline(const std::vector<float>& positions, const TgConnectivity& tg, const Layout& layout,
+                      const EncodeOptions& options, std::shared_ptr<const BsplineAnalysis>* analysis);
+// Uses the rate fields of `options`: layers, layer_bytes, control_bytes,
+// target_bytes, target_bpv.
+Status EncodeBsplineControl(const BsplineAnalysis& analysis, const EncodeOptions& options, size_t fixed_bytes,
+                            uint32_t num_vertices, BsplineEncoding* out);
+
+// Both steps. `positions`: welded positions (3 floats each) in welded order.
 // `fixed_bytes`: the stream bytes before the patches section, for targets
 // on the whole stream (options.target_bytes / target_bpv).
 Status EncodeGeometryBspline(const std::vector<float>& positions, const TgConnectivity& tg, const Layout& layout,

@@ -21,6 +21,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -125,6 +126,29 @@ struct DecodeOptions {
 // Fails with kInvalidArgument on an index out of range, a non-finite position,
 // or bad options; with kLimitExceeded beyond 2^28 vertices or 2^29 faces.
 Result<EncodedMesh> Encode(const Mesh& mesh, const EncodeOptions& options);
+
+// Encodes one mesh at several rates, for rate control and rate-distortion
+// sweeps: Create does the connectivity and, in mode bspline, the
+// segmentation, parameterization and fits once; each Encode only codes the
+// geometry at a rate. Encode(mesh, options) is Create + Encode(options).
+class EncoderSession {
+ public:
+  static Result<std::unique_ptr<EncoderSession>> Create(const Mesh& mesh, const EncodeOptions& options);
+  ~EncoderSession();
+  EncoderSession(const EncoderSession&) = delete;
+  EncoderSession& operator=(const EncoderSession&) = delete;
+
+  // Takes only the rate fields of `rate`: position_bits (mode tg); layers,
+  // layer_bytes, control_bytes, target_bytes, target_bpv (mode bspline).
+  // Everything else is Create's.
+  Result<EncodedMesh> Encode(const EncodeOptions& rate) const;
+  const EncodeOptions& options() const;
+
+ private:
+  EncoderSession();
+  struct State;
+  std::unique_ptr<State> state_;
+};
 
 // Decodes a whole stream. Safe on untrusted input: every failure is a Status
 // (kTruncated, kCorrupt, kLimitExceeded, kUnsupportedVersion, kTrailingData),

@@ -1,0 +1,371 @@
+// Copyright 2026 The splinemesh Authors. Licensed under the Apache License 2.0.
+#include "geometry_choice.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <map>
+#include <utility>
+
+namespace splinemesh {
+namespace {
+
+std::string Percent(double relative) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.3g%%", 100 * relative);
+  return buf;
+}
+
+struct Trial {
+  EncodedMesh encoded;
+  Mesh decoded;
+  EncodeOptions options;
+  std::vector<Distortion> distortion;  // filled by Measure
+  double encode_ms = 0, decode_ms = 0;
+  bool verified = false;  // `decoded` comes from decoding `encoded`
+};
+
+using Clock = std::chrono::steady_clock;
+
+// Encodes through one session per mode, so that rate searches repeat only
+// the rate-dependent part (in mode bspline, the images).
+class Coder {
+ public:
+  Coder(const Mesh& mesh, const EncodeOptions& options) : mesh_(mesh), options_(options) {}
+
+  Result<Trial> Run(const EncodeOptions& options) {
+    std::unique_ptr<EncoderSession>& session = options.mode == GeometryMode::kTg ? tg_ : bspline_;
+    double& setup_ms = options.mode == GeometryMode::kTg ? tg_ms_ : bspline_ms_;
+    if (!session) {
+      EncodeOptions o = options_;
+      o.mode = options.mode;
+      const auto t0 = Clock::now();
+      SM_ASSIGN_OR_RETURN(session, EncoderSession::Create(mesh_, o));
+      setup_ms = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+    }
+    Trial t;
+    t.options = options;
+    const auto t0 = Clock::now();
+    SM_ASSIGN_OR_RETURN(t.encoded, session->Encode(options));
+    const auto t1 = Clock::now();
+    // What one encode at this rate costs: the session's setup plus this.
+    t.encode_ms = setup_ms + std::chrono::duration<double, std::milli>(t1 - t0).count();
+    if (options.mode == GeometryMode::kBspline && !bspline_indices_.empty()) {
+      // The encoder says what the decoder gets (tests hold it to that), and
+      // the triangles are the session's: no need to decode while searching.
+      t.decoded.indices = bspline_indices_;
+      t.decoded.positions = t.encoded.layer_positions.back();
+      t.verified = false;
+      return t;
+    }
+    SM_RETURN_IF_ERROR(Verify(&t));
+    if (options.mode == GeometryMode::kBspline) bspline_indices_ = t.decoded.indices;
+    return t;
+  }
+
+  // Decodes the stream for real.
+  static Status Verify(Trial* t) {
+    const auto t0 = Clock::now();
+    SM_ASSIGN_OR_RETURN(t->decoded, Decode(t->encoded.bytes.data(), t->encoded.bytes.size()));
+    t->decode_ms = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+    t->verified = true;
+    return Status::Ok();
+  }
+  const Mesh& mesh() const { return mesh_; }
+
+ private:
+  const Mesh& mesh_;
+  EncodeOptions options_;
+  std::unique_ptr<EncoderSession> tg_, bspline_;
+  double tg_ms_ = 0, bspline_ms_ = 0;
+  std::vector<uint32_t> bspline_indices_;
+};
+
+// Distortion of every layer (bspline; only the last with `last_only`) or of
+// the stream (tg).
+Status Measure(const Mesh& mesh, Trial* t, const DistortionOptions& dopt = DistortionOptions(),
+               bool last_only = false) {
+  t->distortion.clear();
+  if (t->encoded.layer_positions.empty() || last_only) {
+    SM_ASSIGN_OR_RETURN(Distortion d, MeasureDistortion(mesh, t->decoded, dopt));
+    t->distortion.push_back(d);
+    return Status::Ok();
+  }
+  Mesh layer;
+  layer.indices = t->decoded.indices;
+  for (const std::vector<float>& pos : t->encoded.layer_positions) {
+    layer.positions = pos;
+    SM_ASSIGN_OR_RETURN(Distortion d, MeasureDistortion(mesh, layer, dopt));
+    t->distortion.push_back(d);
+  }
+  return Status::Ok();
+}
+
+double FinalHausdorff(const Trial& t) { return t.distortion.empty() ? 0 : t.distortion.back().hausdorff; }
+
+EncodeOptions WithoutTargets(EncodeOptions o) {
+  o.target_bytes = 0;
+  o.target_bpv = 0;
+  o.control_bytes = 0;
+  o.layer_bytes.clear();
+  return o;
+}
+
+// tg, largest qp whose stream fits in `bytes`.
+Result<Trial> TgAtRate(Coder& coder, const EncodeOptions& options, uint64_t bytes) {
+  EncodeOptions o = WithoutTargets(options);
+  o.mode = GeometryMode::kTg;
+  std::map<int, Trial> tried;
+  auto size_at = [&](int qp) -> Result<size_t> {
+    auto it = tried.find(qp);
+    if (it == tried.end()) {
+      o.position_bits = qp;
+      SM_ASSIGN_OR_RETURN(Trial t, coder.Run(o));
+      it = tried.emplace(qp, std::move(t)).first;
+    }
+    return it->second.encoded.bytes.size();
+  };
+  SM_ASSIGN_OR_RETURN(size_t smallest, size_at(1));
+  if (smallest > bytes) {
+    return InvalidArgument("mode tg needs at least " + std::to_string(smallest) + " bytes here (qp 1); asked for " +
+                           std::to_string(bytes));
+  }
+  int lo = 1, hi = 16;  // size_at(lo) fits
+  while (lo < hi) {
+    const int mid = (lo + hi + 1) / 2;
+    SM_ASSIGN_OR_RETURN(size_t s, size_at(mid));
+    if (s <= bytes) lo = mid;
+    else hi = mid - 1;
+  }
+  return std::move(tried.at(lo));
+}
+
+// tg, smallest qp within `max_error`.
+Result<Trial> TgAtError(Coder& coder, const EncodeOptions& options, double max_error) {
+  EncodeOptions o = WithoutTargets(options);
+  o.mode = GeometryMode::kTg;
+  std::map<int, Trial> tried;
+  auto error_at = [&](int qp) -> Result<double> {
+    auto it = tried.find(qp);
+    if (it == tried.end()) {
+      o.position_bits = qp;
+      SM_ASSIGN_OR_RETURN(Trial t, coder.Run(o));
+      SM_RETURN_IF_ERROR(Measure(coder.mesh(), &t));
+      it = tried.emplace(qp, std::move(t)).first;
+    }
+    return FinalHausdorff(it->second);
+  };
+  SM_ASSIGN_OR_RETURN(double best, error_at(16));
+  if (best > max_error) {
+    return InvalidArgument("mode tg reaches " + Percent(best) + " Hausdorff at best (qp 16); asked for " +
+                           Percent(max_error));
+  }
+  int lo = 1, hi = 16;  // error_at(hi) is within the bound
+  while (lo < hi) {
+    const int mid = (lo + hi) / 2;
+    SM_ASSIGN_OR_RETURN(double e, error_at(mid));
+    if (e <= max_error) hi = mid;
+    else lo = mid + 1;
+  }
+  return std::move(tried.at(hi));
+}
+
+Result<Trial> BsplineAtRate(Coder& coder, const EncodeOptions& options, uint64_t bytes) {
+  EncodeOptions o = WithoutTargets(options);
+  o.mode = GeometryMode::kBspline;
+  o.target_bytes = bytes;
+  return coder.Run(o);
+}
+
+// bspline, smallest stream within `max_error`: a probe with 12 layers from
+// 64 codestream bytes to 24 bits per vertex, then a bisection between the
+// two layers around the bound, each step a full encode at that size.
+Result<Trial> BsplineAtError(Coder& coder, const EncodeOptions& options, double max_error) {
+  EncodeOptions probe = WithoutTargets(options);
+  probe.mode = GeometryMode::kBspline;
+  const double lo = 64, hi = std::max(8192.0, 3.0 * coder.mesh().num_vertices());
+  constexpr int kProbeLayers = 12;
+  probe.layers = kProbeLayers;
+  for (int k = 0; k < kProbeLayers; ++k) {
+    probe.layer_bytes.push_back(uint32_t(std::lround(lo * std::pow(hi / lo, k / double(kProbeLayers - 1)))));
+  }
+  SM_ASSIGN_OR_RETURN(Trial t, coder.Run(probe));
+  // The probe only brackets the size: sparser samples will do.
+  DistortionOptions sparse;
+  sparse.samples = std::max<size_t>(20000, 2 * size_t(coder.mesh().num_vertices()));
+  SM_RETURN_IF_ERROR(Measure(coder.mesh(), &t, sparse));
+  const std::vector<uint32_t>& ends = t.encoded.stats.bspline.layer_bytes;
+  size_t first = t.distortion.size();
+  double floor = 1e30;
+  for (size_t k = 0; k < t.distortion.size(); ++k) {
+    floor = std::min(floor, t.distortion[k].hausdorff);
+    if (first == t.distortion.size() && t.distortion[k].hausdorff <= max_error) first = k;
+  }
+  if (first == t.distortion.size()) {
+    return InvalidArgument("mode bspline reaches " + Percent(floor) + " Hausdorff at best here (its approximation " +
+                           "floor with these patches and grid); asked for " + Percent(max_error) +
+                           "; try --mode tg or auto, more --patches or a larger --grid");
+  }
+  EncodeOptions o = WithoutTargets(options);
+  o.mode = GeometryMode::kBspline;
+  // The probe's layer boundaries are not those of the final stream, whose
+  // rate allocation differs a little: first grow from the probe's size until
+  // a stream holds, then bisect down towards the last size that did not.
+  uint32_t good = ends[first], bad = first > 0 ? ends[first - 1] : 0;
+  if (first > 0) {
+    // Start where the probe's curve, log error against log size, crosses
+    // the bound: usually within a few percent of the answer.
+    const double e0 = std::log(t.distortion[first - 1].hausdorff), e1 = std::log(t.distortion[first].hausdorff);
+    const double s0 = std::log(double(std::max<uint32_t>(bad, 1))), s1 = std::log(double(good));
+    if (e0 > e1) {
+      const double x = s0 + (s1 - s0) * (e0 - std::log(max_error)) / (e0 - e1);
+      good = std::clamp(uint32_t(std::exp(x) * 1.03), bad + 1, good);
+    }
+  }
+  Trial best;
+  for (int grow = 0;; ++grow) {
+    o.control_bytes = good;
+    SM_ASSIGN_OR_RETURN(best, coder.Run(o));
+    SM_RETURN_IF_ERROR(Measure(coder.mesh(), &best, DistortionOptions(), true));
+    if (FinalHausdorff(best) <= max_error) break;
+    if (grow == 8) {
+      return InvalidArgument("mode bspline could not get within " + Percent(max_error) + " (reached " +
+                             Percent(FinalHausdorff(best)) + " at " + std::to_string(best.encoded.bytes.size()) +
+                             " bytes)");
+    }
+    bad = good;
+    good = good + good / 4 + 16;
+  }
+  for (int step = 0; step < 4 && good - bad > std::max<uint32_t>(16, good / 32); ++step) {
+    o.control_bytes = bad + (good - bad) / 2;
+    SM_ASSIGN_OR_RETURN(Trial c, coder.Run(o));
+    SM_RETURN_IF_ERROR(Measure(coder.mesh(), &c, DistortionOptions(), true));
+    if (FinalHausdorff(c) <= max_error) {
+      good = o.control_bytes;
+      best = std::move(c);
+    } else {
+      bad = o.control_bytes;
+    }
+  }
+  return best;
+}
+
+Result<ChosenGeometry> Finish(Trial t, std::string reason) {
+  if (!t.verified) SM_RETURN_IF_ERROR(Coder::Verify(&t));
+  ChosenGeometry c;
+  c.encoded = std::move(t.encoded);
+  c.decoded = std::move(t.decoded);
+  c.options = t.options;
+  c.distortion = std::move(t.distortion);
+  c.reason = std::move(reason);
+  c.encode_ms = t.encode_ms;
+  c.decode_ms = t.decode_ms;
+  return c;
+}
+
+std::string Describe(const Trial& t) {
+  std::string s = t.options.mode == GeometryMode::kTg ? "tg qp " + std::to_string(t.options.position_bits)
+                                                      : std::string("bspline");
+  s += " " + std::to_string(t.encoded.bytes.size()) + " bytes";
+  if (!t.distortion.empty()) s += ", " + Percent(FinalHausdorff(t)) + " Hausdorff";
+  return s;
+}
+
+}  // namespace
+
+uint64_t TargetBytes(const EncodeOptions& options, uint32_t num_vertices) {
+  if (options.target_bytes > 0) return options.target_bytes;
+  if (options.target_bpv > 0) return uint64_t(std::llround(options.target_bpv * num_vertices / 8.0));
+  return 0;
+}
+
+Result<ChosenGeometry> ChooseAndEncode(const Mesh& mesh, const EncodeOptions& options, const GeometryGoal& goal) {
+  const uint64_t rate = TargetBytes(options, mesh.num_vertices());
+  if (rate > 0 && goal.max_error > 0) return InvalidArgument("give a rate (--bytes, --bpv) or --max-error, not both");
+  if (goal.max_error < 0 || !std::isfinite(goal.max_error)) return InvalidArgument("--max-error must be positive");
+  const bool try_bspline = !goal.auto_mode || mesh.num_vertices() >= goal.auto_min_vertices;
+  Coder coder(mesh, options);
+  auto measured = [&](Trial t, std::string why) -> Result<ChosenGeometry> {
+    const size_t layers = std::max<size_t>(1, t.encoded.layer_positions.size());
+    if (goal.measure && t.distortion.size() != layers) SM_RETURN_IF_ERROR(Measure(mesh, &t));
+    return Finish(std::move(t), std::move(why));
+  };
+
+  if (!goal.auto_mode) {
+    const bool tg = options.mode == GeometryMode::kTg;
+    if (goal.max_error > 0) {
+      SM_ASSIGN_OR_RETURN(Trial t, tg ? TgAtError(coder, options, goal.max_error)
+                                      : BsplineAtError(coder, options, goal.max_error));
+      const std::string why = "smallest " + std::string(tg ? "tg" : "bspline") + " stream within " +
+                              Percent(goal.max_error) + ": " + Describe(t);
+      return measured(std::move(t), why);
+    }
+    if (rate > 0) {
+      SM_ASSIGN_OR_RETURN(Trial t, tg ? TgAtRate(coder, options, rate) : BsplineAtRate(coder, options, rate));
+      return measured(std::move(t), "");
+    }
+    SM_ASSIGN_OR_RETURN(Trial t, coder.Run(options));
+    return measured(std::move(t), "");
+  }
+
+  // Auto.
+  if (!try_bspline) {
+    Trial t;
+    if (goal.max_error > 0) {
+      SM_ASSIGN_OR_RETURN(t, TgAtError(coder, options, goal.max_error));
+    } else if (rate > 0) {
+      SM_ASSIGN_OR_RETURN(t, TgAtRate(coder, options, rate));
+    } else {
+      EncodeOptions o = WithoutTargets(options);
+      o.mode = GeometryMode::kTg;
+      SM_ASSIGN_OR_RETURN(t, coder.Run(o));
+    }
+    const std::string why = "auto: tg (" + std::to_string(mesh.num_vertices()) + " vertices, fewer than the " +
+                            std::to_string(goal.auto_min_vertices) + " that bspline patches need)";
+    return measured(std::move(t), why);
+  }
+  if (goal.max_error > 0) {
+    Result<Trial> tg = TgAtError(coder, options, goal.max_error);
+    Result<Trial> bs = BsplineAtError(coder, options, goal.max_error);
+    if (!tg.ok() && !bs.ok()) {
+      return InvalidArgument("no mode reaches " + Percent(goal.max_error) + ": " + tg.status().message() + "; " +
+                             bs.status().message());
+    }
+    const bool pick_bs = bs.ok() && (!tg.ok() || bs->encoded.bytes.size() < tg->encoded.bytes.size());
+    const std::string why = "auto, within " + Percent(goal.max_error) + ": " +
+                            (tg.ok() ? Describe(*tg) : "tg cannot") + " / " + (bs.ok() ? Describe(*bs) : "bspline cannot");
+    return measured(std::move(pick_bs ? *bs : *tg), why);
+  }
+  Result<Trial> tg = Status::Ok();
+  if (rate > 0) {
+    tg = TgAtRate(coder, options, rate);
+  } else {
+    EncodeOptions o = WithoutTargets(options);
+    o.mode = GeometryMode::kTg;
+    tg = coder.Run(o);
+  }
+  const uint64_t bytes = rate > 0 ? rate : (tg.ok() ? tg->encoded.bytes.size() : 0);
+  Result<Trial> bs = BsplineAtRate(coder, options, bytes);
+  if (!tg.ok() && !bs.ok()) {
+    return InvalidArgument("no mode fits " + std::to_string(bytes) + " bytes: " + tg.status().message() + "; " +
+                           bs.status().message());
+  }
+  if (!bs.ok()) {
+    SM_RETURN_IF_ERROR(Measure(mesh, &*tg));
+    const std::string why = "auto: " + Describe(*tg) + " (bspline: " + bs.status().message() + ")";
+    return measured(std::move(*tg), why);
+  }
+  if (!tg.ok()) {
+    SM_RETURN_IF_ERROR(Measure(mesh, &*bs, DistortionOptions(), true));
+    const std::string why = "auto: " + Describe(*bs) + " (tg: " + tg.status().message() + ")";
+    return measured(std::move(*bs), why);
+  }
+  SM_RETURN_IF_ERROR(Measure(mesh, &*tg));
+  SM_RETURN_IF_ERROR(Measure(mesh, &*bs, DistortionOptions(), true));
+  const bool pick_bs = FinalHausdorff(*bs) < FinalHausdorff(*tg);
+  const std::string why = "auto, at " + std::to_string(bytes) + " bytes: " + Describe(*tg) + " / " + Describe(*bs);
+  return measured(std::move(pick_bs ? *bs : *tg), why);
+}
+
+}  // namespace splinemesh

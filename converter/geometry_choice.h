@@ -1,0 +1,61 @@
+// Copyright 2026 The splinemesh Authors. Licensed under the Apache License 2.0.
+//
+// Choosing how one mesh is coded: the geometry mode (`--mode auto` picks,
+// per primitive, whichever of bspline and tg gives the lower error at the
+// requested rate) and the rate (`--bytes`, `--bpv`, `--max-error`), by
+// encoding, decoding and measuring the surface distortion (metrics/).
+//
+// The rules, for a requested rate R (bytes, from --bytes or --bpv):
+//   tg       the largest qp (1..16) whose stream fits in R;
+//   bspline  control points sized so that the whole stream is R (within 3%);
+//   auto     both, and the one with the lower symmetric Hausdorff error.
+// For a maximum error E (symmetric Hausdorff relative to the diagonal):
+//   tg       the smallest qp whose decoded mesh is within E;
+//   bspline  the smallest stream whose decoded mesh is within E (a probe
+//            encode with many layers, then a re-encode at the chosen size);
+//   auto     both, and the smaller stream.
+// With neither, tg uses --qp; bspline its default rate; auto compares the
+// two at the size of the tg stream. A goal a mode cannot reach is an error
+// that says what it can reach.
+#ifndef SPLINEMESH_CONVERTER_GEOMETRY_CHOICE_H_
+#define SPLINEMESH_CONVERTER_GEOMETRY_CHOICE_H_
+
+#include <string>
+#include <vector>
+
+#include "distortion.h"
+#include "splinemesh/splinemesh.h"
+
+namespace splinemesh {
+
+struct GeometryGoal {
+  bool auto_mode = false;     // choose between tg and bspline (options.mode ignored)
+  double max_error = 0;       // > 0: symmetric Hausdorff bound, relative to the diagonal
+  bool measure = false;       // measure every layer even when no choice needs it
+  // Auto mode: meshes with fewer vertices are coded in tg without trying
+  // bspline (too few vertices for patches to pay for themselves).
+  uint32_t auto_min_vertices = 200;
+};
+
+struct ChosenGeometry {
+  EncodedMesh encoded;
+  Mesh decoded;                           // the whole stream, decoded
+  EncodeOptions options;                  // what it was encoded with (mode, qp, rate)
+  // Against the input: one entry per layer (bspline, always when measuring
+  // was asked for), or one entry for the whole stream; empty when nothing
+  // needed it.
+  std::vector<Distortion> distortion;
+  std::string reason;                     // one line on why this mode and rate
+  double encode_ms = 0, decode_ms = 0;    // of the stream chosen (not of the search)
+};
+
+// Fails with kInvalidArgument when the goal cannot be met (the message says
+// what the mode can do), and with the codec's errors otherwise.
+Result<ChosenGeometry> ChooseAndEncode(const Mesh& mesh, const EncodeOptions& options, const GeometryGoal& goal);
+
+// The target stream size a request gives, 0 for none.
+uint64_t TargetBytes(const EncodeOptions& options, uint32_t num_vertices);
+
+}  // namespace splinemesh
+
+#endif  // SPLINEMESH_CONVERTER_GEOMETRY_CHOICE_H_

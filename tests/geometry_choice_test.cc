@@ -1,0 +1,141 @@
+// Copyright 2026 The splinemesh Authors. Licensed under the Apache License 2.0.
+//
+// Mode and rate choice: --bytes/--bpv, --max-error and --mode auto do what
+// geometry_choice.h says, measured with the project's metrics.
+#include "geometry_choice.h"
+
+#include <gtest/gtest.h>
+
+#include "test_meshes.h"
+
+namespace splinemesh {
+namespace {
+
+Mesh TestMesh() { return test::Torus(64, 32); }
+
+EncodeOptions Base(GeometryMode mode) {
+  EncodeOptions o;
+  o.mode = mode;
+  o.patches = 12;
+  o.grid = 12;
+  return o;
+}
+
+double Hausdorff(const Mesh& ref, const Mesh& test) {
+  auto d = MeasureDistortion(ref, test);
+  EXPECT_TRUE(d.ok());
+  return d.ok() ? d->hausdorff : 1e30;
+}
+
+TEST(GeometryChoice, TgAtRateTakesTheLargestQpThatFits) {
+  const Mesh m = TestMesh();
+  EncodeOptions o = Base(GeometryMode::kTg);
+  o.target_bytes = 3000;
+  auto c = ChooseAndEncode(m, o, GeometryGoal());
+  ASSERT_TRUE(c.ok()) << c.status().ToString();
+  EXPECT_LE(c->encoded.bytes.size(), 3000u);
+  const int qp = c->options.position_bits;
+  ASSERT_LT(qp, 16);
+  EncodeOptions next = Base(GeometryMode::kTg);
+  next.position_bits = qp + 1;
+  auto bigger = Encode(m, next);
+  ASSERT_TRUE(bigger.ok());
+  EXPECT_GT(bigger->bytes.size(), 3000u) << "qp " << qp + 1 << " would have fit too";
+}
+
+TEST(GeometryChoice, TgAtErrorTakesTheSmallestQpWithin) {
+  const Mesh m = TestMesh();
+  GeometryGoal goal;
+  goal.max_error = 0.002;
+  auto c = ChooseAndEncode(m, Base(GeometryMode::kTg), goal);
+  ASSERT_TRUE(c.ok()) << c.status().ToString();
+  EXPECT_LE(Hausdorff(m, c->decoded), 0.002);
+  const int qp = c->options.position_bits;
+  ASSERT_GT(qp, 1);
+  EncodeOptions prev = Base(GeometryMode::kTg);
+  prev.position_bits = qp - 1;
+  auto smaller = Encode(m, prev);
+  ASSERT_TRUE(smaller.ok());
+  auto dec = Decode(smaller->bytes.data(), smaller->bytes.size());
+  ASSERT_TRUE(dec.ok());
+  EXPECT_GT(Hausdorff(m, *dec), 0.002) << "qp " << qp - 1 << " was within the bound too";
+}
+
+TEST(GeometryChoice, BsplineAtErrorIsWithinTheBoundAndNotFarAbove) {
+  const Mesh m = TestMesh();
+  GeometryGoal goal;
+  goal.max_error = 0.01;
+  goal.measure = true;
+  auto c = ChooseAndEncode(m, Base(GeometryMode::kBspline), goal);
+  ASSERT_TRUE(c.ok()) << c.status().ToString();
+  EXPECT_EQ(c->options.mode, GeometryMode::kBspline);
+  EXPECT_LE(Hausdorff(m, c->decoded), 0.01);
+  // Measured per layer, and the decoded mesh is the stream's.
+  ASSERT_EQ(c->distortion.size(), c->encoded.layer_positions.size());
+  EXPECT_LE(c->distortion.back().hausdorff, 0.01);
+  auto dec = Decode(c->encoded.bytes.data(), c->encoded.bytes.size());
+  ASSERT_TRUE(dec.ok());
+  EXPECT_EQ(dec->positions, c->decoded.positions);
+  // A stream 15% smaller misses the bound (the search stops within ~3%;
+  // the J2K rate allocation is not exactly monotone, hence the margin).
+  EncodeOptions smaller = Base(GeometryMode::kBspline);
+  smaller.target_bytes = uint64_t(0.85 * double(c->encoded.bytes.size()));
+  auto s = Encode(m, smaller);
+  ASSERT_TRUE(s.ok()) << s.status().ToString();
+  auto sd = Decode(s->bytes.data(), s->bytes.size());
+  ASSERT_TRUE(sd.ok());
+  EXPECT_GT(Hausdorff(m, *sd), 0.01);
+}
+
+TEST(GeometryChoice, UnreachableGoalsSaySo) {
+  const Mesh m = TestMesh();
+  GeometryGoal goal;
+  goal.max_error = 1e-7;  // below even the floor of the surfaces
+  auto c = ChooseAndEncode(m, Base(GeometryMode::kBspline), goal);
+  ASSERT_FALSE(c.ok());
+  EXPECT_EQ(c.status().code(), StatusCode::kInvalidArgument);
+  EXPECT_NE(c.status().message().find("reaches"), std::string::npos) << c.status().message();
+  EncodeOptions tiny = Base(GeometryMode::kTg);
+  tiny.target_bytes = 10;
+  auto t = ChooseAndEncode(m, tiny, GeometryGoal());
+  ASSERT_FALSE(t.ok());
+  EXPECT_NE(t.status().message().find("at least"), std::string::npos) << t.status().message();
+  EncodeOptions both = Base(GeometryMode::kTg);
+  both.target_bytes = 1000;
+  GeometryGoal err;
+  err.max_error = 0.01;
+  EXPECT_FALSE(ChooseAndEncode(m, both, err).ok());
+}
+
+TEST(GeometryChoice, AutoPicksTheLowerErrorAtTheRate) {
+  const Mesh m = TestMesh();
+  for (uint64_t bytes : {1500u, 20000u}) {
+    EncodeOptions o = Base(GeometryMode::kTg);
+    o.target_bytes = bytes;
+    GeometryGoal goal;
+    goal.auto_mode = true;
+    auto c = ChooseAndEncode(m, o, goal);
+    ASSERT_TRUE(c.ok()) << c.status().ToString();
+    // The other mode at the same rate is no better.
+    EncodeOptions other = o;
+    other.mode = c->options.mode == GeometryMode::kTg ? GeometryMode::kBspline : GeometryMode::kTg;
+    auto alt = ChooseAndEncode(m, other, GeometryGoal());
+    if (alt.ok()) {
+      EXPECT_LE(Hausdorff(m, c->decoded), Hausdorff(m, alt->decoded) * (1 + 1e-9))
+          << bytes << " bytes: " << c->reason;
+    }
+    EXPECT_NE(c->reason.find("auto"), std::string::npos);
+  }
+}
+
+TEST(GeometryChoice, AutoUsesTgForTinyMeshes) {
+  const Mesh m = test::Tetrahedron();
+  GeometryGoal goal;
+  goal.auto_mode = true;
+  auto c = ChooseAndEncode(m, Base(GeometryMode::kBspline), goal);
+  ASSERT_TRUE(c.ok()) << c.status().ToString();
+  EXPECT_EQ(c->options.mode, GeometryMode::kTg);
+}
+
+}  // namespace
+}  // namespace splinemesh
