@@ -75,10 +75,13 @@ json StatsJson(const StreamStats& s) {
   if (s.mode == GeometryMode::kBspline) {
     const BsplineStats& b = s.bspline;
     j["bspline"] = {{"patches", b.patches},
+                    {"grid", b.grid},
                     {"patch_faces", b.patch_faces},
                     {"patch_boundary", b.patch_boundary},
                     {"cut_paths", b.cut_paths},
                     {"cut_edges", b.cut_edges},
+                    {"tg_components", b.tg_components},
+                    {"tg_vertices", b.tg_vertices},
                     {"layer_codestream_bytes", b.layer_bytes},
                     {"times_ms",
                      {{"segment", b.segment_ms},
@@ -174,8 +177,11 @@ Status RunEncode(const EncodeJob& job, std::ostream& log) {
     log << "splinemesh encode: " << job.input << " -> " << job.output << " (mode "
         << (job.goal.auto_mode ? "auto" : GeometryModeName(job.options.mode));
     if (job.goal.auto_mode || job.options.mode == GeometryMode::kBspline) {
-      log << "; bspline: " << job.options.patches << " patches, " << job.options.grid << "x" << job.options.grid
-          << " degree " << job.options.degree << ", " << job.options.layers << " layers";
+      log << "; bspline: "
+          << (job.options.patches ? std::to_string(job.options.patches) : std::string("auto")) << " patches, "
+          << (job.options.grid ? std::to_string(job.options.grid) + "x" + std::to_string(job.options.grid)
+                               : std::string("auto grid"))
+          << ", degree " << job.options.degree << ", " << job.options.layers << " layers";
     }
     if (job.goal.max_error > 0) log << "; max error " << Fixed(100 * job.goal.max_error, 4) << "% of the diagonal";
     log << ")\n";
@@ -185,6 +191,13 @@ Status RunEncode(const EncodeJob& job, std::ostream& log) {
         const double nv = std::max<double>(1, p.vertices);
         log << p.vertices << " vertices, " << p.faces << " faces -> mode " << GeometryModeName(p.mode);
         if (p.mode == GeometryMode::kTg) log << " qp " << p.position_bits;
+        if (p.mode == GeometryMode::kBspline) {
+          log << " (" << p.stats.bspline.patches << " patches of " << p.stats.bspline.grid << "x" << p.stats.bspline.grid;
+          if (p.stats.bspline.tg_components > 0) {
+            log << ", " << p.stats.bspline.tg_components << " small components in tg";
+          }
+          log << ")";
+        }
         log << ", " << p.stream_bytes << " bytes ("
             << Fixed(8.0 * double(p.stream_bytes) / nv, 2) << " bits/vertex: connectivity "
             << Fixed((SectionBits(p.stats, "connectivity") + SectionBits(p.stats, "topology")) / nv, 2)

@@ -51,7 +51,7 @@ class Coder {
     const auto t1 = Clock::now();
     // What one encode at this rate costs: the session's setup plus this.
     t.encode_ms = setup_ms + std::chrono::duration<double, std::milli>(t1 - t0).count();
-    if (options.mode == GeometryMode::kBspline && !bspline_indices_.empty()) {
+    if (options.mode == GeometryMode::kBspline && !bspline_indices_.empty() && !t.encoded.layer_positions.empty()) {
       // The encoder says what the decoder gets (tests hold it to that), and
       // the triangles are the session's: no need to decode while searching.
       t.decoded.indices = bspline_indices_;

@@ -520,9 +520,10 @@ Status EncodePrimitive(const tinygltf::Model& in, tinygltf::Model* out, int mi, 
   if (mode_used == GeometryMode::kBspline) {
     // Where each quality layer ends in the bufferView: a loader may fetch a
     // prefix and decode the layers it holds.
+    // (None when every component was small enough for mode tg.)
     tinygltf::Value::Array layers;
     for (size_t end : enc->layer_prefix) layers.push_back(tinygltf::Value(int(end)));
-    ext["layers"] = tinygltf::Value(layers);
+    if (!layers.empty()) ext["layers"] = tinygltf::Value(layers);
     double diag = 0;
     {
       float lo[3], hi[3];

@@ -47,9 +47,13 @@ int main(int argc, char** argv) {
                      "(per primitive, whichever has the lower surface error at the rate)")
       ->check(CLI::IsMember({"auto", "tg", "bspline"}))
       ->capture_default_str();
-  encode->add_option("--patches", enc.options.patches, "bspline: patches requested")->check(CLI::Range(1, 100000))
+  encode->add_option("--patches", enc.options.patches,
+                     "bspline: patches requested; 0 (default): 50 from 30000 vertices up, one per 600 vertices below")
+      ->check(CLI::Range(0, 100000))
       ->capture_default_str();
-  encode->add_option("--grid", enc.options.grid, "bspline: control points per side")->check(CLI::Range(2, 64))
+  encode->add_option("--grid", enc.options.grid,
+                     "bspline: control points per side; 0 (default): 24 with 50 patches, 16 with fewer")
+      ->check(CLI::Range(0, 64))
       ->capture_default_str();
   encode->add_option("--degree", enc.options.degree, "bspline: B-spline degree")->check(CLI::Range(1, 5))
       ->capture_default_str();

@@ -26,6 +26,7 @@ EncodeOptions Bspline(uint32_t patches = 12, int grid = 10) {
   o.mode = GeometryMode::kBspline;
   o.patches = patches;
   o.grid = grid;
+  o.tg_component_vertices = 0;  // every component gets patches, however small
   return o;
 }
 
@@ -123,6 +124,51 @@ TEST_P(BsplineGenerated, SessionEncodesLikeFreshEncodes) {
     EXPECT_EQ(again->layer_positions, fresh->layer_positions) << control;
     EXPECT_EQ(again->vertex_map, fresh->vertex_map);
   }
+}
+
+TEST(Bspline, SmallComponentsAreCodedInTg) {
+  // A sphere large enough for patches, and small parts that are not: the
+  // small ones go to the tg coder inside the same stream, at position_bits.
+  const Mesh input = test::Concat({test::Icosphere(4), test::Tetrahedron(), test::Torus(6, 4), test::SingleTriangle()});
+  EncodeOptions o = Bspline(12, 10);
+  o.tg_component_vertices = -1;  // below grid * grid = 100 welded vertices
+  o.position_bits = 14;
+  auto enc = Encode(input, o);
+  ASSERT_TRUE(enc.ok()) << enc.status().ToString();
+  EXPECT_EQ(enc->stats.bspline.tg_components, 3u);
+  EXPECT_EQ(enc->stats.bspline.tg_vertices, 4u + 24u + 3u);
+  auto dec = Decode(enc->bytes.data(), enc->bytes.size());
+  ASSERT_TRUE(dec.ok()) << dec.status().ToString();
+  EXPECT_EQ(test::CompareConnectivity(input, *dec, enc->vertex_map, enc->face_map), "");
+  EXPECT_EQ(dec->positions, enc->layer_positions.back());
+  // The small parts are within 14-bit quantization of their own box; every
+  // layer prefix gives them the same positions.
+  const uint32_t sphere_vertices = test::Icosphere(4).num_vertices();
+  double lo[3] = {1e30, 1e30, 1e30}, hi[3] = {-1e30, -1e30, -1e30};
+  for (uint32_t v = sphere_vertices; v < input.num_vertices(); ++v) {
+    for (int k = 0; k < 3; ++k) {
+      lo[k] = std::min(lo[k], double(input.positions[3 * v + k]));
+      hi[k] = std::max(hi[k], double(input.positions[3 * v + k]));
+    }
+  }
+  const double step = std::max({hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2]}) / ((1 << 14) - 1);
+  for (size_t v = 0; v < enc->vertex_map.size(); ++v) {
+    const uint32_t s = enc->vertex_map[v];
+    if (s < sphere_vertices) continue;
+    for (size_t k = 0; k < enc->layer_positions.size(); ++k) {
+      for (int c = 0; c < 3; ++c) {
+        EXPECT_NEAR(enc->layer_positions[k][3 * v + c], input.positions[3 * s + c], 0.51 * step + 1e-6);
+        EXPECT_EQ(enc->layer_positions[k][3 * v + c], enc->layer_positions[0][3 * v + c]);
+      }
+    }
+  }
+  // Only tiny components: no patch, no layer, still a valid stream.
+  auto tiny = Encode(test::Concat({test::Tetrahedron(), test::SingleTriangle()}), o);
+  ASSERT_TRUE(tiny.ok()) << tiny.status().ToString();
+  EXPECT_EQ(tiny->stats.bspline.patches, 0u);
+  EXPECT_TRUE(tiny->layer_prefix.empty());
+  auto tiny_dec = Decode(tiny->bytes.data(), tiny->bytes.size());
+  ASSERT_TRUE(tiny_dec.ok()) << tiny_dec.status().ToString();
 }
 
 std::vector<std::pair<std::string, Mesh>> BsplineMeshes() {

@@ -28,7 +28,10 @@ int RunCli(const std::string& args) {
 class Cli : public ::testing::Test {
  protected:
   void SetUp() override {
-    dir_ = (fs::temp_directory_path() / "splinemesh_cli_test").string();
+    // One directory per test: ctest runs them in parallel processes.
+    dir_ = (fs::temp_directory_path() /
+            ("splinemesh_cli_test_" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name())))
+               .string();
     fs::remove_all(dir_);
     fs::create_directories(dir_);
     MeshData m;

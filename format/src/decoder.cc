@@ -128,8 +128,12 @@ Result<StreamStats> Inspect(const uint8_t* data, size_t size) {
     const Section* ps = Find(sections, kSectionPatches);
     const Section* ks = Find(sections, kSectionControl);
     ByteReader pr(ps->data, ps->size, "patches");
-    uint64_t patches = 0;
+    uint64_t patches = 0, grid = 0;
+    uint8_t degree = 0;
     SM_RETURN_IF_ERROR(pr.GetVarint(&patches));
+    SM_RETURN_IF_ERROR(pr.GetU8(&degree));
+    SM_RETURN_IF_ERROR(pr.GetVarint(&grid));
+    stats.bspline.grid = uint32_t(std::min<uint64_t>(grid, UINT32_MAX));
     ByteReader kr(ks->data, ks->size, "control");
     const uint8_t* skip;
     if (patches > ks->size) return Corrupt("control: more patches than bytes");

@@ -10,6 +10,7 @@
 
 #include "bspline.h"
 #include "byte_io.h"
+#include "geometry_tg.h"
 #include "j2k.h"
 #include "parameterization.h"
 #include "range_coder.h"
@@ -21,6 +22,11 @@ namespace splinemesh {
 namespace {
 
 constexpr int kPrecision = 16;
+// Automatic patch count and grid (EncodeOptions patches / grid 0).
+constexpr uint32_t kAutoPatchesLarge = 50;
+constexpr uint32_t kAutoVerticesPerPatch = 600;
+constexpr int kAutoGridLarge = 24;
+constexpr int kAutoGridSmall = 16;
 constexpr int kGutter = 2;  // replicated samples around each patch's grid
 constexpr uint32_t kMaxGrid = 64;
 constexpr uint32_t kMaxLayers = 16;
@@ -198,6 +204,29 @@ Box BoxOf(const std::vector<double>& values) {
   return b;
 }
 
+// The split of the surface between patches and mode tg: whole connected
+// components too small for a patch are coded with the tg geometry coder.
+struct ComponentSplit {
+  Surface full;                    // every surface face
+  std::vector<uint32_t> component;  // per face of `full`
+  uint32_t num_components = 0;
+  std::vector<uint32_t> tg_components;  // increasing ids
+  std::vector<uint8_t> tg_vertex;       // per welded vertex: in a tg component
+};
+
+void ApplyTgComponents(ComponentSplit* cs, uint32_t num_welded, Surface* patch_surface) {
+  std::vector<uint8_t> is_tg(cs->num_components, 0);
+  for (uint32_t c : cs->tg_components) is_tg[c] = 1;
+  std::vector<uint8_t> keep(cs->full.num_faces(), 1);
+  cs->tg_vertex.assign(num_welded, 0);
+  for (FaceId f = 0; f < cs->full.num_faces(); ++f) {
+    if (!is_tg[cs->component[f]]) continue;
+    keep[f] = 0;
+    for (int k = 0; k < 3; ++k) cs->tg_vertex[cs->full.welded_of[cs->full.corners[3 * f + k]]] = 1;
+  }
+  *patch_surface = cs->tg_components.empty() ? cs->full : SubSurface(cs->full, keep);
+}
+
 // What both sides derive from the patches section and connectivity.
 struct Patches {
   Surface surface;
@@ -207,8 +236,9 @@ struct Patches {
   int stretch_steps = kStretchSteps;
   std::vector<uint32_t> face_patch;
   std::vector<uint8_t> cut;
-  std::vector<uint8_t> covered;       // per welded vertex
-  std::vector<uint32_t> loose;        // welded vertices no patch covers
+  std::vector<uint8_t> covered;       // per welded vertex: some surface face uses it
+  std::vector<uint32_t> loose;        // welded vertices no surface face uses
+  ComponentSplit split;
 };
 
 std::vector<uint8_t> CoveredWelded(const Surface& s, uint32_t num_welded) {
@@ -271,7 +301,8 @@ struct BsplineAnalysis {
   Box box, rbox;
   GridLayout g;
   std::vector<int32_t> image;                      // residual image, 16-bit samples
-  std::vector<float> base_positions;               // welded; loose vertices as decoded
+  std::vector<float> base_positions;               // welded; loose and tg vertices as decoded
+  std::vector<float> tg_positions;                 // welded; the tg components' vertices as decoded
   uint32_t num_welded = 0;
   BsplineStats stats;                              // without layers
 };
@@ -282,19 +313,60 @@ Status AnalyzeBspline(const std::vector<float>& positions, const TgConnectivity&
   if (options.corner_bits < 1 || options.corner_bits > kPrecision) {
     return InvalidArgument("corner_bits must be 1 to 16");
   }
-  if (options.grid < options.degree + 1 || options.grid > int(kMaxGrid)) {
-    return InvalidArgument("grid must be in degree + 1 .. " + std::to_string(kMaxGrid));
+  if (options.grid != 0 && (options.grid < options.degree + 1 || options.grid > int(kMaxGrid))) {
+    return InvalidArgument("grid must be 0 (auto) or in degree + 1 .. " + std::to_string(kMaxGrid));
   }
   if (options.degree < 1 || options.degree > kMaxDegree) return InvalidArgument("degree must be in 1..5");
   if (options.layers < 1 || options.layers > int(kMaxLayers)) return InvalidArgument("layers must be in 1..16");
   const auto t0 = Clock::now();
+  // The grid that decides which components are too small, before the
+  // automatic grid is known: the smallest automatic one.
+  const int split_grid = options.grid > 0 ? options.grid : std::max(kAutoGridSmall, options.degree + 1);
   Patches& P = A->P;
-  P.surface = BuildSurface(tg, layout);
+  {
+    // Components with fewer welded vertices than a patch has control points
+    // would cost more as a surface than as vertices: mode tg codes them.
+    ComponentSplit& cs = P.split;
+    cs.full = BuildSurface(tg, layout);
+    cs.component = SurfaceComponents(cs.full, &cs.num_components);
+    const uint64_t limit = options.tg_component_vertices >= 0 ? uint64_t(options.tg_component_vertices)
+                                                              : uint64_t(split_grid) * uint64_t(split_grid);
+    std::vector<std::vector<uint32_t>> welded(cs.num_components);
+    for (FaceId f = 0; f < cs.full.num_faces(); ++f) {
+      for (int k = 0; k < 3; ++k) welded[cs.component[f]].push_back(cs.full.welded_of[cs.full.corners[3 * f + k]]);
+    }
+    for (uint32_t c = 0; c < cs.num_components; ++c) {
+      std::sort(welded[c].begin(), welded[c].end());
+      const size_t count = size_t(std::unique(welded[c].begin(), welded[c].end()) - welded[c].begin());
+      if (count < limit) cs.tg_components.push_back(c);
+    }
+    ApplyTgComponents(&cs, layout.num_welded, &P.surface);
+  }
+  // Automatic patch count and grid (options 0): the paper's 50 patches of
+  // 24 x 24 from 30000 vertices up; below, one patch per 600 vertices with
+  // 16 x 16 control points, so that the control points stay well below the
+  // vertex count (measured on ../shared/meshes, see bench bspline).
+  uint32_t patch_vertices = 0;
+  {
+    std::vector<uint8_t> seen(layout.num_welded, 0);
+    for (VertexId v : P.surface.corners) {
+      const uint32_t w = P.surface.welded_of[v];
+      patch_vertices += seen[w] == 0;
+      seen[w] = 1;
+    }
+  }
+  const uint32_t auto_patches = std::clamp<uint32_t>(uint32_t((patch_vertices + kAutoVerticesPerPatch / 2) /
+                                                              kAutoVerticesPerPatch),
+                                                     1, kAutoPatchesLarge);
+  const uint32_t patches = options.patches > 0 ? options.patches : auto_patches;
+  const int grid = options.grid > 0 ? options.grid
+                                    : std::max(options.degree + 1, patches >= kAutoPatchesLarge ? kAutoGridLarge
+                                                                                                : kAutoGridSmall);
   P.degree = options.degree;
-  P.grid = uint32_t(options.grid);
+  P.grid = uint32_t(grid);
   P.stretch_steps = options.stretch_steps;
   SegmentationOptions so;
-  so.patches = std::max<uint32_t>(1, options.patches);
+  so.patches = patches;
   so.cap_cut_curvature = options.cap_cut_curvature;
   SM_ASSIGN_OR_RETURN(Segmentation seg, SegmentSurface(P.surface, positions, so));
   P.num_patches = seg.num_patches;
@@ -311,6 +383,7 @@ Status AnalyzeBspline(const std::vector<float>& positions, const TgConnectivity&
   std::vector<std::vector<double>> control(P.num_patches);
   BsplineStats& st = A->stats;
   st.patches = P.num_patches;
+  st.grid = P.grid;
   double param_ms = 0;
   for (uint32_t p = 0; p < P.num_patches; ++p) {
     const PatchDisc d = BuildPatchDisc(P.surface, P.face_patch, p, faces[p], P.cut);
@@ -343,7 +416,7 @@ Status AnalyzeBspline(const std::vector<float>& positions, const TgConnectivity&
   pw.PutU8(uint8_t(P.degree));
   pw.PutVarint(P.grid);
   pw.PutU8(uint8_t(P.stretch_steps));
-  P.covered = CoveredWelded(P.surface, layout.num_welded);
+  P.covered = CoveredWelded(P.split.full, layout.num_welded);
   for (uint32_t w = 0; w < layout.num_welded; ++w) {
     if (!P.covered[w]) P.loose.push_back(w);
   }
@@ -361,6 +434,21 @@ Status AnalyzeBspline(const std::vector<float>& positions, const TgConnectivity&
       for (size_t i = 0; i < lp.size(); ++i) pw.PutU16(uint16_t(lb.Quantize(int(i % 3), lp[i])));
     }
   }
+  // Components coded in mode tg: their ids (gaps between increasing ids),
+  // then a geometry_tg payload for their vertices.
+  pw.PutVarint(P.split.tg_components.size());
+  for (size_t i = 0; i < P.split.tg_components.size(); ++i) {
+    pw.PutVarint(P.split.tg_components[i] - (i ? P.split.tg_components[i - 1] + 1 : 0));
+  }
+  if (!P.split.tg_components.empty()) {
+    ByteWriter tw;
+    SM_RETURN_IF_ERROR(EncodeGeometryTg(positions, options.position_bits, tg, layout, &tw, &A->tg_positions,
+                                        &P.split.tg_vertex));
+    pw.PutVarint(tw.size());
+    pw.PutBytes(tw.bytes());
+    for (uint32_t w = 0; w < layout.num_welded; ++w) st.tg_vertices += P.split.tg_vertex[w];
+  }
+  st.tg_components = uint32_t(P.split.tg_components.size());
   RangeEncoder enc;
   auto models = std::make_unique<LabelModels>();
   uint32_t used = 0;
@@ -472,8 +560,14 @@ Status AnalyzeBspline(const std::vector<float>& positions, const TgConnectivity&
   A->g = MakeLayout(P.num_patches, P.grid);
   A->image = ToImage(A->g, grids);
   // What the decoder has before any surface: the input positions, with the
-  // loose vertices as their 16 bits give them.
+  // loose vertices as their 16 bits give them and the tg components' as
+  // the tg coder gives them.
   A->base_positions = positions;
+  for (uint32_t w = 0; w < layout.num_welded; ++w) {
+    if (!P.split.tg_vertex.empty() && P.split.tg_vertex[w]) {
+      for (int k = 0; k < 3; ++k) A->base_positions[3 * size_t(w) + k] = A->tg_positions[3 * size_t(w) + k];
+    }
+  }
   if (!P.loose.empty()) {
     std::vector<double> lp;
     for (uint32_t w : P.loose) {
@@ -601,23 +695,23 @@ Status EncodeGeometryBspline(const std::vector<float>& positions, const TgConnec
 Status DecodeGeometryBspline(ByteReader* pr, ByteReader* cr, bool truncated, const TgConnectivity& tg,
                              const Layout& layout, int layers, std::vector<float>* positions) {
   Patches P;
-  P.surface = BuildSurface(tg, layout);
-  const uint32_t nf = P.surface.num_faces();
+  ComponentSplit& cs = P.split;
+  cs.full = BuildSurface(tg, layout);
+  cs.component = SurfaceComponents(cs.full, &cs.num_components);
   uint64_t num_patches, grid, num_loose;
   uint8_t degree, steps;
-  SM_RETURN_IF_ERROR(pr->GetCount(std::max<uint64_t>(nf, 1), &num_patches, "patch count"));
+  SM_RETURN_IF_ERROR(pr->GetCount(std::max<uint64_t>(cs.full.num_faces(), 1), &num_patches, "patch count"));
   SM_RETURN_IF_ERROR(pr->GetU8(&degree));
   SM_RETURN_IF_ERROR(pr->GetCount(kMaxGrid, &grid, "grid size"));
   SM_RETURN_IF_ERROR(pr->GetU8(&steps));
   if (degree < 1 || degree > kMaxDegree || grid < uint64_t(degree) + 1 || steps > 64) {
     return Corrupt("patches: bad B-spline parameters");
   }
-  if ((nf > 0) != (num_patches > 0)) return Corrupt("patches: patch count does not fit the faces");
   P.num_patches = uint32_t(num_patches);
   P.degree = degree;
   P.grid = uint32_t(grid);
   P.stretch_steps = steps;
-  P.covered = CoveredWelded(P.surface, layout.num_welded);
+  P.covered = CoveredWelded(cs.full, layout.num_welded);
   for (uint32_t w = 0; w < layout.num_welded; ++w) {
     if (!P.covered[w]) P.loose.push_back(w);
   }
@@ -639,6 +733,28 @@ Status DecodeGeometryBspline(ByteReader* pr, ByteReader* cr, bool truncated, con
       SM_RETURN_IF_ERROR(pr->GetU16(&q));
       loose_pos.push_back(float(lb.Dequantize(int(i % 3), q)));
     }
+  }
+  uint64_t num_tg;
+  SM_RETURN_IF_ERROR(pr->GetCount(cs.num_components, &num_tg, "tg component count"));
+  for (uint64_t i = 0; i < num_tg; ++i) {
+    uint64_t gap;
+    SM_RETURN_IF_ERROR(pr->GetVarint(&gap));
+    const uint64_t id = gap + (i ? uint64_t(cs.tg_components.back()) + 1 : 0);
+    if (id >= cs.num_components) return Corrupt("patches: tg component id out of range");
+    cs.tg_components.push_back(uint32_t(id));
+  }
+  ApplyTgComponents(&cs, layout.num_welded, &P.surface);
+  const uint32_t nf = P.surface.num_faces();
+  if ((nf > 0) != (num_patches > 0)) return Corrupt("patches: patch count does not fit the faces");
+  if (num_patches > std::max<uint64_t>(nf, 1)) return Corrupt("patches: more patches than faces");
+  std::vector<float> tg_pos;
+  if (num_tg > 0) {
+    uint64_t tg_size;
+    SM_RETURN_IF_ERROR(pr->GetCount(pr->remaining(), &tg_size, "tg component bytes"));
+    const uint8_t* tg_bytes;
+    SM_RETURN_IF_ERROR(pr->GetBytes(size_t(tg_size), &tg_bytes));
+    ByteReader tr(tg_bytes, size_t(tg_size), "patches (tg components)");
+    SM_RETURN_IF_ERROR(DecodeGeometryTg(&tr, tg, layout, &tg_pos, &cs.tg_vertex));
   }
   const uint8_t* bytes;
   const size_t payload = pr->remaining();
@@ -759,8 +875,8 @@ Status DecodeGeometryBspline(ByteReader* pr, ByteReader* cr, bool truncated, con
   }
   const int use = layers <= 0 || layers > available ? available : layers;
   if (use == 0 && P.num_patches > 0) return Corrupt("control: no layer");
-  const uint8_t* cs;
-  SM_RETURN_IF_ERROR(cr->GetBytes(cr->remaining(), &cs));
+  const uint8_t* codestream;
+  SM_RETURN_IF_ERROR(cr->GetBytes(cr->remaining(), &codestream));
 
   std::vector<double> sum(size_t(layout.num_welded) * 3, 0.0);
   std::vector<uint32_t> count(layout.num_welded, 0);
@@ -768,7 +884,7 @@ Status DecodeGeometryBspline(ByteReader* pr, ByteReader* cr, bool truncated, con
     const GridLayout g = MakeLayout(P.num_patches, P.grid);
     if (uint64_t(g.width()) * g.height() > (1u << 26)) return LimitExceeded("control: image too large");
     ImageShape shape{g.width(), g.height(), 3, kPrecision};
-    SM_ASSIGN_OR_RETURN(std::vector<int32_t> img, DecodeJ2k(cs, layer_end[size_t(use) - 1], shape));
+    SM_ASSIGN_OR_RETURN(std::vector<int32_t> img, DecodeJ2k(codestream, layer_end[size_t(use) - 1], shape));
     std::vector<std::vector<double>> ctl(P.num_patches);
     for (uint32_t p = 0; p < P.num_patches; ++p) ctl[p] = Reconstruct(FromImage(g, img, p), corners[p], rbox, P.grid);
     const std::vector<std::vector<FaceId>> faces = FacesByPatch(P.face_patch, P.num_patches);
@@ -777,7 +893,9 @@ Status DecodeGeometryBspline(ByteReader* pr, ByteReader* cr, bool truncated, con
   positions->assign(size_t(layout.num_welded) * 3, 0.0f);
   for (uint32_t w = 0; w < layout.num_welded; ++w) {
     for (int c = 0; c < 3; ++c) {
-      (*positions)[3 * size_t(w) + c] = count[w] ? float(sum[3 * size_t(w) + c] / count[w]) : 0.0f;
+      (*positions)[3 * size_t(w) + c] = count[w]                       ? float(sum[3 * size_t(w) + c] / count[w])
+                                        : num_tg > 0 && cs.tg_vertex[w] ? tg_pos[3 * size_t(w) + c]
+                                                                        : 0.0f;
     }
   }
   for (size_t i = 0; i < P.loose.size(); ++i) {

@@ -356,12 +356,12 @@ constexpr uint8_t kMantissaMask = 7 << kMantissaShift;
 // averages, chosen by the encoder for the cheapest residual (the idea of
 // Draco's constrained multi-parallelogram prediction).
 std::vector<uint8_t> CodeResiduals(const std::vector<int32_t>& q, bool select, int adaptive, int bits,
-                                   const TgConnectivity& tg, const Layout& layout) {
+                                   const TgConnectivity& tg, const Layout& layout, const std::vector<uint32_t>& order) {
   RangeEncoder enc;
   auto models = std::make_unique<ResidualModels>();
   Predictor pred(tg, layout, bits);
   Candidates cd;
-  for (uint32_t w : GeometryOrder(tg, layout)) {
+  for (uint32_t w : order) {
     pred.Gather(w, q, &cd);
     const uint32_t all = (1u << cd.n) - 1;
     uint32_t mask = all;
@@ -403,17 +403,28 @@ struct Quantizer {
   }
 };
 
+// The coding order, restricted to the flagged vertices.
+std::vector<uint32_t> CodingOrder(const TgConnectivity& tg, const Layout& layout, const std::vector<uint8_t>* only) {
+  std::vector<uint32_t> order = GeometryOrder(tg, layout);
+  if (only != nullptr) {
+    order.erase(std::remove_if(order.begin(), order.end(), [&](uint32_t w) { return !(*only)[w]; }), order.end());
+  }
+  return order;
+}
+
 }  // namespace
 
 Status EncodeGeometryTg(const std::vector<float>& positions, int bits, const TgConnectivity& tg,
-                        const Layout& layout, ByteWriter* out, std::vector<float>* decoded) {
+                        const Layout& layout, ByteWriter* out, std::vector<float>* decoded,
+                        const std::vector<uint8_t>* only) {
   if (bits < 1 || bits > 16) return InvalidArgument("position bits must be in 1..16");
   const uint32_t n = layout.num_welded;
+  const std::vector<uint32_t> order = CodingOrder(tg, layout, only);
   Quantizer qz{{0, 0, 0}, 0, bits};
-  if (n > 0) {
+  if (!order.empty()) {
     float mx[3];
-    for (int k = 0; k < 3; ++k) qz.min[k] = mx[k] = positions[k];
-    for (uint32_t v = 0; v < n; ++v) {
+    for (int k = 0; k < 3; ++k) qz.min[k] = mx[k] = positions[3 * size_t(order[0]) + k];
+    for (uint32_t v : order) {
       for (int k = 0; k < 3; ++k) {
         qz.min[k] = std::min(qz.min[k], positions[3 * v + k]);
         mx[k] = std::max(mx[k], positions[3 * v + k]);
@@ -430,10 +441,12 @@ Status EncodeGeometryTg(const std::vector<float>& positions, int bits, const TgC
   }
   const int32_t max_q = (1 << bits) - 1;
   const double scale = qz.range > 0 ? double(max_q) / double(qz.range) : 0.0;
-  std::vector<int32_t> q(size_t(n) * 3);
-  for (size_t i = 0; i < q.size(); ++i) {
-    const double t = std::floor((double(positions[i]) - qz.min[i % 3]) * scale + 0.5);
-    q[i] = int32_t(std::clamp(t, 0.0, double(max_q)));
+  std::vector<int32_t> q(size_t(n) * 3, 0);
+  for (uint32_t v : order) {
+    for (size_t i = 3 * size_t(v); i < 3 * size_t(v) + 3; ++i) {
+      const double t = std::floor((double(positions[i]) - qz.min[i % 3]) * scale + 0.5);
+      q[i] = int32_t(std::clamp(t, 0.0, double(max_q)));
+    }
   }
 
   out->PutU8(uint8_t(bits));
@@ -446,7 +459,7 @@ Status EncodeGeometryTg(const std::vector<float>& positions, int bits, const TgC
   uint8_t best_flags = 0;
   for (int select = 0; select <= 1; ++select) {
     for (int adaptive : {3, 5}) {
-      std::vector<uint8_t> coded = CodeResiduals(q, select != 0, adaptive, bits, tg, layout);
+      std::vector<uint8_t> coded = CodeResiduals(q, select != 0, adaptive, bits, tg, layout, order);
       if (best.empty() || coded.size() < best.size()) {
         best = std::move(coded);
         best_flags = uint8_t((select ? kFlagSelection : 0) | (adaptive << kMantissaShift));
@@ -456,13 +469,15 @@ Status EncodeGeometryTg(const std::vector<float>& positions, int bits, const TgC
   out->PutU8(best_flags);
   out->PutBytes(best);
 
-  decoded->resize(q.size());
-  for (size_t i = 0; i < q.size(); ++i) (*decoded)[i] = qz.Dequantize(int(i % 3), q[i]);
+  decoded->assign(q.size(), 0.0f);
+  for (uint32_t v : order) {
+    for (size_t i = 3 * size_t(v); i < 3 * size_t(v) + 3; ++i) (*decoded)[i] = qz.Dequantize(int(i % 3), q[i]);
+  }
   return Status::Ok();
 }
 
 Status DecodeGeometryTg(ByteReader* in, const TgConnectivity& tg, const Layout& layout,
-                        std::vector<float>* positions) {
+                        std::vector<float>* positions, const std::vector<uint8_t>* only) {
   uint8_t bits;
   SM_RETURN_IF_ERROR(in->GetU8(&bits));
   if (bits < 1 || bits > 16) return Corrupt("geometry: position bits " + std::to_string(bits) + " outside 1..16");
@@ -494,7 +509,8 @@ Status DecodeGeometryTg(ByteReader* in, const TgConnectivity& tg, const Layout& 
   std::vector<int32_t> q(size_t(n) * 3);
   Candidates cd;
   uint32_t count = 0;
-  for (uint32_t w : GeometryOrder(tg, layout)) {
+  const std::vector<uint32_t> order = CodingOrder(tg, layout, only);
+  for (uint32_t w : order) {
     pred.Gather(w, q, &cd);
     uint32_t mask = (1u << cd.n) - 1;
     if (select && cd.n >= 2) {
@@ -515,8 +531,10 @@ Status DecodeGeometryTg(ByteReader* in, const TgConnectivity& tg, const Layout& 
     if ((++count & 1023) == 0) SM_RETURN_IF_ERROR(DecoderStatus(dec, "geometry", false));
   }
   SM_RETURN_IF_ERROR(DecoderStatus(dec, "geometry", true));
-  positions->resize(q.size());
-  for (size_t i = 0; i < q.size(); ++i) (*positions)[i] = qz.Dequantize(int(i % 3), q[i]);
+  positions->assign(q.size(), 0.0f);
+  for (uint32_t v : order) {
+    for (size_t i = 3 * size_t(v); i < 3 * size_t(v) + 3; ++i) (*positions)[i] = qz.Dequantize(int(i % 3), q[i]);
+  }
   return Status::Ok();
 }
 

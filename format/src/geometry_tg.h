@@ -22,13 +22,17 @@ class ByteReader;
 class ByteWriter;
 
 // `positions`: #welded by 3, in welded order. Writes the section payload and
-// the positions the decoder will produce into `decoded`.
+// the positions the decoder will produce into `decoded`. With `only` (one
+// flag per welded vertex), codes just the flagged vertices, on their own
+// box (mode bspline codes components too small for patches this way); the
+// other entries of `decoded` are 0.
 Status EncodeGeometryTg(const std::vector<float>& positions, int bits, const TgConnectivity& tg,
-                        const Layout& layout, ByteWriter* out, std::vector<float>* decoded);
+                        const Layout& layout, ByteWriter* out, std::vector<float>* decoded,
+                        const std::vector<uint8_t>* only = nullptr);
 
-// Safe on untrusted input.
+// Safe on untrusted input. `only` as for EncodeGeometryTg.
 Status DecodeGeometryTg(ByteReader* in, const TgConnectivity& tg, const Layout& layout,
-                        std::vector<float>* positions);
+                        std::vector<float>* positions, const std::vector<uint8_t>* only = nullptr);
 
 }  // namespace splinemesh
 

@@ -6,6 +6,17 @@
 
 namespace splinemesh {
 
+namespace {
+void FillVertexCorners(Surface* s) {
+  s->vertex_start.assign(size_t(s->num_vertices) + 1, 0);
+  for (VertexId v : s->corners) ++s->vertex_start[v + 1];
+  for (size_t v = 0; v < s->num_vertices; ++v) s->vertex_start[v + 1] += s->vertex_start[v];
+  s->vertex_corners.resize(s->corners.size());
+  std::vector<uint32_t> fill(s->vertex_start.begin(), s->vertex_start.end() - 1);
+  for (CornerId c = 0; c < s->corners.size(); ++c) s->vertex_corners[fill[s->corners[c]]++] = c;
+}
+}  // namespace
+
 Surface BuildSurface(const TgConnectivity& tg, const Layout& layout) {
   Surface s;
   s.num_vertices = tg.num_vertices;
@@ -28,13 +39,58 @@ Surface BuildSurface(const TgConnectivity& tg, const Layout& layout) {
       if (o != kInvalidId && surface_of[FaceOf(o)] != kInvalidId) s.opposite[3 * f + k] = 3 * surface_of[FaceOf(o)] + o % 3;
     }
   }
-  s.vertex_start.assign(size_t(s.num_vertices) + 1, 0);
-  for (VertexId v : s.corners) ++s.vertex_start[v + 1];
-  for (size_t v = 0; v < s.num_vertices; ++v) s.vertex_start[v + 1] += s.vertex_start[v];
-  s.vertex_corners.resize(s.corners.size());
-  std::vector<uint32_t> fill(s.vertex_start.begin(), s.vertex_start.end() - 1);
-  for (CornerId c = 0; c < s.corners.size(); ++c) s.vertex_corners[fill[s.corners[c]]++] = c;
+  FillVertexCorners(&s);
   return s;
+}
+
+
+std::vector<uint32_t> SurfaceComponents(const Surface& s, uint32_t* count) {
+  const uint32_t nf = s.num_faces();
+  std::vector<uint32_t> comp(nf, kInvalidId);
+  uint32_t n = 0;
+  std::vector<FaceId> stack;
+  for (FaceId start = 0; start < nf; ++start) {
+    if (comp[start] != kInvalidId) continue;
+    comp[start] = n;
+    stack.push_back(start);
+    while (!stack.empty()) {
+      const FaceId f = stack.back();
+      stack.pop_back();
+      for (int k = 0; k < 3; ++k) {
+        const CornerId o = s.opposite[3 * f + k];
+        if (o != kInvalidId && comp[FaceOf(o)] == kInvalidId) {
+          comp[FaceOf(o)] = n;
+          stack.push_back(FaceOf(o));
+        }
+      }
+    }
+    ++n;
+  }
+  *count = n;
+  return comp;
+}
+
+Surface SubSurface(const Surface& s, const std::vector<uint8_t>& keep) {
+  Surface out;
+  out.num_vertices = s.num_vertices;
+  out.welded_of = s.welded_of;
+  std::vector<uint32_t> new_of(s.num_faces(), kInvalidId);
+  uint32_t n = 0;
+  for (FaceId f = 0; f < s.num_faces(); ++f) {
+    if (keep[f]) new_of[f] = n++;
+  }
+  out.corners.resize(size_t(n) * 3);
+  out.opposite.assign(size_t(n) * 3, kInvalidId);
+  for (FaceId f = 0; f < s.num_faces(); ++f) {
+    if (new_of[f] == kInvalidId) continue;
+    for (int k = 0; k < 3; ++k) {
+      out.corners[3 * new_of[f] + k] = s.corners[3 * f + k];
+      const CornerId o = s.opposite[3 * f + k];
+      if (o != kInvalidId && new_of[FaceOf(o)] != kInvalidId) out.opposite[3 * new_of[f] + k] = 3 * new_of[FaceOf(o)] + o % 3;
+    }
+  }
+  FillVertexCorners(&out);
+  return out;
 }
 
 std::vector<std::vector<FaceId>> FacesByPatch(const std::vector<uint32_t>& face_patch, uint32_t num_patches) {

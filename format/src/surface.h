@@ -33,6 +33,14 @@ struct Surface {
 
 Surface BuildSurface(const TgConnectivity& tg, const Layout& layout);
 
+// Connected components across the surface's edges: a component id per face,
+// numbered in order of their first face. `count` gets the number.
+std::vector<uint32_t> SurfaceComponents(const Surface& s, uint32_t* count);
+
+// The surface restricted to the faces with keep[f] set, in the same order;
+// the vertex ids (TG ids) are unchanged.
+Surface SubSurface(const Surface& s, const std::vector<uint8_t>& keep);
+
 // One patch as a disc (or what it is, if it is not one yet).
 struct PatchDisc {
   std::vector<FaceId> faces;            // surface faces, increasing

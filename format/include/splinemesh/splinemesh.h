@@ -53,8 +53,11 @@ struct EncodeOptions {
   int position_bits = 12;  // 1..16 (mode tg)
 
   // Mode bspline.
-  uint32_t patches = 50;      // requested patch count (more result from splits)
-  int grid = 24;              // control points per side
+  // Requested patch count (more result from splits) and control points per
+  // side; 0: automatic, the paper's 50 patches of 24 x 24 from 30000 vertices
+  // up, one patch per 600 vertices with 16 x 16 below.
+  uint32_t patches = 0;
+  int grid = 0;
   int degree = 2;             // B-spline degree
   int layers = 4;             // JPEG 2000 quality layers
   std::vector<uint32_t> layer_bytes;  // cumulative codestream bytes per layer; empty: from control_bytes
@@ -65,13 +68,18 @@ struct EncodeOptions {
   double cap_cut_curvature = 1.0;     // radians; < 0 disables the cap cuts
   int stretch_steps = 2;              // stretch-reducing steps after Tutte
   int corner_bits = 8;                // patch corner control points: bits on their box (1..16)
+  // Connected components with fewer welded vertices than this are coded in
+  // mode tg (at position_bits) inside the bspline stream; -1: grid * grid.
+  int tg_component_vertices = -1;
 };
 
 struct BsplineStats {
   uint32_t patches = 0;
+  uint32_t grid = 0;                     // control points per side
   std::vector<uint32_t> patch_faces;     // per patch
   std::vector<uint32_t> patch_boundary;  // per patch: wedges on its boundary loop
   uint32_t cut_paths = 0, cut_edges = 0;
+  uint32_t tg_components = 0, tg_vertices = 0;  // components too small for patches, coded in mode tg
   std::vector<uint32_t> layer_bytes;     // codestream bytes up to each layer
   std::vector<size_t> layer_prefix;      // stream bytes up to each layer (what a loader fetches)
   double segment_ms = 0, parameterize_ms = 0, fit_ms = 0, image_ms = 0, verify_ms = 0;
