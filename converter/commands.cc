@@ -85,8 +85,9 @@ json StatsJson(const StreamStats& s) {
                     {"layer_codestream_bytes", b.layer_bytes},
                     {"times_ms",
                      {{"segment", b.segment_ms},
-                      {"parameterize", b.parameterize_ms},
-                      {"fit", b.fit_ms},
+                      {"parameterize_cpu", b.parameterize_ms},
+                      {"fit_cpu", b.fit_ms},
+                      {"parameterize_and_fit", b.patches_wall_ms},
                       {"images", b.image_ms},
                       {"decode_layers", b.verify_ms}}}};
   }

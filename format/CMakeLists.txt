@@ -27,6 +27,7 @@ set(SPLINEMESH_FORMAT_CODERS
 )
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(Threads REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(OPENJPEG REQUIRED IMPORTED_TARGET libopenjp2)
 find_path(METIS_INCLUDE_DIR metis.h REQUIRED)
@@ -37,7 +38,7 @@ add_library(splinemesh_format
 target_include_directories(splinemesh_format
   PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src ${METIS_INCLUDE_DIR})
-target_link_libraries(splinemesh_format PRIVATE Eigen3::Eigen PkgConfig::OPENJPEG ${METIS_LIBRARY})
+target_link_libraries(splinemesh_format PRIVATE Eigen3::Eigen PkgConfig::OPENJPEG ${METIS_LIBRARY} Threads::Threads)
 # Decoded positions must not depend on whether the compiler fuses a multiply
 # and an add (the spec forbids fusing).
 target_compile_options(splinemesh_format PRIVATE -ffp-contract=off)

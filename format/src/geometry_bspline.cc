@@ -12,6 +12,7 @@
 #include "byte_io.h"
 #include "geometry_tg.h"
 #include "j2k.h"
+#include "parallel.h"
 #include "parameterization.h"
 #include "range_coder.h"
 #include "segmentation.h"
@@ -265,24 +266,33 @@ std::vector<double> Reconstruct(const std::vector<int32_t>& q, const std::vector
 }
 
 // Parameterizes every patch and evaluates the surfaces at its wedges into
-// per-welded sums. `control` holds n * n * 3 doubles per patch.
+// per-welded sums. `control` holds n * n * 3 doubles per patch. Patches run
+// in parallel; the sums are added in patch order, so the result does not
+// depend on the thread count.
 Status Evaluate(const Patches& P, const std::vector<std::vector<FaceId>>& faces,
                 const std::vector<std::vector<double>>& control, std::vector<double>* sum,
-                std::vector<uint32_t>* count, std::vector<std::vector<double>>* uv_out = nullptr) {
+                std::vector<uint32_t>* count) {
   BSplineBasis basis{int(P.grid), P.degree};
-  for (uint32_t p = 0; p < P.num_patches; ++p) {
+  std::vector<std::vector<uint32_t>> welded(P.num_patches);
+  std::vector<std::vector<double>> xyz(P.num_patches);
+  SM_RETURN_IF_ERROR(ParallelFor(P.num_patches, 0, [&](uint32_t p) -> Status {
     const PatchDisc d = BuildPatchDisc(P.surface, P.face_patch, p, faces[p], P.cut);
     if (!d.is_disc()) return Corrupt("patches: patch " + std::to_string(p) + " is not a disc");
     std::vector<double> uv;
     SM_RETURN_IF_ERROR(Parameterize(d, P.stretch_steps, &uv));
+    welded[p].resize(d.num_wedges());
+    xyz[p].resize(size_t(d.num_wedges()) * 3);
     for (uint32_t w = 0; w < d.num_wedges(); ++w) {
-      double x[3];
-      EvaluateSurface(basis, control[p].data(), uv[2 * w], uv[2 * w + 1], x);
-      const uint32_t welded = P.surface.welded_of[d.wedge_vertex[w]];
-      for (int k = 0; k < 3; ++k) (*sum)[3 * size_t(welded) + k] += x[k];
-      ++(*count)[welded];
+      EvaluateSurface(basis, control[p].data(), uv[2 * w], uv[2 * w + 1], &xyz[p][3 * size_t(w)]);
+      welded[p][w] = P.surface.welded_of[d.wedge_vertex[w]];
     }
-    if (uv_out) (*uv_out)[p] = std::move(uv);
+    return Status::Ok();
+  }));
+  for (uint32_t p = 0; p < P.num_patches; ++p) {
+    for (size_t w = 0; w < welded[p].size(); ++w) {
+      for (int k = 0; k < 3; ++k) (*sum)[3 * size_t(welded[p][w]) + k] += xyz[p][3 * w + k];
+      ++(*count)[welded[p][w]];
+    }
   }
   return Status::Ok();
 }
@@ -384,25 +394,36 @@ Status AnalyzeBspline(const std::vector<float>& positions, const TgConnectivity&
   BsplineStats& st = A->stats;
   st.patches = P.num_patches;
   st.grid = P.grid;
-  double param_ms = 0;
-  for (uint32_t p = 0; p < P.num_patches; ++p) {
+  // Patches in parallel (each writes only its own entries).
+  std::vector<double> patch_param_ms(P.num_patches, 0.0), patch_fit_ms(P.num_patches, 0.0);
+  std::vector<uint32_t> boundary(P.num_patches, 0);
+  SM_RETURN_IF_ERROR(ParallelFor(P.num_patches, 0, [&](uint32_t p) -> Status {
     const PatchDisc d = BuildPatchDisc(P.surface, P.face_patch, p, faces[p], P.cut);
     if (!d.is_disc()) return Internal("bspline: patch " + std::to_string(p) + " is not a disc after cutting");
     const auto a = Clock::now();
     std::vector<double> uv;
     SM_RETURN_IF_ERROR(Parameterize(d, P.stretch_steps, &uv));
-    param_ms += Ms(a, Clock::now());
+    patch_param_ms[p] = Ms(a, Clock::now());
     std::vector<double> xyz(size_t(d.num_wedges()) * 3);
     for (uint32_t w = 0; w < d.num_wedges(); ++w) {
       const uint32_t welded = P.surface.welded_of[d.wedge_vertex[w]];
       for (int k = 0; k < 3; ++k) xyz[3 * w + k] = positions[3 * size_t(welded) + k];
     }
     const double smoothing = options.smoothing * double(d.num_wedges()) / double(P.grid * P.grid);
+    const auto b = Clock::now();
     SM_RETURN_IF_ERROR(FitSurface(basis, uv, xyz, smoothing, &control[p]));
+    patch_fit_ms[p] = Ms(b, Clock::now());
     for (uint32_t w = 0; w < d.num_wedges(); ++w) A->wedge_welded[p].push_back(P.surface.welded_of[d.wedge_vertex[w]]);
     A->uv[p] = std::move(uv);
+    boundary[p] = uint32_t(d.loops[0].size());
+    return Status::Ok();
+  }));
+  double param_ms = 0, fit_ms = 0;  // summed over patches (CPU time, not wall time)
+  for (uint32_t p = 0; p < P.num_patches; ++p) {
+    param_ms += patch_param_ms[p];
+    fit_ms += patch_fit_ms[p];
     st.patch_faces.push_back(uint32_t(faces[p].size()));
-    st.patch_boundary.push_back(uint32_t(d.loops[0].size()));
+    st.patch_boundary.push_back(boundary[p]);
   }
   for (const auto& paths : seg.cut_paths) {
     st.cut_paths += uint32_t(paths.size());
@@ -583,7 +604,8 @@ Status AnalyzeBspline(const std::vector<float>& positions, const TgConnectivity&
   A->num_welded = layout.num_welded;
   st.segment_ms = Ms(t0, t1);
   st.parameterize_ms = param_ms;
-  st.fit_ms = Ms(t1, t2) - param_ms;
+  st.fit_ms = fit_ms;
+  st.patches_wall_ms = Ms(t1, t2);
   st.image_ms = Ms(t2, Clock::now());
   *result = std::move(A);
   return Status::Ok();

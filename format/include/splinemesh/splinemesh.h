@@ -82,7 +82,9 @@ struct BsplineStats {
   uint32_t tg_components = 0, tg_vertices = 0;  // components too small for patches, coded in mode tg
   std::vector<uint32_t> layer_bytes;     // codestream bytes up to each layer
   std::vector<size_t> layer_prefix;      // stream bytes up to each layer (what a loader fetches)
-  double segment_ms = 0, parameterize_ms = 0, fit_ms = 0, image_ms = 0, verify_ms = 0;
+  // Wall times, except parameterize and fit: CPU time summed over the
+  // patches, which run in parallel within patches_wall_ms.
+  double segment_ms = 0, parameterize_ms = 0, fit_ms = 0, patches_wall_ms = 0, image_ms = 0, verify_ms = 0;
 };
 
 // Sizes of the parts of a stream, for reports.
