@@ -240,6 +240,7 @@ int RunBspline(int argc, char** argv) {
     else if (a == "--grid" && i + 1 < argc) base.grid = std::stoi(argv[++i]);
     else if (a == "--corner-bits" && i + 1 < argc) base.corner_bits = std::stoi(argv[++i]);
     else if (a == "--layers" && i + 1 < argc) base.layers = std::stoi(argv[++i]);
+    else if (a == "--resampled-fit") base.resampled_fit = true;
     else {
       std::fprintf(stderr, "unknown argument %s\n", a.c_str());
       return 2;

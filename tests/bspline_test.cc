@@ -11,6 +11,7 @@
 #include <map>
 #include <random>
 
+#include "bspline.h"
 #include "mesh_io.h"
 #include "segmentation.h"
 #include "splinemesh/splinemesh.h"
@@ -186,6 +187,62 @@ std::vector<std::pair<std::string, Mesh>> BsplineMeshes() {
 
 INSTANTIATE_TEST_SUITE_P(Generated, BsplineGenerated, ::testing::ValuesIn(BsplineMeshes()),
                          [](const auto& info) { return info.param.first; });
+
+// Degree-2 B-splines reproduce affine maps, so both fitters must recover
+// x = u, y = v, z = 2u - 3v + 1 from a regular triangulated grid of samples.
+TEST(Bspline, BothFittersReproduceAnAffineMap) {
+  const int k = 21;
+  std::vector<double> uv, xyz;
+  std::vector<uint32_t> tris;
+  for (int j = 0; j < k; ++j) {
+    for (int i = 0; i < k; ++i) {
+      const double u = double(i) / (k - 1), v = double(j) / (k - 1);
+      uv.insert(uv.end(), {u, v});
+      xyz.insert(xyz.end(), {u, v, 2 * u - 3 * v + 1});
+      if (i + 1 < k && j + 1 < k) {
+        const uint32_t a = uint32_t(j * k + i);
+        tris.insert(tris.end(), {a, a + 1, a + uint32_t(k) + 1, a, a + uint32_t(k) + 1, a + uint32_t(k)});
+      }
+    }
+  }
+  const BSplineBasis basis{8, 2};
+  std::vector<double> direct, resampled;
+  ASSERT_TRUE(FitSurface(basis, uv, xyz, 1e-6, &direct).ok());
+  ASSERT_TRUE(FitSurfaceResampled(basis, uv, xyz, tris, 30, &resampled).ok());
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> t(0, 1);
+  for (int s = 0; s < 200; ++s) {
+    const double u = t(rng), v = t(rng);
+    const double want[3] = {u, v, 2 * u - 3 * v + 1};
+    double a[3], b[3];
+    EvaluateSurface(basis, direct.data(), u, v, a);
+    EvaluateSurface(basis, resampled.data(), u, v, b);
+    for (int c = 0; c < 3; ++c) {
+      EXPECT_NEAR(a[c], want[c], 1e-4);
+      EXPECT_NEAR(b[c], want[c], 1e-6);
+    }
+  }
+  std::vector<double> out;
+  EXPECT_FALSE(FitSurfaceResampled(basis, uv, xyz, tris, 5, &out).ok()) << "fewer samples than control points";
+}
+
+TEST(Bspline, ResampledFitEncodesAndDecodes) {
+  const Mesh mesh = test::UvSphere(24, 48);
+  EncodeOptions direct = Bspline(), resampled = Bspline();
+  direct.control_bytes = resampled.control_bytes = 6000;
+  resampled.resampled_fit = true;
+  auto a = Encode(mesh, direct);
+  auto b = Encode(mesh, resampled);
+  ASSERT_TRUE(a.ok() && b.ok());
+  auto da = Decode(a->bytes.data(), a->bytes.size());
+  auto db = Decode(b->bytes.data(), b->bytes.size());
+  ASSERT_TRUE(da.ok() && db.ok());
+  const double ea = RmsError(mesh, da->positions, a->vertex_map), eb = RmsError(mesh, db->positions, b->vertex_map);
+  EXPECT_LT(ea, 0.002 * Diagonal(mesh));
+  EXPECT_LT(eb, 0.005 * Diagonal(mesh));
+  EXPECT_LT(eb, 3 * ea + 1e-9) << "resampled fit far worse than the direct fit";
+  ExpectNoCracks(mesh, db->positions, b->vertex_map);
+}
 
 TEST(Bspline, ErrorFallsWithEveryLayer) {
   const Mesh mesh = test::Icosphere(4);

@@ -31,6 +31,16 @@ void EvaluateSurface(const BSplineBasis& b, const double* control, double u, dou
 Status FitSurface(const BSplineBasis& b, const std::vector<double>& uv, const std::vector<double>& xyz,
                   double smoothing, std::vector<double>* control);
 
+// The paper's route: the mesh, as a piecewise linear map of its (u, v)
+// triangles (`triangles`: 3 sample indices each), is resampled on an m x m
+// regular grid of the parameter square, and the grid is fitted by the
+// cross-sectional method (Piegl and Tiller, section 9.4.5: a least-squares
+// curve fit of every row, then of every column of the row results). Grid
+// points no triangle covers (rounding at the border) take the nearest
+// covered one in their row or column.
+Status FitSurfaceResampled(const BSplineBasis& b, const std::vector<double>& uv, const std::vector<double>& xyz,
+                           const std::vector<uint32_t>& triangles, int m, std::vector<double>* control);
+
 }  // namespace splinemesh
 
 #endif  // SPLINEMESH_BSPLINE_H_

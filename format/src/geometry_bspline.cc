@@ -411,7 +411,12 @@ Status AnalyzeBspline(const std::vector<float>& positions, const TgConnectivity&
     }
     const double smoothing = options.smoothing * double(d.num_wedges()) / double(P.grid * P.grid);
     const auto b = Clock::now();
-    SM_RETURN_IF_ERROR(FitSurface(basis, uv, xyz, smoothing, &control[p]));
+    if (options.resampled_fit) {
+      const int m = std::max(2 * int(P.grid), int(std::ceil(1.5 * std::sqrt(double(d.num_wedges())))));
+      SM_RETURN_IF_ERROR(FitSurfaceResampled(basis, uv, xyz, d.corner_wedge, m, &control[p]));
+    } else {
+      SM_RETURN_IF_ERROR(FitSurface(basis, uv, xyz, smoothing, &control[p]));
+    }
     patch_fit_ms[p] = Ms(b, Clock::now());
     for (uint32_t w = 0; w < d.num_wedges(); ++w) A->wedge_welded[p].push_back(P.surface.welded_of[d.wedge_vertex[w]]);
     A->uv[p] = std::move(uv);

@@ -65,6 +65,13 @@ struct EncodeOptions {
   uint64_t target_bytes = 0;          // whole stream; sets control_bytes (met from below, about 3%)
   double target_bpv = 0;              // whole stream, bits per decoded vertex; same
   double smoothing = 1e-3;            // fit regularization (relative)
+  // The paper's fit (resample the parameter square on a regular grid, then
+  // Piegl and Tiller's cross-sectional fit) instead of the default direct
+  // regularized least squares at the vertices; kept for comparison (it
+  // measured no better at 2.5-4 bpv and has higher floors: Hausdorff 0.69%
+  // vs 0.55% on the bunny, 1.88% vs 0.99% on homer; `splinemesh_bench
+  // bspline --resampled-fit`). Encoder only: the stream is the same kind.
+  bool resampled_fit = false;
   double cap_cut_curvature = 1.0;     // radians; < 0 disables the cap cuts
   int stretch_steps = 2;              // stretch-reducing steps after Tutte
   int corner_bits = 8;                // patch corner control points: bits on their box (1..16)
