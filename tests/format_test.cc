@@ -5,6 +5,10 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <random>
+#include <vector>
+
+#include "range_coder.h"
 
 #include "splinemesh/splinemesh.h"
 #include "test_meshes.h"
@@ -23,6 +27,40 @@ float MaxExtent(const Mesh& m) {
     }
   }
   return std::max({hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2]});
+}
+
+// Uniform symbols with every alphabet size, mixed with adaptive bits: the
+// decoder must return what the encoder wrote and accept the whole payload.
+// The last symbol of a uniform alphabet owns the remainder of the range, so
+// a code beyond r * n is valid there (a decoder that flagged it as corrupt
+// rejected about one stream in a hundred on meshes over 50k vertices).
+TEST(RangeCoder, UniformAndBitsRoundTrip) {
+  std::mt19937 rng(17);
+  std::vector<uint32_t> ns, values;
+  std::vector<int> bits;
+  RangeEncoder enc;
+  BitModel model;
+  for (int i = 0; i < 200000; ++i) {
+    const int kind = int(rng() % 4);
+    uint32_t n = kind == 0 ? 1 + rng() % 7 : kind == 1 ? 1 + rng() % 70000 : kind == 2 ? 65536 + rng() % (1u << 22) : 0xFFFFFFFFu - rng() % 1000;
+    // Values near the top of the alphabet exercise the remainder.
+    const uint32_t v = rng() % 2 ? n - 1 - rng() % std::min<uint32_t>(n, 3) : rng() % n;
+    ns.push_back(n);
+    values.push_back(v);
+    enc.EncodeUniform(v, n);
+    const int b = int(rng() % 5 == 0);
+    bits.push_back(b);
+    enc.EncodeBit(&model, b);
+  }
+  const std::vector<uint8_t> bytes = enc.Finish();
+  RangeDecoder dec(bytes.data(), bytes.size());
+  BitModel dmodel;
+  for (size_t i = 0; i < ns.size(); ++i) {
+    ASSERT_EQ(dec.DecodeUniform(ns[i]), values[i]) << "symbol " << i;
+    ASSERT_EQ(dec.DecodeBit(&dmodel), bits[i]) << "bit " << i;
+    ASSERT_FALSE(dec.failed()) << "after symbol " << i;
+  }
+  EXPECT_TRUE(DecoderStatus(dec, "test", true).ok());
 }
 
 class GeneratedMeshTest : public ::testing::TestWithParam<std::pair<std::string, Mesh>> {};

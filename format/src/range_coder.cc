@@ -1,6 +1,7 @@
 // Copyright 2026 The splinemesh Authors. Licensed under the Apache License 2.0.
 #include "range_coder.h"
 
+#include <algorithm>
 #include <cassert>
 
 namespace splinemesh {
@@ -83,11 +84,9 @@ uint32_t RangeDecoder::DecodeUniform(uint32_t n) {
   while ((n - 1) >> low_bits >= (1u << 16)) ++low_bits;
   const uint32_t hi_n = ((n - 1) >> low_bits) + 1;
   const uint32_t r = range_ / hi_n;
-  uint32_t hi = code_ / r;
-  if (hi >= hi_n) {
-    corrupt_ = true;
-    hi = hi_n - 1;
-  }
+  // The last symbol owns the remainder range - r * hi_n too, so a quotient
+  // of hi_n or more is that symbol, not corruption.
+  const uint32_t hi = std::min(code_ / r, hi_n - 1);
   code_ -= r * hi;
   range_ = hi + 1 == hi_n ? range_ - r * hi : r;
   Normalize();
