@@ -108,6 +108,27 @@ TEST(Robustness, DistinctErrorCodes) {
   EXPECT_EQ(code(b), StatusCode::kCorrupt);
 }
 
+// The payload-size bound on the face count must admit the most compressible
+// real meshes: a regular torus (every vertex of degree 6) codes its 180k
+// faces in a few hundred bytes (the first bound, 512 faces per byte,
+// rejected a 2M-face subdivided mesh).
+TEST(Robustness, RegularMeshesPassThePayloadBound) {
+  const Mesh torus = test::Torus(300, 300);
+  EncodeOptions o;
+  o.position_bits = 4;
+  auto enc = Encode(torus, o);
+  ASSERT_TRUE(enc.ok()) << enc.status().ToString();
+  auto dec = Decode(enc->bytes.data(), enc->bytes.size());
+  ASSERT_TRUE(dec.ok()) << dec.status().ToString();
+  EXPECT_EQ(dec->indices.size(), torus.indices.size());
+  size_t connectivity = 0;
+  for (const SectionSize& sec : enc->stats.sections) {
+    if (sec.name == "connectivity") connectivity = sec.bytes;
+  }
+  ASSERT_GT(connectivity, 0u);
+  EXPECT_LT(connectivity + 16, torus.num_faces() / 512) << "no longer tests the old bound";
+}
+
 TEST(Robustness, AbsurdCountsAreRejectedBeforeAllocating) {
   // A valid stream whose header declares 2^40 vertices: a limit error, not
   // an allocation.

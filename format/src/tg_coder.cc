@@ -233,8 +233,13 @@ Status DecodeTgConnectivity(ByteReader* in, TgConnectivity* result) {
   if (2 * num_vertices > 3 * num_faces) return Corrupt("connectivity: too few faces for the vertex count");
   // Each coded face costs at least a fraction of a bit; a payload this small
   // cannot describe that many faces (keeps allocations proportional to input).
+  // The bound: every vertex costs at least five binary decisions (is-add and
+  // the 4-bit degree tree) of at least -log2(65472/65536) = 0.0014 bits, and
+  // a closed mesh has about 2 faces per vertex (dummy faces included, under
+  // 3), so at most about 3000 faces per byte; a regular mesh subdivided to
+  // 2M faces codes about 1200 per byte.
   const size_t payload = in->remaining();
-  if (num_faces > 64 * (uint64_t(payload) + 16) * 8) {
+  if (num_faces > 8192 * (uint64_t(payload) + 16)) {
     return LimitExceeded("connectivity: face count too large for the payload size");
   }
   const uint8_t* bytes;
