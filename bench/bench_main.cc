@@ -5,6 +5,7 @@
 //
 //   splinemesh_bench tg [--meshes DIR] [--qp 8,10,12,14] [--repeat N] [--json FILE]
 //   splinemesh_bench bspline [--meshes DIR] [--names a,b,...] [--bpv 2,2.5,3,4,6,8] [--json FILE]
+//   splinemesh_bench subdivide IN OUT [--split K]
 //
 // The bspline bench encodes each mesh at every total rate (--bpv), decodes
 // it, and measures the symmetric Hausdorff and RMS surface distance to the
@@ -17,6 +18,7 @@
 // become one vertex) and vertices no face uses removed, since Draco drops
 // them. Times are the best of N in-process runs.
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -353,15 +355,97 @@ int RunBspline(int argc, char** argv) {
   return 0;
 }
 
+// Splits every triangle into k * k (edge points shared between neighbours),
+// which multiplies the vertex count by about k * k: a large mesh for the
+// scaling measurements (bench/scale.sh). Positions are linear on the input
+// triangles.
+int RunSubdivide(int argc, char** argv) {
+  if (argc < 2) {
+    std::fprintf(stderr, "usage: splinemesh_bench subdivide IN OUT [--split K]\n");
+    return 2;
+  }
+  const std::string in_path = argv[0], out_path = argv[1];
+  int k = 2;
+  for (int i = 2; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (a == "--split" && i + 1 < argc) k = std::stoi(argv[++i]);
+    else {
+      std::fprintf(stderr, "unknown argument %s\n", a.c_str());
+      return 2;
+    }
+  }
+  if (k < 1 || k > 64) {
+    std::fprintf(stderr, "--split must be 1..64\n");
+    return 2;
+  }
+  auto data = ReadMeshFile(in_path);
+  if (!data.ok()) {
+    std::fprintf(stderr, "%s: %s\n", in_path.c_str(), data.status().ToString().c_str());
+    return 1;
+  }
+  const Mesh in = Prepare(*data);
+  MeshData out;
+  out.positions = in.positions;
+  auto add = [&](uint32_t a, uint32_t b, uint32_t c, int i, int j) {
+    const double s = double(i) / k, t = double(j) / k;
+    for (int d = 0; d < 3; ++d) {
+      const double pa = in.positions[3 * a + d], pb = in.positions[3 * b + d], pc = in.positions[3 * c + d];
+      out.positions.push_back(float(pa + s * (pb - pa) + t * (pc - pa)));
+    }
+    return uint32_t(out.positions.size() / 3 - 1);
+  };
+  // Points on an edge, keyed by (lower id, higher id, steps from the lower).
+  std::map<std::array<uint32_t, 3>, uint32_t> edge_points;
+  std::vector<uint32_t> lattice(size_t(k + 1) * (k + 1));
+  for (uint32_t f = 0; f < in.num_faces(); ++f) {
+    const uint32_t a = in.indices[3 * f], b = in.indices[3 * f + 1], c = in.indices[3 * f + 2];
+    auto id = [&](int i, int j) -> uint32_t& { return lattice[size_t(j) * (k + 1) + i]; };
+    for (int j = 0; j <= k; ++j) {
+      for (int i = 0; i + j <= k; ++i) {
+        // Corners, then edges a-b (j = 0), a-c (i = 0), b-c (i + j = k).
+        uint32_t e0 = 0, e1 = 0;
+        int step = -1;
+        if (i == 0 && j == 0) id(i, j) = a;
+        else if (i == k) id(i, j) = b;
+        else if (j == k) id(i, j) = c;
+        else if (j == 0) e0 = a, e1 = b, step = i;
+        else if (i == 0) e0 = a, e1 = c, step = j;
+        else if (i + j == k) e0 = b, e1 = c, step = j;
+        else id(i, j) = add(a, b, c, i, j);
+        if (step >= 0) {
+          const std::array<uint32_t, 3> key = {std::min(e0, e1), std::max(e0, e1), uint32_t(e0 < e1 ? step : k - step)};
+          auto it = edge_points.find(key);
+          id(i, j) = it != edge_points.end() ? it->second : (edge_points[key] = add(a, b, c, i, j));
+        }
+      }
+    }
+    for (int j = 0; j < k; ++j) {
+      for (int i = 0; i + j < k; ++i) {
+        out.indices.insert(out.indices.end(), {id(i, j), id(i + 1, j), id(i, j + 1)});
+        if (i + j + 1 < k) out.indices.insert(out.indices.end(), {id(i + 1, j), id(i + 1, j + 1), id(i, j + 1)});
+      }
+    }
+  }
+  const Status st = WriteMeshFile(out_path, out);
+  if (!st.ok()) {
+    std::fprintf(stderr, "%s: %s\n", out_path.c_str(), st.ToString().c_str());
+    return 1;
+  }
+  std::printf("%s: %u vertices, %u triangles\n", out_path.c_str(), out.num_vertices(), out.num_faces());
+  return 0;
+}
+
 }  // namespace
 }  // namespace splinemesh
 
 int main(int argc, char** argv) {
   if (argc >= 2 && std::strcmp(argv[1], "tg") == 0) return splinemesh::RunTg(argc - 2, argv + 2);
   if (argc >= 2 && std::strcmp(argv[1], "bspline") == 0) return splinemesh::RunBspline(argc - 2, argv + 2);
+  if (argc >= 2 && std::strcmp(argv[1], "subdivide") == 0) return splinemesh::RunSubdivide(argc - 2, argv + 2);
   std::fprintf(stderr,
                "usage: splinemesh_bench tg [--meshes DIR] [--qp 8,10,12,14] [--repeat N] [--json FILE]\n"
                "       splinemesh_bench bspline [--meshes DIR] [--names a,b] [--bpv 2,3,4] [--patches N] [--grid N]"
-               " [--json FILE]\n");
+               " [--json FILE]\n"
+               "       splinemesh_bench subdivide IN OUT [--split K]\n");
   return 2;
 }
