@@ -87,8 +87,10 @@ class Coder {
 Status Measure(const Mesh& mesh, Trial* t, const DistortionOptions& dopt = DistortionOptions(),
                bool last_only = false) {
   t->distortion.clear();
+  DistortionOptions with_map = dopt;
+  with_map.vertex_map = &t->encoded.vertex_map;
   if (t->encoded.layer_positions.empty() || last_only) {
-    SM_ASSIGN_OR_RETURN(Distortion d, MeasureDistortion(mesh, t->decoded, dopt));
+    SM_ASSIGN_OR_RETURN(Distortion d, MeasureDistortion(mesh, t->decoded, with_map));
     t->distortion.push_back(d);
     return Status::Ok();
   }
@@ -96,7 +98,7 @@ Status Measure(const Mesh& mesh, Trial* t, const DistortionOptions& dopt = Disto
   layer.indices = t->decoded.indices;
   for (const std::vector<float>& pos : t->encoded.layer_positions) {
     layer.positions = pos;
-    SM_ASSIGN_OR_RETURN(Distortion d, MeasureDistortion(mesh, layer, dopt));
+    SM_ASSIGN_OR_RETURN(Distortion d, MeasureDistortion(mesh, layer, with_map));
     t->distortion.push_back(d);
   }
   return Status::Ok();

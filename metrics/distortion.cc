@@ -285,14 +285,18 @@ Result<Distortion> MeasureDistortion(const Mesh& reference, const Mesh& test, co
   const double rms = std::max(d.forward.rms, d.backward.rms);
   d.rms = rms / diag;
   d.psnr = rms > 0 ? 20.0 * std::log10(diag / rms) : std::numeric_limits<double>::infinity();
-  if (reference.num_vertices() == test.num_vertices()) {
+  const std::vector<uint32_t>* map = options.vertex_map;
+  if (map && map->size() != test.num_vertices()) return InvalidArgument("distortion: vertex map size differs from the test mesh");
+  if (map || reference.num_vertices() == test.num_vertices()) {
     const std::vector<V3> na = VertexNormals(reference), nb = VertexNormals(test);
     double sum = 0;
     size_t n = 0;
-    for (size_t v = 0; v < na.size(); ++v) {
-      const double la = std::sqrt(Dot(na[v], na[v])), lb = std::sqrt(Dot(nb[v], nb[v]));
+    for (size_t v = 0; v < nb.size(); ++v) {
+      const size_t r = map ? (*map)[v] : v;
+      if (r >= na.size()) return InvalidArgument("distortion: vertex map entry out of range");
+      const double la = std::sqrt(Dot(na[r], na[r])), lb = std::sqrt(Dot(nb[v], nb[v]));
       if (!(la > 0) || !(lb > 0)) continue;
-      sum += std::acos(std::clamp(Dot(na[v], nb[v]) / (la * lb), -1.0, 1.0));
+      sum += std::acos(std::clamp(Dot(na[r], nb[v]) / (la * lb), -1.0, 1.0));
       ++n;
     }
     d.normal_angle = n ? sum / double(n) * 180.0 / 3.14159265358979323846 : 0.0;

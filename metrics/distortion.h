@@ -14,6 +14,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <vector>
 
 #include "splinemesh/splinemesh.h"
 #include "splinemesh/status.h"
@@ -24,6 +25,10 @@ struct DistortionOptions {
   // Area samples per surface (spread over the triangles by area), on top of
   // the vertices. 0: 10 per vertex of the larger mesh, at least 100000.
   size_t samples = 0;
+  // Test vertex i is reference vertex (*vertex_map)[i] (an encoder's
+  // vertex_map), for the normal angle; without it vertices correspond by
+  // index when the counts agree.
+  const std::vector<uint32_t>* vertex_map = nullptr;
 };
 
 struct OneSided {
@@ -38,8 +43,9 @@ struct Distortion {
   // Relative to the diagonal. Symmetric: the larger of the two directions.
   double hausdorff = 0, mean = 0, rms = 0;
   double psnr = 0;         // 20 log10(diagonal / RMS distance); +inf if 0
-  // Mean angle (degrees) between area-weighted vertex normals of vertices
-  // with the same index; only when both meshes have the same vertex count.
+  // Mean angle (degrees) between area-weighted vertex normals of
+  // corresponding vertices (DistortionOptions::vertex_map, else the same
+  // index when the vertex counts agree); -1 when there is no correspondence.
   double normal_angle = -1;
 };
 

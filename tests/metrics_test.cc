@@ -5,6 +5,7 @@
 #include "distortion.h"
 
 #include <cmath>
+#include <numeric>
 
 #include <gtest/gtest.h>
 
@@ -36,6 +37,36 @@ TEST(Distortion, IdenticalMeshesAreZero) {
   EXPECT_LT(d->rms, 1e-12);
   EXPECT_GT(d->psnr, 200);
   EXPECT_NEAR(d->normal_angle, 0.0, 1e-5);
+}
+
+// The normal angle pairs vertices through the vertex map: a mesh with its
+// vertices renumbered (as every codec here does) is the same surface.
+TEST(Distortion, NormalAngleFollowsTheVertexMap) {
+  const Mesh m = test::Icosphere(3);
+  const uint32_t n = m.num_vertices();
+  std::vector<uint32_t> map(n);  // permuted vertex i is original vertex map[i]
+  for (uint32_t i = 0; i < n; ++i) map[i] = (i * 37 + 11) % n;
+  ASSERT_EQ(std::gcd(37u, n), 1u);
+  std::vector<uint32_t> inverse(n);
+  for (uint32_t i = 0; i < n; ++i) inverse[map[i]] = i;
+  Mesh p;
+  p.positions.resize(m.positions.size());
+  for (uint32_t i = 0; i < n; ++i) {
+    for (int k = 0; k < 3; ++k) p.positions[3 * i + k] = m.positions[3 * map[i] + k];
+  }
+  for (uint32_t v : m.indices) p.indices.push_back(inverse[v]);
+  auto by_index = MeasureDistortion(m, p);
+  ASSERT_TRUE(by_index.ok());
+  EXPECT_GT(by_index->normal_angle, 30.0) << "unrelated vertices paired by index";
+  DistortionOptions o;
+  o.vertex_map = &map;
+  auto mapped = MeasureDistortion(m, p, o);
+  ASSERT_TRUE(mapped.ok());
+  EXPECT_NEAR(mapped->normal_angle, 0.0, 1e-5);
+  EXPECT_LT(mapped->hausdorff, 1e-12);
+  std::vector<uint32_t> short_map(n - 1);
+  o.vertex_map = &short_map;
+  EXPECT_FALSE(MeasureDistortion(m, p, o).ok());
 }
 
 TEST(Distortion, OffsetPlaneGivesTheOffset) {
