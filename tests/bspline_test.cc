@@ -244,6 +244,40 @@ TEST(Bspline, ResampledFitEncodesAndDecodes) {
   ExpectNoCracks(mesh, db->positions, b->vertex_map);
 }
 
+// A disc and a torus in one patch have Euler characteristic 1 + 0 and one
+// boundary loop: only the connectivity test tells them from a disc (and
+// their parameterization system would be singular).
+TEST(Bspline, DiscTestRequiresOneComponent) {
+  auto surface_of = [](const Mesh& m) {
+    Surface s;
+    s.num_vertices = m.num_vertices();
+    s.corners = m.indices;
+    s.opposite.assign(m.indices.size(), kInvalidId);
+    std::map<std::pair<uint32_t, uint32_t>, CornerId> edge_corner;  // directed edge (a, b) -> corner opposite it
+    for (CornerId c = 0; c < m.indices.size(); ++c) {
+      const uint32_t f = c / 3, k = c % 3;
+      edge_corner[{m.indices[3 * f + (k + 1) % 3], m.indices[3 * f + (k + 2) % 3]}] = c;
+    }
+    for (const auto& [e, c] : edge_corner) {
+      auto it = edge_corner.find({e.second, e.first});
+      if (it != edge_corner.end()) s.opposite[c] = it->second;
+    }
+    return s;
+  };
+  const Mesh disc = test::Disc(4, 12), both = test::Concat({test::Disc(4, 12), test::Torus(12, 8)});
+  for (const Mesh* m : {&disc, &both}) {
+    const Surface s = surface_of(*m);
+    std::vector<FaceId> faces(m->num_faces());
+    for (FaceId f = 0; f < faces.size(); ++f) faces[f] = f;
+    const PatchDisc d = BuildPatchDisc(s, std::vector<uint32_t>(faces.size(), 0), 0, faces,
+                                       std::vector<uint8_t>(s.corners.size(), 0));
+    EXPECT_EQ(d.euler, 1);
+    EXPECT_EQ(d.loops.size(), 1u);
+    EXPECT_EQ(d.components, m == &disc ? 1u : 2u);
+    EXPECT_EQ(d.is_disc(), m == &disc);
+  }
+}
+
 TEST(Bspline, ErrorFallsWithEveryLayer) {
   const Mesh mesh = test::Icosphere(4);
   EncodeOptions o = Bspline(20, 12);

@@ -327,6 +327,7 @@ Status AnalyzeBspline(const std::vector<float>& positions, const TgConnectivity&
     return InvalidArgument("grid must be 0 (auto) or in degree + 1 .. " + std::to_string(kMaxGrid));
   }
   if (options.degree < 1 || options.degree > kMaxDegree) return InvalidArgument("degree must be in 1..5");
+  if (options.stretch_steps < 0 || options.stretch_steps > 64) return InvalidArgument("stretch_steps must be in 0..64");
   if (options.layers < 1 || options.layers > int(kMaxLayers)) return InvalidArgument("layers must be in 1..16");
   const auto t0 = Clock::now();
   // The grid that decides which components are too small, before the
@@ -766,6 +767,7 @@ Status DecodeGeometryBspline(ByteReader* pr, ByteReader* cr, bool truncated, con
   for (uint64_t i = 0; i < num_tg; ++i) {
     uint64_t gap;
     SM_RETURN_IF_ERROR(pr->GetVarint(&gap));
+    if (gap >= cs.num_components) return Corrupt("patches: tg component id out of range");
     const uint64_t id = gap + (i ? uint64_t(cs.tg_components.back()) + 1 : 0);
     if (id >= cs.num_components) return Corrupt("patches: tg component id out of range");
     cs.tg_components.push_back(uint32_t(id));
@@ -927,6 +929,11 @@ Status DecodeGeometryBspline(ByteReader* pr, ByteReader* cr, bool truncated, con
   }
   for (size_t i = 0; i < P.loose.size(); ++i) {
     for (int k = 0; k < 3; ++k) (*positions)[3 * size_t(P.loose[i]) + k] = loose_pos[3 * i + k];
+  }
+  // Control points far outside their box (only a damaged stream has them)
+  // can take a surface past the binary32 range.
+  for (float x : *positions) {
+    if (!std::isfinite(x)) return Corrupt("control: a decoded position is not finite");
   }
   return Status::Ok();
 }

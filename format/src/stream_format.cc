@@ -104,6 +104,10 @@ Status ReadSections(const uint8_t* data, size_t size, std::vector<Section>* sect
     if (id & kSectionOptionalFlag) continue;
     if (id <= last_id) return Corrupt("stream: sections out of order or repeated");
     if (id > kSectionControl) return Corrupt("stream: unknown required section id " + std::to_string(id));
+    if (id != kSectionHeader && (final_id == kSectionControl ? id == kSectionGeometryTg : id > kSectionGeometryTg)) {
+      return Corrupt(std::string("stream: section ") + SectionName(id) + " does not belong to mode " +
+                     (final_id == kSectionControl ? "bspline" : "tg"));
+    }
     if (id == kSectionHeader && length > 0) {
       final_id = payload[0] == uint8_t(GeometryMode::kBspline) ? kSectionControl : kSectionGeometryTg;
     }

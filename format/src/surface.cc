@@ -180,6 +180,24 @@ PatchDisc BuildPatchDisc(const Surface& s, const std::vector<uint32_t>& face_pat
   }
   const int64_t edges = (3 * int64_t(nf) + int64_t(boundary)) / 2;
   d.euler = int(int64_t(nw) - edges + int64_t(nf));
+  // Components: faces joined across inner edges (a face's wedges are
+  // joined through the face, wedges across inner edges, so this is also the
+  // number of components of the wedge mesh).
+  std::vector<uint32_t> face_parent(nf);
+  for (uint32_t i = 0; i < nf; ++i) face_parent[i] = i;
+  auto face_root = [&](uint32_t a) {
+    while (face_parent[a] != a) a = face_parent[a] = face_parent[face_parent[a]];
+    return a;
+  };
+  for (uint32_t i = 0; i < nf; ++i) {
+    for (int k = 0; k < 3; ++k) {
+      const CornerId x = 3 * faces[i] + k;
+      if (!inner(x)) continue;
+      const uint32_t a = face_root(i), b = face_root(local_face(FaceOf(s.opposite[x])));
+      if (a != b) face_parent[std::max(a, b)] = std::min(a, b);
+    }
+  }
+  for (uint32_t i = 0; i < nf; ++i) d.components += face_root(i) == i ? 1 : 0;
   return d;
 }
 

@@ -48,9 +48,12 @@ struct PatchDisc {
   std::vector<VertexId> wedge_vertex;   // per wedge: TG vertex
   std::vector<std::vector<uint32_t>> loops;  // boundary loops, wedge ids in order (interior on the left)
   int euler = 0;                        // V - E + F of the wedge mesh
+  uint32_t components = 0;              // face classes joined across inner edges
 
   uint32_t num_wedges() const { return uint32_t(wedge_vertex.size()); }
-  bool is_disc() const { return euler == 1 && loops.size() == 1; }
+  // Connected, one boundary loop, Euler characteristic 1. (Without the
+  // connectivity test a disc plus a torus would pass.)
+  bool is_disc() const { return euler == 1 && loops.size() == 1 && components == 1; }
   // Genus of the wedge mesh: (2 - euler - loops) / 2.
   int genus() const { return (2 - euler - int(loops.size())) / 2; }
 };
