@@ -282,7 +282,40 @@ uint64_t TargetBytes(const EncodeOptions& options, uint32_t num_vertices) {
   return 0;
 }
 
+Result<ChosenGeometry> ChooseAndEncodeAtGoal(const Mesh& mesh, const EncodeOptions& options,
+                                             const GeometryGoal& goal);
+
 Result<ChosenGeometry> ChooseAndEncode(const Mesh& mesh, const EncodeOptions& options, const GeometryGoal& goal) {
+  SM_ASSIGN_OR_RETURN(ChosenGeometry c, ChooseAndEncodeAtGoal(mesh, options, goal));
+  const uint64_t rate = goal.max_error > 0 ? 0 : TargetBytes(options, mesh.num_vertices());
+  const size_t got = c.encoded.bytes.size();
+  // tg meets a rate from below in whole qp steps; it misses it only at qp 16.
+  const bool tg_saturated = c.options.mode == GeometryMode::kTg && c.options.position_bits >= 16;
+  if (rate > 0 && double(got) < 0.97 * double(rate) && (c.options.mode == GeometryMode::kBspline || tg_saturated)) {
+    const double nv = std::max<uint32_t>(1, mesh.num_vertices());
+    char buf[512];
+    if (c.options.mode == GeometryMode::kBspline) {
+      const BsplineStats& b = c.encoded.stats.bspline;
+      std::snprintf(buf, sizeof buf,
+                    "below the target: %zu of %llu bytes (%.2f of %.2f bits/vertex); %u patches of %ux%u control "
+                    "points reach their approximation floor there (more --patches, a larger --grid, or --mode tg "
+                    "go further)",
+                    got, (unsigned long long)rate, 8.0 * double(got) / nv, 8.0 * double(rate) / nv, b.patches, b.grid,
+                    b.grid);
+    } else {
+      std::snprintf(buf, sizeof buf,
+                    "below the target: %zu of %llu bytes (%.2f of %.2f bits/vertex); tg at qp %d is the finest "
+                    "quantization",
+                    got, (unsigned long long)rate, 8.0 * double(got) / nv, 8.0 * double(rate) / nv,
+                    c.options.position_bits);
+    }
+    c.warning = buf;
+  }
+  return c;
+}
+
+Result<ChosenGeometry> ChooseAndEncodeAtGoal(const Mesh& mesh, const EncodeOptions& options,
+                                             const GeometryGoal& goal) {
   const uint64_t rate = TargetBytes(options, mesh.num_vertices());
   if (rate > 0 && goal.max_error > 0) return InvalidArgument("give a rate (--bytes, --bpv) or --max-error, not both");
   if (goal.max_error < 0 || !std::isfinite(goal.max_error)) return InvalidArgument("--max-error must be positive");

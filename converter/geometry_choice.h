@@ -46,6 +46,10 @@ struct ChosenGeometry {
   // needed it.
   std::vector<Distortion> distortion;
   std::string reason;                     // one line on why this mode and rate
+  // Set when a rate was asked for and the stream stays more than 3% below
+  // it because the mode cannot use more bytes (bspline at its approximation
+  // floor, tg at qp 16): what happened and what would go further.
+  std::string warning;
   double encode_ms = 0, decode_ms = 0;    // of the stream chosen (not of the search)
 };
 

@@ -558,6 +558,7 @@ Status EncodePrimitive(const tinygltf::Model& in, tinygltf::Model* out, int mi, 
 
   rep->compressed = true;
   rep->note = conversion;
+  if (!chosen->warning.empty()) rep->note += (rep->note.empty() ? "" : "; ") + chosen->warning;
   rep->vertices = dec->num_vertices();
   rep->faces = dec->num_faces();
   rep->stream_bytes = enc->bytes.size();

@@ -43,6 +43,24 @@ TEST(GeometryChoice, TgAtRateTakesTheLargestQpThatFits) {
   EXPECT_GT(bigger->bytes.size(), 3000u) << "qp " << qp + 1 << " would have fit too";
 }
 
+// A rate the mode cannot use is said, not silently missed.
+TEST(GeometryChoice, RatesBeyondTheModeGetAWarning) {
+  const Mesh m = TestMesh();
+  for (GeometryMode mode : {GeometryMode::kBspline, GeometryMode::kTg}) {
+    EncodeOptions o = Base(mode);
+    o.target_bpv = 400;  // far past the bspline floor and past tg at qp 16
+    auto c = ChooseAndEncode(m, o, GeometryGoal());
+    ASSERT_TRUE(c.ok()) << c.status().ToString();
+    EXPECT_LT(c->encoded.bytes.size(), TargetBytes(o, m.num_vertices()));
+    EXPECT_NE(c->warning.find("below the target"), std::string::npos) << c->warning;
+    o.target_bpv = 0;
+    o.target_bytes = 3000;
+    auto fits = ChooseAndEncode(m, o, GeometryGoal());
+    ASSERT_TRUE(fits.ok()) << fits.status().ToString();
+    EXPECT_EQ(fits->warning, "") << "3000 bytes is within reach";
+  }
+}
+
 TEST(GeometryChoice, TgAtErrorTakesTheSmallestQpWithin) {
   const Mesh m = TestMesh();
   GeometryGoal goal;
