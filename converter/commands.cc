@@ -78,6 +78,7 @@ json StatsJson(const StreamStats& s) {
                     {"grid", b.grid},
                     {"patch_faces", b.patch_faces},
                     {"patch_boundary", b.patch_boundary},
+                    {"patch_fit_max_error", b.patch_fit_max_error},
                     {"cut_paths", b.cut_paths},
                     {"cut_edges", b.cut_edges},
                     {"tg_components", b.tg_components},

@@ -398,6 +398,7 @@ Status AnalyzeBspline(const std::vector<float>& positions, const TgConnectivity&
   // Patches in parallel (each writes only its own entries).
   std::vector<double> patch_param_ms(P.num_patches, 0.0), patch_fit_ms(P.num_patches, 0.0);
   std::vector<uint32_t> boundary(P.num_patches, 0);
+  std::vector<double> fit_max(P.num_patches, 0.0);
   SM_RETURN_IF_ERROR(ParallelFor(P.num_patches, 0, [&](uint32_t p) -> Status {
     const PatchDisc d = BuildPatchDisc(P.surface, P.face_patch, p, faces[p], P.cut);
     if (!d.is_disc()) return Internal("bspline: patch " + std::to_string(p) + " is not a disc after cutting");
@@ -419,6 +420,16 @@ Status AnalyzeBspline(const std::vector<float>& positions, const TgConnectivity&
       SM_RETURN_IF_ERROR(FitSurface(basis, uv, xyz, smoothing, &control[p]));
     }
     patch_fit_ms[p] = Ms(b, Clock::now());
+    // The fit's own error (control points unquantized) at the vertices.
+    double worst2 = 0;
+    for (uint32_t w = 0; w < d.num_wedges(); ++w) {
+      double at[3];
+      EvaluateSurface(basis, control[p].data(), uv[2 * w], uv[2 * w + 1], at);
+      double d2 = 0;
+      for (int k = 0; k < 3; ++k) d2 += (at[k] - xyz[3 * w + k]) * (at[k] - xyz[3 * w + k]);
+      worst2 = std::max(worst2, d2);
+    }
+    fit_max[p] = std::sqrt(worst2);
     for (uint32_t w = 0; w < d.num_wedges(); ++w) A->wedge_welded[p].push_back(P.surface.welded_of[d.wedge_vertex[w]]);
     A->uv[p] = std::move(uv);
     boundary[p] = uint32_t(d.loops[0].size());
@@ -430,6 +441,7 @@ Status AnalyzeBspline(const std::vector<float>& positions, const TgConnectivity&
     fit_ms += patch_fit_ms[p];
     st.patch_faces.push_back(uint32_t(faces[p].size()));
     st.patch_boundary.push_back(boundary[p]);
+    st.patch_fit_max_error.push_back(fit_max[p]);
   }
   for (const auto& paths : seg.cut_paths) {
     st.cut_paths += uint32_t(paths.size());

@@ -85,6 +85,9 @@ struct BsplineStats {
   uint32_t grid = 0;                     // control points per side
   std::vector<uint32_t> patch_faces;     // per patch
   std::vector<uint32_t> patch_boundary;  // per patch: wedges on its boundary loop
+  // Per patch: the largest distance of a vertex from the fitted surface at
+  // its (u, v), before the control points are quantized (input units).
+  std::vector<double> patch_fit_max_error;
   uint32_t cut_paths = 0, cut_edges = 0;
   uint32_t tg_components = 0, tg_vertices = 0;  // components too small for patches, coded in mode tg
   std::vector<uint32_t> layer_bytes;     // codestream bytes up to each layer
