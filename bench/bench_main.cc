@@ -32,6 +32,7 @@
 
 #include "distortion.h"
 #include "draco_baseline.h"
+#include "geometry_choice.h"
 #include "mesh_io.h"
 #include "splinemesh/splinemesh.h"
 
@@ -232,6 +233,7 @@ int RunBspline(int argc, char** argv) {
   std::string json_path;
   EncodeOptions base;
   base.mode = GeometryMode::kBspline;
+  bool search = false;
   for (int i = 0; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "--meshes" && i + 1 < argc) dir = argv[++i];
@@ -243,6 +245,7 @@ int RunBspline(int argc, char** argv) {
     else if (a == "--corner-bits" && i + 1 < argc) base.corner_bits = std::stoi(argv[++i]);
     else if (a == "--layers" && i + 1 < argc) base.layers = std::stoi(argv[++i]);
     else if (a == "--resampled-fit") base.resampled_fit = true;
+    else if (a == "--search") search = true;
     else {
       std::fprintf(stderr, "unknown argument %s\n", a.c_str());
       return 2;
@@ -287,6 +290,24 @@ int RunBspline(int argc, char** argv) {
             ", \"rms\": " + std::to_string(d->rms) + "}";
     }
     auto run = [&](const EncodeOptions& o, RdPoint* pt, double* encode_ms, double* decode_ms) -> bool {
+      if (search) {
+        // The converter's rate control, trying neighbouring layouts.
+        GeometryGoal goal;
+        goal.search_layouts = true;
+        const auto t0 = std::chrono::steady_clock::now();
+        auto c = ChooseAndEncode(mesh, o, goal);
+        const auto t1 = std::chrono::steady_clock::now();
+        if (!c.ok()) {
+          std::fprintf(stderr, "%s: %s\n", name.c_str(), c.status().ToString().c_str());
+          return false;
+        }
+        auto d = MeasureDistortion(mesh, c->decoded);
+        if (!d.ok()) return false;
+        *pt = {8.0 * c->encoded.bytes.size() / nv, d->hausdorff, d->rms};
+        *encode_ms = std::chrono::duration<double, std::milli>(t1 - t0).count();
+        *decode_ms = c->decode_ms;
+        return true;
+      }
       const auto t0 = std::chrono::steady_clock::now();
       auto enc = Encode(mesh, o);
       const auto t1 = std::chrono::steady_clock::now();
@@ -335,7 +356,8 @@ int RunBspline(int argc, char** argv) {
     }
     // Floor: control points at (nearly) full precision.
     EncodeOptions o = base;
-    o.control_bytes = 1u << 24;
+    if (search) o.target_bytes = 1u << 24;  // every layout at its floor; the best kept
+    else o.control_bytes = 1u << 24;
     o.layers = 1;
     RdPoint floor;
     double te = 0, td = 0;

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdio>
 #include <map>
+#include <tuple>
 #include <utility>
 
 namespace splinemesh {
@@ -24,43 +25,47 @@ struct Trial {
   std::vector<Distortion> distortion;  // filled by Measure
   double encode_ms = 0, decode_ms = 0;
   bool verified = false;  // `decoded` comes from decoding `encoded`
+  std::string note;       // what a search tried, for the report
 };
 
 using Clock = std::chrono::steady_clock;
 
-// Encodes through one session per mode, so that rate searches repeat only
-// the rate-dependent part (in mode bspline, the images).
+// Encodes through one session per mode and bspline layout (patches, grid),
+// so that rate searches repeat only the rate-dependent part (in mode
+// bspline, the images).
 class Coder {
  public:
   Coder(const Mesh& mesh, const EncodeOptions& options) : mesh_(mesh), options_(options) {}
 
   Result<Trial> Run(const EncodeOptions& options) {
-    std::unique_ptr<EncoderSession>& session = options.mode == GeometryMode::kTg ? tg_ : bspline_;
-    double& setup_ms = options.mode == GeometryMode::kTg ? tg_ms_ : bspline_ms_;
-    if (!session) {
+    const bool bs = options.mode == GeometryMode::kBspline;
+    Session& s = sessions_[{int(options.mode), bs ? options.patches : 0, bs ? options.grid : 0}];
+    if (!s.session) {
       EncodeOptions o = options_;
       o.mode = options.mode;
+      o.patches = options.patches;
+      o.grid = options.grid;
       const auto t0 = Clock::now();
-      SM_ASSIGN_OR_RETURN(session, EncoderSession::Create(mesh_, o));
-      setup_ms = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+      SM_ASSIGN_OR_RETURN(s.session, EncoderSession::Create(mesh_, o));
+      s.setup_ms = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
     }
     Trial t;
     t.options = options;
     const auto t0 = Clock::now();
-    SM_ASSIGN_OR_RETURN(t.encoded, session->Encode(options));
+    SM_ASSIGN_OR_RETURN(t.encoded, s.session->Encode(options));
     const auto t1 = Clock::now();
     // What one encode at this rate costs: the session's setup plus this.
-    t.encode_ms = setup_ms + std::chrono::duration<double, std::milli>(t1 - t0).count();
-    if (options.mode == GeometryMode::kBspline && !bspline_indices_.empty() && !t.encoded.layer_positions.empty()) {
+    t.encode_ms = s.setup_ms + std::chrono::duration<double, std::milli>(t1 - t0).count();
+    if (bs && !s.indices.empty() && !t.encoded.layer_positions.empty()) {
       // The encoder says what the decoder gets (tests hold it to that), and
       // the triangles are the session's: no need to decode while searching.
-      t.decoded.indices = bspline_indices_;
+      t.decoded.indices = s.indices;
       t.decoded.positions = t.encoded.layer_positions.back();
       t.verified = false;
       return t;
     }
     SM_RETURN_IF_ERROR(Verify(&t));
-    if (options.mode == GeometryMode::kBspline) bspline_indices_ = t.decoded.indices;
+    if (bs) s.indices = t.decoded.indices;
     return t;
   }
 
@@ -75,11 +80,14 @@ class Coder {
   const Mesh& mesh() const { return mesh_; }
 
  private:
+  struct Session {
+    std::unique_ptr<EncoderSession> session;
+    double setup_ms = 0;
+    std::vector<uint32_t> indices;  // decoded triangles (bspline)
+  };
   const Mesh& mesh_;
   EncodeOptions options_;
-  std::unique_ptr<EncoderSession> tg_, bspline_;
-  double tg_ms_ = 0, bspline_ms_ = 0;
-  std::vector<uint32_t> bspline_indices_;
+  std::map<std::tuple<int, uint32_t, int>, Session> sessions_;
 };
 
 // Distortion of every layer (bspline; only the last with `last_only`) or of
@@ -173,58 +181,152 @@ Result<Trial> TgAtError(Coder& coder, const EncodeOptions& options, double max_e
   return std::move(tried.at(hi));
 }
 
-Result<Trial> BsplineAtRate(Coder& coder, const EncodeOptions& options, uint64_t bytes) {
+std::string LayoutName(const Trial& t) {
+  const BsplineStats& b = t.encoded.stats.bspline;
+  return std::to_string(b.patches) + "x" + std::to_string(b.grid) + "^2";
+}
+
+// Layouts worth trying next to the automatic one (which `first` used): its
+// patch count times 3/4 and 3/2, and its grid 4 smaller. Hausdorff error at
+// a given rate varies by tens of percent between neighbouring layouts, and
+// not in a pattern a rule of thumb captures (bench bspline sweeps), so the
+// search measures them. Only when both patches and grid are automatic.
+std::vector<std::pair<uint32_t, int>> OtherLayouts(const EncodeOptions& options, const Trial& first) {
+  std::vector<std::pair<uint32_t, int>> out;
+  if (options.patches != 0 || options.grid != 0) return out;
+  const uint32_t p = first.encoded.stats.bspline.patches;
+  const int g = int(first.encoded.stats.bspline.grid);
+  if (p == 0) return out;
+  auto add = [&](uint32_t pp, int gg) {
+    pp = std::max<uint32_t>(1, pp);
+    gg = std::max(gg, options.degree + 1);
+    if (pp == p && gg == g) return;
+    for (const auto& e : out) {
+      if (e.first == pp && e.second == gg) return;
+    }
+    out.emplace_back(pp, gg);
+  };
+  add((3 * p + 2) / 4, g);
+  add((3 * p + 1) / 2, g);
+  add(p, g - 4);
+  return out;
+}
+
+Result<Trial> BsplineAtRate(Coder& coder, const EncodeOptions& options, uint64_t bytes, bool search) {
   EncodeOptions o = WithoutTargets(options);
   o.mode = GeometryMode::kBspline;
   o.target_bytes = bytes;
-  return coder.Run(o);
+  SM_ASSIGN_OR_RETURN(Trial best, coder.Run(o));
+  const std::vector<std::pair<uint32_t, int>> others = search ? OtherLayouts(options, best) : decltype(others)();
+  if (others.empty()) return best;
+  SM_RETURN_IF_ERROR(Measure(coder.mesh(), &best, DistortionOptions(), true));
+  std::string note = "bspline layouts at " + std::to_string(bytes) + " bytes: " + LayoutName(best) + " " +
+                     Percent(FinalHausdorff(best));
+  for (const auto& [patches, grid] : others) {
+    EncodeOptions c = o;
+    c.patches = patches;
+    c.grid = grid;
+    Result<Trial> t = coder.Run(c);
+    if (!t.ok()) {
+      note += ", " + std::to_string(patches) + "x" + std::to_string(grid) + "^2 failed";
+      continue;
+    }
+    SM_RETURN_IF_ERROR(Measure(coder.mesh(), &*t, DistortionOptions(), true));
+    note += ", " + LayoutName(*t) + " " + Percent(FinalHausdorff(*t));
+    // Within the byte target either way; the lower Hausdorff wins.
+    if (FinalHausdorff(*t) < FinalHausdorff(best)) best = std::move(*t);
+  }
+  best.note = note + " (kept " + LayoutName(best) + ")";
+  return best;
 }
 
-// bspline, smallest stream within `max_error`: a probe with 12 layers from
-// 64 codestream bytes to 24 bits per vertex, then a bisection between the
-// two layers around the bound, each step a full encode at that size.
-Result<Trial> BsplineAtError(Coder& coder, const EncodeOptions& options, double max_error) {
-  EncodeOptions probe = WithoutTargets(options);
-  probe.mode = GeometryMode::kBspline;
+// A bspline probe: 12 layers from 64 codestream bytes to 24 bits per
+// vertex, measured, bracketing the size at which a layout gets within
+// `max_error`.
+struct Probe {
+  Trial trial;
+  bool reaches = false;
+  double floor = 1e30;         // best Hausdorff of any layer
+  uint32_t good = 0, bad = 0;  // codestream bytes: first layer within, and the one before (0: none)
+};
+
+Result<Probe> ProbeAtError(Coder& coder, const EncodeOptions& o, double max_error) {
+  EncodeOptions probe = o;
   const double lo = 64, hi = std::max(8192.0, 3.0 * coder.mesh().num_vertices());
   constexpr int kProbeLayers = 12;
   probe.layers = kProbeLayers;
   for (int k = 0; k < kProbeLayers; ++k) {
     probe.layer_bytes.push_back(uint32_t(std::lround(lo * std::pow(hi / lo, k / double(kProbeLayers - 1)))));
   }
-  SM_ASSIGN_OR_RETURN(Trial t, coder.Run(probe));
+  Probe r;
+  SM_ASSIGN_OR_RETURN(r.trial, coder.Run(probe));
   // The probe only brackets the size: sparser samples will do.
   DistortionOptions sparse;
   sparse.samples = std::max<size_t>(20000, 2 * size_t(coder.mesh().num_vertices()));
+  Trial& t = r.trial;
   SM_RETURN_IF_ERROR(Measure(coder.mesh(), &t, sparse));
   const std::vector<uint32_t>& ends = t.encoded.stats.bspline.layer_bytes;
   size_t first = t.distortion.size();
-  double floor = 1e30;
   for (size_t k = 0; k < t.distortion.size(); ++k) {
-    floor = std::min(floor, t.distortion[k].hausdorff);
+    r.floor = std::min(r.floor, t.distortion[k].hausdorff);
     if (first == t.distortion.size() && t.distortion[k].hausdorff <= max_error) first = k;
   }
-  if (first == t.distortion.size()) {
-    return InvalidArgument("mode bspline reaches " + Percent(floor) + " Hausdorff at best here (its approximation " +
-                           "floor with these patches and grid); asked for " + Percent(max_error) +
-                           "; try --mode tg or auto, more --patches or a larger --grid");
-  }
-  EncodeOptions o = WithoutTargets(options);
-  o.mode = GeometryMode::kBspline;
-  // The probe's layer boundaries are not those of the final stream, whose
-  // rate allocation differs a little: first grow from the probe's size until
-  // a stream holds, then bisect down towards the last size that did not.
-  uint32_t good = ends[first], bad = first > 0 ? ends[first - 1] : 0;
+  if (first == t.distortion.size()) return r;
+  r.reaches = true;
+  r.good = ends[first];
+  r.bad = first > 0 ? ends[first - 1] : 0;
   if (first > 0) {
     // Start where the probe's curve, log error against log size, crosses
     // the bound: usually within a few percent of the answer.
     const double e0 = std::log(t.distortion[first - 1].hausdorff), e1 = std::log(t.distortion[first].hausdorff);
-    const double s0 = std::log(double(std::max<uint32_t>(bad, 1))), s1 = std::log(double(good));
+    const double s0 = std::log(double(std::max<uint32_t>(r.bad, 1))), s1 = std::log(double(r.good));
     if (e0 > e1) {
       const double x = s0 + (s1 - s0) * (e0 - std::log(max_error)) / (e0 - e1);
-      good = std::clamp(uint32_t(std::exp(x) * 1.03), bad + 1, good);
+      r.good = std::clamp(uint32_t(std::exp(x) * 1.03), r.bad + 1, r.good);
     }
   }
+  return r;
+}
+
+// bspline, smallest stream within `max_error`: a probe per layout (the
+// automatic one and, with `search`, OtherLayouts), then, on the layout whose
+// probe needs the fewest bytes, growth from the probe's estimate until a
+// stream holds and a bisection towards the last size that did not, each
+// step a full encode at that size.
+Result<Trial> BsplineAtError(Coder& coder, const EncodeOptions& options, double max_error, bool search) {
+  EncodeOptions o = WithoutTargets(options);
+  o.mode = GeometryMode::kBspline;
+  SM_ASSIGN_OR_RETURN(Probe chosen, ProbeAtError(coder, o, max_error));
+  std::string note;
+  const std::vector<std::pair<uint32_t, int>> others = search ? OtherLayouts(options, chosen.trial) : decltype(others)();
+  auto describe = [&](const Probe& p) {
+    return LayoutName(p.trial) + (p.reaches ? " about " + std::to_string(p.good) + " codestream bytes"
+                                            : " floor " + Percent(p.floor));
+  };
+  if (!others.empty()) note = "bspline layouts within " + Percent(max_error) + ": " + describe(chosen);
+  double floor = chosen.floor;
+  for (const auto& [patches, grid] : others) {
+    EncodeOptions c = o;
+    c.patches = patches;
+    c.grid = grid;
+    Result<Probe> p = ProbeAtError(coder, c, max_error);
+    if (!p.ok()) {
+      note += ", " + std::to_string(patches) + "x" + std::to_string(grid) + "^2 failed";
+      continue;
+    }
+    note += ", " + describe(*p);
+    floor = std::min(floor, p->floor);
+    if (p->reaches && (!chosen.reaches || p->good < chosen.good)) {
+      chosen = std::move(*p);
+      o = c;
+    }
+  }
+  if (!chosen.reaches) {
+    return InvalidArgument("mode bspline reaches " + Percent(floor) + " Hausdorff at best here (its approximation " +
+                           "floor with these patches and grid); asked for " + Percent(max_error) +
+                           "; try --mode tg or auto, more --patches or a larger --grid");
+  }
+  uint32_t good = chosen.good, bad = chosen.bad;
   Trial best;
   for (int grow = 0;; ++grow) {
     o.control_bytes = good;
@@ -250,6 +352,7 @@ Result<Trial> BsplineAtError(Coder& coder, const EncodeOptions& options, double 
       bad = o.control_bytes;
     }
   }
+  if (!note.empty()) best.note = note + " (kept " + LayoutName(best) + ")";
   return best;
 }
 
@@ -324,6 +427,7 @@ Result<ChosenGeometry> ChooseAndEncodeAtGoal(const Mesh& mesh, const EncodeOptio
   auto measured = [&](Trial t, std::string why) -> Result<ChosenGeometry> {
     const size_t layers = std::max<size_t>(1, t.encoded.layer_positions.size());
     if (goal.measure && t.distortion.size() != layers) SM_RETURN_IF_ERROR(Measure(mesh, &t));
+    if (!t.note.empty()) why = why.empty() ? t.note : why + "; " + t.note;
     return Finish(std::move(t), std::move(why));
   };
 
@@ -331,13 +435,13 @@ Result<ChosenGeometry> ChooseAndEncodeAtGoal(const Mesh& mesh, const EncodeOptio
     const bool tg = options.mode == GeometryMode::kTg;
     if (goal.max_error > 0) {
       SM_ASSIGN_OR_RETURN(Trial t, tg ? TgAtError(coder, options, goal.max_error)
-                                      : BsplineAtError(coder, options, goal.max_error));
+                                      : BsplineAtError(coder, options, goal.max_error, goal.search_layouts));
       const std::string why = "smallest " + std::string(tg ? "tg" : "bspline") + " stream within " +
                               Percent(goal.max_error) + ": " + Describe(t);
       return measured(std::move(t), why);
     }
     if (rate > 0) {
-      SM_ASSIGN_OR_RETURN(Trial t, tg ? TgAtRate(coder, options, rate) : BsplineAtRate(coder, options, rate));
+      SM_ASSIGN_OR_RETURN(Trial t, tg ? TgAtRate(coder, options, rate) : BsplineAtRate(coder, options, rate, goal.search_layouts));
       return measured(std::move(t), "");
     }
     SM_ASSIGN_OR_RETURN(Trial t, coder.Run(options));
@@ -362,7 +466,7 @@ Result<ChosenGeometry> ChooseAndEncodeAtGoal(const Mesh& mesh, const EncodeOptio
   }
   if (goal.max_error > 0) {
     Result<Trial> tg = TgAtError(coder, options, goal.max_error);
-    Result<Trial> bs = BsplineAtError(coder, options, goal.max_error);
+    Result<Trial> bs = BsplineAtError(coder, options, goal.max_error, goal.search_layouts);
     if (!tg.ok() && !bs.ok()) {
       return InvalidArgument("no mode reaches " + Percent(goal.max_error) + ": " + tg.status().message() + "; " +
                              bs.status().message());
@@ -381,7 +485,7 @@ Result<ChosenGeometry> ChooseAndEncodeAtGoal(const Mesh& mesh, const EncodeOptio
     tg = coder.Run(o);
   }
   const uint64_t bytes = rate > 0 ? rate : (tg.ok() ? tg->encoded.bytes.size() : 0);
-  Result<Trial> bs = BsplineAtRate(coder, options, bytes);
+  Result<Trial> bs = BsplineAtRate(coder, options, bytes, goal.search_layouts);
   if (!tg.ok() && !bs.ok()) {
     return InvalidArgument("no mode fits " + std::to_string(bytes) + " bytes: " + tg.status().message() + "; " +
                            bs.status().message());

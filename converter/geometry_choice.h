@@ -35,6 +35,11 @@ struct GeometryGoal {
   // Auto mode: meshes with fewer vertices are coded in tg without trying
   // bspline (too few vertices for patches to pay for themselves).
   uint32_t auto_min_vertices = 200;
+  // bspline with automatic patches and grid, at a rate or an error bound:
+  // also try three neighbouring layouts (patch count x 3/4 and x 3/2, grid
+  // - 4) and keep the one with the lower error at the rate (or the smaller
+  // stream within the bound). About four times the bspline encoding work.
+  bool search_layouts = true;
 };
 
 struct ChosenGeometry {

@@ -61,6 +61,34 @@ TEST(GeometryChoice, RatesBeyondTheModeGetAWarning) {
   }
 }
 
+// The layout search keeps the automatic layout's stream unless another
+// layout has a lower error at the same rate, and says what it tried.
+TEST(GeometryChoice, LayoutSearchIsNeverWorseAtTheRate) {
+  const Mesh m = TestMesh();
+  EncodeOptions o;
+  o.mode = GeometryMode::kBspline;  // automatic patches and grid
+  o.target_bytes = 2500;
+  GeometryGoal plain;
+  plain.search_layouts = false;
+  plain.measure = true;
+  GeometryGoal search = plain;
+  search.search_layouts = true;
+  auto a = ChooseAndEncode(m, o, plain);
+  auto b = ChooseAndEncode(m, o, search);
+  ASSERT_TRUE(a.ok() && b.ok()) << a.status().ToString() << " / " << b.status().ToString();
+  EXPECT_LE(b->encoded.bytes.size(), 2500u);
+  EXPECT_LE(b->distortion.back().hausdorff, a->distortion.back().hausdorff * (1 + 1e-9));
+  EXPECT_NE(b->reason.find("layouts"), std::string::npos) << b->reason;
+  EXPECT_EQ(a->reason.find("layouts"), std::string::npos) << a->reason;
+  // An explicit layout is not searched.
+  o.patches = 4;
+  o.grid = 10;
+  auto c = ChooseAndEncode(m, o, search);
+  ASSERT_TRUE(c.ok());
+  EXPECT_EQ(c->encoded.stats.bspline.patches, 4u);
+  EXPECT_EQ(c->reason.find("layouts"), std::string::npos);
+}
+
 TEST(GeometryChoice, TgAtErrorTakesTheSmallestQpWithin) {
   const Mesh m = TestMesh();
   GeometryGoal goal;
