@@ -186,8 +186,12 @@ std::string LayoutName(const Trial& t) {
   return std::to_string(b.patches) + "x" + std::to_string(b.grid) + "^2";
 }
 
+constexpr uint32_t kPaperPatches = 50;
+constexpr int kPaperGrid = 24;
+
 // Layouts worth trying next to the automatic one (which `first` used): its
-// patch count times 3/4 and 3/2, and its grid 4 smaller. Hausdorff error at
+// patch count times 3/4 and 3/2, its grid 4 smaller, and the paper's 50
+// patches of 24 x 24. Hausdorff error at
 // a given rate varies by tens of percent between neighbouring layouts, and
 // not in a pattern a rule of thumb captures (bench bspline sweeps), so the
 // search measures them. Only when both patches and grid are automatic.
@@ -209,6 +213,9 @@ std::vector<std::pair<uint32_t, int>> OtherLayouts(const EncodeOptions& options,
   add((3 * p + 2) / 4, g);
   add((3 * p + 1) / 2, g);
   add(p, g - 4);
+  // The paper's layout, whose approximation floor is the lowest of these on
+  // small meshes too (it wins only at high rates there).
+  add(kPaperPatches, kPaperGrid);
   return out;
 }
 

@@ -36,9 +36,10 @@ struct GeometryGoal {
   // bspline (too few vertices for patches to pay for themselves).
   uint32_t auto_min_vertices = 200;
   // bspline with automatic patches and grid, at a rate or an error bound:
-  // also try three neighbouring layouts (patch count x 3/4 and x 3/2, grid
-  // - 4) and keep the one with the lower error at the rate (or the smaller
-  // stream within the bound). About four times the bspline encoding work.
+  // also try neighbouring layouts (patch count x 3/4 and x 3/2, grid - 4)
+  // and the paper's 50 x 24^2, and keep the one with the lower error at the
+  // rate (or the smaller stream within the bound). Up to five times the
+  // bspline encoding work.
   bool search_layouts = true;
 };
 
