@@ -39,7 +39,7 @@ class Coder {
 
   Result<Trial> Run(const EncodeOptions& options) {
     const bool bs = options.mode == GeometryMode::kBspline;
-    Session& s = sessions_[{int(options.mode), bs ? options.patches : 0, bs ? options.grid : 0}];
+    Session& s = sessions_[Key(options)];
     if (!s.session) {
       EncodeOptions o = options_;
       o.mode = options.mode;
@@ -78,8 +78,14 @@ class Coder {
     return Status::Ok();
   }
   const Mesh& mesh() const { return mesh_; }
+  // Frees the session of this mode and layout.
+  void Drop(const EncodeOptions& options) { sessions_.erase(Key(options)); }
 
  private:
+  static std::tuple<int, uint32_t, int> Key(const EncodeOptions& o) {
+    const bool bs = o.mode == GeometryMode::kBspline;
+    return {int(o.mode), bs ? o.patches : 0, bs ? o.grid : 0};
+  }
   struct Session {
     std::unique_ptr<EncoderSession> session;
     double setup_ms = 0;
@@ -226,7 +232,10 @@ Result<Trial> BsplineAtRate(Coder& coder, const EncodeOptions& options, uint64_t
   SM_ASSIGN_OR_RETURN(Trial best, coder.Run(o));
   const std::vector<std::pair<uint32_t, int>> others = search ? OtherLayouts(options, best) : decltype(others)();
   if (others.empty()) return best;
-  SM_RETURN_IF_ERROR(Measure(coder.mesh(), &best, DistortionOptions(), true));
+  // Ranking needs no dense sampling; callers measure the winner as they need.
+  DistortionOptions sparse;
+  sparse.samples = std::max<size_t>(20000, 2 * size_t(coder.mesh().num_vertices()));
+  SM_RETURN_IF_ERROR(Measure(coder.mesh(), &best, sparse, true));
   std::string note = "bspline layouts at " + std::to_string(bytes) + " bytes: " + LayoutName(best) + " " +
                      Percent(FinalHausdorff(best));
   for (const auto& [patches, grid] : others) {
@@ -238,12 +247,15 @@ Result<Trial> BsplineAtRate(Coder& coder, const EncodeOptions& options, uint64_t
       note += ", " + std::to_string(patches) + "x" + std::to_string(grid) + "^2 failed";
       continue;
     }
-    SM_RETURN_IF_ERROR(Measure(coder.mesh(), &*t, DistortionOptions(), true));
+    SM_RETURN_IF_ERROR(Measure(coder.mesh(), &*t, sparse, true));
     note += ", " + LayoutName(*t) + " " + Percent(FinalHausdorff(*t));
-    // Within the byte target either way; the lower Hausdorff wins.
-    if (FinalHausdorff(*t) < FinalHausdorff(best)) best = std::move(*t);
+    // Within the byte target either way; the lower Hausdorff wins. The
+    // loser's session is freed (memory grows with the mesh).
+    if (FinalHausdorff(*t) < FinalHausdorff(best)) std::swap(best, *t);
+    coder.Drop(t->options);
   }
   best.note = note + " (kept " + LayoutName(best) + ")";
+  best.distortion.clear();
   return best;
 }
 
@@ -324,9 +336,10 @@ Result<Trial> BsplineAtError(Coder& coder, const EncodeOptions& options, double 
     note += ", " + describe(*p);
     floor = std::min(floor, p->floor);
     if (p->reaches && (!chosen.reaches || p->good < chosen.good)) {
-      chosen = std::move(*p);
-      o = c;
+      std::swap(chosen, *p);
+      std::swap(o, c);
     }
+    coder.Drop(c);  // the layout that lost
   }
   if (!chosen.reaches) {
     return InvalidArgument("mode bspline reaches " + Percent(floor) + " Hausdorff at best here (its approximation " +
@@ -430,6 +443,7 @@ Result<ChosenGeometry> ChooseAndEncodeAtGoal(const Mesh& mesh, const EncodeOptio
   if (rate > 0 && goal.max_error > 0) return InvalidArgument("give a rate (--bytes, --bpv) or --max-error, not both");
   if (goal.max_error < 0 || !std::isfinite(goal.max_error)) return InvalidArgument("--max-error must be positive");
   const bool try_bspline = !goal.auto_mode || mesh.num_vertices() >= goal.auto_min_vertices;
+  const bool search = goal.search_layouts && mesh.num_vertices() <= goal.search_max_vertices;
   Coder coder(mesh, options);
   auto measured = [&](Trial t, std::string why) -> Result<ChosenGeometry> {
     const size_t layers = std::max<size_t>(1, t.encoded.layer_positions.size());
@@ -442,13 +456,13 @@ Result<ChosenGeometry> ChooseAndEncodeAtGoal(const Mesh& mesh, const EncodeOptio
     const bool tg = options.mode == GeometryMode::kTg;
     if (goal.max_error > 0) {
       SM_ASSIGN_OR_RETURN(Trial t, tg ? TgAtError(coder, options, goal.max_error)
-                                      : BsplineAtError(coder, options, goal.max_error, goal.search_layouts));
+                                      : BsplineAtError(coder, options, goal.max_error, search));
       const std::string why = "smallest " + std::string(tg ? "tg" : "bspline") + " stream within " +
                               Percent(goal.max_error) + ": " + Describe(t);
       return measured(std::move(t), why);
     }
     if (rate > 0) {
-      SM_ASSIGN_OR_RETURN(Trial t, tg ? TgAtRate(coder, options, rate) : BsplineAtRate(coder, options, rate, goal.search_layouts));
+      SM_ASSIGN_OR_RETURN(Trial t, tg ? TgAtRate(coder, options, rate) : BsplineAtRate(coder, options, rate, search));
       return measured(std::move(t), "");
     }
     SM_ASSIGN_OR_RETURN(Trial t, coder.Run(options));
@@ -473,7 +487,7 @@ Result<ChosenGeometry> ChooseAndEncodeAtGoal(const Mesh& mesh, const EncodeOptio
   }
   if (goal.max_error > 0) {
     Result<Trial> tg = TgAtError(coder, options, goal.max_error);
-    Result<Trial> bs = BsplineAtError(coder, options, goal.max_error, goal.search_layouts);
+    Result<Trial> bs = BsplineAtError(coder, options, goal.max_error, search);
     if (!tg.ok() && !bs.ok()) {
       return InvalidArgument("no mode reaches " + Percent(goal.max_error) + ": " + tg.status().message() + "; " +
                              bs.status().message());
@@ -492,7 +506,7 @@ Result<ChosenGeometry> ChooseAndEncodeAtGoal(const Mesh& mesh, const EncodeOptio
     tg = coder.Run(o);
   }
   const uint64_t bytes = rate > 0 ? rate : (tg.ok() ? tg->encoded.bytes.size() : 0);
-  Result<Trial> bs = BsplineAtRate(coder, options, bytes, goal.search_layouts);
+  Result<Trial> bs = BsplineAtRate(coder, options, bytes, search);
   if (!tg.ok() && !bs.ok()) {
     return InvalidArgument("no mode fits " + std::to_string(bytes) + " bytes: " + tg.status().message() + "; " +
                            bs.status().message());

@@ -41,6 +41,9 @@ struct GeometryGoal {
   // rate (or the smaller stream within the bound). Up to five times the
   // bspline encoding work.
   bool search_layouts = true;
+  // ... on meshes of at most this many vertices (each layout costs about
+  // 1.5 s per 100k vertices on 2 cores; above, the automatic layout alone).
+  uint32_t search_max_vertices = 250000;
 };
 
 struct ChosenGeometry {
