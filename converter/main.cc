@@ -3,6 +3,7 @@
 // splinemesh: the command line. Parses arguments (CLI11) and calls the
 // library; exit status 0 on success, 1 on bad input, 2 on bad usage.
 #include <CLI/CLI.hpp>
+#include <malloc.h>
 
 #include <iostream>
 #include <string>
@@ -31,6 +32,12 @@ int Usage(const std::string& message) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  // One run allocates and frees many large arrays. glibc maps each block
+  // over 128 KiB afresh and unmaps it on free, so every one costs page
+  // faults again; keeping freed memory in the heap makes reuse free
+  // (decode of the bunny, whole process: see bench/scale.sh).
+  mallopt(M_MMAP_THRESHOLD, 256 << 20);
+  mallopt(M_TRIM_THRESHOLD, 512 << 20);
   CLI::App app{"splinemesh: glTF mesh compression with EXT_bspline_mesh_compression"};
   app.require_subcommand(1);
   app.set_version_flag("--version", "splinemesh 0.1.0 (stream version " +
