@@ -71,17 +71,33 @@ Status Parameterize(const PatchDisc& d, int stretch_steps, std::vector<double>* 
   }
   // Directed edges (i, j) of the wedge mesh, each undirected edge once per
   // direction: i's row gets weight w(i, j).
-  std::vector<std::pair<uint32_t, uint32_t>> edges;
-  edges.reserve(size_t(nf) * 6);
+  // In increasing (i, j) order: bucketed by i, then each short row sorted
+  // (the order of a global sort, at a fraction of its cost).
+  std::vector<uint32_t> row_start(size_t(nw) + 1, 0);
   for (uint32_t f = 0; f < nf; ++f) {
-    for (int k = 0; k < 3; ++k) {
-      const uint32_t a = d.corner_wedge[3 * f + k], b = d.corner_wedge[3 * f + (k + 1) % 3];
-      edges.emplace_back(a, b);
-      edges.emplace_back(b, a);
+    for (int k = 0; k < 3; ++k) row_start[d.corner_wedge[3 * f + k] + 1] += 2;
+  }
+  for (uint32_t w = 0; w < nw; ++w) row_start[w + 1] += row_start[w];
+  std::vector<uint32_t> column(row_start[nw]);
+  {
+    std::vector<uint32_t> fill(row_start.begin(), row_start.end() - 1);
+    for (uint32_t f = 0; f < nf; ++f) {
+      for (int k = 0; k < 3; ++k) {
+        const uint32_t a = d.corner_wedge[3 * f + k], b = d.corner_wedge[3 * f + (k + 1) % 3];
+        column[fill[a]++] = b;
+        column[fill[b]++] = a;
+      }
     }
   }
-  std::sort(edges.begin(), edges.end());
-  edges.erase(std::unique(edges.begin(), edges.end()), edges.end());
+  std::vector<std::pair<uint32_t, uint32_t>> edges;
+  edges.reserve(column.size() / 2 + nw);
+  for (uint32_t w = 0; w < nw; ++w) {
+    const auto first = column.begin() + row_start[w], last = column.begin() + row_start[w + 1];
+    std::sort(first, last);
+    for (auto it = first; it != last; ++it) {
+      if (it == first || *it != *(it - 1)) edges.emplace_back(w, *it);
+    }
+  }
   std::vector<double> weight(edges.size(), 1.0);
 
   // The reference triangle every face is assumed to be in 3D.

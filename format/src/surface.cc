@@ -123,6 +123,20 @@ PatchDisc BuildPatchDisc(const Surface& s, const std::vector<uint32_t>& face_pat
     if (a < b) std::swap(a, b);
     parent[a] = b;
   };
+  // Components: faces joined across inner edges (a face's wedges are
+  // joined through the face, wedges across inner edges, so this is also the
+  // number of components of the wedge mesh).
+  std::vector<uint32_t> face_parent(nf);
+  std::iota(face_parent.begin(), face_parent.end(), 0u);
+  auto face_root = [&](uint32_t a) {
+    while (face_parent[a] != a) a = face_parent[a] = face_parent[face_parent[a]];
+    return a;
+  };
+  auto unite_faces = [&](uint32_t a, uint32_t b) {
+    a = face_root(a);
+    b = face_root(b);
+    if (a != b) face_parent[std::max(a, b)] = std::min(a, b);
+  };
   // Is the edge opposite surface corner x inside the patch and not cut?
   auto inner = [&](CornerId x) {
     const CornerId o = s.opposite[x];
@@ -139,6 +153,7 @@ PatchDisc BuildPatchDisc(const Surface& s, const std::vector<uint32_t>& face_pat
       const CornerId at_v = s.corners[NextCorner(o)] == v ? NextCorner(o) : PrevCorner(o);
       const uint32_t j = local_face(FaceOf(o));
       unite(3 * i + k, 3 * j + at_v % 3);
+      unite_faces(i, j);
     }
   }
   std::vector<uint32_t> wedge_of_root(size_t(nf) * 3, kInvalidId);
@@ -180,23 +195,6 @@ PatchDisc BuildPatchDisc(const Surface& s, const std::vector<uint32_t>& face_pat
   }
   const int64_t edges = (3 * int64_t(nf) + int64_t(boundary)) / 2;
   d.euler = int(int64_t(nw) - edges + int64_t(nf));
-  // Components: faces joined across inner edges (a face's wedges are
-  // joined through the face, wedges across inner edges, so this is also the
-  // number of components of the wedge mesh).
-  std::vector<uint32_t> face_parent(nf);
-  for (uint32_t i = 0; i < nf; ++i) face_parent[i] = i;
-  auto face_root = [&](uint32_t a) {
-    while (face_parent[a] != a) a = face_parent[a] = face_parent[face_parent[a]];
-    return a;
-  };
-  for (uint32_t i = 0; i < nf; ++i) {
-    for (int k = 0; k < 3; ++k) {
-      const CornerId x = 3 * faces[i] + k;
-      if (!inner(x)) continue;
-      const uint32_t a = face_root(i), b = face_root(local_face(FaceOf(s.opposite[x])));
-      if (a != b) face_parent[std::max(a, b)] = std::min(a, b);
-    }
-  }
   for (uint32_t i = 0; i < nf; ++i) d.components += face_root(i) == i ? 1 : 0;
   return d;
 }
