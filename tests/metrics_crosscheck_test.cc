@@ -1,0 +1,181 @@
+// Copyright 2026 The splinemesh Authors. Licensed under the Apache License 2.0.
+//
+// The distortion metric against an independent implementation: MeshLab's
+// "Hausdorff Distance" filter (meshlabserver, Debian package meshlab, run
+// under xvfb-run since it needs an OpenGL context), on real meshes from
+// ../shared/meshes and their decoded versions. MeshLab samples one surface
+// (vertices plus area-uniform face samples) and reports the max, mean and
+// RMS distance to the other: one direction of ours, per direction.
+//
+// Skips when meshlabserver, xvfb-run or ../shared is missing, unless
+// SPLINEMESH_REQUIRE_MESHLAB is set (CI sets it).
+#include <gtest/gtest.h>
+
+#include <array>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <regex>
+#include <sstream>
+#include <string>
+
+#include "distortion.h"
+#include "mesh_io.h"
+#include "splinemesh/splinemesh.h"
+#include "test_paths.h"
+
+namespace splinemesh {
+namespace {
+
+bool HaveTool(const std::string& name) { return std::system(("command -v " + name + " > /dev/null 2>&1").c_str()) == 0; }
+
+void WriteAsciiPly(const std::string& path, const Mesh& m) {
+  std::ofstream out(path);
+  out << "ply\nformat ascii 1.0\nelement vertex " << m.num_vertices()
+      << "\nproperty float x\nproperty float y\nproperty float z\nelement face " << m.num_faces()
+      << "\nproperty list uchar int vertex_indices\nend_header\n";
+  out.precision(9);
+  for (uint32_t v = 0; v < m.num_vertices(); ++v) {
+    out << m.positions[3 * v] << " " << m.positions[3 * v + 1] << " " << m.positions[3 * v + 2] << "\n";
+  }
+  for (uint32_t f = 0; f < m.num_faces(); ++f) {
+    out << "3 " << m.indices[3 * f] << " " << m.indices[3 * f + 1] << " " << m.indices[3 * f + 2] << "\n";
+  }
+}
+
+// Welded positions, vertices no face uses dropped: what the metric sees.
+Mesh Prepared(const MeshData& in) {
+  std::map<std::array<float, 3>, uint32_t> ids;
+  Mesh m;
+  std::vector<uint32_t> remap(in.num_vertices(), UINT32_MAX);
+  for (uint32_t i : in.indices) {
+    if (remap[i] == UINT32_MAX) {
+      const std::array<float, 3> p = {in.positions[3 * i], in.positions[3 * i + 1], in.positions[3 * i + 2]};
+      auto [it, inserted] = ids.emplace(p, m.num_vertices());
+      if (inserted) m.positions.insert(m.positions.end(), p.begin(), p.end());
+      remap[i] = it->second;
+    }
+    m.indices.push_back(remap[i]);
+  }
+  return m;
+}
+
+struct MeshlabResult {
+  double max = -1, mean = -1, rms = -1;
+};
+
+// One direction: samples on `sampled`, distances to `target`.
+MeshlabResult RunMeshlab(const std::string& dir, const std::string& sampled, const std::string& target,
+                         size_t samples, bool vertices) {
+  const std::string script = dir + "/hausdorff.mlx";
+  {
+    std::ofstream s(script);
+    s << "<!DOCTYPE FilterScript>\n<FilterScript>\n <filter name=\"Hausdorff Distance\">\n"
+      << "  <Param type=\"RichMesh\" value=\"0\" name=\"SampledMesh\"/>\n"
+      << "  <Param type=\"RichMesh\" value=\"1\" name=\"TargetMesh\"/>\n"
+      << "  <Param type=\"RichBool\" value=\"false\" name=\"SaveSample\"/>\n"
+      << "  <Param type=\"RichBool\" value=\"" << (vertices ? "true" : "false") << "\" name=\"SampleVert\"/>\n"
+      << "  <Param type=\"RichBool\" value=\"false\" name=\"SampleEdge\"/>\n"
+      << "  <Param type=\"RichBool\" value=\"false\" name=\"SampleFauxEdge\"/>\n"
+      << "  <Param type=\"RichBool\" value=\"true\" name=\"SampleFace\"/>\n"
+      << "  <Param type=\"RichInt\" value=\"" << samples << "\" name=\"SampleNum\"/>\n"
+      << "  <Param type=\"RichAbsPerc\" value=\"1000\" min=\"0\" max=\"1000\" name=\"MaxDist\"/>\n"
+      << " </filter>\n</FilterScript>\n";
+  }
+  const std::string log = dir + "/meshlab.log";
+  const std::string cmd = "xvfb-run -a meshlabserver -i '" + sampled + "' -i '" + target + "' -s '" + script +
+                          "' > '" + log + "' 2>&1";
+  MeshlabResult r;
+  if (std::system(cmd.c_str()) != 0) return r;
+  std::ifstream in(log);
+  std::stringstream text;
+  text << in.rdbuf();
+  // "min : 0.000000   max 0.016085   mean : 0.004380   RMS : 0.005101" (absolute, first occurrence)
+  static const std::regex kLine(R"(min : ([0-9.eE+-]+)\s+max ([0-9.eE+-]+)\s+mean : ([0-9.eE+-]+)\s+RMS : ([0-9.eE+-]+))");
+  std::smatch m;
+  const std::string t = text.str();
+  if (std::regex_search(t, m, kLine)) {
+    r.max = std::stod(m[2]);
+    r.mean = std::stod(m[3]);
+    r.rms = std::stod(m[4]);
+  }
+  return r;
+}
+
+TEST(MetricsCrossCheck, AgreesWithMeshlabOnRealMeshes) {
+  const bool required = std::getenv("SPLINEMESH_REQUIRE_MESHLAB") != nullptr;
+  if (!HaveTool("meshlabserver") || !HaveTool("xvfb-run")) {
+    if (required) FAIL() << "meshlabserver or xvfb-run missing";
+    GTEST_SKIP() << "meshlabserver or xvfb-run missing (apt-get install meshlab xvfb)";
+  }
+  const std::string shared = test::SharedDir() + "/meshes";
+  if (!std::filesystem::exists(shared + "/fandisk.obj")) GTEST_SKIP() << "no shared meshes";
+  const std::string dir = ::testing::TempDir() + "/metrics_crosscheck";
+  std::filesystem::create_directories(dir);
+
+  struct Case {
+    std::string mesh;
+    GeometryMode mode;
+    double bpv;  // bspline rate; tg uses qp
+    int qp;
+  };
+  const Case cases[] = {{"fandisk", GeometryMode::kTg, 0, 7},
+                        {"homer", GeometryMode::kBspline, 3.0, 0},
+                        {"stanford-bunny", GeometryMode::kBspline, 2.5, 0}};
+  for (const Case& c : cases) {
+    SCOPED_TRACE(c.mesh);
+    auto data = ReadMeshFile(shared + "/" + c.mesh + ".obj");
+    ASSERT_TRUE(data.ok()) << data.status().ToString();
+    const Mesh ref = Prepared(*data);
+    EncodeOptions o;
+    o.mode = c.mode;
+    if (c.mode == GeometryMode::kTg) o.position_bits = c.qp;
+    else o.target_bpv = c.bpv;
+    auto enc = Encode(ref, o);
+    ASSERT_TRUE(enc.ok()) << enc.status().ToString();
+    auto dec = Decode(enc->bytes.data(), enc->bytes.size());
+    ASSERT_TRUE(dec.ok());
+    const size_t samples = 10 * size_t(ref.num_vertices());
+    DistortionOptions dopt;
+    dopt.samples = samples;
+    auto ours = MeasureDistortion(ref, *dec, dopt);
+    ASSERT_TRUE(ours.ok());
+    const std::string a = dir + "/ref.ply", b = dir + "/test.ply";
+    WriteAsciiPly(a, ref);
+    WriteAsciiPly(b, *dec);
+    // With vertex samples for the maximum (ours sees the vertices too);
+    // face samples only for mean and RMS, since MeshLab averages over its
+    // samples, vertices counted like face samples, where ours are surface
+    // integrals (area-weighted). With vertex samples its mean on fandisk,
+    // whose triangles vary much in size, is 2-7% above ours.
+    const MeshlabResult fwd_v = RunMeshlab(dir, a, b, samples, true), bwd_v = RunMeshlab(dir, b, a, samples, true);
+    MeshlabResult fwd = RunMeshlab(dir, a, b, samples, false), bwd = RunMeshlab(dir, b, a, samples, false);
+    ASSERT_GT(fwd_v.max, 0) << "meshlabserver failed; see " << dir << "/meshlab.log";
+    ASSERT_GT(bwd_v.max, 0);
+    ASSERT_GT(fwd.max, 0);
+    ASSERT_GT(bwd.max, 0);
+    fwd.max = fwd_v.max;
+    bwd.max = bwd_v.max;
+    std::printf("%s: forward max %.6g / %.6g (ours / meshlab), mean %.6g / %.6g, rms %.6g / %.6g\n", c.mesh.c_str(),
+                ours->forward.max, fwd.max, ours->forward.mean, fwd.mean, ours->forward.rms, fwd.rms);
+    std::printf("%s: backward max %.6g / %.6g, mean %.6g / %.6g, rms %.6g / %.6g\n", c.mesh.c_str(), ours->backward.max,
+                bwd.max, ours->backward.mean, bwd.mean, ours->backward.rms, bwd.rms);
+    auto near = [](double x, double y, double rel) { return std::abs(x - y) <= rel * std::max(std::abs(x), std::abs(y)); };
+    // Different random sample points: the maximum (usually at a vertex)
+    // within 2%, mean and RMS within 4% (measured: at most 0.5% on homer
+    // and the bunny, 2.9% on fandisk's backward RMS; a mean that counted
+    // samples instead of area would be 5-7% off there).
+    EXPECT_TRUE(near(ours->forward.max, fwd.max, 0.02)) << ours->forward.max << " vs " << fwd.max;
+    EXPECT_TRUE(near(ours->backward.max, bwd.max, 0.02)) << ours->backward.max << " vs " << bwd.max;
+    EXPECT_TRUE(near(ours->forward.mean, fwd.mean, 0.04)) << ours->forward.mean << " vs " << fwd.mean;
+    EXPECT_TRUE(near(ours->backward.mean, bwd.mean, 0.04)) << ours->backward.mean << " vs " << bwd.mean;
+    EXPECT_TRUE(near(ours->forward.rms, fwd.rms, 0.04)) << ours->forward.rms << " vs " << fwd.rms;
+    EXPECT_TRUE(near(ours->backward.rms, bwd.rms, 0.04)) << ours->backward.rms << " vs " << bwd.rms;
+  }
+}
+
+}  // namespace
+}  // namespace splinemesh
