@@ -31,7 +31,7 @@
 #include <vector>
 
 #include "distortion.h"
-#include "draco_baseline.h"
+#include "baselines.h"
 #include "geometry_choice.h"
 #include "mesh_io.h"
 #include "splinemesh/splinemesh.h"

@@ -5,10 +5,12 @@
 #include <CLI/CLI.hpp>
 #include <malloc.h>
 
+#include <algorithm>
 #include <iostream>
 #include <string>
 
 #include "commands.h"
+#include "compare.h"
 #include "mesh_io.h"
 #include "validate.h"
 
@@ -106,6 +108,21 @@ int main(int argc, char** argv) {
   validate->add_flag("--json", validate_json, "Print the report as JSON (glTF-Validator format)");
   validate->add_flag("--list-issues", list_issues, "Print the catalogue of issue codes (Markdown) and exit");
 
+  splinemesh::CompareJob cmp;
+  std::string codecs;
+  CLI::App* compare = app.add_subcommand(
+      "compare", "Rate-distortion of splinemesh next to Draco, tg and meshoptimizer on one mesh");
+  compare->add_option("input", cmp.input, "Input .gltf, .glb, .obj, .ply or .stl")->required();
+  compare->add_option("--out", cmp.out_dir,
+                      "Directory for results.json, results.csv, rd.png, rd.svg, renders/ and index.html");
+  compare->add_option("--rates", cmp.rates, "Our rates, bits per vertex (comma-separated)")
+      ->delimiter(',')
+      ->check(CLI::Range(0.01, 1000.0));
+  compare->add_option("--codecs", codecs,
+                      "Comma-separated subset of splinemesh,bspline,tg,draco,meshopt,meshopt+zstd (default: all)");
+  compare->add_option("--jobs", cmp.jobs, "Runs at once (timings are cleanest with 1)")->check(CLI::Range(1, 64));
+  compare->add_flag("-q,--quiet", cmp.quiet, "Print nothing on success");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -135,6 +152,22 @@ int main(int argc, char** argv) {
   if (info->parsed()) {
     if (!splinemesh::IsGltfPath(info_input)) return Usage("info: input must be .gltf or .glb: " + info_input);
     const splinemesh::Status s = splinemesh::RunInfo(info_input, info_json, std::cout);
+    return s.ok() ? kExitOk : Fail(s);
+  }
+  if (compare->parsed()) {
+    if (!splinemesh::IsGltfPath(cmp.input) && !splinemesh::IsMeshPath(cmp.input)) {
+      return Usage("compare: input must be .gltf, .glb, .obj, .ply or .stl: " + cmp.input);
+    }
+    const std::vector<std::string> known = splinemesh::AllCompareCodecs();
+    for (size_t start = 0; !codecs.empty() && start <= codecs.size();) {
+      const size_t comma = codecs.find(',', start);
+      const std::string c = codecs.substr(start, comma == std::string::npos ? std::string::npos : comma - start);
+      if (std::find(known.begin(), known.end(), c) == known.end()) return Usage("compare: unknown codec '" + c + "'");
+      cmp.codecs.push_back(c);
+      if (comma == std::string::npos) break;
+      start = comma + 1;
+    }
+    const splinemesh::Status s = splinemesh::RunCompareCommand(cmp, std::cout);
     return s.ok() ? kExitOk : Fail(s);
   }
   if (validate->parsed()) {

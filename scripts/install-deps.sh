@@ -13,6 +13,7 @@ PACKAGES=(
   libdraco-dev draco
   libopenjp2-7-dev libeigen3-dev libmetis-dev libmeshoptimizer-dev libembree-dev
   libgtest-dev libgmock-dev libbenchmark-dev
+  libpng-dev libzstd-dev gnuplot-nox
   meshlab xvfb xauth libgl1-mesa-dri
 )
 command -v node > /dev/null 2>&1 && command -v npm > /dev/null 2>&1 || PACKAGES+=(nodejs npm)

@@ -33,6 +33,10 @@ if(TARGET splinemesh_converter)
   target_link_libraries(geometry_choice_test PRIVATE splinemesh_test_support splinemesh_converter GTest::gtest_main)
   gtest_discover_tests(geometry_choice_test DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 
+  add_executable(compare_test compare_test.cc)
+  target_link_libraries(compare_test PRIVATE splinemesh_test_support splinemesh_converter nlohmann_json::nlohmann_json GTest::gtest_main)
+  gtest_discover_tests(compare_test DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+
   add_executable(metrics_crosscheck_test metrics_crosscheck_test.cc)
   target_link_libraries(metrics_crosscheck_test PRIVATE splinemesh_test_support splinemesh_io splinemesh_metrics GTest::gtest_main)
   gtest_discover_tests(metrics_crosscheck_test DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)

@@ -45,7 +45,7 @@ class Cli : public ::testing::Test {
 
 TEST_F(Cli, HelpAndUsage) {
   EXPECT_EQ(RunCli("--help"), 0);
-  for (const char* sub : {"encode", "decode", "info", "validate"}) EXPECT_EQ(RunCli(std::string(sub) + " --help"), 0) << sub;
+  for (const char* sub : {"encode", "decode", "info", "validate", "compare"}) EXPECT_EQ(RunCli(std::string(sub) + " --help"), 0) << sub;
   EXPECT_EQ(RunCli(""), 2);
   EXPECT_EQ(RunCli("frobnicate"), 2);
   EXPECT_EQ(RunCli("encode " + dir_ + "/torus.obj"), 2);                      // missing output
@@ -58,6 +58,18 @@ TEST_F(Cli, HelpAndUsage) {
   EXPECT_EQ(RunCli("encode " + dir_ + "/torus.obj " + dir_ + "/x.glb --bytes 900 --max-error 0.01"), 2);
   EXPECT_EQ(RunCli("encode " + dir_ + "/torus.obj " + dir_ + "/x.glb --bytes 900 --bpv 3"), 2);
   EXPECT_EQ(RunCli("encode " + dir_ + "/torus.obj " + dir_ + "/x.glb --max-error 2"), 2);
+}
+
+TEST_F(Cli, Compare) {
+  const std::string in = dir_ + "/torus.obj", out = dir_ + "/cmp";
+  ASSERT_EQ(RunCli("compare " + in + " --out " + out + " --rates 3,6 --codecs splinemesh,tg,draco --jobs 1 -q"), 0);
+  for (const char* f : {"results.json", "results.csv", "index.html", "renders/original.png"}) {
+    EXPECT_TRUE(std::filesystem::exists(out + "/" + f)) << f;
+  }
+  EXPECT_EQ(RunCli("compare " + in + " --codecs draco,zip"), 2);
+  EXPECT_EQ(RunCli("compare " + in + " --rates 0"), 2);
+  EXPECT_EQ(RunCli("compare " + dir_ + "/missing.obj"), 1);
+  EXPECT_EQ(RunCli("compare " + dir_ + "/x.txt"), 2);
 }
 
 TEST_F(Cli, GoalsAndReports) {

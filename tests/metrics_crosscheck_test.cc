@@ -25,6 +25,7 @@
 #include "distortion.h"
 #include "mesh_io.h"
 #include "splinemesh/splinemesh.h"
+#include "test_meshes.h"
 #include "test_paths.h"
 
 namespace splinemesh {
@@ -112,7 +113,7 @@ TEST(MetricsCrossCheck, AgreesWithMeshlabOnRealMeshes) {
     GTEST_SKIP() << "meshlabserver or xvfb-run missing (apt-get install meshlab xvfb)";
   }
   const std::string shared = test::SharedDir() + "/meshes";
-  if (!std::filesystem::exists(shared + "/fandisk.obj")) GTEST_SKIP() << "no shared meshes";
+  const bool have_shared = std::filesystem::exists(shared + "/fandisk.obj");
   const std::string dir = ::testing::TempDir() + "/metrics_crosscheck";
   std::filesystem::create_directories(dir);
 
@@ -122,14 +123,24 @@ TEST(MetricsCrossCheck, AgreesWithMeshlabOnRealMeshes) {
     double bpv;  // bspline rate; tg uses qp
     int qp;
   };
-  const Case cases[] = {{"fandisk", GeometryMode::kTg, 0, 7},
-                        {"homer", GeometryMode::kBspline, 3.0, 0},
-                        {"stanford-bunny", GeometryMode::kBspline, 2.5, 0}};
+  // A generated torus always (so that the check runs without ../shared),
+  // then real meshes.
+  std::vector<Case> cases = {{"generated torus", GeometryMode::kTg, 0, 6}};
+  if (have_shared) {
+    cases.push_back({"fandisk", GeometryMode::kTg, 0, 7});
+    cases.push_back({"homer", GeometryMode::kBspline, 3.0, 0});
+    cases.push_back({"stanford-bunny", GeometryMode::kBspline, 2.5, 0});
+  }
   for (const Case& c : cases) {
     SCOPED_TRACE(c.mesh);
-    auto data = ReadMeshFile(shared + "/" + c.mesh + ".obj");
-    ASSERT_TRUE(data.ok()) << data.status().ToString();
-    const Mesh ref = Prepared(*data);
+    Mesh ref;
+    if (c.mesh == "generated torus") {
+      ref = test::Torus(80, 40);
+    } else {
+      auto data = ReadMeshFile(shared + "/" + c.mesh + ".obj");
+      ASSERT_TRUE(data.ok()) << data.status().ToString();
+      ref = Prepared(*data);
+    }
     EncodeOptions o;
     o.mode = c.mode;
     if (c.mode == GeometryMode::kTg) o.position_bits = c.qp;

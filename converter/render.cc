@@ -1,0 +1,208 @@
+// Copyright 2026 The splinemesh Authors. Licensed under the Apache License 2.0.
+#include "render.h"
+
+#include <embree3/rtcore.h>
+#include <png.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <memory>
+
+namespace splinemesh {
+namespace {
+
+struct V {
+  double x, y, z;
+};
+V Sub(V a, V b) { return {a.x - b.x, a.y - b.y, a.z - b.z}; }
+V Add(V a, V b) { return {a.x + b.x, a.y + b.y, a.z + b.z}; }
+V Mul(V a, double s) { return {a.x * s, a.y * s, a.z * s}; }
+double Dot(V a, V b) { return a.x * b.x + a.y * b.y + a.z * b.z; }
+V Cross(V a, V b) { return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x}; }
+V Normalized(V a) {
+  const double l = std::sqrt(Dot(a, a));
+  return l > 0 ? Mul(a, 1 / l) : a;
+}
+
+}  // namespace
+
+Camera CameraFor(const Mesh& m) {
+  double lo[3] = {0, 0, 0}, hi[3] = {0, 0, 0};
+  bool first = true;
+  for (uint32_t i : m.indices) {
+    for (int k = 0; k < 3; ++k) {
+      const double x = m.positions[3 * size_t(i) + k];
+      lo[k] = first ? x : std::min(lo[k], x);
+      hi[k] = first ? x : std::max(hi[k], x);
+    }
+    first = false;
+  }
+  Camera c;
+  const V center = {(lo[0] + hi[0]) / 2, (lo[1] + hi[1]) / 2, (lo[2] + hi[2]) / 2};
+  const double radius = 0.5 * std::sqrt((hi[0] - lo[0]) * (hi[0] - lo[0]) + (hi[1] - lo[1]) * (hi[1] - lo[1]) +
+                                        (hi[2] - lo[2]) * (hi[2] - lo[2]));
+  // Towards the box's largest face, turned a third of the way onto a
+  // diagonal so that depth shows.
+  const double ex = hi[0] - lo[0], ey = hi[1] - lo[1], ez = hi[2] - lo[2];
+  V face = Normalized({ey * ez + 1e-12, ex * ez + 1e-12, ex * ey + 1e-12});
+  if (face.z >= face.x && face.z >= face.y) face = Normalized({0.0, 0.0, 1.0});
+  else if (face.x >= face.y) face = Normalized({1.0, 0.0, 0.0});
+  else face = Normalized({0.0, 1.0, 0.0});
+  // Of the two sides, the one whose visible faces turn most (a flat back
+  // shows nothing).
+  auto detail = [&](V d) {
+    double score = 0;
+    for (size_t f = 0; f + 2 < m.indices.size(); f += 3) {
+      const float* a = &m.positions[3 * size_t(m.indices[f])];
+      const float* b = &m.positions[3 * size_t(m.indices[f + 1])];
+      const float* c = &m.positions[3 * size_t(m.indices[f + 2])];
+      const V n = Cross({double(b[0]) - a[0], double(b[1]) - a[1], double(b[2]) - a[2]},
+                        {double(c[0]) - a[0], double(c[1]) - a[1], double(c[2]) - a[2]});
+      const double area = std::sqrt(Dot(n, n));
+      if (!(area > 0)) continue;
+      const double facing = Dot(n, d) / area;  // > 0: towards the eye, for outward normals
+      if (facing > 0) score += area * facing * (1 - facing);
+    }
+    return score;
+  };
+  const V diagonal = Normalized({0.6, 0.5, 0.6});
+  V dir = Normalized(Add(Mul(face, 2.0), diagonal));
+  const V other = Normalized(Add(Mul(face, -2.0), diagonal));
+  if (detail(other) > detail(dir)) dir = other;
+  const double dist = (radius > 0 ? radius : 1) / std::sin(0.5 * c.fov_degrees * 3.14159265358979 / 180) * 1.05;
+  const V eye = Add(center, Mul(dir, dist));
+  c.eye[0] = eye.x, c.eye[1] = eye.y, c.eye[2] = eye.z;
+  c.target[0] = center.x, c.target[1] = center.y, c.target[2] = center.z;
+  c.up[0] = 0, c.up[1] = 1, c.up[2] = 0;
+  return c;
+}
+
+Result<Image> RenderMesh(const Mesh& m, const Camera& cam, int width, int height) {
+  if (width <= 0 || height <= 0 || width > 8192 || height > 8192) return InvalidArgument("render: bad image size");
+  Image img;
+  img.width = width;
+  img.height = height;
+  img.rgb.assign(size_t(width) * height * 3, 255);
+  if (m.num_faces() == 0) return img;
+  std::unique_ptr<RTCDeviceTy, void (*)(RTCDevice)> device(rtcNewDevice("threads=1"), rtcReleaseDevice);
+  if (!device) return Internal("Embree: cannot create a device");
+  std::unique_ptr<RTCSceneTy, void (*)(RTCScene)> scene(rtcNewScene(device.get()), rtcReleaseScene);
+  RTCGeometry geom = rtcNewGeometry(device.get(), RTC_GEOMETRY_TYPE_TRIANGLE);
+  float* vb = static_cast<float*>(
+      rtcSetNewGeometryBuffer(geom, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, 3 * sizeof(float), m.num_vertices()));
+  unsigned* ib = static_cast<unsigned*>(
+      rtcSetNewGeometryBuffer(geom, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, 3 * sizeof(unsigned), m.num_faces()));
+  if (vb == nullptr || ib == nullptr) {
+    rtcReleaseGeometry(geom);
+    return Internal("Embree: cannot allocate buffers");
+  }
+  std::copy(m.positions.begin(), m.positions.end(), vb);
+  for (size_t i = 0; i < m.indices.size(); ++i) {
+    if (m.indices[i] >= m.num_vertices()) {
+      rtcReleaseGeometry(geom);
+      return InvalidArgument("render: index out of range");
+    }
+    ib[i] = m.indices[i];
+  }
+  rtcCommitGeometry(geom);
+  rtcAttachGeometry(scene.get(), geom);
+  rtcReleaseGeometry(geom);
+  rtcCommitScene(scene.get());
+
+  const V eye = {cam.eye[0], cam.eye[1], cam.eye[2]}, target = {cam.target[0], cam.target[1], cam.target[2]};
+  const V forward = Normalized(Sub(target, eye));
+  const V right = Normalized(Cross(forward, {cam.up[0], cam.up[1], cam.up[2]}));
+  const V up = Cross(right, forward);
+  const double half = std::tan(0.5 * cam.fov_degrees * 3.14159265358979 / 180);
+  const double aspect = double(width) / height;
+  // Lights fixed to the camera: a key from the upper left, a fill from the right.
+  const V back = Mul(forward, -1);
+  const V key = Normalized(Add(Add(Mul(back, 0.6), Mul(up, 0.8)), Mul(right, -0.4)));
+  const V fill = Normalized(Add(Add(Mul(back, 0.8), Mul(up, 0.2)), Mul(right, 0.6)));
+  RTCIntersectContext ctx;
+  rtcInitIntersectContext(&ctx);
+  for (int y = 0; y < height; ++y) {
+    for (int x = 0; x < width; ++x) {
+      const double sx = (2 * (x + 0.5) / width - 1) * half * aspect, sy = (1 - 2 * (y + 0.5) / height) * half;
+      const V d = Normalized(Add(forward, Add(Mul(right, sx), Mul(up, sy))));
+      RTCRayHit rh;
+      rh.ray.org_x = float(eye.x), rh.ray.org_y = float(eye.y), rh.ray.org_z = float(eye.z);
+      rh.ray.dir_x = float(d.x), rh.ray.dir_y = float(d.y), rh.ray.dir_z = float(d.z);
+      rh.ray.tnear = 0;
+      rh.ray.tfar = std::numeric_limits<float>::infinity();
+      rh.ray.mask = 0xFFFFFFFF;
+      rh.ray.flags = 0;
+      rh.ray.time = 0;
+      rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
+      rtcIntersect1(scene.get(), &ctx, &rh);
+      uint8_t* px = &img.rgb[(size_t(y) * width + x) * 3];
+      if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) {
+        const uint8_t g = uint8_t(235 + 20 * y / height);  // light background gradient
+        px[0] = px[1] = px[2] = g;
+        continue;
+      }
+      // Flat shading: the face normal, towards the viewer (two-sided).
+      V n = Normalized({rh.hit.Ng_x, rh.hit.Ng_y, rh.hit.Ng_z});
+      if (Dot(n, d) > 0) n = Mul(n, -1);
+      const double diffuse = 0.75 * std::max(0.0, Dot(n, key)) + 0.25 * std::max(0.0, Dot(n, fill));
+      const V h = Normalized(Sub(key, d));
+      const double spec = 0.25 * std::pow(std::max(0.0, Dot(n, h)), 40);
+      const double base[3] = {0.78, 0.80, 0.86};
+      for (int k = 0; k < 3; ++k) {
+        const double c = 0.12 + base[k] * diffuse + spec;
+        px[k] = uint8_t(std::clamp(c, 0.0, 1.0) * 255 + 0.5);
+      }
+    }
+  }
+  return img;
+}
+
+Image SideBySide(const std::vector<Image>& images) {
+  Image out;
+  if (images.empty()) return out;
+  constexpr int kGap = 4;
+  for (const Image& i : images) {
+    out.width += i.width;
+    out.height = std::max(out.height, i.height);
+  }
+  out.width += kGap * int(images.size() - 1);
+  out.rgb.assign(size_t(out.width) * out.height * 3, 255);
+  int x0 = 0;
+  for (const Image& i : images) {
+    for (int y = 0; y < i.height; ++y) {
+      std::copy(i.rgb.begin() + size_t(y) * i.width * 3, i.rgb.begin() + size_t(y + 1) * i.width * 3,
+                out.rgb.begin() + (size_t(y) * out.width + x0) * 3);
+    }
+    x0 += i.width + kGap;
+  }
+  return out;
+}
+
+Status WritePng(const std::string& path, const Image& img) {
+  if (img.width <= 0 || img.height <= 0 || img.rgb.size() != size_t(img.width) * img.height * 3) {
+    return InvalidArgument("png: empty or inconsistent image");
+  }
+  std::unique_ptr<FILE, int (*)(FILE*)> f(std::fopen(path.c_str(), "wb"), std::fclose);
+  if (!f) return InvalidArgument("cannot write " + path);
+  png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, nullptr, nullptr, nullptr);
+  if (png == nullptr) return Internal("libpng: cannot create a writer");
+  png_infop info = png_create_info_struct(png);
+  if (info == nullptr || setjmp(png_jmpbuf(png))) {
+    png_destroy_write_struct(&png, &info);
+    return Internal("libpng: writing " + path + " failed");
+  }
+  png_init_io(png, f.get());
+  png_set_IHDR(png, info, png_uint_32(img.width), png_uint_32(img.height), 8, PNG_COLOR_TYPE_RGB,
+               PNG_INTERLACE_NONE, PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
+  png_write_info(png, info);
+  for (int y = 0; y < img.height; ++y) {
+    png_write_row(png, const_cast<png_bytep>(&img.rgb[size_t(y) * img.width * 3]));
+  }
+  png_write_end(png, nullptr);
+  png_destroy_write_struct(&png, &info);
+  return Status::Ok();
+}
+
+}  // namespace splinemesh

@@ -1,0 +1,40 @@
+// Copyright 2026 The splinemesh Authors. Licensed under the Apache License 2.0.
+//
+// Offscreen renders for `splinemesh compare`: Embree ray casting, one ray
+// per pixel, flat shading by face normal (so that quantization steps and
+// smoothing show, as in the paper's Figure 5) with a key and a fill light,
+// PNG through libpng.
+#ifndef SPLINEMESH_CONVERTER_RENDER_H_
+#define SPLINEMESH_CONVERTER_RENDER_H_
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "splinemesh/splinemesh.h"
+#include "splinemesh/status.h"
+
+namespace splinemesh {
+
+struct Image {
+  int width = 0, height = 0;
+  std::vector<uint8_t> rgb;  // row-major, top row first
+};
+
+// A perspective camera looking at the reference's bounding box towards its
+// largest face, a little from above and the side, so that renders of the
+// same object line up.
+struct Camera {
+  double eye[3], target[3], up[3];
+  double fov_degrees = 30;
+};
+Camera CameraFor(const Mesh& reference);
+
+Result<Image> RenderMesh(const Mesh& mesh, const Camera& camera, int width, int height);
+// Images of the same height next to each other, 4-pixel white gaps.
+Image SideBySide(const std::vector<Image>& images);
+Status WritePng(const std::string& path, const Image& image);
+
+}  // namespace splinemesh
+
+#endif  // SPLINEMESH_CONVERTER_RENDER_H_

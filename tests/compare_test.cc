@@ -1,0 +1,223 @@
+// Copyright 2026 The splinemesh Authors. Licensed under the Apache License 2.0.
+//
+// `splinemesh compare` on a small generated mesh: every output file is
+// written, the table agrees with results.json, the renders are non-empty
+// images of the right size.
+#include "compare.h"
+
+#include <gtest/gtest.h>
+#include <unistd.h>
+#include <nlohmann/json.hpp>
+
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <sstream>
+
+#include "render.h"
+#include "test_meshes.h"
+
+namespace splinemesh {
+namespace {
+
+namespace fs = std::filesystem;
+using json = nlohmann::json;
+
+std::string ReadText(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+// Width and height from a PNG's IHDR chunk.
+bool PngSize(const fs::path& p, int* w, int* h) {
+  const std::string b = ReadText(p);
+  if (b.size() < 24 || b.compare(1, 3, "PNG") != 0 || b.compare(12, 4, "IHDR") != 0) return false;
+  auto be32 = [&](size_t o) {
+    return int((uint32_t(uint8_t(b[o])) << 24) | (uint32_t(uint8_t(b[o + 1])) << 16) |
+               (uint32_t(uint8_t(b[o + 2])) << 8) | uint32_t(uint8_t(b[o + 3])));
+  };
+  *w = be32(16);
+  *h = be32(20);
+  return true;
+}
+
+class CompareTest : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    mesh_ = new Mesh(test::Torus(40, 20));
+    CompareOptions o;
+    o.rates = {3, 8};
+    auto r = RunCompare(*mesh_, o);
+    ASSERT_TRUE(r.ok()) << r.status().ToString();
+    result_ = new CompareResult(std::move(*r));
+    result_->input = "torus";
+    // Per process: ctest runs each test of this suite in its own process,
+    // several at once.
+    dir_ = new std::string(::testing::TempDir() + "/compare_test_" + std::to_string(getpid()));
+    fs::remove_all(*dir_);
+    std::vector<std::string> notes;
+    ASSERT_TRUE(WriteCompareOutputs(*result_, *mesh_, *dir_, &notes).ok());
+    notes_ = new std::vector<std::string>(notes);
+  }
+  static Mesh* mesh_;
+  static CompareResult* result_;
+  static std::string* dir_;
+  static std::vector<std::string>* notes_;
+};
+Mesh* CompareTest::mesh_ = nullptr;
+CompareResult* CompareTest::result_ = nullptr;
+std::string* CompareTest::dir_ = nullptr;
+std::vector<std::string>* CompareTest::notes_ = nullptr;
+
+TEST_F(CompareTest, EveryCodecRunsAndIsMeasured) {
+  ASSERT_NE(result_, nullptr);
+  for (const std::string& c : AllCompareCodecs()) {
+    size_t n = 0;
+    for (const ComparePoint& p : result_->points) {
+      if (p.codec != c || p.bytes == 0) continue;
+      ++n;
+      EXPECT_GT(p.distortion.hausdorff, 0) << c << " " << p.parameter;
+      EXPECT_GE(p.distortion.hausdorff, p.distortion.rms) << c << " " << p.parameter;
+      EXPECT_NEAR(p.bpv, 8.0 * double(p.bytes) / mesh_->num_vertices(), 1e-9);
+    }
+    EXPECT_GT(n, 0u) << c;
+  }
+  // More position bits, smaller error, for the quantizing codecs (from 6
+  // bits on: with fewer, where the grid falls decides more than its step).
+  for (const char* c : {"tg", "draco", "meshopt"}) {
+    std::map<int, double> by_bits;
+    for (const ComparePoint& p : result_->points) {
+      if (p.codec != c || p.bytes == 0) continue;
+      by_bits[std::stoi(p.parameter.substr(p.parameter.find('=') + 1))] = p.distortion.hausdorff;
+    }
+    ASSERT_EQ(by_bits.size(), std::string(c) == "meshopt" ? 13u : 14u) << c;
+    for (int b = 7; b <= 16; ++b) EXPECT_LE(by_bits[b], by_bits[b - 1] * 1.02) << c << " " << b;
+  }
+}
+
+TEST_F(CompareTest, WritesEveryOutputFile) {
+  ASSERT_NE(dir_, nullptr);
+  for (const char* f : {"results.json", "results.csv", "index.html", "rd.gp", "renders/original.png"}) {
+    EXPECT_TRUE(fs::exists(fs::path(*dir_) / f)) << f;
+    EXPECT_GT(fs::file_size(fs::path(*dir_) / f), 100u) << f;
+  }
+  const bool have_gnuplot = std::system("command -v gnuplot > /dev/null 2>&1") == 0;
+  if (have_gnuplot || std::getenv("SPLINEMESH_REQUIRE_GNUPLOT")) {
+    EXPECT_TRUE(fs::exists(fs::path(*dir_) / "rd.png"));
+    EXPECT_TRUE(fs::exists(fs::path(*dir_) / "rd.svg"));
+    int w = 0, h = 0;
+    ASSERT_TRUE(PngSize(fs::path(*dir_) / "rd.png", &w, &h));
+    EXPECT_EQ(w, 1400);
+    EXPECT_EQ(h, 560);
+  } else {
+    EXPECT_FALSE(notes_->empty()) << "a missing gnuplot must be said";
+  }
+  const std::string html = ReadText(fs::path(*dir_) / "index.html");
+  EXPECT_NE(html.find("rd.png"), std::string::npos);
+  EXPECT_NE(html.find("renders/original.png"), std::string::npos);
+  // Every image the page shows exists.
+  for (size_t at = html.find("src='"); at != std::string::npos; at = html.find("src='", at + 1)) {
+    const size_t end = html.find('\'', at + 5);
+    const std::string src = html.substr(at + 5, end - at - 5);
+    if (src == "rd.png" && !have_gnuplot) continue;
+    EXPECT_TRUE(fs::exists(fs::path(*dir_) / src)) << src;
+  }
+}
+
+TEST_F(CompareTest, TableAgreesWithResultsJson) {
+  ASSERT_NE(dir_, nullptr);
+  const json doc = json::parse(ReadText(fs::path(*dir_) / "results.json"));
+  ASSERT_EQ(doc["points"].size(), result_->points.size());
+  ASSERT_EQ(doc["savings_at_equal_hausdorff"].size(), result_->savings.size());
+  ASSERT_EQ(result_->savings.size(), 2u);  // both rates reached on this mesh
+  const std::string table = CompareTable(*result_);
+  for (const json& row : doc["savings_at_equal_hausdorff"]) {
+    // Our bytes are those of the splinemesh run at that rate.
+    const std::string param = "bpv=" + std::to_string(int(row["bits_per_vertex"].get<double>()));
+    size_t ours = 0;
+    for (const json& p : doc["points"]) {
+      if (p["codec"] == "splinemesh" && p["parameter"] == param) ours = p["bytes"].get<size_t>();
+    }
+    EXPECT_EQ(row["ours_bytes"].get<size_t>(), ours);
+    EXPECT_NE(table.find("| " + std::to_string(ours) + " |"), std::string::npos) << table;
+    // Each baseline's bytes at our error, recomputed from its points in the JSON.
+    for (const auto& [codec, b] : row["baselines"].items()) {
+      std::vector<ComparePoint> sweep;
+      for (const json& p : doc["points"]) {
+        if (p["codec"] != codec || p["bytes"].get<size_t>() == 0) continue;
+        ComparePoint c;
+        c.bytes = p["bytes"].get<size_t>();
+        c.distortion.hausdorff = p["hausdorff"].get<double>();
+        sweep.push_back(c);
+      }
+      std::vector<const ComparePoint*> ptrs;
+      for (const ComparePoint& c : sweep) ptrs.push_back(&c);
+      const double expect = BytesAtHausdorff(ptrs, row["ours_hausdorff"].get<double>());
+      if (expect > 0) {
+        ASSERT_FALSE(b["bytes_at_equal_hausdorff"].is_null()) << codec;
+        EXPECT_NEAR(b["bytes_at_equal_hausdorff"].get<double>(), expect, 1e-6 * expect) << codec;
+        EXPECT_NEAR(b["saving"].get<double>(), 1 - double(ours) / expect, 1e-9) << codec;
+        char cell[32];
+        std::snprintf(cell, sizeof cell, "%.0f (", expect);
+        EXPECT_NE(table.find(cell), std::string::npos) << codec << " " << cell << "\n" << table;
+      } else {
+        EXPECT_TRUE(b["bytes_at_equal_hausdorff"].is_null()) << codec;
+      }
+    }
+  }
+  // One CSV row per point, plus the header.
+  const std::string csv = ReadText(fs::path(*dir_) / "results.csv");
+  EXPECT_EQ(size_t(std::count(csv.begin(), csv.end(), '\n')), result_->points.size() + 1);
+}
+
+TEST_F(CompareTest, RendersAreNonEmptyImagesOfTheRightSize) {
+  ASSERT_NE(dir_, nullptr);
+  size_t renders = 0;
+  for (const auto& e : fs::directory_iterator(fs::path(*dir_) / "renders")) {
+    int w = 0, h = 0;
+    ASSERT_TRUE(PngSize(e.path(), &w, &h)) << e.path();
+    EXPECT_EQ(h, 320) << e.path();
+    if (e.path().filename().string().rfind("side_by_side", 0) == 0) {
+      EXPECT_GT(w, 320 * 4) << "original and at least four codecs side by side";
+      EXPECT_EQ((w + 4) % 324, 0) << "whole 320-pixel panels with 4-pixel gaps";
+    } else {
+      EXPECT_EQ(w, 320) << e.path();
+    }
+    ++renders;
+  }
+  EXPECT_GE(renders, 4u);
+  // The object covers a good part of the frame and is shaded (not one flat
+  // colour): rendered directly here, the pixels that files hold.
+  auto img = RenderMesh(*mesh_, CameraFor(*mesh_), 320, 320);
+  ASSERT_TRUE(img.ok());
+  size_t object = 0;
+  int lo = 255, hi = 0;
+  for (size_t i = 0; i < img->rgb.size(); i += 3) {
+    const int r = img->rgb[i], g = img->rgb[i + 1], b = img->rgb[i + 2];
+    if (!(r == g && g == b && r >= 235)) {  // not background
+      ++object;
+      lo = std::min(lo, r);
+      hi = std::max(hi, r);
+    }
+  }
+  EXPECT_GT(object, size_t(320 * 320 / 10));
+  EXPECT_GT(hi - lo, 60) << "shading varies across the surface";
+}
+
+TEST(Compare, RejectsBadRequests) {
+  const Mesh m = test::Torus(12, 6);
+  CompareOptions o;
+  o.codecs = {"draco", "zip"};
+  EXPECT_EQ(RunCompare(m, o).status().code(), StatusCode::kInvalidArgument);
+  o.codecs = {"draco"};
+  o.rates = {-1};
+  EXPECT_EQ(RunCompare(m, o).status().code(), StatusCode::kInvalidArgument);
+  EXPECT_EQ(RunCompare(Mesh(), CompareOptions()).status().code(), StatusCode::kInvalidArgument);
+}
+
+}  // namespace
+}  // namespace splinemesh
