@@ -1,3 +1,12 @@
 find_package(draco REQUIRED)
 add_executable(splinemesh_bench bench_main.cc)
 target_link_libraries(splinemesh_bench PRIVATE splinemesh_converter splinemesh_io splinemesh_format splinemesh_metrics draco::draco)
+
+# `cmake --build build --target bench_compare`: splinemesh compare over every
+# mesh of ../shared/meshes (outputs in build/compare/<mesh>/) and the summary
+# table of mean bit savings.
+add_custom_target(bench_compare
+  COMMAND splinemesh_bench compare --meshes ${SPLINEMESH_SHARED_DIR}/meshes --out ${CMAKE_BINARY_DIR}/compare
+  DEPENDS splinemesh_bench
+  USES_TERMINAL
+  COMMENT "splinemesh compare over ${SPLINEMESH_SHARED_DIR}/meshes")

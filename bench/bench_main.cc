@@ -6,6 +6,7 @@
 //   splinemesh_bench tg [--meshes DIR] [--qp 8,10,12,14] [--repeat N] [--json FILE]
 //   splinemesh_bench bspline [--meshes DIR] [--names a,b,...] [--bpv 2,2.5,3,4,6,8] [--json FILE]
 //   splinemesh_bench subdivide IN OUT [--split K]
+//   splinemesh_bench compare [--meshes DIR] [--out DIR] [--jobs N]
 //
 // The bspline bench encodes each mesh at every total rate (--bpv), decodes
 // it, and measures the symmetric Hausdorff and RMS surface distance to the
@@ -32,6 +33,7 @@
 
 #include "distortion.h"
 #include "baselines.h"
+#include "compare.h"
 #include "geometry_choice.h"
 #include "mesh_io.h"
 #include "splinemesh/splinemesh.h"
@@ -457,6 +459,114 @@ int RunSubdivide(int argc, char** argv) {
   return 0;
 }
 
+// `splinemesh compare` over every mesh of a directory, and one summary:
+// our mean bit saving at equal Hausdorff error against each baseline over
+// our rates from 2 to 8 and from 8 to 16 bits per vertex.
+int RunCompareBench(int argc, char** argv) {
+  std::string dir = "../shared/meshes", out;
+  CompareOptions options;
+  for (int i = 0; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (a == "--meshes" && i + 1 < argc) dir = argv[++i];
+    else if (a == "--out" && i + 1 < argc) out = argv[++i];
+    else if (a == "--jobs" && i + 1 < argc) options.jobs = std::stoi(argv[++i]);
+    else {
+      std::fprintf(stderr, "unknown argument %s\n", a.c_str());
+      return 2;
+    }
+  }
+  std::vector<std::string> files;
+  std::error_code ec;
+  for (const auto& e : std::filesystem::directory_iterator(dir, ec)) {
+    const std::string x = e.path().extension().string();
+    if (x == ".obj" || x == ".ply" || x == ".stl") files.push_back(e.path().string());
+  }
+  if (ec || files.empty()) {
+    std::fprintf(stderr, "no meshes in %s\n", dir.c_str());
+    return 1;
+  }
+  std::sort(files.begin(), files.end());
+  struct Range {
+    double lo, hi;
+  };
+  const Range ranges[2] = {{2, 8}, {8, 16}};
+  std::vector<std::string> baselines;
+  std::map<std::string, std::vector<double>> all[2];  // baseline -> savings over every mesh
+  std::string rows;
+  for (const std::string& path : files) {
+    const std::string name = std::filesystem::path(path).stem().string();
+    auto data = ReadMeshFile(path);
+    if (!data.ok()) {
+      std::fprintf(stderr, "%s: %s\n", path.c_str(), data.status().ToString().c_str());
+      return 1;
+    }
+    const Mesh mesh = Prepare(*data);
+    const auto t0 = std::chrono::steady_clock::now();
+    auto r = RunCompare(mesh, options);
+    if (!r.ok()) {
+      std::fprintf(stderr, "%s: %s\n", name.c_str(), r.status().ToString().c_str());
+      return 1;
+    }
+    r->input = path;
+    if (!out.empty()) {
+      std::vector<std::string> notes;
+      const Status st = WriteCompareOutputs(*r, mesh, out + "/" + name, &notes);
+      if (!st.ok()) {
+        std::fprintf(stderr, "%s: %s\n", name.c_str(), st.ToString().c_str());
+        return 1;
+      }
+      for (const std::string& n : notes) std::fprintf(stderr, "%s: %s\n", name.c_str(), n.c_str());
+    }
+    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    std::fprintf(stderr, "%s: %zu runs in %.1f s\n", name.c_str(), r->points.size(), seconds);
+    if (baselines.empty() && !r->savings.empty()) baselines = r->savings[0].codecs;
+    std::string row = "| " + name + " | " + std::to_string(mesh.num_vertices()) + " |";
+    for (const std::string& b : baselines) {
+      for (int k = 0; k < 2; ++k) {
+        double sum = 0;
+        int n = 0, missing = 0;
+        for (const CompareSaving& sv : r->savings) {
+          if (sv.rate < ranges[k].lo || sv.rate > ranges[k].hi) continue;
+          for (size_t i = 0; i < sv.codecs.size(); ++i) {
+            if (sv.codecs[i] != b) continue;
+            if (std::isfinite(sv.saving[i])) {
+              sum += sv.saving[i];
+              ++n;
+              all[k][b].push_back(sv.saving[i]);
+            } else {
+              ++missing;
+            }
+          }
+        }
+        char cell[64];
+        if (n == 0) std::snprintf(cell, sizeof cell, " - |");
+        else if (missing) std::snprintf(cell, sizeof cell, " %+.0f%% (%d of %d) |", 100 * sum / n, n, n + missing);
+        else std::snprintf(cell, sizeof cell, " %+.0f%% |", 100 * sum / n);
+        row += cell;
+      }
+    }
+    rows += row + "\n";
+  }
+  std::printf("Mean bit saving of splinemesh (encode, mode auto) at equal symmetric Hausdorff error, over our rates\n"
+              "2-8 and 8-16 bits per vertex (rates 2,3,4,6,8,12,16; \"(n of m)\": rates where the baseline's sweep\n"
+              "reaches our error):\n\n| mesh | vertices |");
+  for (const std::string& b : baselines) std::printf(" %s 2-8 | %s 8-16 |", b.c_str(), b.c_str());
+  std::printf("\n|---|---|");
+  for (size_t i = 0; i < baselines.size(); ++i) std::printf("---|---|");
+  std::printf("\n%s| all meshes | |", rows.c_str());
+  for (const std::string& b : baselines) {
+    for (int k = 0; k < 2; ++k) {
+      const std::vector<double>& v = all[k][b];
+      double sum = 0;
+      for (double x : v) sum += x;
+      if (v.empty()) std::printf(" - |");
+      else std::printf(" %+.0f%% |", 100 * sum / double(v.size()));
+    }
+  }
+  std::printf("\n");
+  return 0;
+}
+
 }  // namespace
 }  // namespace splinemesh
 
@@ -464,10 +574,12 @@ int main(int argc, char** argv) {
   if (argc >= 2 && std::strcmp(argv[1], "tg") == 0) return splinemesh::RunTg(argc - 2, argv + 2);
   if (argc >= 2 && std::strcmp(argv[1], "bspline") == 0) return splinemesh::RunBspline(argc - 2, argv + 2);
   if (argc >= 2 && std::strcmp(argv[1], "subdivide") == 0) return splinemesh::RunSubdivide(argc - 2, argv + 2);
+  if (argc >= 2 && std::strcmp(argv[1], "compare") == 0) return splinemesh::RunCompareBench(argc - 2, argv + 2);
   std::fprintf(stderr,
                "usage: splinemesh_bench tg [--meshes DIR] [--qp 8,10,12,14] [--repeat N] [--json FILE]\n"
                "       splinemesh_bench bspline [--meshes DIR] [--names a,b] [--bpv 2,3,4] [--patches N] [--grid N]"
                " [--json FILE]\n"
-               "       splinemesh_bench subdivide IN OUT [--split K]\n");
+               "       splinemesh_bench subdivide IN OUT [--split K]\n"
+               "       splinemesh_bench compare [--meshes DIR] [--out DIR] [--jobs N]\n");
   return 2;
 }

@@ -20,6 +20,7 @@
 #include "baselines.h"
 #include "geometry_choice.h"
 #include "render.h"
+#include "spectral.h"
 
 namespace splinemesh {
 namespace {
@@ -133,6 +134,34 @@ Status RunJob(const Mesh& mesh, const Job& job, bool want_raw, bool want_zstd, s
     }
     if (want_raw) out->push_back(std::move(p));
     return Status::Ok();
+  } else if (job.codec == "spectral") {
+    // One job for the whole sweep (the eigenvectors are shared); only the
+    // points no other point beats in both size and Hausdorff are kept.
+    SM_ASSIGN_OR_RETURN(std::vector<SpectralPoint> sweep, SpectralSweep(mesh));
+    std::vector<ComparePoint> all;
+    for (SpectralPoint& s : sweep) {
+      ComparePoint c;
+      c.codec = "spectral";
+      c.parameter = "keep=" + Fmt("%g", s.fraction) + ";bits=" + std::to_string(s.bits);
+      c.bytes = s.bytes;
+      c.bpv = 8.0 * double(s.bytes) / nv;
+      c.connectivity_bpv = 8.0 * double(s.connectivity_bytes) / nv;
+      c.geometry_bpv = 8.0 * double(s.bytes - s.connectivity_bytes) / nv;
+      c.encode_ms = c.decode_ms = s.basis_ms;  // dominated by the eigenvectors, which a decoder recomputes
+      c.note = "partition and eigenvectors " + Fmt("%.0f", s.basis_ms) + " ms, shared by the sweep";
+      SM_ASSIGN_OR_RETURN(c.distortion, MeasureDistortion(mesh, s.decoded));
+      c.decoded = std::move(s.decoded);
+      all.push_back(std::move(c));
+    }
+    std::sort(all.begin(), all.end(), [](const ComparePoint& a, const ComparePoint& b) { return a.bytes < b.bytes; });
+    double best = std::numeric_limits<double>::infinity();
+    for (ComparePoint& c : all) {
+      if (c.distortion.hausdorff < best) {
+        best = c.distortion.hausdorff;
+        out->push_back(std::move(c));
+      }
+    }
+    return Status::Ok();
   } else {
     return InvalidArgument("unknown codec " + job.codec);
   }
@@ -163,7 +192,9 @@ std::vector<std::string> CodecsIn(const CompareResult& r) {
 
 }  // namespace
 
-std::vector<std::string> AllCompareCodecs() { return {"splinemesh", "bspline", "tg", "draco", "meshopt", "meshopt+zstd"}; }
+std::vector<std::string> AllCompareCodecs() {
+  return {"splinemesh", "bspline", "tg", "draco", "meshopt", "meshopt+zstd", "spectral"};
+}
 
 double BytesAtHausdorff(const std::vector<const ComparePoint*>& sweep_in, double hausdorff) {
   std::vector<const ComparePoint*> sweep = sweep_in;
@@ -192,7 +223,8 @@ Result<CompareResult> RunCompare(const Mesh& mesh, const CompareOptions& options
   for (const std::string& c : options.codecs) {
     const auto all = AllCompareCodecs();
     if (std::find(all.begin(), all.end(), c) == all.end()) {
-      return InvalidArgument("compare: unknown codec '" + c + "' (known: splinemesh, bspline, tg, draco, meshopt, meshopt+zstd)");
+      return InvalidArgument("compare: unknown codec '" + c +
+                             "' (known: splinemesh, bspline, tg, draco, meshopt, meshopt+zstd, spectral)");
     }
   }
   for (double r : options.rates) {
@@ -215,6 +247,8 @@ Result<CompareResult> RunCompare(const Mesh& mesh, const CompareOptions& options
   if (wants("meshopt") || wants("meshopt+zstd")) {
     for (int b = 4; b <= 16; ++b) jobs.push_back({"meshopt", b, 0});
   }
+  // The longest job first, so that it overlaps the others.
+  if (wants("spectral")) jobs.insert(jobs.begin(), Job{"spectral", 0, 0});
   std::vector<std::vector<ComparePoint>> results(jobs.size());
   std::vector<std::string> errors(jobs.size());
   std::atomic<size_t> next{0}, done{0};

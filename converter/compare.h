@@ -12,6 +12,8 @@
 //   draco         libdraco, edgebreaker, -cl 10, qp 3..16
 //   meshopt       meshoptimizer index + vertex codecs, position bits 4..16
 //   meshopt+zstd  the same buffers through zstd -19
+//   spectral      Karni and Gotsman 2000 (spectral.h): per-patch Laplacian
+//                 eigenbasis, coefficients kept and quantized (a sweep)
 #ifndef SPLINEMESH_CONVERTER_COMPARE_H_
 #define SPLINEMESH_CONVERTER_COMPARE_H_
 

@@ -119,7 +119,7 @@ int main(int argc, char** argv) {
       ->delimiter(',')
       ->check(CLI::Range(0.01, 1000.0));
   compare->add_option("--codecs", codecs,
-                      "Comma-separated subset of splinemesh,bspline,tg,draco,meshopt,meshopt+zstd (default: all)");
+                      "Comma-separated subset of splinemesh,bspline,tg,draco,meshopt,meshopt+zstd,spectral (default: all)");
   compare->add_option("--jobs", cmp.jobs, "Runs at once (timings are cleanest with 1)")->check(CLI::Range(1, 64));
   compare->add_flag("-q,--quiet", cmp.quiet, "Print nothing on success");
 
