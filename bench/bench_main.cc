@@ -41,20 +41,6 @@
 namespace splinemesh {
 namespace {
 
-Mesh Prepare(const MeshData& in) {
-  std::map<std::array<float, 3>, uint32_t> ids;
-  Mesh m;
-  std::vector<uint32_t> remap(in.num_vertices(), UINT32_MAX);
-  for (uint32_t i : in.indices) {
-    if (remap[i] != UINT32_MAX) continue;
-    std::array<float, 3> p = {in.positions[3 * i], in.positions[3 * i + 1], in.positions[3 * i + 2]};
-    auto [it, inserted] = ids.emplace(p, m.num_vertices());
-    if (inserted) m.positions.insert(m.positions.end(), p.begin(), p.end());
-    remap[i] = it->second;
-  }
-  for (uint32_t i : in.indices) m.indices.push_back(remap[i]);
-  return m;
-}
 
 double BestMs(int repeat, const std::function<void()>& f) {
   double best = 1e30;
@@ -119,7 +105,7 @@ int RunTg(int argc, char** argv) {
       std::fprintf(stderr, "%s: %s\n", path.c_str(), data.status().ToString().c_str());
       return 1;
     }
-    const Mesh mesh = Prepare(*data);
+    const Mesh mesh = WeldedMesh(*data);
     const double nv = mesh.num_vertices();
     const std::string name = std::filesystem::path(path).stem().string();
     EncodeOptions o1;
@@ -270,7 +256,7 @@ int RunBspline(int argc, char** argv) {
       std::fprintf(stderr, "%s: %s\n", path.c_str(), data.status().ToString().c_str());
       return 1;
     }
-    const Mesh mesh = Prepare(*data);
+    const Mesh mesh = WeldedMesh(*data);
     const double nv = mesh.num_vertices();
     std::vector<RdPoint> draco;
     std::string dj;
@@ -407,7 +393,7 @@ int RunSubdivide(int argc, char** argv) {
     std::fprintf(stderr, "%s: %s\n", in_path.c_str(), data.status().ToString().c_str());
     return 1;
   }
-  const Mesh in = Prepare(*data);
+  const Mesh in = WeldedMesh(*data);
   MeshData out;
   out.positions = in.positions;
   auto add = [&](uint32_t a, uint32_t b, uint32_t c, int i, int j) {
@@ -500,7 +486,7 @@ int RunCompareBench(int argc, char** argv) {
       std::fprintf(stderr, "%s: %s\n", path.c_str(), data.status().ToString().c_str());
       return 1;
     }
-    const Mesh mesh = Prepare(*data);
+    const Mesh mesh = WeldedMesh(*data);
     const auto t0 = std::chrono::steady_clock::now();
     auto r = RunCompare(mesh, options);
     if (!r.ok()) {

@@ -300,18 +300,7 @@ Status RunCompareCommand(const CompareJob& job, std::ostream& log) {
     SM_ASSIGN_OR_RETURN(data, ReadMeshFile(job.input));
   }
   // The same input for every codec: positions welded, unused vertices dropped.
-  std::map<std::array<float, 3>, uint32_t> ids;
-  Mesh mesh;
-  std::vector<uint32_t> remap(data.num_vertices(), UINT32_MAX);
-  for (uint32_t i : data.indices) {
-    if (remap[i] == UINT32_MAX) {
-      const std::array<float, 3> p = {data.positions[3 * i], data.positions[3 * i + 1], data.positions[3 * i + 2]};
-      auto [it, inserted] = ids.emplace(p, mesh.num_vertices());
-      if (inserted) mesh.positions.insert(mesh.positions.end(), p.begin(), p.end());
-      remap[i] = it->second;
-    }
-    mesh.indices.push_back(remap[i]);
-  }
+  const Mesh mesh = WeldedMesh(data);
   if (mesh.num_faces() == 0) return InvalidArgument(job.input + ": no triangles to compare on");
   CompareOptions o;
   o.rates = job.rates;

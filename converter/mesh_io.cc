@@ -1,6 +1,8 @@
 // Copyright 2026 The splinemesh Authors. Licensed under the Apache License 2.0.
 #include "mesh_io.h"
 
+#include <array>
+
 #include <algorithm>
 #include <charconv>
 #include <cmath>
@@ -604,6 +606,30 @@ Status WriteMeshFile(const std::string& path, const MeshData& mesh) {
   if (ext == ".obj") return WriteFileBytes(path, WriteObj(mesh));
   if (ext == ".ply") return WriteFileBytes(path, WritePly(mesh));
   return InvalidArgument("cannot write mesh file extension '" + ext + "' (expected .obj or .ply)");
+}
+
+Mesh WeldedMesh(const MeshData& in) {
+  std::map<std::array<float, 3>, uint32_t> ids;
+  Mesh m;
+  std::vector<uint32_t> remap(in.num_vertices(), UINT32_MAX);
+  for (uint32_t i : in.indices) {
+    if (i >= in.num_vertices()) continue;  // readers never produce these
+    if (remap[i] == UINT32_MAX) {
+      const std::array<float, 3> p = {in.positions[3 * size_t(i)], in.positions[3 * size_t(i) + 1],
+                                      in.positions[3 * size_t(i) + 2]};
+      auto [it, inserted] = ids.emplace(p, m.num_vertices());
+      if (inserted) m.positions.insert(m.positions.end(), p.begin(), p.end());
+      remap[i] = it->second;
+    }
+  }
+  for (size_t f = 0; f + 2 < in.indices.size(); f += 3) {
+    if (in.indices[f] >= in.num_vertices() || in.indices[f + 1] >= in.num_vertices() ||
+        in.indices[f + 2] >= in.num_vertices()) {
+      continue;
+    }
+    for (int k = 0; k < 3; ++k) m.indices.push_back(remap[in.indices[f + k]]);
+  }
+  return m;
 }
 
 }  // namespace splinemesh

@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "splinemesh/splinemesh.h"
 #include "splinemesh/status.h"
 
 namespace splinemesh {
@@ -28,6 +29,12 @@ struct MeshData {
   uint32_t num_vertices() const { return uint32_t(positions.size() / 3); }
   uint32_t num_faces() const { return uint32_t(indices.size() / 3); }
 };
+
+// Positions and triangles only, bitwise-equal positions welded into one
+// vertex and vertices no triangle uses dropped (in first-use order): the
+// input every codec gets in compare and the benchmarks (Draco drops unused
+// vertices, so this keeps the comparison fair).
+Mesh WeldedMesh(const MeshData& mesh);
 
 // Reads by file extension (.obj, .ply, .stl; case-insensitive).
 Result<MeshData> ReadMeshFile(const std::string& path);

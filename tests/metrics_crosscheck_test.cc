@@ -47,23 +47,6 @@ void WriteAsciiPly(const std::string& path, const Mesh& m) {
   }
 }
 
-// Welded positions, vertices no face uses dropped: what the metric sees.
-Mesh Prepared(const MeshData& in) {
-  std::map<std::array<float, 3>, uint32_t> ids;
-  Mesh m;
-  std::vector<uint32_t> remap(in.num_vertices(), UINT32_MAX);
-  for (uint32_t i : in.indices) {
-    if (remap[i] == UINT32_MAX) {
-      const std::array<float, 3> p = {in.positions[3 * i], in.positions[3 * i + 1], in.positions[3 * i + 2]};
-      auto [it, inserted] = ids.emplace(p, m.num_vertices());
-      if (inserted) m.positions.insert(m.positions.end(), p.begin(), p.end());
-      remap[i] = it->second;
-    }
-    m.indices.push_back(remap[i]);
-  }
-  return m;
-}
-
 struct MeshlabResult {
   double max = -1, mean = -1, rms = -1;
 };
@@ -139,7 +122,7 @@ TEST(MetricsCrossCheck, AgreesWithMeshlabOnRealMeshes) {
     } else {
       auto data = ReadMeshFile(shared + "/" + c.mesh + ".obj");
       ASSERT_TRUE(data.ok()) << data.status().ToString();
-      ref = Prepared(*data);
+      ref = WeldedMesh(*data);
     }
     EncodeOptions o;
     o.mode = c.mode;
