@@ -6,33 +6,9 @@
 #include <numeric>
 #include <utility>
 
+#include "union_find.h"
+
 namespace splinemesh {
-
-namespace {
-
-class UnionFind {
- public:
-  explicit UnionFind(size_t n) : parent_(n) { std::iota(parent_.begin(), parent_.end(), 0u); }
-  uint32_t Find(uint32_t x) {
-    while (parent_[x] != x) {
-      parent_[x] = parent_[parent_[x]];
-      x = parent_[x];
-    }
-    return x;
-  }
-  void Union(uint32_t a, uint32_t b) {
-    a = Find(a);
-    b = Find(b);
-    if (a == b) return;
-    if (a < b) std::swap(a, b);
-    parent_[a] = b;  // the smaller id is the root: deterministic
-  }
-
- private:
-  std::vector<uint32_t> parent_;
-};
-
-}  // namespace
 
 ManifoldMesh CutToManifold(uint32_t num_vertices, const std::vector<VertexId>& faces) {
   (void)num_vertices;

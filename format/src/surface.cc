@@ -2,7 +2,8 @@
 #include "surface.h"
 
 #include <algorithm>
-#include <numeric>
+
+#include "union_find.h"
 
 namespace splinemesh {
 
@@ -110,33 +111,11 @@ PatchDisc BuildPatchDisc(const Surface& s, const std::vector<uint32_t>& face_pat
     auto it = std::lower_bound(faces.begin(), faces.end(), f);
     return it != faces.end() && *it == f ? uint32_t(it - faces.begin()) : kInvalidId;
   };
-  std::vector<uint32_t> parent(size_t(nf) * 3);
-  std::iota(parent.begin(), parent.end(), 0u);
-  auto find = [&](uint32_t x) {
-    while (parent[x] != x) x = parent[x] = parent[parent[x]];
-    return x;
-  };
-  auto unite = [&](uint32_t a, uint32_t b) {
-    a = find(a);
-    b = find(b);
-    if (a == b) return;
-    if (a < b) std::swap(a, b);
-    parent[a] = b;
-  };
+  UnionFind corners(size_t(nf) * 3);
   // Components: faces joined across inner edges (a face's wedges are
   // joined through the face, wedges across inner edges, so this is also the
   // number of components of the wedge mesh).
-  std::vector<uint32_t> face_parent(nf);
-  std::iota(face_parent.begin(), face_parent.end(), 0u);
-  auto face_root = [&](uint32_t a) {
-    while (face_parent[a] != a) a = face_parent[a] = face_parent[face_parent[a]];
-    return a;
-  };
-  auto unite_faces = [&](uint32_t a, uint32_t b) {
-    a = face_root(a);
-    b = face_root(b);
-    if (a != b) face_parent[std::max(a, b)] = std::min(a, b);
-  };
+  UnionFind face_sets(nf);
   // Is the edge opposite surface corner x inside the patch and not cut?
   auto inner = [&](CornerId x) {
     const CornerId o = s.opposite[x];
@@ -152,14 +131,14 @@ PatchDisc BuildPatchDisc(const Surface& s, const std::vector<uint32_t>& face_pat
       const CornerId o = s.opposite[x];
       const CornerId at_v = s.corners[NextCorner(o)] == v ? NextCorner(o) : PrevCorner(o);
       const uint32_t j = local_face(FaceOf(o));
-      unite(3 * i + k, 3 * j + at_v % 3);
-      unite_faces(i, j);
+      corners.Union(3 * i + k, 3 * j + at_v % 3);
+      face_sets.Union(i, j);
     }
   }
   std::vector<uint32_t> wedge_of_root(size_t(nf) * 3, kInvalidId);
   d.corner_wedge.resize(size_t(nf) * 3);
   for (uint32_t lc = 0; lc < 3 * nf; ++lc) {
-    const uint32_t r = find(lc);
+    const uint32_t r = corners.Find(lc);
     if (wedge_of_root[r] == kInvalidId) {
       wedge_of_root[r] = uint32_t(d.wedge_vertex.size());
       d.wedge_vertex.push_back(s.corners[3 * faces[lc / 3] + lc % 3]);
@@ -195,7 +174,7 @@ PatchDisc BuildPatchDisc(const Surface& s, const std::vector<uint32_t>& face_pat
   }
   const int64_t edges = (3 * int64_t(nf) + int64_t(boundary)) / 2;
   d.euler = int(int64_t(nw) - edges + int64_t(nf));
-  for (uint32_t i = 0; i < nf; ++i) d.components += face_root(i) == i ? 1 : 0;
+  for (uint32_t i = 0; i < nf; ++i) d.components += face_sets.Find(i) == i ? 1 : 0;
   return d;
 }
 
