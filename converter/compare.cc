@@ -58,6 +58,7 @@ Status RunJob(const Mesh& mesh, const Job& job, bool want_raw, bool want_zstd, s
   p.codec = job.codec;
   std::vector<uint32_t> map;  // decoded vertex -> input vertex, where known
   bool no_map = false;
+  size_t zstd_bytes = 0;  // meshopt
   if (job.codec == "splinemesh" || job.codec == "bspline") {
     EncodeOptions o;
     o.mode = job.codec == "bspline" ? GeometryMode::kBspline : GeometryMode::kTg;
@@ -119,21 +120,8 @@ Status RunJob(const Mesh& mesh, const Job& job, bool want_raw, bool want_zstd, s
     p.bytes = e.bytes();
     p.connectivity_bpv = 8.0 * double(e.index_bytes.size()) / nv;
     p.geometry_bpv = 8.0 * double(e.vertex_bytes.size()) / nv;
-    DistortionOptions mo;
-    mo.vertex_map = &e.vertex_map;
-    SM_ASSIGN_OR_RETURN(p.distortion, MeasureDistortion(mesh, p.decoded, mo));
-    p.bpv = 8.0 * double(p.bytes) / nv;
-    if (want_zstd) {
-      ComparePoint z = p;
-      z.codec = "meshopt+zstd";
-      z.bytes = e.zstd_bytes;
-      z.bpv = 8.0 * double(z.bytes) / nv;
-      z.connectivity_bpv = z.geometry_bpv = -1;  // one zstd frame for both buffers
-      z.note = "zstd -19 over both buffers";
-      out->push_back(std::move(z));
-    }
-    if (want_raw) out->push_back(std::move(p));
-    return Status::Ok();
+    zstd_bytes = e.zstd_bytes;
+    map = std::move(e.vertex_map);
   } else if (job.codec == "spectral") {
     // One job for the whole sweep (the eigenvectors are shared); only the
     // points no other point beats in both size and Hausdorff are kept.
@@ -170,8 +158,29 @@ Status RunJob(const Mesh& mesh, const Job& job, bool want_raw, bool want_zstd, s
   SM_ASSIGN_OR_RETURN(p.distortion, MeasureDistortion(mesh, p.decoded, dopt));
   if (no_map) p.distortion.normal_angle = -1;
   p.bpv = 8.0 * double(p.bytes) / nv;
+  if (job.codec == "meshopt") {
+    // Both points from one encode and one measurement.
+    if (want_zstd) {
+      ComparePoint z = p;
+      z.codec = "meshopt+zstd";
+      z.bytes = zstd_bytes;
+      z.bpv = 8.0 * double(z.bytes) / nv;
+      z.connectivity_bpv = z.geometry_bpv = -1;  // one zstd frame for both buffers
+      z.note = "zstd -19 over both buffers";
+      out->push_back(std::move(z));
+    }
+    if (!want_raw) return Status::Ok();
+  }
   out->push_back(std::move(p));
   return Status::Ok();
+}
+
+// A baseline's bytes at our error and our saving, as the table, the page and
+// the JSON say it (see CompareSaving for the negative codes).
+std::string SavingCell(double baseline_bytes, double saving) {
+  if (baseline_bytes == -2) return "better everywhere";
+  if (baseline_bytes < 0) return "never reaches it";
+  return Fmt("%.0f", baseline_bytes) + " (" + Fmt("%+.0f%%", 100 * saving) + ")";
 }
 
 std::vector<const ComparePoint*> Sweep(const CompareResult& r, const std::string& codec) {
@@ -220,8 +229,8 @@ double BytesAtHausdorff(const std::vector<const ComparePoint*>& sweep_in, double
 
 Result<CompareResult> RunCompare(const Mesh& mesh, const CompareOptions& options) {
   if (mesh.num_faces() == 0) return InvalidArgument("compare: the mesh has no triangles");
+  const std::vector<std::string> all = AllCompareCodecs();
   for (const std::string& c : options.codecs) {
-    const auto all = AllCompareCodecs();
     if (std::find(all.begin(), all.end(), c) == all.end()) {
       return InvalidArgument("compare: unknown codec '" + c +
                              "' (known: splinemesh, bspline, tg, draco, meshopt, meshopt+zstd, spectral)");
@@ -290,8 +299,7 @@ Result<CompareResult> RunCompare(const Mesh& mesh, const CompareOptions& options
   // Failed runs keep their row (bytes 0, note) but take no part in sweeps.
   std::vector<ComparePoint> ok, failed;
   for (ComparePoint& p : r.points) (p.bytes > 0 ? ok : failed).push_back(std::move(p));
-  std::stable_sort(ok.begin(), ok.end(), [](const ComparePoint& a, const ComparePoint& b) {
-    const auto all = AllCompareCodecs();
+  std::stable_sort(ok.begin(), ok.end(), [&all](const ComparePoint& a, const ComparePoint& b) {
     const auto ia = std::find(all.begin(), all.end(), a.codec), ib = std::find(all.begin(), all.end(), b.codec);
     return ia != ib ? ia < ib : a.bytes < b.bytes;
   });
@@ -338,12 +346,7 @@ std::string CompareTable(const CompareResult& r) {
   o << "\n";
   for (const CompareSaving& s : r.savings) {
     o << "| " << Fmt("%g", s.rate) << " | " << s.ours_bytes << " | " << Fmt("%.4f", 100 * s.ours_hausdorff) << " |";
-    for (size_t i = 0; i < s.codecs.size(); ++i) {
-      const double b = s.baseline_bytes[i];
-      if (b == -2) o << " better everywhere |";
-      else if (b < 0) o << " never reaches it |";
-      else o << " " << Fmt("%.0f", b) << " (" << Fmt("%+.0f%%", 100 * s.saving[i]) << ") |";
-    }
+    for (size_t i = 0; i < s.codecs.size(); ++i) o << " " << SavingCell(s.baseline_bytes[i], s.saving[i]) << " |";
     o << "\n";
   }
   return o.str();
@@ -547,12 +550,7 @@ Status WriteCompareOutputs(const CompareResult& r, const Mesh& mesh, const std::
     for (const CompareSaving& s : r.savings) {
       h << "<tr><td>" << Fmt("%g", s.rate) << "</td><td>" << s.ours_bytes << "</td><td>"
         << Fmt("%.4f", 100 * s.ours_hausdorff) << "</td>";
-      for (size_t i = 0; i < s.codecs.size(); ++i) {
-        const double b = s.baseline_bytes[i];
-        h << "<td>" << (b == -2 ? std::string("better everywhere") : b < 0 ? std::string("never reaches it")
-                                                                           : Fmt("%.0f", b) + " (" + Fmt("%+.0f%%", 100 * s.saving[i]) + ")")
-          << "</td>";
-      }
+      for (size_t i = 0; i < s.codecs.size(); ++i) h << "<td>" << SavingCell(s.baseline_bytes[i], s.saving[i]) << "</td>";
       h << "</tr>\n";
     }
     h << "</table>\n<h2>Rate-distortion</h2>\n<img src='rd.png' width='100%' alt='rate-distortion plot'>\n";

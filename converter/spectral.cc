@@ -1,7 +1,6 @@
 // Copyright 2026 The splinemesh Authors. Licensed under the Apache License 2.0.
 #include "spectral.h"
 
-#include <metis.h>
 
 #include <Eigen/Dense>
 #include <algorithm>
@@ -10,6 +9,7 @@
 #include <chrono>
 #include <thread>
 
+#include "metis_lock.h"
 #include "range_coder.h"
 
 namespace splinemesh {
@@ -52,7 +52,7 @@ Result<std::vector<SpectralPoint>> SpectralSweep(const Mesh& mesh, int patch_ver
     idx_t options[METIS_NOPTIONS];
     METIS_SetDefaultOptions(options);
     options[METIS_OPTION_SEED] = 1;
-    const int rc = METIS_PartGraphKway(&n, &ncon, xadj.data(), adjncy.data(), nullptr, nullptr, nullptr, &np, nullptr,
+    const int rc = PartGraphKwaySerialized(&n, &ncon, xadj.data(), adjncy.data(), nullptr, nullptr, nullptr, &np, nullptr,
                                        nullptr, options, &objval, part.data());
     if (rc != METIS_OK) return Internal("spectral: METIS failed");
   }

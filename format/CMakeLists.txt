@@ -17,6 +17,7 @@ set(SPLINEMESH_FORMAT_ENCODER
   src/encoder.cc
   src/manifold.cc
   src/segmentation.cc
+  src/metis_lock.cc
 )
 # Coders whose encoder and decoder share one file (shared models and contexts).
 set(SPLINEMESH_FORMAT_CODERS

@@ -10,6 +10,7 @@
 #include <cstring>
 #include <map>
 #include <random>
+#include <thread>
 
 #include "bspline.h"
 #include "mesh_io.h"
@@ -275,6 +276,30 @@ TEST(Bspline, DiscTestRequiresOneComponent) {
     EXPECT_EQ(d.loops.size(), 1u);
     EXPECT_EQ(d.components, m == &disc ? 1u : 2u);
     EXPECT_EQ(d.is_disc(), m == &disc);
+  }
+}
+
+// Encoders on several threads at once give the bytes one encoder gives
+// alone. (METIS keeps its random generator process-wide; concurrent
+// segmentations drew from each other's sequence and chose other patches.)
+TEST(Bspline, ConcurrentEncodesAreDeterministic) {
+  const Mesh mesh = test::Torus(48, 24);
+  EncodeOptions o = Bspline(16, 8);
+  auto alone = Encode(mesh, o);
+  ASSERT_TRUE(alone.ok()) << alone.status().ToString();
+  constexpr int kThreads = 4;
+  std::vector<std::vector<uint8_t>> bytes(kThreads);
+  std::vector<std::thread> threads;
+  for (int round = 0; round < 3; ++round) {
+    threads.clear();
+    for (int t = 0; t < kThreads; ++t) {
+      threads.emplace_back([&, t] {
+        auto e = Encode(mesh, o);
+        if (e.ok()) bytes[size_t(t)] = e->bytes;
+      });
+    }
+    for (std::thread& t : threads) t.join();
+    for (int t = 0; t < kThreads; ++t) EXPECT_EQ(bytes[size_t(t)], alone->bytes) << "round " << round << " thread " << t;
   }
 }
 

@@ -1,12 +1,12 @@
 // Copyright 2026 The splinemesh Authors. Licensed under the Apache License 2.0.
 #include "segmentation.h"
 
-#include <metis.h>
-
 #include <algorithm>
 #include <cmath>
 #include <deque>
 #include <string>
+
+#include "metis_lock.h"
 
 namespace splinemesh {
 
@@ -110,7 +110,7 @@ Result<std::vector<idx_t>> Partition(const Surface& s, const std::vector<FaceId>
   real_t ubvec[2] = {1.5f, 1.5f};
   idx_t objval = 0;
   idx_t nv = n;
-  const int rc = METIS_PartGraphKway(&nv, &ncon, xadj.data(), adjncy.data(), vwgt.data(), nullptr, adjwgt.data(),
+  const int rc = PartGraphKwaySerialized(&nv, &ncon, xadj.data(), adjncy.data(), vwgt.data(), nullptr, adjwgt.data(),
                                      &nparts, nullptr, ubvec, options, &objval, part.data());
   if (rc != METIS_OK) return Internal("METIS failed with code " + std::to_string(rc));
   return part;
