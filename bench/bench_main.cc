@@ -53,14 +53,30 @@ double BestMs(int repeat, const std::function<void()>& f) {
   return best;
 }
 
-std::vector<int> ParseList(const std::string& s) {
-  std::vector<int> out;
-  size_t start = 0;
-  while (start < s.size()) {
-    size_t comma = s.find(',', start);
-    out.push_back(std::stoi(s.substr(start, comma - start)));
+// "a,b,c" -> {"a", "b", "c"}; "" -> {""}.
+std::vector<std::string> SplitCommas(const std::string& s) {
+  std::vector<std::string> out;
+  for (size_t start = 0;;) {
+    const size_t comma = s.find(',', start);
+    out.push_back(s.substr(start, comma == std::string::npos ? std::string::npos : comma - start));
     if (comma == std::string::npos) break;
     start = comma + 1;
+  }
+  return out;
+}
+
+std::vector<int> ParseList(const std::string& s) {
+  std::vector<int> out;
+  for (const std::string& x : SplitCommas(s)) {
+    if (!x.empty()) out.push_back(std::stoi(x));
+  }
+  return out;
+}
+
+std::vector<double> ParseDoubles(const std::string& s) {
+  std::vector<double> out;
+  for (const std::string& x : SplitCommas(s)) {
+    if (!x.empty()) out.push_back(std::stod(x));
   }
   return out;
 }
@@ -169,30 +185,6 @@ int RunTg(int argc, char** argv) {
 }
 
 
-std::vector<double> ParseDoubles(const std::string& s) {
-  std::vector<double> out;
-  size_t start = 0;
-  while (start < s.size()) {
-    size_t comma = s.find(',', start);
-    out.push_back(std::stod(s.substr(start, comma - start)));
-    if (comma == std::string::npos) break;
-    start = comma + 1;
-  }
-  return out;
-}
-
-std::vector<std::string> ParseNames(const std::string& s) {
-  std::vector<std::string> out;
-  size_t start = 0;
-  while (start <= s.size()) {
-    size_t comma = s.find(',', start);
-    out.push_back(s.substr(start, comma == std::string::npos ? std::string::npos : comma - start));
-    if (comma == std::string::npos) break;
-    start = comma + 1;
-  }
-  return out;
-}
-
 struct RdPoint {
   double bpv = 0, hausdorff = 0, rms = 0;
 };
@@ -225,7 +217,7 @@ int RunBspline(int argc, char** argv) {
   for (int i = 0; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "--meshes" && i + 1 < argc) dir = argv[++i];
-    else if (a == "--names" && i + 1 < argc) names = ParseNames(argv[++i]);
+    else if (a == "--names" && i + 1 < argc) names = SplitCommas(argv[++i]);
     else if (a == "--bpv" && i + 1 < argc) rates = ParseDoubles(argv[++i]);
     else if (a == "--json" && i + 1 < argc) json_path = argv[++i];
     else if (a == "--patches" && i + 1 < argc) base.patches = uint32_t(std::stoi(argv[++i]));

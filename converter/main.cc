@@ -109,7 +109,6 @@ int main(int argc, char** argv) {
   validate->add_flag("--list-issues", list_issues, "Print the catalogue of issue codes (Markdown) and exit");
 
   splinemesh::CompareJob cmp;
-  std::string codecs;
   CLI::App* compare = app.add_subcommand(
       "compare", "Rate-distortion of splinemesh next to Draco, tg and meshoptimizer on one mesh");
   compare->add_option("input", cmp.input, "Input .gltf, .glb, .obj, .ply or .stl")->required();
@@ -118,8 +117,9 @@ int main(int argc, char** argv) {
   compare->add_option("--rates", cmp.rates, "Our rates, bits per vertex (comma-separated)")
       ->delimiter(',')
       ->check(CLI::Range(0.01, 1000.0));
-  compare->add_option("--codecs", codecs,
-                      "Comma-separated subset of splinemesh,bspline,tg,draco,meshopt,meshopt+zstd,spectral (default: all)");
+  compare->add_option("--codecs", cmp.codecs,
+                      "Comma-separated subset of splinemesh,bspline,tg,draco,meshopt,meshopt+zstd,spectral (default: all)")
+      ->delimiter(',');
   compare->add_option("--jobs", cmp.jobs, "Runs at once (timings are cleanest with 1)")->check(CLI::Range(1, 64));
   compare->add_flag("-q,--quiet", cmp.quiet, "Print nothing on success");
 
@@ -159,13 +159,8 @@ int main(int argc, char** argv) {
       return Usage("compare: input must be .gltf, .glb, .obj, .ply or .stl: " + cmp.input);
     }
     const std::vector<std::string> known = splinemesh::AllCompareCodecs();
-    for (size_t start = 0; !codecs.empty() && start <= codecs.size();) {
-      const size_t comma = codecs.find(',', start);
-      const std::string c = codecs.substr(start, comma == std::string::npos ? std::string::npos : comma - start);
+    for (const std::string& c : cmp.codecs) {
       if (std::find(known.begin(), known.end(), c) == known.end()) return Usage("compare: unknown codec '" + c + "'");
-      cmp.codecs.push_back(c);
-      if (comma == std::string::npos) break;
-      start = comma + 1;
     }
     const splinemesh::Status s = splinemesh::RunCompareCommand(cmp, std::cout);
     return s.ok() ? kExitOk : Fail(s);

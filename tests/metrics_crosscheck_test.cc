@@ -11,13 +11,11 @@
 // SPLINEMESH_REQUIRE_MESHLAB is set (CI sets it).
 #include <gtest/gtest.h>
 
-#include <array>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
-#include <map>
 #include <regex>
 #include <sstream>
 #include <string>
@@ -33,18 +31,12 @@ namespace {
 
 bool HaveTool(const std::string& name) { return std::system(("command -v " + name + " > /dev/null 2>&1").c_str()) == 0; }
 
-void WriteAsciiPly(const std::string& path, const Mesh& m) {
-  std::ofstream out(path);
-  out << "ply\nformat ascii 1.0\nelement vertex " << m.num_vertices()
-      << "\nproperty float x\nproperty float y\nproperty float z\nelement face " << m.num_faces()
-      << "\nproperty list uchar int vertex_indices\nend_header\n";
-  out.precision(9);
-  for (uint32_t v = 0; v < m.num_vertices(); ++v) {
-    out << m.positions[3 * v] << " " << m.positions[3 * v + 1] << " " << m.positions[3 * v + 2] << "\n";
-  }
-  for (uint32_t f = 0; f < m.num_faces(); ++f) {
-    out << "3 " << m.indices[3 * f] << " " << m.indices[3 * f + 1] << " " << m.indices[3 * f + 2] << "\n";
-  }
+// The project's PLY writer (binary little-endian), which MeshLab reads.
+void WritePlyFile(const std::string& path, const Mesh& m) {
+  MeshData d;
+  d.positions = m.positions;
+  d.indices = m.indices;
+  ASSERT_TRUE(WriteMeshFile(path, d).ok()) << path;
 }
 
 struct MeshlabResult {
@@ -138,8 +130,8 @@ TEST(MetricsCrossCheck, AgreesWithMeshlabOnRealMeshes) {
     auto ours = MeasureDistortion(ref, *dec, dopt);
     ASSERT_TRUE(ours.ok());
     const std::string a = dir + "/ref.ply", b = dir + "/test.ply";
-    WriteAsciiPly(a, ref);
-    WriteAsciiPly(b, *dec);
+    WritePlyFile(a, ref);
+    WritePlyFile(b, *dec);
     // With vertex samples for the maximum (ours sees the vertices too);
     // face samples only for mean and RMS, since MeshLab averages over its
     // samples, vertices counted like face samples, where ours are surface
