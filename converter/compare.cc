@@ -59,6 +59,7 @@ Status RunJob(const Mesh& mesh, const Job& job, bool want_raw, bool want_zstd, s
   std::vector<uint32_t> map;  // decoded vertex -> input vertex, where known
   bool no_map = false;
   size_t zstd_bytes = 0;  // meshopt
+  bool measured = false;  // p.distortion already holds the stream's
   if (job.codec == "splinemesh" || job.codec == "bspline") {
     EncodeOptions o;
     o.mode = job.codec == "bspline" ? GeometryMode::kBspline : GeometryMode::kTg;
@@ -79,6 +80,12 @@ Status RunJob(const Mesh& mesh, const Job& job, bool want_raw, bool want_zstd, s
                                                        std::to_string(c.encoded.stats.bspline.grid) + "^2";
     p.decoded = std::move(c.decoded);
     map = std::move(c.encoded.vertex_map);
+    // The rate control measured the stream already (same metric, same
+    // samples, through the vertex map) when it chose between modes.
+    if (!c.distortion.empty()) {
+      p.distortion = c.distortion.back();
+      measured = true;
+    }
   } else if (job.codec == "tg") {
     EncodeOptions o;
     o.mode = GeometryMode::kTg;
@@ -155,7 +162,9 @@ Status RunJob(const Mesh& mesh, const Job& job, bool want_raw, bool want_zstd, s
   }
   DistortionOptions dopt;
   if (!map.empty()) dopt.vertex_map = &map;
-  SM_ASSIGN_OR_RETURN(p.distortion, MeasureDistortion(mesh, p.decoded, dopt));
+  if (!measured) {
+    SM_ASSIGN_OR_RETURN(p.distortion, MeasureDistortion(mesh, p.decoded, dopt));
+  }
   if (no_map) p.distortion.normal_angle = -1;
   p.bpv = 8.0 * double(p.bytes) / nv;
   if (job.codec == "meshopt") {
