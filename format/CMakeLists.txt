@@ -25,6 +25,7 @@ set(SPLINEMESH_FORMAT_CODERS
   src/topology.cc
   src/geometry_tg.cc
   src/geometry_bspline.cc
+  src/refine.cc
 )
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)

@@ -1,11 +1,13 @@
 // Copyright 2026 The splinemesh Authors. Licensed under the Apache License 2.0.
 //
 // Decoder pipeline: sections -> header -> connectivity -> topology -> geometry.
+#include <memory>
 #include <string>
 
 #include "byte_io.h"
 #include "geometry_bspline.h"
 #include "geometry_tg.h"
+#include "refine.h"
 #include "splinemesh/splinemesh.h"
 #include "stream_format.h"
 #include "tg_coder.h"
@@ -54,11 +56,14 @@ Result<Mesh> Decode(const uint8_t* data, size_t size, const DecodeOptions& optio
   if (header.mode == GeometryMode::kBspline) {
     const Section* ps = Find(sections, kSectionPatches);
     const Section* ks = Find(sections, kSectionControl);
+    const Section* rs = Find(sections, kSectionRefine);
     if (ps == nullptr || ks == nullptr) return Corrupt("stream: missing B-spline sections");
     ByteReader pr(ps->data, ps->size, "patches");
     ByteReader kr(ks->data, ks->size, "control");
-    SM_RETURN_IF_ERROR(
-        DecodeGeometryBspline(&pr, &kr, ks->truncated, tg, layout, options.layers, &welded_positions));
+    std::unique_ptr<ByteReader> rr;
+    if (rs != nullptr) rr = std::make_unique<ByteReader>(rs->data, rs->size, "refine");
+    SM_RETURN_IF_ERROR(DecodeGeometryBspline(&pr, &kr, rr.get(), (rs ? rs : ks)->truncated, tg, layout,
+                                             options.layers, &welded_positions));
   } else {
     const Section* gs = Find(sections, kSectionGeometryTg);
     if (gs == nullptr) {
@@ -154,6 +159,13 @@ Result<StreamStats> Inspect(const uint8_t* data, size_t size) {
     stats.bspline.layer_bytes = ends;
     for (uint32_t e : ends) stats.bspline.layer_prefix.push_back(codestream + e);
     stats.bspline.patches = uint32_t(patches);
+    if (const Section* rs = Find(sections, kSectionRefine); rs != nullptr) {
+      ByteReader rr(rs->data, rs->size, "refine");
+      RefineHeader h;
+      SM_RETURN_IF_ERROR(ReadRefineHeader(&rr, &h));
+      for (size_t e : h.layer_end) stats.bspline.layer_prefix.push_back(rs->offset + e);
+      stats.bspline.refine_layers = uint32_t(h.layers.size());
+    }
   }
   if (const Section* gs = Find(sections, kSectionGeometryTg); gs != nullptr && gs->size > 0) {
     stats.position_bits = gs->data[0];

@@ -4,6 +4,7 @@
 // -> close boundaries -> Touma-Gotsman connectivity -> topology -> geometry.
 #include <cmath>
 #include <memory>
+#include <mutex>
 #include <cstring>
 #include <string>
 #include <unordered_map>
@@ -69,6 +70,19 @@ struct EncoderSession::State {
   Layout layout;
   std::vector<float> welded_positions;
   std::shared_ptr<const BsplineAnalysis> bspline;  // mode bspline
+  // The last control encoding (mode bspline), so that rate searches over
+  // refinement alone do not code the images again.
+  struct ControlKey {
+    int layers = 0;
+    std::vector<uint32_t> layer_bytes;
+    uint32_t control_bytes = 0;
+    bool operator==(const ControlKey& o) const {
+      return layers == o.layers && layer_bytes == o.layer_bytes && control_bytes == o.control_bytes;
+    }
+  };
+  mutable std::mutex cache_mutex;
+  mutable ControlKey cache_key;
+  mutable std::shared_ptr<const BsplineEncoding> cache;
 };
 
 EncoderSession::EncoderSession() : state_(std::make_unique<State>()) {}
@@ -161,6 +175,10 @@ Result<EncodedMesh> EncoderSession::Encode(const EncodeOptions& rate) const {
   options.control_bytes = rate.control_bytes;
   options.target_bytes = rate.target_bytes;
   options.target_bpv = rate.target_bpv;
+  options.refine_step = rate.refine_step;
+  options.refine_tangent_shift = rate.refine_tangent_shift;
+  options.refine_splits = rate.refine_splits;
+  options.refine_sparse = rate.refine_sparse;
   if (options.mode == GeometryMode::kTg && (options.position_bits < 1 || options.position_bits > 16)) {
     return InvalidArgument("position bits must be in 1..16, got " + std::to_string(options.position_bits));
   }
@@ -190,7 +208,29 @@ Result<EncodedMesh> EncoderSession::Encode(const EncodeOptions& rate) const {
       return 1 + v + n;
     };
     const size_t fixed = 6 + framed(4 + 5 * 3) + framed(connectivity.size()) + framed(topology.size());
-    SM_RETURN_IF_ERROR(EncodeBsplineControl(*S.bspline, options, fixed, num_vertices, &bspline));
+    const bool targets = options.target_bytes > 0 || options.target_bpv > 0;
+    State::ControlKey key{options.layers, options.layer_bytes, options.control_bytes};
+    std::shared_ptr<const BsplineEncoding> cached;
+    if (!targets) {
+      std::lock_guard<std::mutex> lock(S.cache_mutex);
+      if (S.cache && S.cache_key == key) cached = S.cache;
+    }
+    if (cached) {
+      bspline = *cached;
+      SM_RETURN_IF_ERROR(EncodeBsplineRefine(*S.bspline, options, &bspline));
+    } else {
+      SM_RETURN_IF_ERROR(EncodeBsplineControl(*S.bspline, options, fixed, num_vertices, &bspline));
+      if (!targets) {
+        auto control_only = std::make_shared<BsplineEncoding>(bspline);
+        control_only->decoded.resize(control_only->control_layers);
+        control_only->refine.clear();
+        control_only->refine_end.clear();
+        control_only->stats.refine_layers = 0;
+        std::lock_guard<std::mutex> lock(S.cache_mutex);
+        S.cache_key = key;
+        S.cache = std::move(control_only);
+      }
+    }
   }
 
   StreamHeader header;
@@ -202,7 +242,8 @@ Result<EncodedMesh> EncoderSession::Encode(const EncodeOptions& rate) const {
   WriteHeader(header, &header_bytes);
 
   ByteWriter out;
-  WriteStreamStart(&out, options.mode);
+  const bool refined = options.mode == GeometryMode::kBspline && !bspline.refine.empty();
+  WriteStreamStart(&out, options.mode, refined);
   WriteSection(&out, kSectionHeader, header_bytes.bytes());
   const size_t after_header = out.size();
   WriteSection(&out, kSectionConnectivity, connectivity.bytes());
@@ -217,13 +258,18 @@ Result<EncodedMesh> EncoderSession::Encode(const EncodeOptions& rate) const {
     after_patches = out.size();
     WriteSection(&out, kSectionControl, bspline.control);
   }
+  const size_t after_control = out.size();
+  if (refined) WriteSection(&out, kSectionRefine, bspline.refine);
   const size_t total = out.size();
   result.bytes = out.Take();
   if (options.mode == GeometryMode::kBspline) {
     // The prefix that holds k layers ends inside the control section.
-    const size_t codestream_start = total - (bspline.control.size() - bspline.codestream_offset);
-    for (size_t k = 0; k < bspline.layer_end.size(); ++k) {
-      result.layer_prefix.push_back(codestream_start + bspline.layer_end[k]);
+    const size_t codestream_start = after_control - (bspline.control.size() - bspline.codestream_offset);
+    for (size_t k = 0; k < bspline.layer_end.size(); ++k) result.layer_prefix.push_back(codestream_start + bspline.layer_end[k]);
+    // ... and refinement layer k ends inside the refine section.
+    const size_t refine_start = total - bspline.refine.size();
+    for (size_t end : bspline.refine_end) result.layer_prefix.push_back(refine_start + end);
+    for (size_t k = 0; k < bspline.decoded.size(); ++k) {
       std::vector<float> pos(size_t(num_vertices) * 3);
       for (uint32_t w = 0; w < layout.num_welded; ++w) {
         for (uint32_t v = layout.first_output[w]; v < layout.first_output[w + 1]; ++v) {
@@ -258,7 +304,8 @@ Result<EncodedMesh> EncoderSession::Encode(const EncodeOptions& rate) const {
     stats.sections.push_back({"geometry", total - after_topology});
   } else {
     stats.sections.push_back({"patches", after_patches - after_topology});
-    stats.sections.push_back({"control", total - after_patches});
+    stats.sections.push_back({"control", after_control - after_patches});
+    if (refined) stats.sections.push_back({"refine", total - after_control});
   }
   return result;
 }

@@ -15,6 +15,7 @@
 #include "parallel.h"
 #include "parameterization.h"
 #include "range_coder.h"
+#include "refine.h"
 #include "segmentation.h"
 #include "surface.h"
 
@@ -313,6 +314,7 @@ struct BsplineAnalysis {
   std::vector<int32_t> image;                      // residual image, 16-bit samples
   std::vector<float> base_positions;               // welded; loose and tg vertices as decoded
   std::vector<float> tg_positions;                 // welded; the tg components' vertices as decoded
+  std::vector<uint32_t> coding_order;              // mode tg's vertex order (refinement layers)
   uint32_t num_welded = 0;
   BsplineStats stats;                              // without layers
 };
@@ -620,6 +622,7 @@ Status AnalyzeBspline(const std::vector<float>& positions, const TgConnectivity&
     }
   }
   A->num_welded = layout.num_welded;
+  A->coding_order = GeometryCodingOrder(tg, layout);
   st.segment_ms = Ms(t0, t1);
   st.parameterize_ms = param_ms;
   st.fit_ms = fit_ms;
@@ -646,6 +649,10 @@ Status EncodeBsplineControl(const BsplineAnalysis& A, const EncodeOptions& optio
   const uint64_t total = options.target_bytes > 0 ? options.target_bytes
                          : options.target_bpv > 0 ? uint64_t(std::llround(options.target_bpv * num_vertices / 8.0))
                                                   : 0;
+  const bool refine = options.refine_step > 0 || options.refine_sparse > 0;
+  if (total > 0 && refine) {
+    return InvalidArgument("with refinement layers give control_bytes or layer_bytes, not a stream target");
+  }
   if (total > 0) {
     // Everything but the codestream: the stream so far, the patches section,
     // the control header (with its layer table, bounded by 5 bytes a layer)
@@ -721,6 +728,38 @@ Status EncodeBsplineControl(const BsplineAnalysis& A, const EncodeOptions& optio
   }
   st.image_ms += Ms(t2, t3);
   st.verify_ms = Ms(t3, Clock::now());
+  out->control_layers = out->decoded.size();
+  out->refine.clear();
+  out->refine_end.clear();
+  return refine ? EncodeBsplineRefine(A, options, out) : Status::Ok();
+}
+
+Status EncodeBsplineRefine(const BsplineAnalysis& A, const EncodeOptions& options, BsplineEncoding* out) {
+  out->decoded.resize(out->control_layers);
+  out->refine.clear();
+  out->refine_end.clear();
+  BsplineStats& st = out->stats;
+  st.refine_layers = 0;
+  const Patches& P = A.P;
+  const bool refine = options.refine_step > 0 || options.refine_sparse > 0;
+  if (refine && P.num_patches > 0) {
+    std::vector<uint8_t> refinable(A.num_welded, 0);
+    for (const auto& ww : A.wedge_welded) {
+      for (uint32_t w : ww) refinable[w] = 1;
+    }
+    const RefineGeometry rg = BuildRefineGeometry(P.split.full, out->decoded.back(), refinable, A.coding_order);
+    RefinePlan plan;
+    plan.step = options.refine_step;
+    plan.tangent_shift = options.refine_tangent_shift;
+    plan.splits = options.refine_splits;
+    plan.sparse_threshold = options.refine_sparse;
+    RefineEncoding re;
+    SM_RETURN_IF_ERROR(EncodeRefinement(rg, A.base_positions, out->decoded.back(), plan, &re));
+    out->refine = std::move(re.section);
+    out->refine_end = std::move(re.layer_end);
+    for (auto& d : re.decoded) out->decoded.push_back(std::move(d));
+    st.refine_layers = uint32_t(out->refine_end.size());
+  }
   return Status::Ok();
 }
 
@@ -732,8 +771,10 @@ Status EncodeGeometryBspline(const std::vector<float>& positions, const TgConnec
   return EncodeBsplineControl(*analysis, options, fixed_bytes, num_vertices, out);
 }
 
-Status DecodeGeometryBspline(ByteReader* pr, ByteReader* cr, bool truncated, const TgConnectivity& tg,
-                             const Layout& layout, int layers, std::vector<float>* positions) {
+Status DecodeGeometryBspline(ByteReader* pr, ByteReader* cr, ByteReader* rr, bool truncated_last,
+                             const TgConnectivity& tg, const Layout& layout, int layers,
+                             std::vector<float>* positions) {
+  const bool truncated = truncated_last && rr == nullptr;  // the control section was cut
   Patches P;
   ComponentSplit& cs = P.split;
   cs.full = BuildSurface(tg, layout);
@@ -914,8 +955,14 @@ Status DecodeGeometryBspline(ByteReader* pr, ByteReader* cr, bool truncated, con
   } else if (layer_end.back() != cr->remaining()) {
     return Corrupt("control: codestream length differs from the layer table");
   }
+  if (rr != nullptr && (P.num_patches == 0 || available != int(num_layers))) {
+    return Corrupt("refine: refinement layers without every control layer");
+  }
   const int use = layers <= 0 || layers > available ? available : layers;
   if (use == 0 && P.num_patches > 0) return Corrupt("control: no layer");
+  // Refinement layers to decode: all with layers 0, else those beyond the
+  // control layers.
+  const int refine_layers = rr == nullptr ? 0 : layers <= 0 ? int(kMaxRefineLayers) : layers - int(num_layers);
   const uint8_t* codestream;
   SM_RETURN_IF_ERROR(cr->GetBytes(cr->remaining(), &codestream));
 
@@ -941,6 +988,15 @@ Status DecodeGeometryBspline(ByteReader* pr, ByteReader* cr, bool truncated, con
   }
   for (size_t i = 0; i < P.loose.size(); ++i) {
     for (int k = 0; k < 3; ++k) (*positions)[3 * size_t(P.loose[i]) + k] = loose_pos[3 * i + k];
+  }
+  if (refine_layers > 0) {
+    for (float x : *positions) {
+      if (!std::isfinite(x)) return Corrupt("control: a decoded position is not finite");
+    }
+    std::vector<uint8_t> refinable(layout.num_welded, 0);
+    for (uint32_t w = 0; w < layout.num_welded; ++w) refinable[w] = count[w] > 0;
+    const RefineGeometry rg = BuildRefineGeometry(cs.full, *positions, refinable, GeometryCodingOrder(tg, layout));
+    SM_RETURN_IF_ERROR(DecodeRefinement(rg, rr, truncated_last, refine_layers, positions));
   }
   // Control points far outside their box (only a damaged stream has them)
   // can take a surface past the binary32 range.

@@ -33,7 +33,10 @@ struct BsplineEncoding {
   std::vector<uint8_t> control;
   std::vector<uint32_t> layer_end;            // codestream bytes up to each layer
   size_t codestream_offset = 0;               // of the codestream within `control`
-  std::vector<std::vector<float>> decoded;    // welded positions for 1..K layers
+  size_t control_layers = 0;                  // entries of `decoded` from control layers
+  std::vector<uint8_t> refine;                // refine section payload; empty: none
+  std::vector<size_t> refine_end;             // refine payload bytes up to each refinement layer
+  std::vector<std::vector<float>> decoded;    // welded positions for 1..K layers, then each refinement layer
   BsplineStats stats;
 };
 
@@ -44,9 +47,13 @@ struct BsplineAnalysis;
 Status AnalyzeBspline(const std::vector<float>& positions, const TgConnectivity& tg, const Layout& layout,
                       const EncodeOptions& options, std::shared_ptr<const BsplineAnalysis>* analysis);
 // Uses the rate fields of `options`: layers, layer_bytes, control_bytes,
-// target_bytes, target_bpv.
+// target_bytes, target_bpv, refine_*.
 Status EncodeBsplineControl(const BsplineAnalysis& analysis, const EncodeOptions& options, size_t fixed_bytes,
                             uint32_t num_vertices, BsplineEncoding* out);
+
+// Replaces the refinement of `out` (an EncodeBsplineControl result) with
+// the one options.refine_* ask for (none when they are 0).
+Status EncodeBsplineRefine(const BsplineAnalysis& analysis, const EncodeOptions& options, BsplineEncoding* out);
 
 // Both steps. `positions`: welded positions (3 floats each) in welded order.
 // `fixed_bytes`: the stream bytes before the patches section, for targets
@@ -55,11 +62,13 @@ Status EncodeGeometryBspline(const std::vector<float>& positions, const TgConnec
                              const EncodeOptions& options, size_t fixed_bytes, uint32_t num_vertices,
                              BsplineEncoding* out);
 
-// Decodes with the first `layers` quality layers (0: all). `truncated`: the
-// control section was cut short; decode the complete layers it holds. Safe
-// on untrusted input.
-Status DecodeGeometryBspline(ByteReader* patches, ByteReader* control, bool truncated, const TgConnectivity& tg,
-                             const Layout& layout, int layers, std::vector<float>* positions);
+// Decodes with the first `layers` layers, control then refinement (0: all).
+// `truncated`: the last section present (control, or refine when there is
+// one; `refine` may be null) was cut short; decode the complete layers it
+// holds. Safe on untrusted input.
+Status DecodeGeometryBspline(ByteReader* patches, ByteReader* control, ByteReader* refine, bool truncated,
+                             const TgConnectivity& tg, const Layout& layout, int layers,
+                             std::vector<float>* positions);
 
 }  // namespace splinemesh
 

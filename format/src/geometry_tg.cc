@@ -414,6 +414,10 @@ std::vector<uint32_t> CodingOrder(const TgConnectivity& tg, const Layout& layout
 
 }  // namespace
 
+std::vector<uint32_t> GeometryCodingOrder(const TgConnectivity& tg, const Layout& layout) {
+  return GeometryOrder(tg, layout);
+}
+
 Status EncodeGeometryTg(const std::vector<float>& positions, int bits, const TgConnectivity& tg,
                         const Layout& layout, ByteWriter* out, std::vector<float>* decoded,
                         const std::vector<uint8_t>* only) {

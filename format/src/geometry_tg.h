@@ -30,6 +30,10 @@ Status EncodeGeometryTg(const std::vector<float>& positions, int bits, const TgC
                         const Layout& layout, ByteWriter* out, std::vector<float>* decoded,
                         const std::vector<uint8_t>* only = nullptr);
 
+// Every welded vertex in the order mode tg codes them (a traversal that
+// prefers vertices with many decoded neighbours; loose vertices last).
+std::vector<uint32_t> GeometryCodingOrder(const TgConnectivity& tg, const Layout& layout);
+
 // Safe on untrusted input. `only` as for EncodeGeometryTg.
 Status DecodeGeometryTg(ByteReader* in, const TgConnectivity& tg, const Layout& layout,
                         std::vector<float>* positions, const std::vector<uint8_t>* only = nullptr);

@@ -15,6 +15,7 @@ const char* SectionName(uint8_t id) {
     case kSectionGeometryTg: return "geometry_tg";
     case kSectionPatches: return "patches";
     case kSectionControl: return "control";
+    case kSectionRefine: return "refine";
     default: return "unknown";
   }
 }
@@ -27,10 +28,10 @@ const char* GeometryModeName(GeometryMode mode) {
   return "unknown";
 }
 
-void WriteStreamStart(ByteWriter* out, GeometryMode mode) {
+void WriteStreamStart(ByteWriter* out, GeometryMode mode, bool refined) {
   out->PutBytes(kMagic, 4);
   out->PutU8(kStreamVersionMajor);
-  out->PutU8(mode == GeometryMode::kTg ? 0 : 1);
+  out->PutU8(mode == GeometryMode::kTg ? 0 : refined ? 2 : 1);
 }
 
 void WriteSection(ByteWriter* out, uint8_t id, const std::vector<uint8_t>& payload) {
@@ -73,12 +74,12 @@ Status ReadSections(const uint8_t* data, size_t size, std::vector<Section>* sect
     // Bytes after the last section that do not even form a section header
     // and payload are trailing data, not a truncated section.
     const size_t start = r.position();
-    uint8_t id;
+    uint8_t id = 0;
     uint64_t length = 0;
     Status header = r.GetU8(&id);
     if (header.ok()) header = r.GetVarint(&length);
-    if (header.ok() && length > r.remaining() && allow_prefix && id == kSectionControl &&
-        final_id == kSectionControl && last_id == kSectionPatches) {
+    if (header.ok() && length > r.remaining() && allow_prefix && final_id == kSectionRefine &&
+        ((id == kSectionControl && last_id == kSectionPatches) || (id == kSectionRefine && last_id == kSectionControl))) {
       sections->push_back(Section{id, r.position(), data + r.position(), r.remaining(), true});
       last_id = id;
       break;
@@ -87,14 +88,19 @@ Status ReadSections(const uint8_t* data, size_t size, std::vector<Section>* sect
       header = Truncated(std::string("stream: section ") + SectionName(id) + " declares " + std::to_string(length) +
                          " bytes, " + std::to_string(r.remaining()) + " remain");
     }
+    // After the control section of a bspline stream only a refine section
+    // (or optional ones) may follow.
+    const bool after_control = final_id == kSectionRefine && last_id == kSectionControl;
+    const bool refine_next = after_control && r.position() > start && data[start] == kSectionRefine;
+    if (!header.ok() && refine_next && allow_prefix) break;  // cut inside the refine section's header
     if (!header.ok()) {
-      if (last_id == final_id) {
+      if (last_id == final_id || (after_control && !refine_next)) {
         return Status(StatusCode::kTrailingData,
                       "stream: " + std::to_string(size - start) + " bytes after the last section");
       }
       return header;
     }
-    if (last_id == final_id && !(id & kSectionOptionalFlag)) {
+    if ((last_id == final_id || (after_control && id != kSectionRefine)) && !(id & kSectionOptionalFlag)) {
       return Status(StatusCode::kTrailingData,
                     "stream: " + std::to_string(size - start) + " bytes after the last section");
     }
@@ -103,19 +109,21 @@ Status ReadSections(const uint8_t* data, size_t size, std::vector<Section>* sect
     SM_RETURN_IF_ERROR(r.GetBytes(size_t(length), &payload));
     if (id & kSectionOptionalFlag) continue;
     if (id <= last_id) return Corrupt("stream: sections out of order or repeated");
-    if (id > kSectionControl) return Corrupt("stream: unknown required section id " + std::to_string(id));
-    if (id != kSectionHeader && (final_id == kSectionControl ? id == kSectionGeometryTg : id > kSectionGeometryTg)) {
+    if (id > kSectionRefine) return Corrupt("stream: unknown required section id " + std::to_string(id));
+    if (id != kSectionHeader && (final_id == kSectionRefine ? id == kSectionGeometryTg : id > kSectionGeometryTg)) {
       return Corrupt(std::string("stream: section ") + SectionName(id) + " does not belong to mode " +
-                     (final_id == kSectionControl ? "bspline" : "tg"));
+                     (final_id == kSectionRefine ? "bspline" : "tg"));
     }
+    if (id == kSectionRefine && minor < 2) return Corrupt("stream: refinement layers in a version 1." +
+                                                          std::to_string(minor) + " stream");
     if (id == kSectionHeader && length > 0) {
-      final_id = payload[0] == uint8_t(GeometryMode::kBspline) ? kSectionControl : kSectionGeometryTg;
+      final_id = payload[0] == uint8_t(GeometryMode::kBspline) ? kSectionRefine : kSectionGeometryTg;
     }
     last_id = id;
     sections->push_back(Section{id, offset, payload, size_t(length)});
   }
   std::vector<uint8_t> required = {kSectionHeader, kSectionConnectivity, kSectionTopology};
-  if (final_id == kSectionControl) {
+  if (final_id == kSectionRefine) {
     if (minor < 1) return Corrupt("stream: mode bspline in a version 1.0 stream");
     required.push_back(kSectionPatches);
     required.push_back(kSectionControl);

@@ -28,6 +28,7 @@ enum SectionId : uint8_t {
   kSectionGeometryTg = 4,   // mode tg
   kSectionPatches = 5,      // mode bspline (version 1.1)
   kSectionControl = 6,      // mode bspline (version 1.1)
+  kSectionRefine = 7,       // mode bspline, optional: refinement layers (version 1.2)
   kSectionOptionalFlag = 0x80,
 };
 const char* SectionName(uint8_t id);
@@ -44,11 +45,12 @@ struct Section {
   size_t offset;  // of the payload, from the start of the stream
   const uint8_t* data;
   size_t size;
-  bool truncated = false;  // a control section cut short (prefix decoding)
+  bool truncated = false;  // a control or refine section cut short (prefix decoding)
 };
 
-// Version 1.0 for mode tg (so that 1.0 decoders read it), 1.1 for bspline.
-void WriteStreamStart(ByteWriter* out, GeometryMode mode);
+// Version 1.0 for mode tg (so that 1.0 decoders read it), 1.1 for bspline,
+// 1.2 for bspline with refinement layers.
+void WriteStreamStart(ByteWriter* out, GeometryMode mode, bool refined = false);
 void WriteSection(ByteWriter* out, uint8_t id, const std::vector<uint8_t>& payload);
 void WriteHeader(const StreamHeader& h, ByteWriter* out);
 
@@ -56,7 +58,8 @@ void WriteHeader(const StreamHeader& h, ByteWriter* out);
 // (optional unknown ones are skipped). Fails on a missing required section;
 // anything but optional sections after the mode's last section is
 // kTrailingData.
-// With `allow_prefix`, a control section (mode bspline) may end early.
+// With `allow_prefix`, the last section of a bspline stream (control or
+// refine) may end early.
 Status ReadSections(const uint8_t* data, size_t size, std::vector<Section>* sections, int* minor = nullptr,
                     bool allow_prefix = false);
 Status ReadHeader(const Section& s, StreamHeader* h);

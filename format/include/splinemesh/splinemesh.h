@@ -32,7 +32,7 @@ namespace splinemesh {
 // The stream version this library writes. It decodes every version with the
 // same major number and a minor number up to this one.
 constexpr int kStreamVersionMajor = 1;
-constexpr int kStreamVersionMinor = 1;  // 1.1 adds geometry mode bspline
+constexpr int kStreamVersionMinor = 2;  // 1.1 adds geometry mode bspline, 1.2 its refinement layers
 
 struct Mesh {
   std::vector<float> positions;   // #V by 3, x y z
@@ -75,6 +75,17 @@ struct EncodeOptions {
   double cap_cut_curvature = 1.0;     // radians; < 0 disables the cap cuts
   int stretch_steps = 2;              // stretch-reducing steps after Tutte
   int corner_bits = 8;                // patch corner control points: bits on their box (1..16)
+  // Refinement layers (mode bspline; stream 1.2): after the control layers,
+  // per-vertex corrections in each vertex's normal / tangent frame (a cells
+  // layer, then `refine_splits` bit-plane layers), so that the error along
+  // the normal ends within refine_step / 2 and along the tangents within
+  // refine_step * 2^refine_tangent_shift / 2. 0: no refinement. With
+  // refine_sparse > 0 a first layer corrects only the vertices farther than
+  // that from the input. Input units. Rate fields (EncoderSession::Encode).
+  double refine_step = 0;
+  int refine_tangent_shift = 0;  // 0..4
+  int refine_splits = 2;         // 0..8
+  double refine_sparse = 0;
   // Connected components with fewer welded vertices than this are coded in
   // mode tg (at position_bits) inside the bspline stream; -1: grid * grid.
   int tg_component_vertices = -1;
@@ -91,7 +102,8 @@ struct BsplineStats {
   uint32_t cut_paths = 0, cut_edges = 0;
   uint32_t tg_components = 0, tg_vertices = 0;  // components too small for patches, coded in mode tg
   std::vector<uint32_t> layer_bytes;     // codestream bytes up to each layer
-  std::vector<size_t> layer_prefix;      // stream bytes up to each layer (what a loader fetches)
+  std::vector<size_t> layer_prefix;      // stream bytes up to each layer, control then refinement (what a loader fetches)
+  uint32_t refine_layers = 0;            // of which refinement layers (the last ones)
   // Wall times, except parameterize and fit: CPU time summed over the
   // patches, which run in parallel within patches_wall_ms.
   double segment_ms = 0, parameterize_ms = 0, fit_ms = 0, patches_wall_ms = 0, image_ms = 0, verify_ms = 0;
@@ -129,17 +141,21 @@ struct EncodedMesh {
   std::vector<uint32_t> vertex_map;
   std::vector<uint32_t> face_map;
   StreamStats stats;
-  // Mode bspline: for each layer count k = 1..K, the stream prefix (bytes)
-  // that decodes with k layers, and the positions of the decoded vertices
-  // (#V by 3, decoded order) it gives.
+  // Mode bspline: for each layer count k = 1..K (control layers, then
+  // refinement layers), the stream prefix (bytes) that decodes with k
+  // layers, and the positions of the decoded vertices (#V by 3, decoded
+  // order) it gives.
   std::vector<size_t> layer_prefix;
   std::vector<std::vector<float>> layer_positions;
 };
 
 struct DecodeOptions {
-  int layers = 0;  // mode bspline: quality layers to use; 0 = all there are
-  // Mode bspline: accept a stream cut short inside its last (control)
-  // section, as a progressive loader has it, and decode the layers it holds.
+  // Mode bspline: layers to use, control layers first, then refinement
+  // layers; 0 = all there are.
+  int layers = 0;
+  // Mode bspline: accept a stream cut short inside its control or refine
+  // section, as a progressive loader has it, and decode the complete layers
+  // it holds.
   bool allow_prefix = false;
 };
 
@@ -159,7 +175,8 @@ class EncoderSession {
   EncoderSession& operator=(const EncoderSession&) = delete;
 
   // Takes only the rate fields of `rate`: position_bits (mode tg); layers,
-  // layer_bytes, control_bytes, target_bytes, target_bpv (mode bspline).
+  // layer_bytes, control_bytes, target_bytes, target_bpv and refine_*
+  // (mode bspline).
   // Everything else is Create's.
   Result<EncodedMesh> Encode(const EncodeOptions& rate) const;
   const EncodeOptions& options() const;

@@ -1,0 +1,309 @@
+// Copyright 2026 The splinemesh Authors. Licensed under the Apache License 2.0.
+//
+// Refinement layers (mode bspline, stream 1.2): every layer prefix decodes
+// to what the encoder predicted with the full connectivity and no cracks,
+// the error never rises from one refinement layer to the next, the bounds
+// the layers promise hold at every vertex, the encoder is deterministic
+// (also through a session's cached control layers), versions are written
+// and checked, and damaged refine sections never crash the decoder.
+#include <gtest/gtest.h>
+
+#include <array>
+#include <cmath>
+#include <map>
+#include <random>
+
+#include "splinemesh/splinemesh.h"
+#include "test_meshes.h"
+
+namespace splinemesh {
+namespace {
+
+struct Scale {
+  double side = 0, diagonal = 0;
+};
+
+Scale ScaleOf(const Mesh& m) {
+  double lo[3] = {1e300, 1e300, 1e300}, hi[3] = {-1e300, -1e300, -1e300};
+  for (size_t i = 0; i < m.positions.size(); ++i) {
+    lo[i % 3] = std::min(lo[i % 3], double(m.positions[i]));
+    hi[i % 3] = std::max(hi[i % 3], double(m.positions[i]));
+  }
+  Scale s;
+  double d2 = 0;
+  for (int k = 0; k < 3; ++k) {
+    s.side = std::max(s.side, hi[k] - lo[k]);
+    d2 += (hi[k] - lo[k]) * (hi[k] - lo[k]);
+  }
+  s.diagonal = std::sqrt(d2);
+  return s;
+}
+
+EncodeOptions Refined(const Mesh& m, int qp, int splits, double sparse_fraction) {
+  EncodeOptions o;
+  o.mode = GeometryMode::kBspline;
+  o.patches = 12;
+  o.grid = 10;
+  o.tg_component_vertices = 0;  // every component gets patches
+  o.layers = 3;
+  o.control_bytes = 300;
+  const Scale s = ScaleOf(m);
+  o.refine_step = qp > 0 ? s.side / double((1 << qp) - 1) : 0;
+  o.refine_splits = splits;
+  o.refine_sparse = sparse_fraction * s.diagonal;
+  return o;
+}
+
+// The farthest a decoded vertex is from its input position.
+double MaxVertexError(const Mesh& in, const std::vector<float>& pos, const std::vector<uint32_t>& map) {
+  double worst = 0;
+  for (size_t v = 0; v < map.size(); ++v) {
+    double d2 = 0;
+    for (int k = 0; k < 3; ++k) {
+      const double d = double(pos[3 * v + k]) - double(in.positions[3 * size_t(map[v]) + k]);
+      d2 += d * d;
+    }
+    worst = std::max(worst, d2);
+  }
+  return std::sqrt(worst);
+}
+
+double RmsVertexError(const Mesh& in, const std::vector<float>& pos, const std::vector<uint32_t>& map) {
+  double s = 0;
+  for (size_t v = 0; v < map.size(); ++v) {
+    for (int k = 0; k < 3; ++k) {
+      const double d = double(pos[3 * v + k]) - double(in.positions[3 * size_t(map[v]) + k]);
+      s += d * d;
+    }
+  }
+  return std::sqrt(s / double(std::max<size_t>(1, map.size())));
+}
+
+// Vertices that shared a position in the input share one after decoding.
+void ExpectNoCracks(const Mesh& in, const std::vector<float>& pos, const std::vector<uint32_t>& map) {
+  std::map<std::array<float, 3>, std::array<float, 3>> seen;
+  for (size_t v = 0; v < map.size(); ++v) {
+    const uint32_t s = map[v];
+    const std::array<float, 3> key = {in.positions[3 * s], in.positions[3 * s + 1], in.positions[3 * s + 2]};
+    const std::array<float, 3> got = {pos[3 * v], pos[3 * v + 1], pos[3 * v + 2]};
+    auto [it, inserted] = seen.emplace(key, got);
+    ASSERT_TRUE(inserted || it->second == got) << "vertex " << v << " cracks away from its twin";
+  }
+}
+
+class RefineGenerated : public ::testing::TestWithParam<std::pair<std::string, Mesh>> {};
+
+// Control layers, a sparse layer, a cells layer and two split layers: each
+// prefix (by layer count and by bytes) gives the encoder's positions, the
+// input's connectivity, no cracks; the error never rises over the
+// refinement layers and the last one meets its bound at every vertex.
+TEST_P(RefineGenerated, EveryLayerPrefixDecodesAndErrorFalls) {
+  const Mesh& input = GetParam().second;
+  const EncodeOptions o = Refined(input, 10, 2, 0.01);
+  auto enc = Encode(input, o);
+  ASSERT_TRUE(enc.ok()) << enc.status().ToString();
+  const uint32_t refine = enc->stats.bspline.refine_layers;
+  ASSERT_EQ(refine, 4u);  // sparse, cells, two splits
+  ASSERT_EQ(enc->layer_prefix.size(), 3u + refine);
+  ASSERT_EQ(enc->layer_positions.size(), enc->layer_prefix.size());
+  EXPECT_EQ(enc->layer_prefix.back(), enc->bytes.size());
+  EXPECT_EQ(enc->bytes[5], 2) << "refined streams are version 1.2";
+  auto dec = Decode(enc->bytes.data(), enc->bytes.size());
+  ASSERT_TRUE(dec.ok()) << dec.status().ToString();
+  EXPECT_EQ(test::CompareConnectivity(input, *dec, enc->vertex_map, enc->face_map), "");
+  EXPECT_EQ(dec->positions, enc->layer_positions.back());
+  auto stats = Inspect(enc->bytes.data(), enc->bytes.size());
+  ASSERT_TRUE(stats.ok());
+  EXPECT_EQ(stats->bspline.layer_prefix, enc->layer_prefix);
+  EXPECT_EQ(stats->bspline.refine_layers, refine);
+
+  double prev_max = 1e300, prev_rms = 1e300;
+  for (size_t k = 0; k < enc->layer_prefix.size(); ++k) {
+    SCOPED_TRACE("layer " + std::to_string(k + 1));
+    DecodeOptions by_count;
+    by_count.layers = int(k + 1);
+    auto a = Decode(enc->bytes.data(), enc->bytes.size(), by_count);
+    ASSERT_TRUE(a.ok()) << a.status().ToString();
+    EXPECT_EQ(a->positions, enc->layer_positions[k]);
+    EXPECT_EQ(a->indices, dec->indices);
+    DecodeOptions prefix;
+    prefix.allow_prefix = true;
+    auto b = Decode(enc->bytes.data(), enc->layer_prefix[k], prefix);
+    ASSERT_TRUE(b.ok()) << b.status().ToString();
+    EXPECT_EQ(b->positions, enc->layer_positions[k]);
+    // One byte short of the next layer decodes this one.
+    if (k + 1 < enc->layer_prefix.size()) {
+      auto c = Decode(enc->bytes.data(), enc->layer_prefix[k + 1] - 1, prefix);
+      ASSERT_TRUE(c.ok()) << c.status().ToString();
+      EXPECT_EQ(c->positions, enc->layer_positions[k]);
+      // A prefix is not a stream, except the one that ends with the control
+      // section: a whole stream without its (optional) refine section.
+      EXPECT_EQ(Decode(enc->bytes.data(), enc->layer_prefix[k]).ok(), k == 2);
+    }
+    ExpectNoCracks(input, enc->layer_positions[k], enc->vertex_map);
+    const double mx = MaxVertexError(input, enc->layer_positions[k], enc->vertex_map);
+    const double rms = RmsVertexError(input, enc->layer_positions[k], enc->vertex_map);
+    if (k >= 3) {  // refinement layers
+      EXPECT_LE(mx, prev_max * (1 + 1e-9));
+      EXPECT_LE(rms, prev_rms * (1 + 1e-9));
+    }
+    if (k == 3) {  // the sparse layer leaves no vertex farther than its threshold
+      EXPECT_LE(mx, o.refine_sparse * (1 + 1e-6));
+    }
+    prev_max = mx;
+    prev_rms = rms;
+  }
+  // Cells of step * 2^2, split twice: every vertex within half the
+  // diagonal of a cube of side refine_step (plus binary32 rounding).
+  EXPECT_LE(prev_max, std::sqrt(3.0) / 2 * o.refine_step * (1 + 1e-4) + 1e-6 * ScaleOf(input).side);
+}
+
+TEST_P(RefineGenerated, DeterministicAndSessionLikeFresh) {
+  const Mesh& input = GetParam().second;
+  const EncodeOptions o = Refined(input, 12, 1, 0);
+  auto a = Encode(input, o);
+  auto b = Encode(input, o);
+  ASSERT_TRUE(a.ok() && b.ok());
+  EXPECT_EQ(a->bytes, b->bytes);
+  // Through a session: the control layers come from its cache after the
+  // first encode at this control size; the stream must not change.
+  auto session = EncoderSession::Create(input, o);
+  ASSERT_TRUE(session.ok());
+  EncodeOptions plain = o;
+  plain.refine_step = 0;
+  auto p = (*session)->Encode(plain);
+  ASSERT_TRUE(p.ok());
+  EXPECT_EQ(p->stats.bspline.refine_layers, 0u);
+  EXPECT_EQ(p->bytes[5], 1) << "bspline without refinement stays version 1.1";
+  auto s = (*session)->Encode(o);
+  ASSERT_TRUE(s.ok());
+  EXPECT_EQ(s->bytes, a->bytes);
+  EXPECT_EQ(s->layer_positions, a->layer_positions);
+  auto again = (*session)->Encode(plain);
+  ASSERT_TRUE(again.ok());
+  EXPECT_EQ(again->bytes, p->bytes);
+}
+
+std::vector<std::pair<std::string, Mesh>> RefineMeshes() {
+  return {{"icosphere", test::Icosphere(3)},
+          {"torus", test::Torus(40, 20)},
+          {"hole_plate", test::HolePlate(3)},
+          {"seams", test::SplitSeams()},
+          {"components", test::Concat({test::Icosphere(2), test::Disc(4, 10), test::Tetrahedron()})},
+          {"nonmanifold", test::Concat({test::Bowtie(), test::FinEdge(3), test::Icosphere(2)})},
+          {"isolated", test::WithIsolatedVertices()}};
+}
+
+INSTANTIATE_TEST_SUITE_P(Generated, RefineGenerated, ::testing::ValuesIn(RefineMeshes()),
+                         [](const auto& info) { return info.param.first; });
+
+// The near-lossless bound: cells of the step of N-bit quantization without
+// splits keep every vertex within the error of N-bit quantization (half a
+// cell's diagonal), as mode tg does.
+TEST(Refine, NearLosslessBoundHoldsAtEveryVertex) {
+  const Mesh mesh = test::Concat({test::Torus(60, 30), test::Icosphere(3)});
+  const Scale s = ScaleOf(mesh);
+  for (int qp : {8, 12, 16}) {
+    SCOPED_TRACE("qp " + std::to_string(qp));
+    auto enc = Encode(mesh, Refined(mesh, qp, 0, 0));
+    ASSERT_TRUE(enc.ok()) << enc.status().ToString();
+    auto dec = Decode(enc->bytes.data(), enc->bytes.size());
+    ASSERT_TRUE(dec.ok());
+    const double bound = std::sqrt(3.0) / 2 * s.side / double((1 << qp) - 1);
+    EXPECT_LE(MaxVertexError(mesh, dec->positions, enc->vertex_map), bound * (1 + 1e-3));
+    EncodeOptions tg;
+    tg.position_bits = qp;
+    auto t = Encode(mesh, tg);
+    ASSERT_TRUE(t.ok());
+    auto td = Decode(t->bytes.data(), t->bytes.size());
+    ASSERT_TRUE(td.ok());
+    EXPECT_LE(MaxVertexError(mesh, td->positions, t->vertex_map), bound * (1 + 1e-3)) << "the same bound as tg";
+  }
+}
+
+// Coarser tangents: the normal error stays within half the normal step.
+TEST(Refine, TangentShiftKeepsTheNormalStep) {
+  const Mesh mesh = test::Icosphere(4);
+  EncodeOptions o = Refined(mesh, 10, 0, 0);
+  auto fine = Encode(mesh, o);
+  o.refine_tangent_shift = 2;
+  auto coarse = Encode(mesh, o);
+  ASSERT_TRUE(fine.ok() && coarse.ok());
+  EXPECT_LT(coarse->bytes.size(), fine->bytes.size());
+  const double bound = std::sqrt(0.25 + 2 * 4.0) * o.refine_step;  // half the cell diagonal: 1, 4, 4 steps
+  EXPECT_LE(MaxVertexError(mesh, coarse->layer_positions.back(), coarse->vertex_map), bound * (1 + 1e-4));
+}
+
+TEST(Refine, BadOptionsAreErrors) {
+  const Mesh mesh = test::Icosphere(2);
+  EncodeOptions o = Refined(mesh, 10, 2, 0);
+  o.refine_splits = 9;
+  EXPECT_EQ(Encode(mesh, o).status().code(), StatusCode::kInvalidArgument);
+  o = Refined(mesh, 10, 2, 0);
+  o.refine_tangent_shift = 5;
+  EXPECT_EQ(Encode(mesh, o).status().code(), StatusCode::kInvalidArgument);
+  o = Refined(mesh, 10, 2, 0);
+  o.control_bytes = 0;
+  o.target_bpv = 8;  // a stream target does not say how to split it
+  EXPECT_EQ(Encode(mesh, o).status().code(), StatusCode::kInvalidArgument);
+}
+
+// A version 1.1 stream may not carry a refine section, and bytes after the
+// control section of a 1.1 stream are still trailing data.
+TEST(Refine, VersionsAreChecked) {
+  const Mesh mesh = test::Icosphere(2);
+  auto enc = Encode(mesh, Refined(mesh, 10, 1, 0));
+  ASSERT_TRUE(enc.ok());
+  std::vector<uint8_t> old = enc->bytes;
+  old[5] = 1;
+  auto r = Decode(old.data(), old.size());
+  ASSERT_FALSE(r.ok());
+  EXPECT_EQ(r.status().code(), StatusCode::kCorrupt) << r.status().ToString();
+  std::vector<uint8_t> newer = enc->bytes;
+  newer[5] = 3;
+  EXPECT_EQ(Decode(newer.data(), newer.size()).status().code(), StatusCode::kUnsupportedVersion);
+  EncodeOptions plain = Refined(mesh, 10, 1, 0);
+  plain.refine_step = 0;
+  auto p = Encode(mesh, plain);
+  ASSERT_TRUE(p.ok());
+  std::vector<uint8_t> trailing = p->bytes;
+  trailing.push_back(0x01);
+  EXPECT_EQ(Decode(trailing.data(), trailing.size()).status().code(), StatusCode::kTrailingData);
+  trailing.back() = 0x07;  // the start of a refine section, cut short
+  EXPECT_EQ(Decode(trailing.data(), trailing.size()).status().code(), StatusCode::kTruncated);
+  DecodeOptions prefix;
+  prefix.allow_prefix = true;
+  auto cut = Decode(trailing.data(), trailing.size(), prefix);
+  ASSERT_TRUE(cut.ok()) << cut.status().ToString();
+  EXPECT_EQ(cut->positions, p->layer_positions.back());
+}
+
+TEST(Refine, DamagedRefineSectionsNeverCrash) {
+  const Mesh mesh = test::Concat({test::Icosphere(2), test::Disc(4, 10)});
+  auto enc = Encode(mesh, Refined(mesh, 10, 2, 0.01));
+  ASSERT_TRUE(enc.ok());
+  const std::vector<uint8_t>& bytes = enc->bytes;
+  const size_t refine_start = enc->layer_prefix[2];  // the end of the control layers
+  for (size_t n = refine_start + 1; n < bytes.size(); ++n) {
+    EXPECT_FALSE(Decode(bytes.data(), n).ok());
+    DecodeOptions p;
+    p.allow_prefix = true;
+    auto r = Decode(bytes.data(), n, p);
+    ASSERT_TRUE(r.ok()) << n << ": " << r.status().ToString();  // at least the control layers
+  }
+  std::mt19937 rng(7);
+  for (int trial = 0; trial < 300; ++trial) {
+    std::vector<uint8_t> bad = bytes;
+    for (int f = 0; f < 2; ++f) {
+      bad[refine_start + rng() % (bad.size() - refine_start)] ^= uint8_t(1u << (rng() % 8));
+    }
+    auto r = Decode(bad.data(), bad.size());
+    if (r.ok()) {
+      for (uint32_t i : r->indices) ASSERT_LT(i, r->num_vertices());
+      for (float x : r->positions) ASSERT_TRUE(std::isfinite(x));
+    }
+  }
+}
+
+}  // namespace
+}  // namespace splinemesh
