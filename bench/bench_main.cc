@@ -357,6 +357,117 @@ int RunBspline(int argc, char** argv) {
   return 0;
 }
 
+// Refinement layers: one bspline session per mesh (automatic layout), the
+// control points at --control bytes per vertex, refinement to the step of
+// tg at qp N (N in --qp), tangents 2^shift coarser (--shift); each point next
+// to Draco and tg at the same Hausdorff / RMS error.
+int RunRefine(int argc, char** argv) {
+  std::string dir = "../shared/meshes";
+  std::vector<std::string> names = {"stanford-bunny", "fandisk", "rocker-arm", "cheburashka", "homer"};
+  std::vector<int> qps = {6, 8, 10, 12, 14};
+  std::vector<int> shifts = {0, 1, 2};
+  std::vector<double> control = {0.5, 1, 2};  // control codestream bits per vertex
+  std::vector<int> splits = {2};
+  double sparse = 0;
+  for (int i = 0; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (a == "--meshes" && i + 1 < argc) dir = argv[++i];
+    else if (a == "--names" && i + 1 < argc) names = SplitCommas(argv[++i]);
+    else if (a == "--qp" && i + 1 < argc) qps = ParseList(argv[++i]);
+    else if (a == "--shift" && i + 1 < argc) shifts = ParseList(argv[++i]);
+    else if (a == "--splits" && i + 1 < argc) splits = ParseList(argv[++i]);
+    else if (a == "--control" && i + 1 < argc) control = ParseDoubles(argv[++i]);
+    else if (a == "--sparse" && i + 1 < argc) sparse = std::stod(argv[++i]);
+    else {
+      std::fprintf(stderr, "unknown argument %s\n", a.c_str());
+      return 2;
+    }
+  }
+  std::printf("| mesh | control bpv | qp | shift | splits | bpv | Hausdorff %% | RMS %% | Draco bpv (H) | tg bpv (H) | Draco bpv (RMS) | dec ms |\n");
+  std::printf("|---|---|---|---|---|---|---|---|---|---|---|---|\n");
+  for (const std::string& name : names) {
+    std::string path;
+    for (const char* ext : {".obj", ".ply", ".stl"}) {
+      if (std::filesystem::exists(dir + "/" + name + ext)) path = dir + "/" + name + ext;
+    }
+    auto data = ReadMeshFile(path);
+    if (!data.ok()) {
+      std::fprintf(stderr, "%s: %s\n", path.c_str(), data.status().ToString().c_str());
+      return 1;
+    }
+    const Mesh mesh = WeldedMesh(*data);
+    const double nv = mesh.num_vertices();
+    std::vector<RdPoint> draco, tg;
+    for (int q = 3; q <= 16; ++q) {
+      if (q <= 14) {
+        const auto bytes = DracoEncode(mesh, 10, q);
+        Mesh dm;
+        if (bytes.empty() || !DracoDecode(bytes, &dm)) return 1;
+        auto d = MeasureDistortion(mesh, dm);
+        if (!d.ok()) return 1;
+        draco.push_back({8.0 * bytes.size() / nv, d->hausdorff, d->rms});
+      }
+      EncodeOptions o;
+      o.position_bits = q;
+      auto e = Encode(mesh, o);
+      auto dm = e.ok() ? Decode(e->bytes.data(), e->bytes.size()) : Result<Mesh>(e.status());
+      if (!dm.ok()) return 1;
+      auto d = MeasureDistortion(mesh, *dm);
+      if (!d.ok()) return 1;
+      tg.push_back({8.0 * e->bytes.size() / nv, d->hausdorff, d->rms});
+    }
+    float lo[3] = {1e30f, 1e30f, 1e30f}, hi[3] = {-1e30f, -1e30f, -1e30f};
+    for (size_t i = 0; i < mesh.positions.size(); ++i) {
+      lo[i % 3] = std::min(lo[i % 3], mesh.positions[i]);
+      hi[i % 3] = std::max(hi[i % 3], mesh.positions[i]);
+    }
+    const double side = std::max({hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2]});
+    EncodeOptions bo;
+    bo.mode = GeometryMode::kBspline;
+    auto session = EncoderSession::Create(mesh, bo);
+    if (!session.ok()) {
+      std::fprintf(stderr, "%s: %s\n", name.c_str(), session.status().ToString().c_str());
+      return 1;
+    }
+    for (double cb : control) {
+      for (int qp : qps) {
+        for (int shift : shifts) {
+          for (int sp : splits) {
+            EncodeOptions r = bo;
+            r.layers = 2;
+            r.control_bytes = uint32_t(cb * nv / 8);
+            r.refine_step = qp > 0 ? side / ((1 << qp) - 1) : 0;
+            r.refine_tangent_shift = shift;
+            r.refine_splits = sp;
+            r.refine_sparse = sparse * (qp > 0 ? r.refine_step : side / 1023);
+            auto e = (*session)->Encode(r);
+            if (!e.ok()) {
+              std::fprintf(stderr, "%s: %s\n", name.c_str(), e.status().ToString().c_str());
+              return 1;
+            }
+            const auto t0 = std::chrono::steady_clock::now();
+            auto dm = Decode(e->bytes.data(), e->bytes.size());
+            const double dec_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+            if (!dm.ok()) {
+              std::fprintf(stderr, "%s: decode %s\n", name.c_str(), dm.status().ToString().c_str());
+              return 1;
+            }
+            if (dm->positions != e->layer_positions.back()) std::fprintf(stderr, "%s: decode differs from the encoder's\n", name.c_str());
+            auto d = MeasureDistortion(mesh, *dm);
+            if (!d.ok()) return 1;
+            const double bpv = 8.0 * e->bytes.size() / nv;
+            std::printf("| %s | %.2f | %d | %d | %d | %.2f | %.4f | %.5f | %.2f | %.2f | %.2f | %.0f |\n", name.c_str(), cb, qp,
+                        shift, sp, bpv, 100 * d->hausdorff, 100 * d->rms, BpvAtError(draco, d->hausdorff, false),
+                        BpvAtError(tg, d->hausdorff, false), BpvAtError(draco, d->rms, true), dec_ms);
+            std::fflush(stdout);
+          }
+        }
+      }
+    }
+  }
+  return 0;
+}
+
 // Splits every triangle into k * k (edge points shared between neighbours),
 // which multiplies the vertex count by about k * k: a large mesh for the
 // scaling measurements (bench/scale.sh). Positions are linear on the input
@@ -551,6 +662,7 @@ int RunCompareBench(int argc, char** argv) {
 int main(int argc, char** argv) {
   if (argc >= 2 && std::strcmp(argv[1], "tg") == 0) return splinemesh::RunTg(argc - 2, argv + 2);
   if (argc >= 2 && std::strcmp(argv[1], "bspline") == 0) return splinemesh::RunBspline(argc - 2, argv + 2);
+  if (argc >= 2 && std::strcmp(argv[1], "refine") == 0) return splinemesh::RunRefine(argc - 2, argv + 2);
   if (argc >= 2 && std::strcmp(argv[1], "subdivide") == 0) return splinemesh::RunSubdivide(argc - 2, argv + 2);
   if (argc >= 2 && std::strcmp(argv[1], "compare") == 0) return splinemesh::RunCompareBench(argc - 2, argv + 2);
   std::fprintf(stderr,

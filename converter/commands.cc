@@ -53,7 +53,7 @@ double SectionBits(const StreamStats& s, const std::string& name) {
   double bits = 0;
   for (const auto& sec : s.sections) {
     // "geometry" stands for whatever codes positions in either mode.
-    if (sec.name == name || (name == "geometry" && (sec.name == "patches" || sec.name == "control"))) {
+    if (sec.name == name || (name == "geometry" && (sec.name == "patches" || sec.name == "control" || sec.name == "refine"))) {
       bits += 8.0 * double(sec.bytes);
     }
   }
@@ -89,6 +89,7 @@ json StatsJson(const StreamStats& s) {
                     {"tg_components", b.tg_components},
                     {"tg_vertices", b.tg_vertices},
                     {"layer_codestream_bytes", b.layer_bytes},
+                    {"refine_layers", b.refine_layers},
                     {"times_ms",
                      {{"segment", b.segment_ms},
                       {"parameterize_cpu", b.parameterize_ms},
@@ -167,7 +168,9 @@ Status RunEncode(const EncodeJob& job, std::ostream& log) {
       if (!p.layer_prefix.empty()) {
         json layers = json::array();
         for (size_t k = 0; k < p.layer_prefix.size(); ++k) {
+          const bool refine = k + p.stats.bspline.refine_layers >= p.layer_prefix.size();
           json l = {{"layer", k + 1},
+                    {"kind", refine ? "refinement" : "control"},
                     {"prefix_bytes", p.layer_prefix[k]},
                     {"bits_per_vertex", 8.0 * double(p.layer_prefix[k]) / nv},
                     {"vertex_max_error", p.layer_max_error[k]},
@@ -216,7 +219,8 @@ Status RunEncode(const EncodeJob& job, std::ostream& log) {
         }
         if (!p.choice.empty()) log << "\n    " << p.choice;
         for (size_t k = 0; k < p.layer_prefix.size(); ++k) {
-          log << "\n    layer " << k + 1 << ": " << p.layer_prefix[k] << " bytes ("
+          const bool refine = k + p.stats.bspline.refine_layers >= p.layer_prefix.size();
+          log << "\n    layer " << k + 1 << (refine ? " (refinement)" : "") << ": " << p.layer_prefix[k] << " bytes ("
               << Fixed(8.0 * double(p.layer_prefix[k]) / nv, 2) << " bits/vertex), vertex error max "
               << Fixed(100 * p.layer_max_error[k], 3) << "% rms " << Fixed(100 * p.layer_rms_error[k], 4)
               << "% of the diagonal";

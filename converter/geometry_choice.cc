@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdio>
 #include <map>
+#include <optional>
 #include <tuple>
 #include <utility>
 
@@ -125,7 +126,32 @@ EncodeOptions WithoutTargets(EncodeOptions o) {
   o.target_bpv = 0;
   o.control_bytes = 0;
   o.layer_bytes.clear();
+  o.refine_step = 0;
+  o.refine_sparse = 0;
   return o;
+}
+
+// The farthest any vertex moved, relative to the diagonal.
+double VertexError(const Mesh& mesh, const Trial& t, double diagonal) {
+  double worst = 0;
+  const std::vector<uint32_t>& map = t.encoded.vertex_map;
+  for (size_t i = 0; i < map.size(); ++i) {
+    double d2 = 0;
+    for (int k = 0; k < 3; ++k) {
+      const double d = double(t.decoded.positions[3 * i + k]) - double(mesh.positions[3 * size_t(map[i]) + k]);
+      d2 += d * d;
+    }
+    worst = std::max(worst, d2);
+  }
+  return diagonal > 0 ? std::sqrt(worst) / diagonal : 0;
+}
+
+// Control codestream sizes the refined candidates start from: a quarter and
+// one bit per vertex (measured: below, the surfaces predict too little;
+// above, the control points cost more than the refinement they save).
+constexpr double kRefineControlBpv[] = {0.25, 1.0};
+uint32_t ControlBytesAt(double bpv, uint32_t num_vertices) {
+  return std::max<uint32_t>(128, uint32_t(std::lround(bpv * num_vertices / 8.0)));
 }
 
 // tg, largest qp whose stream fits in `bytes`.
@@ -259,6 +285,94 @@ Result<Trial> BsplineAtRate(Coder& coder, const EncodeOptions& options, uint64_t
   return best;
 }
 
+// The step of q-bit quantization on the largest side, for continuous q.
+double StepAt(const MeshScale& sc, double q) { return sc.side / (std::exp2(q) - 1); }
+
+// Refined bspline streams within `bytes` on the layout of `layout` (mode
+// bspline, no targets): for each control size of kRefineControlBpv, the
+// finest refinement step that fits (a bisection on the step, sizes only),
+// and a sparse layer over 60% of the plain stream's control bytes with the
+// smallest threshold that fits. The one with the lowest Hausdorff error
+// (sparse samples) wins; `plain` is the plain stream to beat (measured).
+Result<Trial> RefinedAtRate(Coder& coder, const EncodeOptions& layout, uint64_t bytes, Trial plain,
+                            const MeshScale& sc) {
+  DistortionOptions sparse;
+  sparse.samples = std::max<size_t>(20000, 2 * size_t(coder.mesh().num_vertices()));
+  const double plain_error = FinalHausdorff(plain);
+  Trial best = std::move(plain);
+  std::string note;
+  char buf[160];
+  const std::string plain_note = best.note;
+  auto consider = [&](Trial t, const std::string& what) -> Status {
+    SM_RETURN_IF_ERROR(Measure(coder.mesh(), &t, sparse, true));
+    note += (note.empty() ? "" : ", ") + what + " " + std::to_string(t.encoded.bytes.size()) + " bytes " +
+            Percent(FinalHausdorff(t));
+    if (FinalHausdorff(t) < FinalHausdorff(best)) std::swap(best, t);
+    return Status::Ok();
+  };
+  const uint32_t nv = coder.mesh().num_vertices();
+  for (double cbpv : kRefineControlBpv) {
+    EncodeOptions o = WithoutTargets(layout);
+    o.control_bytes = ControlBytesAt(cbpv, nv);
+    // Sizes grow with q (the step shrinks); find the largest q that fits.
+    double lo = 2, hi = 20;
+    Trial fit;
+    bool any = false;
+    for (int it = 0; it < 8; ++it) {
+      const double q = it == 0 ? lo : 0.5 * (lo + hi);
+      o.refine_step = StepAt(sc, q);
+      Result<Trial> t = coder.Run(o);
+      if (!t.ok()) return t.status();
+      if (t->encoded.bytes.size() <= bytes) {
+        lo = q;
+        fit = std::move(*t);
+        any = true;
+      } else if (it == 0) {
+        break;  // even the coarsest refinement does not fit
+      } else {
+        hi = q;
+      }
+    }
+    if (!any) continue;
+    std::snprintf(buf, sizeof buf, "control %.2g bpv + refinement to %.1f bits", cbpv, lo);
+    SM_RETURN_IF_ERROR(consider(std::move(fit), buf));
+  }
+  // A sparse layer: the worst vertices corrected, over fewer control bytes.
+  if (!best.encoded.stats.bspline.layer_bytes.empty() && sc.diagonal > 0) {
+    EncodeOptions o = WithoutTargets(layout);
+    o.control_bytes = std::max<uint32_t>(128, uint32_t(0.6 * best.encoded.stats.bspline.layer_bytes.back()));
+    double lo = std::log(1e-4), hi = std::log(0.05);  // threshold, relative to the diagonal
+    Trial fit;
+    bool any = false;
+    for (int it = 0; it < 7; ++it) {
+      const double x = it == 0 ? hi : 0.5 * (lo + hi);
+      o.refine_sparse = std::exp(x) * sc.diagonal;
+      Result<Trial> t = coder.Run(o);
+      if (!t.ok()) return t.status();
+      if (t->encoded.bytes.size() <= bytes) {
+        hi = x;
+        fit = std::move(*t);
+        any = true;
+      } else if (it == 0) {
+        break;
+      } else {
+        lo = x;
+      }
+    }
+    if (any) {
+      std::snprintf(buf, sizeof buf, "sparse refinement beyond %s", Percent(std::exp(hi)).c_str());
+      SM_RETURN_IF_ERROR(consider(std::move(fit), buf));
+    }
+  }
+  if (!note.empty()) {
+    best.note = (plain_note.empty() ? "" : plain_note + "; ") + "refined at " + std::to_string(bytes) + " bytes: " +
+                note + " (plain " + Percent(plain_error) + (best.options.refine_step > 0 || best.options.refine_sparse > 0
+                                                                ? ", refined kept)"
+                                                                : ", kept)");
+  }
+  return best;
+}
+
 // A bspline probe: 12 layers from 64 codestream bytes to 24 bits per
 // vertex, measured, bracketing the size at which a layout gets within
 // `max_error`.
@@ -376,6 +490,116 @@ Result<Trial> BsplineAtError(Coder& coder, const EncodeOptions& options, double 
   return best;
 }
 
+// Refined bspline streams within `max_error` on the layout of `layout`: for
+// each control size of kRefineControlBpv, refinement with equal steps of
+// 2 E / sqrt(3) (every vertex then within E of its input), then, unless
+// `vertex_bound`, steps growing by sqrt(2) while the measured Hausdorff error
+// stays within E; and a sparse layer (threshold 0.7 E) over half the control
+// bytes `plain` used, if there is a plain stream. The smallest stream within
+// the bound wins; kInvalidArgument if none is.
+Result<Trial> RefinedAtError(Coder& coder, const EncodeOptions& layout, double max_error, bool vertex_bound,
+                             const Trial* plain, const MeshScale& sc) {
+  std::optional<Trial> best;
+  std::string note;
+  char buf[160];
+  auto within = [&](Trial* t) -> Result<bool> {
+    if (vertex_bound && VertexError(coder.mesh(), *t, sc.diagonal) > max_error) return false;
+    SM_RETURN_IF_ERROR(Measure(coder.mesh(), t, DistortionOptions(), true));
+    return FinalHausdorff(*t) <= max_error;
+  };
+  auto keep = [&](Trial t, const std::string& what) {
+    note += (note.empty() ? "" : ", ") + what + " " + std::to_string(t.encoded.bytes.size()) + " bytes";
+    if (!best || t.encoded.bytes.size() < best->encoded.bytes.size()) best = std::move(t);
+  };
+  const uint32_t nv = coder.mesh().num_vertices();
+  // Equal steps of 2E/sqrt(3): a vertex in its cell is within E (a hair
+  // less, for the float rounding of the output).
+  const double bound_step = 2 * max_error * sc.diagonal / std::sqrt(3.0) * (1 - 1e-6);
+  for (double cbpv : kRefineControlBpv) {
+    EncodeOptions o = WithoutTargets(layout);
+    o.control_bytes = ControlBytesAt(cbpv, nv);
+    std::optional<Trial> good;
+    for (int grow = 0; grow < (vertex_bound ? 1 : 5); ++grow) {
+      o.refine_step = bound_step * std::pow(std::sqrt(2.0), grow);
+      SM_ASSIGN_OR_RETURN(Trial t, coder.Run(o));
+      SM_ASSIGN_OR_RETURN(bool ok, within(&t));
+      if (!ok) break;
+      good = std::move(t);
+    }
+    if (good) {
+      std::snprintf(buf, sizeof buf, "control %.2g bpv + refinement step %.3g", cbpv, good->options.refine_step);
+      keep(std::move(*good), buf);
+    }
+  }
+  if (plain != nullptr && !vertex_bound && !plain->encoded.stats.bspline.layer_bytes.empty()) {
+    EncodeOptions o = WithoutTargets(layout);
+    o.control_bytes = std::max<uint32_t>(128, plain->encoded.stats.bspline.layer_bytes.back() / 2);
+    o.refine_sparse = 0.7 * max_error * sc.diagonal;
+    SM_ASSIGN_OR_RETURN(Trial t, coder.Run(o));
+    SM_ASSIGN_OR_RETURN(bool ok, within(&t));
+    if (ok) keep(std::move(t), "sparse refinement over half the control bytes");
+  }
+  if (!best) return InvalidArgument("no refined bspline stream within " + Percent(max_error));
+  best->note = "refined within " + Percent(max_error) + ": " + note;
+  return std::move(*best);
+}
+
+// tg, smallest qp whose cells keep every vertex within `max_error`.
+Result<Trial> TgAtVertexBound(Coder& coder, const EncodeOptions& options, double max_error, const MeshScale& sc) {
+  EncodeOptions o = WithoutTargets(options);
+  o.mode = GeometryMode::kTg;
+  for (int qp = 1; qp <= 16; ++qp) {
+    if (QuantizationError(coder.mesh(), qp) > max_error) continue;
+    o.position_bits = qp;
+    SM_ASSIGN_OR_RETURN(Trial t, coder.Run(o));
+    if (!t.verified) SM_RETURN_IF_ERROR(Coder::Verify(&t));
+    if (VertexError(coder.mesh(), t, sc.diagonal) <= max_error) {
+      SM_RETURN_IF_ERROR(Measure(coder.mesh(), &t));
+      return t;
+    }
+  }
+  return InvalidArgument("mode tg cannot keep every vertex within " + Percent(max_error) + " (qp 16 at most)");
+}
+
+// bspline at a rate: the plain stream (with the layout search) and, unless
+// the goal says no, the refined ones; the lowest Hausdorff error wins.
+Result<Trial> BsplineBestAtRate(Coder& coder, const EncodeOptions& options, uint64_t bytes, const GeometryGoal& goal,
+                                bool search) {
+  SM_ASSIGN_OR_RETURN(Trial plain, BsplineAtRate(coder, options, bytes, search));
+  if (goal.no_refine) return plain;
+  DistortionOptions sparse;
+  sparse.samples = std::max<size_t>(20000, 2 * size_t(coder.mesh().num_vertices()));
+  SM_RETURN_IF_ERROR(Measure(coder.mesh(), &plain, sparse, true));
+  const EncodeOptions layout = plain.options;
+  SM_ASSIGN_OR_RETURN(Trial best, RefinedAtRate(coder, layout, bytes, std::move(plain), ScaleOf(coder.mesh())));
+  best.distortion.clear();  // sparse samples: callers measure as they need
+  return best;
+}
+
+// bspline within an error bound: the smaller of the plain stream and the
+// refined ones (only refined ones keep every vertex within a bound).
+Result<Trial> BsplineBestAtError(Coder& coder, const EncodeOptions& options, double max_error, const GeometryGoal& goal,
+                                 bool search) {
+  Result<Trial> plain = goal.vertex_bound
+                            ? Result<Trial>(InvalidArgument("plain bspline streams do not bound each vertex"))
+                            : BsplineAtError(coder, options, max_error, search);
+  if (goal.no_refine) return plain;
+  EncodeOptions layout = WithoutTargets(plain.ok() ? plain->options : options);
+  layout.mode = GeometryMode::kBspline;
+  Result<Trial> refined =
+      RefinedAtError(coder, layout, max_error, goal.vertex_bound, plain.ok() ? &*plain : nullptr, ScaleOf(coder.mesh()));
+  if (!refined.ok()) {
+    if (plain.ok()) return plain;
+    return goal.vertex_bound ? refined.status()
+                             : InvalidArgument(plain.status().message() + "; " + refined.status().message());
+  }
+  if (plain.ok() && plain->encoded.bytes.size() <= refined->encoded.bytes.size()) {
+    plain->note = (plain->note.empty() ? "" : plain->note + "; ") + refined->note + " (plain kept)";
+    return plain;
+  }
+  return refined;
+}
+
 Result<ChosenGeometry> Finish(Trial t, std::string reason) {
   if (!t.verified) SM_RETURN_IF_ERROR(Coder::Verify(&t));
   ChosenGeometry c;
@@ -399,6 +623,30 @@ std::string Describe(const Trial& t) {
 
 }  // namespace
 
+MeshScale ScaleOf(const Mesh& mesh) {
+  MeshScale sc;
+  if (mesh.positions.empty()) return sc;
+  double lo[3], hi[3];
+  for (int k = 0; k < 3; ++k) lo[k] = hi[k] = mesh.positions[size_t(k)];
+  for (size_t i = 0; i < mesh.positions.size(); ++i) {
+    lo[i % 3] = std::min(lo[i % 3], double(mesh.positions[i]));
+    hi[i % 3] = std::max(hi[i % 3], double(mesh.positions[i]));
+  }
+  double d2 = 0;
+  for (int k = 0; k < 3; ++k) {
+    sc.side = std::max(sc.side, hi[k] - lo[k]);
+    d2 += (hi[k] - lo[k]) * (hi[k] - lo[k]);
+  }
+  sc.diagonal = std::sqrt(d2);
+  return sc;
+}
+
+double QuantizationError(const Mesh& mesh, int qp) {
+  const MeshScale sc = ScaleOf(mesh);
+  if (sc.diagonal <= 0 || qp < 1) return 0;
+  return std::sqrt(3.0) / 2 * sc.side / double((1 << qp) - 1) / sc.diagonal;
+}
+
 uint64_t TargetBytes(const EncodeOptions& options, uint32_t num_vertices) {
   if (options.target_bytes > 0) return options.target_bytes;
   if (options.target_bpv > 0) return uint64_t(std::llround(options.target_bpv * num_vertices / 8.0));
@@ -408,7 +656,14 @@ uint64_t TargetBytes(const EncodeOptions& options, uint32_t num_vertices) {
 Result<ChosenGeometry> ChooseAndEncodeAtGoal(const Mesh& mesh, const EncodeOptions& options,
                                              const GeometryGoal& goal);
 
-Result<ChosenGeometry> ChooseAndEncode(const Mesh& mesh, const EncodeOptions& options, const GeometryGoal& goal) {
+Result<ChosenGeometry> ChooseAndEncode(const Mesh& mesh, const EncodeOptions& options, const GeometryGoal& in_goal) {
+  GeometryGoal goal = in_goal;
+  if (goal.near_lossless_qp > 0) {
+    if (goal.max_error > 0) return InvalidArgument("give --near-lossless or --max-error, not both");
+    goal.max_error = QuantizationError(mesh, goal.near_lossless_qp);
+    goal.vertex_bound = true;
+    if (!(goal.max_error > 0)) return InvalidArgument("near-lossless: the mesh has no extent");
+  }
   SM_ASSIGN_OR_RETURN(ChosenGeometry c, ChooseAndEncodeAtGoal(mesh, options, goal));
   const uint64_t rate = goal.max_error > 0 ? 0 : TargetBytes(options, mesh.num_vertices());
   const size_t got = c.encoded.bytes.size();
@@ -442,6 +697,26 @@ Result<ChosenGeometry> ChooseAndEncodeAtGoal(const Mesh& mesh, const EncodeOptio
   const uint64_t rate = TargetBytes(options, mesh.num_vertices());
   if (rate > 0 && goal.max_error > 0) return InvalidArgument("give a rate (--bytes, --bpv) or --max-error, not both");
   if (goal.max_error < 0 || !std::isfinite(goal.max_error)) return InvalidArgument("--max-error must be positive");
+  const bool explicit_refine = goal.refine_qp > 0 || goal.refine_sparse > 0;
+  if (explicit_refine && (rate > 0 || goal.max_error > 0)) {
+    return InvalidArgument("--refine-qp and --refine-sparse set the refinement themselves; with --bytes, --bpv or "
+                           "--max-error the rate control chooses it (leave them out)");
+  }
+  if (explicit_refine && (goal.auto_mode || options.mode != GeometryMode::kBspline)) {
+    return InvalidArgument("refinement layers are a bspline feature: add --mode bspline");
+  }
+  if (goal.vertex_bound && !(goal.max_error > 0)) return InvalidArgument("a vertex bound needs --max-error");
+  const MeshScale scale = ScaleOf(mesh);
+  if (explicit_refine) {
+    EncodeOptions o = options;
+    if (goal.refine_qp > 0) o.refine_step = scale.side / double((1 << goal.refine_qp) - 1);
+    if (goal.refine_sparse > 0) o.refine_sparse = goal.refine_sparse * scale.diagonal;
+    Coder coder(mesh, o);
+    SM_ASSIGN_OR_RETURN(Trial t, coder.Run(o));
+    const size_t layers = std::max<size_t>(1, t.encoded.layer_positions.size());
+    if (goal.measure && t.distortion.size() != layers) SM_RETURN_IF_ERROR(Measure(mesh, &t));
+    return Finish(std::move(t), "");
+  }
   const bool try_bspline = !goal.auto_mode || mesh.num_vertices() >= goal.auto_min_vertices;
   const bool search = goal.search_layouts && mesh.num_vertices() <= goal.search_max_vertices;
   Coder coder(mesh, options);
@@ -455,14 +730,16 @@ Result<ChosenGeometry> ChooseAndEncodeAtGoal(const Mesh& mesh, const EncodeOptio
   if (!goal.auto_mode) {
     const bool tg = options.mode == GeometryMode::kTg;
     if (goal.max_error > 0) {
-      SM_ASSIGN_OR_RETURN(Trial t, tg ? TgAtError(coder, options, goal.max_error)
-                                      : BsplineAtError(coder, options, goal.max_error, search));
+      SM_ASSIGN_OR_RETURN(Trial t, tg ? (goal.vertex_bound ? TgAtVertexBound(coder, options, goal.max_error, scale)
+                                                           : TgAtError(coder, options, goal.max_error))
+                                      : BsplineBestAtError(coder, options, goal.max_error, goal, search));
       const std::string why = "smallest " + std::string(tg ? "tg" : "bspline") + " stream within " +
                               Percent(goal.max_error) + ": " + Describe(t);
       return measured(std::move(t), why);
     }
     if (rate > 0) {
-      SM_ASSIGN_OR_RETURN(Trial t, tg ? TgAtRate(coder, options, rate) : BsplineAtRate(coder, options, rate, search));
+      SM_ASSIGN_OR_RETURN(Trial t, tg ? TgAtRate(coder, options, rate)
+                                      : BsplineBestAtRate(coder, options, rate, goal, search));
       return measured(std::move(t), "");
     }
     SM_ASSIGN_OR_RETURN(Trial t, coder.Run(options));
@@ -473,7 +750,8 @@ Result<ChosenGeometry> ChooseAndEncodeAtGoal(const Mesh& mesh, const EncodeOptio
   if (!try_bspline) {
     Trial t;
     if (goal.max_error > 0) {
-      SM_ASSIGN_OR_RETURN(t, TgAtError(coder, options, goal.max_error));
+      SM_ASSIGN_OR_RETURN(t, goal.vertex_bound ? TgAtVertexBound(coder, options, goal.max_error, scale)
+                                               : TgAtError(coder, options, goal.max_error));
     } else if (rate > 0) {
       SM_ASSIGN_OR_RETURN(t, TgAtRate(coder, options, rate));
     } else {
@@ -486,8 +764,9 @@ Result<ChosenGeometry> ChooseAndEncodeAtGoal(const Mesh& mesh, const EncodeOptio
     return measured(std::move(t), why);
   }
   if (goal.max_error > 0) {
-    Result<Trial> tg = TgAtError(coder, options, goal.max_error);
-    Result<Trial> bs = BsplineAtError(coder, options, goal.max_error, search);
+    Result<Trial> tg = goal.vertex_bound ? TgAtVertexBound(coder, options, goal.max_error, scale)
+                                         : TgAtError(coder, options, goal.max_error);
+    Result<Trial> bs = BsplineBestAtError(coder, options, goal.max_error, goal, search);
     if (!tg.ok() && !bs.ok()) {
       return InvalidArgument("no mode reaches " + Percent(goal.max_error) + ": " + tg.status().message() + "; " +
                              bs.status().message());
@@ -506,7 +785,7 @@ Result<ChosenGeometry> ChooseAndEncodeAtGoal(const Mesh& mesh, const EncodeOptio
     tg = coder.Run(o);
   }
   const uint64_t bytes = rate > 0 ? rate : (tg.ok() ? tg->encoded.bytes.size() : 0);
-  Result<Trial> bs = BsplineAtRate(coder, options, bytes, search);
+  Result<Trial> bs = BsplineBestAtRate(coder, options, bytes, goal, search);
   if (!tg.ok() && !bs.ok()) {
     return InvalidArgument("no mode fits " + std::to_string(bytes) + " bytes: " + tg.status().message() + "; " +
                            bs.status().message());

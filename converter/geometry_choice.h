@@ -14,6 +14,8 @@
 //   bspline  the smallest stream whose decoded mesh is within E (a probe
 //            encode with many layers, then a re-encode at the chosen size);
 //   auto     both, and the smaller stream.
+// bspline here includes refined streams (refinement layers after fewer
+// control bytes), measured against the plain ones (see GeometryGoal).
 // With neither, tg uses --qp; bspline its default rate; auto compares the
 // two at the size of the tg stream. A goal a mode cannot reach is an error
 // that says what it can reach.
@@ -44,7 +46,36 @@ struct GeometryGoal {
   // ... on meshes of at most this many vertices (each layout costs about
   // 1.5 s per 100k vertices on 2 cores; above, the automatic layout alone).
   uint32_t search_max_vertices = 250000;
+
+  // Refinement layers (mode bspline). Explicit: refine_qp > 0 refines down to
+  // the step of refine_qp-bit quantization on the largest side of the box,
+  // refine_sparse > 0 adds a first sparse layer for the vertices farther than
+  // that (relative to the diagonal); neither goes with a rate or an error
+  // bound. Otherwise, at a rate or an error bound, the rate control also
+  // tries refined streams (cells and sparse layers over fewer control bytes)
+  // and keeps what measures best, unless no_refine.
+  int refine_qp = 0;
+  double refine_sparse = 0;
+  bool no_refine = false;
+  // Near-lossless: with max_error, every vertex must lie within max_error
+  // (relative to the diagonal) of its input position, not only the surface
+  // within it: tg at the qp whose cells are small enough, bspline with
+  // refinement steps small enough.
+  bool vertex_bound = false;
+  // > 0: near-lossless, max_error = QuantizationError(mesh, N) with
+  // vertex_bound (per mesh, since the error depends on its box).
+  int near_lossless_qp = 0;
 };
+
+// The box of a mesh's positions: the largest side and the diagonal.
+struct MeshScale {
+  double side = 0, diagonal = 0;
+};
+MeshScale ScaleOf(const Mesh& mesh);
+
+// The error of N-bit quantization (qp N) relative to the diagonal: half
+// the diagonal of a quantization cell, the farthest a vertex moves.
+double QuantizationError(const Mesh& mesh, int qp);
 
 struct ChosenGeometry {
   EncodedMesh encoded;

@@ -441,7 +441,8 @@ Status EncodePrimitive(const tinygltf::Model& in, tinygltf::Model* out, int mi, 
   Result<ChosenGeometry> chosen = ChooseAndEncode(mesh, options, model_options.goal);
   const auto t1 = Clock::now();
   if (!chosen.ok()) {
-    const bool goal = TargetBytes(options, mesh.num_vertices()) > 0 || model_options.goal.max_error > 0;
+    const bool goal = TargetBytes(options, mesh.num_vertices()) > 0 || model_options.goal.max_error > 0 ||
+                      model_options.goal.near_lossless_qp > 0;
     if (goal && chosen.status().code() == StatusCode::kInvalidArgument) {
       return InvalidArgument(PrimName(mi, pi) + " (" + std::to_string(mesh.num_vertices()) +
                              " vertices): cannot meet the target: " + chosen.status().message());

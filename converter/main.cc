@@ -83,6 +83,25 @@ int main(int argc, char** argv) {
   encode->add_option("--qp", enc.options.position_bits, "Position bits on the largest side of the bounding box")
       ->check(CLI::Range(1, 16))
       ->capture_default_str();
+  auto* rqp_opt = encode->add_option("--refine-qp", enc.goal.refine_qp,
+                     "bspline: refinement layers down to the step of N-bit quantization (as --qp); 0: none, "
+                     "unless --max-error or a rate asks for them")
+      ->check(CLI::Range(0, 20));
+  encode->add_option("--refine-splits", enc.options.refine_splits,
+                     "bspline: bit-plane refinement layers after the first full one (each halves the step)")
+      ->check(CLI::Range(0, 8))
+      ->capture_default_str();
+  auto* rsp_opt = encode->add_option("--refine-sparse", enc.goal.refine_sparse,
+                     "bspline: a first sparse refinement layer correcting the vertices farther than this "
+                     "fraction of the diagonal")
+      ->check(CLI::Range(1e-9, 1.0));
+  auto* nl_opt = encode->add_option("--near-lossless", enc.goal.near_lossless_qp,
+                                    "Every vertex within the error of N-bit quantization (half a qp-N cell's "
+                                    "diagonal): the smallest stream that guarantees it")
+                      ->check(CLI::Range(1, 16));
+  nl_opt->excludes(err_opt)->excludes(bytes_opt)->excludes(bpv_opt);
+  for (auto* o : {rqp_opt, rsp_opt}) o->excludes(err_opt)->excludes(bytes_opt)->excludes(bpv_opt)->excludes(nl_opt);
+  encode->add_flag("--no-refine", enc.goal.no_refine, "bspline: no refinement layers, even where rate control would add them");
   encode->add_option("--report", enc.report, "Write a JSON report of sizes and times");
   encode->add_flag("-q,--quiet", enc.quiet, "Print nothing on success");
   encode->add_flag("--keep-unused", enc.keep_unused, "Keep vertices that no triangle uses");
@@ -92,8 +111,9 @@ int main(int argc, char** argv) {
   decode->add_option("input", dec.input, "Input .gltf or .glb")->required();
   decode->add_option("output", dec.output, "Output .glb, .gltf, .obj or .ply")->required();
   decode->add_flag("-q,--quiet", dec.quiet, "Print nothing on success");
-  decode->add_option("--layers", dec.layers, "bspline: decode the first K quality layers (0: all)")
-      ->check(CLI::Range(0, 16));
+  decode->add_option("--layers", dec.layers,
+                     "bspline: decode the first K layers, control layers then refinement layers (0: all)")
+      ->check(CLI::Range(0, 32));
 
   std::string info_input;
   bool info_json = false;
@@ -137,6 +157,9 @@ int main(int argc, char** argv) {
     if (!splinemesh::IsGltfPath(enc.output)) return Usage("encode: output must be .glb or .gltf: " + enc.output);
     enc.options.mode = mode == "bspline" ? splinemesh::GeometryMode::kBspline : splinemesh::GeometryMode::kTg;
     enc.goal.auto_mode = mode == "auto";
+    if ((enc.goal.refine_qp > 0 || enc.goal.refine_sparse > 0) && mode != "bspline") {
+      return Usage("encode: --refine-qp and --refine-sparse add refinement layers to mode bspline: add --mode bspline");
+    }
     const splinemesh::Status s = splinemesh::RunEncode(enc, std::cout);
     return s.ok() ? kExitOk : Fail(s);
   }

@@ -101,7 +101,15 @@ TEST_F(Cli, GoalsAndReports) {
   EXPECT_EQ(r["options"]["mode"], "auto");
   EXPECT_TRUE(r["primitives"][0].contains("choice"));
   // Goals nobody can meet are errors (exit 1), not silent misses.
-  EXPECT_EQ(RunCli("encode " + in + " " + out + " --mode bspline --max-error 0.0000001"), 1);
+  EXPECT_EQ(RunCli("encode " + in + " " + out + " --mode bspline --max-error 0.0000001 --no-refine"), 1);
+  // Refinement layers take bspline below its surfaces' floor.
+  ASSERT_EQ(RunCli("encode " + in + " " + out + " --mode bspline --max-error 0.00001 --report " + rep), 0);
+  r = nlohmann::json::parse(std::ifstream(rep));
+  EXPECT_GT(r["primitives"][0]["stream"]["bspline"]["refine_layers"].get<int>(), 0);
+  EXPECT_LE(r["primitives"][0]["distortion"]["hausdorff"].get<double>(), 0.00001);
+  // Explicit refinement goes with mode bspline and without a rate.
+  EXPECT_EQ(RunCli("encode " + in + " " + out + " --refine-qp 10"), 2);
+  EXPECT_EQ(RunCli("encode " + in + " " + out + " --mode bspline --refine-qp 10 --bpv 8"), 2);
   EXPECT_EQ(RunCli("encode " + in + " " + out + " --mode tg --bytes 20"), 1);
   EXPECT_EQ(RunCli("encode " + in + " " + out + " --mode bspline --bytes 20"), 1);
 }

@@ -138,11 +138,18 @@ TEST(GeometryChoice, BsplineAtErrorIsWithinTheBoundAndNotFarAbove) {
 TEST(GeometryChoice, UnreachableGoalsSaySo) {
   const Mesh m = TestMesh();
   GeometryGoal goal;
-  goal.max_error = 1e-7;  // below even the floor of the surfaces
+  goal.max_error = 1e-5;  // below the floor of the surfaces
+  goal.no_refine = true;
   auto c = ChooseAndEncode(m, Base(GeometryMode::kBspline), goal);
   ASSERT_FALSE(c.ok());
   EXPECT_EQ(c.status().code(), StatusCode::kInvalidArgument);
   EXPECT_NE(c.status().message().find("reaches"), std::string::npos) << c.status().message();
+  // Refinement layers remove the floor.
+  goal.no_refine = false;
+  auto r = ChooseAndEncode(m, Base(GeometryMode::kBspline), goal);
+  ASSERT_TRUE(r.ok()) << r.status().ToString();
+  EXPECT_GT(r->encoded.stats.bspline.refine_layers, 0u);
+  EXPECT_LE(Hausdorff(m, r->decoded), 1e-5);
   EncodeOptions tiny = Base(GeometryMode::kTg);
   tiny.target_bytes = 10;
   auto t = ChooseAndEncode(m, tiny, GeometryGoal());

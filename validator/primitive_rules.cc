@@ -123,11 +123,12 @@ void RecordStreamInfo(const DecodedStream& s, uint64_t view, CompressedPrimitive
   if (ci->faces > 0) ci->bits_per_triangle = 8.0 * double(ci->stream_bytes) / ci->faces;
 }
 
-// The extension's "layers": where each quality layer ends in the bufferView.
+// The extension's "layers": where each layer (control layers, then
+// refinement layers) ends in the bufferView.
 void CheckLayers(RuleContext* ctx, const Json& ext, const std::string& ext_pointer, const DecodedStream* read) {
   const Json* layers = Member(ext, "layers");
   const bool bspline = read != nullptr && read->inspected && read->stats.mode == GeometryMode::kBspline;
-  const size_t stream_layers = bspline ? read->stats.bspline.layer_bytes.size() : 0;
+  const size_t stream_layers = bspline ? read->stats.bspline.layer_prefix.size() : 0;
   if (layers == nullptr) {
     if (bspline && stream_layers > 1) {
       ctx->sink->Add(IssueCode::kExtLayersMissing, ext_pointer, {{"count", std::to_string(stream_layers)}});

@@ -297,6 +297,43 @@ TEST(Layers, BadLayersAreErrors) {
   EXPECT_EQ(Issues(ValidateGltf(a)), Codes{"EXT_BSPLINE_LAYER_PREFIX_INVALID@" + kExt + "/layers/0"});
 }
 
+// Refinement layers (stream 1.2) are layers too: the extension lists them
+// after the control layers, and each of their prefixes must decode.
+TEST(Layers, RefinementLayersAreListedAndChecked) {
+  AssetOptions o = BsplineAsset();
+  o.codec.refine_step = 0.01;
+  o.codec.refine_splits = 2;
+  o.codec.control_bytes = 200;
+  auto enc = Encode(Grid(20, 20), o.codec);
+  ASSERT_TRUE(enc.ok()) << enc.status().ToString();
+  ASSERT_EQ(enc->stats.bspline.refine_layers, 3u);
+  ASSERT_EQ(enc->layer_prefix.size(), 6u);
+  {
+    Asset a = MakeAsset(Grid(20, 20), o);
+    Ext(&a)["mode"] = "bspline";
+    Ext(&a)["layers"] = enc->layer_prefix;
+    EXPECT_EQ(Issues(ValidateGltf(a)), Codes{});
+  }
+  {
+    // Only the control layers: the count does not match the stream's.
+    Asset a = MakeAsset(Grid(20, 20), o);
+    Ext(&a)["mode"] = "bspline";
+    std::vector<size_t> control(enc->layer_prefix.begin(), enc->layer_prefix.begin() + 3);
+    control.push_back(enc->layer_prefix.back());
+    Ext(&a)["layers"] = control;
+    EXPECT_EQ(Issues(ValidateGltf(a)), Codes{"EXT_BSPLINE_INVALID_LAYERS@" + kExt + "/layers"});
+  }
+  {
+    // A refinement layer boundary one byte early decodes the layer before.
+    Asset a = MakeAsset(Grid(20, 20), o);
+    Ext(&a)["mode"] = "bspline";
+    std::vector<size_t> ends = enc->layer_prefix;
+    ends[4] -= 1;
+    Ext(&a)["layers"] = ends;
+    EXPECT_EQ(Issues(ValidateGltf(a)), Codes{"EXT_BSPLINE_LAYER_PREFIX_INVALID@" + kExt + "/layers/4"});
+  }
+}
+
 TEST(ExtensionObject, ModeIsOptional) {
   Asset a = MakeAsset(Tetrahedron());
   Ext(&a).erase("mode");
