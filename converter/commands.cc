@@ -270,7 +270,7 @@ Status RunEncode(const EncodeJob& job, std::ostream& log) {
 Status RunDecode(const DecodeJob& job, std::ostream& log) {
   SM_ASSIGN_OR_RETURN(LoadedModel in, LoadGltf(job.input));
   TranscodeReport report;
-  SM_ASSIGN_OR_RETURN(tinygltf::Model out, DecodeModel(in.model, &report, job.layers));
+  SM_ASSIGN_OR_RETURN(tinygltf::Model out, DecodeModel(in.model, &report, job.layers, job.prefix_bytes));
   std::vector<std::string> notes = in.notes;
   notes.insert(notes.end(), report.notes.begin(), report.notes.end());
   if (IsGltfPath(job.output)) {

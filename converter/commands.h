@@ -29,7 +29,8 @@ Status RunEncode(const EncodeJob& job, std::ostream& log);
 struct DecodeJob {
   std::string input;   // .gltf .glb
   std::string output;  // .glb .gltf .obj .ply
-  int layers = 0;      // bspline: quality layers to decode; 0: all
+  int layers = 0;      // bspline: layers to decode (control, then refinement); 0: all
+  size_t prefix_bytes = 0;  // bspline: decode from the first N stream bytes only (prefix mode); 0: all
   bool quiet = false;
 };
 Status RunDecode(const DecodeJob& job, std::ostream& log);

@@ -117,7 +117,8 @@ void StoreDecoded(tinygltf::Model* out, tinygltf::Primitive* prim, const std::ve
 }
 
 Status DecodeOurPrimitive(const tinygltf::Model& in, tinygltf::Model* out, int mi, int pi, int layers,
-                          PendingData* pending, PrimitiveReport* rep) {
+                          size_t prefix_bytes, PendingData* pending, PrimitiveReport* rep,
+                          std::vector<std::string>* notes) {
   tinygltf::Primitive& prim = out->meshes[mi].primitives[pi];
   const std::string name = PrimName(mi, pi);
   const int view = ExtensionBufferView(prim.extensions.at(kExtensionName));
@@ -125,7 +126,22 @@ Status DecodeOurPrimitive(const tinygltf::Model& in, tinygltf::Model* out, int m
   const auto t0 = Clock::now();
   DecodeOptions dopt;
   dopt.layers = layers;
-  Result<Mesh> mesh = Decode(bytes.data(), bytes.size(), dopt);
+  size_t size = bytes.size();
+  if (prefix_bytes > 0 && prefix_bytes < size) {
+    // What a progressive loader has after fetching the first bytes of the
+    // bufferView: mode bspline decodes the layers they hold; mode tg is not
+    // progressive and decodes whole.
+    auto stats = Inspect(bytes.data(), bytes.size());
+    if (stats.ok() && stats->mode == GeometryMode::kBspline) {
+      dopt.allow_prefix = true;
+      size = prefix_bytes;
+      notes->push_back(name + ": decoded from the first " + std::to_string(prefix_bytes) + " of " +
+                       std::to_string(bytes.size()) + " stream bytes");
+    } else {
+      notes->push_back(name + ": mode tg is not progressive; decoded the whole stream");
+    }
+  }
+  Result<Mesh> mesh = Decode(bytes.data(), size, dopt);
   const auto t1 = Clock::now();
   if (!mesh.ok()) return Status(mesh.status().code(), name + ": " + mesh.status().message());
   if (!prim.attributes.count("POSITION")) return InvalidArgument(name + ": the extension needs a POSITION attribute");
@@ -232,7 +248,8 @@ Status DecodeDracoPrimitive(const tinygltf::Model& in, tinygltf::Model* out, int
 }
 
 // Decodes our extension and Draco's into plain accessors.
-Result<tinygltf::Model> DecodeAll(const tinygltf::Model& in, TranscodeReport* report, int layers) {
+Result<tinygltf::Model> DecodeAll(const tinygltf::Model& in, TranscodeReport* report, int layers,
+                                  size_t prefix_bytes) {
   tinygltf::Model out = in;
   PendingData pending;
   bool any = false;
@@ -241,7 +258,8 @@ Result<tinygltf::Model> DecodeAll(const tinygltf::Model& in, TranscodeReport* re
       const tinygltf::Primitive& prim = out.meshes[mi].primitives[pi];
       if (prim.extensions.count(kExtensionName)) {
         PrimitiveReport rep;
-        SM_RETURN_IF_ERROR(DecodeOurPrimitive(in, &out, int(mi), int(pi), layers, &pending, &rep));
+        SM_RETURN_IF_ERROR(
+            DecodeOurPrimitive(in, &out, int(mi), int(pi), layers, prefix_bytes, &pending, &rep, &report->notes));
         rep.compressed = false;
         report->primitives.push_back(rep);
         any = true;
@@ -650,8 +668,9 @@ void RefreshBounds(tinygltf::Model* m, TranscodeReport* report) {
 
 }  // namespace
 
-Result<tinygltf::Model> DecodeModel(const tinygltf::Model& in, TranscodeReport* report, int layers) {
-  SM_ASSIGN_OR_RETURN(tinygltf::Model out, DecodeAll(in, report, layers));
+Result<tinygltf::Model> DecodeModel(const tinygltf::Model& in, TranscodeReport* report, int layers,
+                                    size_t prefix_bytes) {
+  SM_ASSIGN_OR_RETURN(tinygltf::Model out, DecodeAll(in, report, layers, prefix_bytes));
   RefreshBounds(&out, report);
   return out;
 }
@@ -666,7 +685,7 @@ Result<tinygltf::Model> EncodeModel(const tinygltf::Model& original, const Model
   }
   // Plain data first: decode Draco and our own extension.
   TranscodeReport decode_report;
-  SM_ASSIGN_OR_RETURN(tinygltf::Model in, DecodeAll(original, &decode_report, 0));
+  SM_ASSIGN_OR_RETURN(tinygltf::Model in, DecodeAll(original, &decode_report, 0, 0));
   report->notes.insert(report->notes.end(), decode_report.notes.begin(), decode_report.notes.end());
   if (!decode_report.primitives.empty()) {
     report->notes.push_back(std::to_string(decode_report.primitives.size()) +

@@ -75,7 +75,10 @@ Result<tinygltf::Model> EncodeModel(const tinygltf::Model& in, const ModelEncode
 
 // Decodes every primitive that uses the extension (and KHR_draco_mesh_compression).
 // `layers`: bspline quality layers to decode (0: all).
-Result<tinygltf::Model> DecodeModel(const tinygltf::Model& in, TranscodeReport* report, int layers = 0);
+// `layers`: bspline layers to decode (0: all); `prefix_bytes` > 0: decode
+// each bspline stream from only its first prefix_bytes bytes (prefix mode).
+Result<tinygltf::Model> DecodeModel(const tinygltf::Model& in, TranscodeReport* report, int layers = 0,
+                                    size_t prefix_bytes = 0);
 
 }  // namespace splinemesh
 

@@ -88,7 +88,8 @@ int main(int argc, char** argv) {
                      "unless --max-error or a rate asks for them")
       ->check(CLI::Range(0, 20));
   encode->add_option("--refine-splits", enc.options.refine_splits,
-                     "bspline: bit-plane refinement layers after the first full one (each halves the step)")
+                     "bspline: bit-plane refinement layers after the first full one (each halves the step; more "
+                     "layers to stream, about 0.9 bits/vertex each on the bunny)")
       ->check(CLI::Range(0, 8))
       ->capture_default_str();
   auto* rsp_opt = encode->add_option("--refine-sparse", enc.goal.refine_sparse,
@@ -114,6 +115,10 @@ int main(int argc, char** argv) {
   decode->add_option("--layers", dec.layers,
                      "bspline: decode the first K layers, control layers then refinement layers (0: all)")
       ->check(CLI::Range(0, 32));
+  decode->add_option("--prefix-bytes", dec.prefix_bytes,
+                     "bspline: decode each stream from its first N bytes only, as a progressive loader that "
+                     "fetched them (the extension's layers list where each layer ends)")
+      ->check(CLI::PositiveNumber);
 
   std::string info_input;
   bool info_json = false;

@@ -114,6 +114,42 @@ TEST_F(Cli, GoalsAndReports) {
   EXPECT_EQ(RunCli("encode " + in + " " + out + " --mode bspline --bytes 20"), 1);
 }
 
+// Refinement layers from the command line: --refine-qp writes them, the
+// report lists them after the control layers, and `decode --layers k` and
+// `decode --prefix-bytes <end of layer k>` give the same mesh; the file
+// validates.
+TEST_F(Cli, RefinementLayersDecodeByCountAndByPrefix) {
+  const std::string in = dir_ + "/torus.obj", out = dir_ + "/r.glb", rep = dir_ + "/r.json";
+  ASSERT_EQ(RunCli("encode " + in + " " + out + " --mode bspline --patches 4 --grid 8 --layers 2 --refine-qp 11 "
+                   "--refine-splits 1 --refine-sparse 0.01 -q --report " + rep),
+            0);
+  const nlohmann::json r = nlohmann::json::parse(std::ifstream(rep));
+  const auto& layers = r["primitives"][0]["layers"];
+  ASSERT_EQ(layers.size(), 5u);  // 2 control, sparse, cells, split
+  EXPECT_EQ(layers[1]["kind"], "control");
+  EXPECT_EQ(layers[2]["kind"], "refinement");
+  EXPECT_EQ(r["primitives"][0]["stream"]["bspline"]["refine_layers"], 3);
+  double prev = 1e300;
+  for (size_t k = 0; k < layers.size(); ++k) {
+    SCOPED_TRACE("layer " + std::to_string(k + 1));
+    const double e = layers[k]["vertex_max_error"].get<double>();
+    if (k >= 2) EXPECT_LE(e, prev);
+    prev = e;
+    const std::string a = dir_ + "/a.obj", b = dir_ + "/b.obj";
+    ASSERT_EQ(RunCli("decode " + out + " " + a + " -q --layers " + std::to_string(k + 1)), 0);
+    ASSERT_EQ(RunCli("decode " + out + " " + b + " -q --prefix-bytes " +
+                     std::to_string(layers[k]["prefix_bytes"].get<size_t>())),
+              0);
+    std::ifstream fa(a), fb(b);
+    const std::string sa((std::istreambuf_iterator<char>(fa)), {}), sb((std::istreambuf_iterator<char>(fb)), {});
+    EXPECT_FALSE(sa.empty());
+    EXPECT_EQ(sa, sb);
+  }
+  EXPECT_EQ(RunCli("validate " + out), 0);
+  EXPECT_EQ(RunCli("encode " + in + " " + out + " --near-lossless 10 -q"), 0);
+  EXPECT_EQ(RunCli("encode " + in + " " + out + " --near-lossless 10 --max-error 0.01"), 2);
+}
+
 TEST_F(Cli, EncodeDecodeInfoValidate) {
   EXPECT_EQ(RunCli("encode " + dir_ + "/torus.obj " + dir_ + "/t.glb --qp 10 --report " + dir_ + "/r.json"), 0);
   EXPECT_TRUE(fs::exists(dir_ + "/t.glb"));

@@ -6,6 +6,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "test_meshes.h"
 
 namespace splinemesh {
@@ -133,6 +135,52 @@ TEST(GeometryChoice, BsplineAtErrorIsWithinTheBoundAndNotFarAbove) {
   auto sd = Decode(s->bytes.data(), s->bytes.size());
   ASSERT_TRUE(sd.ok());
   EXPECT_GT(Hausdorff(m, *sd), 0.01);
+}
+
+// Near-lossless: every vertex within the error of N-bit quantization, in
+// mode bspline (refinement with equal steps) as in mode tg, and auto keeps
+// the smaller stream, so never more bytes than tg at qp N.
+TEST(GeometryChoice, NearLosslessBoundsEveryVertex) {
+  const Mesh m = TestMesh();
+  double lo[3] = {1e300, 1e300, 1e300}, hi[3] = {-1e300, -1e300, -1e300};
+  for (size_t i = 0; i < m.positions.size(); ++i) {
+    lo[i % 3] = std::min(lo[i % 3], double(m.positions[i]));
+    hi[i % 3] = std::max(hi[i % 3], double(m.positions[i]));
+  }
+  const double diag = std::sqrt((hi[0] - lo[0]) * (hi[0] - lo[0]) + (hi[1] - lo[1]) * (hi[1] - lo[1]) +
+                                (hi[2] - lo[2]) * (hi[2] - lo[2]));
+  for (int qp : {8, 12}) {
+    SCOPED_TRACE("qp " + std::to_string(qp));
+    const double bound = QuantizationError(m, qp) * diag;
+    GeometryGoal goal;
+    goal.near_lossless_qp = qp;
+    EncodeOptions tg_qp = Base(GeometryMode::kTg);
+    tg_qp.position_bits = qp;
+    auto tg = Encode(m, tg_qp);
+    ASSERT_TRUE(tg.ok());
+    for (GeometryMode mode : {GeometryMode::kBspline, GeometryMode::kTg}) {
+      auto c = ChooseAndEncode(m, Base(mode), goal);
+      ASSERT_TRUE(c.ok()) << c.status().ToString();
+      EXPECT_EQ(c->encoded.stats.mode, mode);
+      double worst = 0;
+      for (size_t v = 0; v < c->encoded.vertex_map.size(); ++v) {
+        double d2 = 0;
+        for (int k = 0; k < 3; ++k) {
+          const double d = double(c->decoded.positions[3 * v + k]) -
+                           double(m.positions[3 * size_t(c->encoded.vertex_map[v]) + k]);
+          d2 += d * d;
+        }
+        worst = std::max(worst, std::sqrt(d2));
+      }
+      EXPECT_LE(worst, bound) << GeometryModeName(mode);
+      if (mode == GeometryMode::kBspline) EXPECT_GT(c->encoded.stats.bspline.refine_layers, 0u);
+    }
+    GeometryGoal auto_goal = goal;
+    auto_goal.auto_mode = true;
+    auto a = ChooseAndEncode(m, Base(GeometryMode::kTg), auto_goal);
+    ASSERT_TRUE(a.ok()) << a.status().ToString();
+    EXPECT_LE(a->encoded.bytes.size(), tg->bytes.size());
+  }
 }
 
 TEST(GeometryChoice, UnreachableGoalsSaySo) {

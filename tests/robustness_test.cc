@@ -61,6 +61,48 @@ TEST(Robustness, BitFlipsNeverCrash) {
   EXPECT_GT(errors, 100);
 }
 
+// A bspline stream with every kind of refinement layer: strict prefixes
+// (whole-stream and prefix mode) and bit flips in its refine section.
+TEST(Robustness, RefinedBsplineStreams) {
+  const Mesh mesh = test::Concat({test::Icosphere(2), test::Disc(4, 10)});
+  EncodeOptions o;
+  o.mode = GeometryMode::kBspline;
+  o.patches = 4;
+  o.grid = 6;
+  o.layers = 2;
+  o.control_bytes = 200;
+  o.refine_step = 0.004;
+  o.refine_splits = 2;
+  o.refine_sparse = 0.05;
+  auto e = Encode(mesh, o);
+  ASSERT_TRUE(e.ok()) << e.status().ToString();
+  ASSERT_EQ(e->stats.bspline.refine_layers, 4u);
+  const std::vector<uint8_t>& bytes = e->bytes;
+  const size_t control_end = e->layer_prefix[1];
+  DecodeOptions prefix;
+  prefix.allow_prefix = true;
+  for (size_t n = 0; n < bytes.size(); ++n) {
+    auto r = Decode(bytes.data(), n);
+    if (n != control_end) EXPECT_FALSE(r.ok()) << n;
+    ExpectValid(r);
+    auto p = Decode(bytes.data(), n, prefix);
+    if (n >= control_end) EXPECT_TRUE(p.ok()) << n << ": " << p.status().ToString();
+    ExpectValid(p);
+  }
+  std::mt19937 rng(2024);
+  for (int trial = 0; trial < 400; ++trial) {
+    std::vector<uint8_t> bad = bytes;
+    const int flips = 1 + int(rng() % 3);
+    for (int f = 0; f < flips; ++f) bad[control_end + rng() % (bad.size() - control_end)] ^= uint8_t(1u << (rng() % 8));
+    ExpectValid(Decode(bad.data(), bad.size()));
+    for (int layers = 3; layers <= 6; ++layers) {
+      DecodeOptions d;
+      d.layers = layers;
+      ExpectValid(Decode(bad.data(), bad.size(), d));
+    }
+  }
+}
+
 TEST(Robustness, RandomBytesNeverCrash) {
   std::mt19937 rng(7);
   for (int trial = 0; trial < 300; ++trial) {

@@ -107,6 +107,7 @@ struct State {
   bool has_cells = false;
   std::vector<double> origin;     // cells: the prediction each cell is centred on
   std::vector<int64_t> cell;      // cells: 3 per welded vertex, at depth dn (normal) / dt (tangents)
+  std::vector<double> cell_frame; // cells: the frame of each vertex's cell, 9 per welded vertex
   double step_n = 0, step_t = 0;
   int dn = 0, dt = 0;
 };
@@ -114,6 +115,35 @@ struct State {
 const double* Axis(const RefineGeometry& g, uint32_t v, int k) { return &g.frame[9 * size_t(v) + 3 * size_t(k)]; }
 
 double Dot(const double* a, const double* b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
+
+// A frame from a normal direction (not normalized; (0, 0, 1) if it has no
+// length): the unit normal, then the tangent from the axis least aligned
+// with it, then their cross product.
+void FrameFromNormal(const double* dir, double* out) {
+  double* n = out;
+  double* t1 = out + 3;
+  double* t2 = out + 6;
+  const double len = std::sqrt(Dot(dir, dir));
+  if (len > 0 && std::isfinite(len)) {
+    for (int c = 0; c < 3; ++c) n[c] = dir[c] / len;
+  } else {
+    n[0] = n[1] = 0;
+    n[2] = 1;
+  }
+  int axis = 0;
+  for (int c = 1; c < 3; ++c) {
+    if (std::abs(n[c]) < std::abs(n[axis])) axis = c;
+  }
+  double e[3] = {0, 0, 0};
+  e[axis] = 1;
+  const double dn = n[axis];
+  for (int c = 0; c < 3; ++c) t1[c] = e[c] - dn * n[c];
+  const double tl = std::sqrt(Dot(t1, t1));
+  for (int c = 0; c < 3; ++c) t1[c] /= tl;
+  t2[0] = n[1] * t1[2] - n[2] * t1[1];
+  t2[1] = n[2] * t1[0] - n[0] * t1[2];
+  t2[2] = n[0] * t1[1] - n[1] * t1[0];
+}
 
 // The position a vertex's cell is centred on, its cell indices at depth dn
 // (normal) and dt (tangents).
@@ -123,7 +153,7 @@ void CellCentre(const RefineGeometry& g, const State& s, uint32_t v, int dn, int
     const int d = k == 0 ? dn : dt;
     const double step = k == 0 ? s.step_n : s.step_t;
     const double t = (double(s.cell[3 * size_t(v) + k]) + 0.5) / std::ldexp(1.0, d) - 0.5;
-    const double* e = Axis(g, v, k);
+    const double* e = &s.cell_frame[9 * size_t(v) + 3 * size_t(k)];
     for (int c = 0; c < 3; ++c) out[c] += t * step * e[c];
   }
 }
@@ -211,6 +241,34 @@ void Predict(const RefineGeometry& g, uint32_t v, int mode, const std::vector<ui
   }
 }
 
+// The frame of vertex v from the neighbours already decoded in the layer:
+// the normal of the faces across its parallelograms, (x[b] - x[o]) x
+// (x[a] - x[o]) summed; the base frame when there is none.
+void LocalFrame(const RefineGeometry& g, uint32_t v, const std::vector<uint8_t>& done, const std::vector<double>& x,
+                double* out) {
+  double n[3] = {0, 0, 0};
+  int count = 0;
+  for (uint32_t k = g.par_start[v]; k < g.par_start[v + 1]; ++k) {
+    const uint32_t pa = g.par[3 * size_t(k)], pb = g.par[3 * size_t(k) + 1], po = g.par[3 * size_t(k) + 2];
+    if (!done[pa] || !done[pb] || !done[po]) continue;
+    double e1[3], e2[3];
+    for (int c = 0; c < 3; ++c) {
+      e1[c] = x[3 * size_t(pb) + c] - x[3 * size_t(po) + c];
+      e2[c] = x[3 * size_t(pa) + c] - x[3 * size_t(po) + c];
+    }
+    n[0] += e1[1] * e2[2] - e1[2] * e2[1];
+    n[1] += e1[2] * e2[0] - e1[0] * e2[2];
+    n[2] += e1[0] * e2[1] - e1[1] * e2[0];
+    ++count;
+  }
+  const double len2 = Dot(n, n);
+  if (count == 0 || !(len2 > 0) || !std::isfinite(len2)) {
+    std::copy(&g.frame[9 * size_t(v)], &g.frame[9 * size_t(v)] + 9, out);
+    return;
+  }
+  FrameFromNormal(n, out);
+}
+
 // One layer, both directions. `input` only when encoding; `threshold`: the
 // sparse layer's significance distance (encoder).
 template <bool kEncode>
@@ -228,11 +286,18 @@ Status RunLayer(const RefineGeometry& g, const RefineLayer& L, const std::vector
     if (cells) {
       s->origin.assign(size_t(W) * 3, 0.0);
       s->cell.assign(size_t(W) * 3, 0);
+      s->cell_frame = g.frame;
     }
     for (uint32_t v : g.order) {
       const NeighbourContext nc = Neighbours(g, v, done, len);
       double pred[3];
       Predict(g, v, cells ? L.predictor : int(kPredictCurrent), done, x, s->y, s->base, pred);
+      // The axes of this vertex's correction.
+      const double* frame = &g.frame[9 * size_t(v)];
+      if (cells && L.frame == kFrameLocal) {
+        LocalFrame(g, v, done, x, &s->cell_frame[9 * size_t(v)]);
+        frame = &s->cell_frame[9 * size_t(v)];
+      }
       int32_t q[3] = {0, 0, 0};
       if constexpr (kEncode) {
         double r[3], r2 = 0;
@@ -242,7 +307,7 @@ Status RunLayer(const RefineGeometry& g, const RefineLayer& L, const std::vector
         }
         if (cells || r2 > threshold * threshold) {
           for (int k = 0; k < 3; ++k) {
-            const double t = std::round(Dot(r, Axis(g, v, k)) / step[k]);
+            const double t = std::round(Dot(r, frame + 3 * k) / step[k]);
             if (!(std::abs(t) < double(1 << (kMaxLength - 1)))) {
               return InvalidArgument("refinement: a correction of " + std::to_string(std::sqrt(r2)) +
                                      " is too large for a step of " + std::to_string(step[k]));
@@ -269,8 +334,7 @@ Status RunLayer(const RefineGeometry& g, const RefineLayer& L, const std::vector
       double* out = &x[3 * size_t(v)];
       for (int c = 0; c < 3; ++c) out[c] = pred[c];
       for (int k = 0; k < 3; ++k) {
-        const double* e = Axis(g, v, k);
-        for (int c = 0; c < 3; ++c) out[c] += double(q[k]) * step[k] * e[c];
+        for (int c = 0; c < 3; ++c) out[c] += double(q[k]) * step[k] * frame[3 * k + c];
       }
       if (cells) {
         for (int c = 0; c < 3; ++c) s->origin[3 * size_t(v) + c] = pred[c];
@@ -313,7 +377,7 @@ Status RunLayer(const RefineGeometry& g, const RefineLayer& L, const std::vector
         const int bits = k == 0 ? L.bits_n : L.bits_t;
         const int d0 = k == 0 ? s->dn : s->dt;
         const double step = k == 0 ? s->step_n : s->step_t;
-        const double* e = Axis(g, v, k);
+        const double* e = &s->cell_frame[9 * size_t(v) + 3 * size_t(k)];
         const double t_pred = Dot(rp, e) / step + 0.5;
         double t_true = 0;
         if constexpr (kEncode) t_true = Dot(rt, e) / step + 0.5;
@@ -359,6 +423,7 @@ void WriteLayerHeader(const RefineLayer& L, ByteWriter* w) {
       break;
     case RefineKind::kCells:
       w->PutU8(L.predictor);
+      w->PutU8(L.frame);
       w->PutF32(L.step_n);
       w->PutF32(L.step_t);
       break;
@@ -457,29 +522,7 @@ RefineGeometry BuildRefineGeometry(const Surface& surface, const std::vector<flo
   }
   g.frame.assign(size_t(W) * 9, 0.0);
   for (uint32_t v = 0; v < W; ++v) {
-    double* n = &g.frame[9 * size_t(v)];
-    double* t1 = n + 3;
-    double* t2 = n + 6;
-    const double len = std::sqrt(Dot(&normal[3 * size_t(v)], &normal[3 * size_t(v)]));
-    if (len > 0 && std::isfinite(len)) {
-      for (int c = 0; c < 3; ++c) n[c] = normal[3 * size_t(v) + c] / len;
-    } else {
-      n[2] = 1;
-    }
-    // The first tangent from the axis least aligned with the normal.
-    int axis = 0;
-    for (int c = 1; c < 3; ++c) {
-      if (std::abs(n[c]) < std::abs(n[axis])) axis = c;
-    }
-    double e[3] = {0, 0, 0};
-    e[axis] = 1;
-    const double dn = n[axis];
-    for (int c = 0; c < 3; ++c) t1[c] = e[c] - dn * n[c];
-    const double tl = std::sqrt(Dot(t1, t1));
-    for (int c = 0; c < 3; ++c) t1[c] /= tl;
-    t2[0] = n[1] * t1[2] - n[2] * t1[1];
-    t2[1] = n[2] * t1[0] - n[0] * t1[2];
-    t2[2] = n[0] * t1[1] - n[1] * t1[0];
+    FrameFromNormal(&normal[3 * size_t(v)], &g.frame[9 * size_t(v)]);
   }
   return g;
 }
@@ -522,26 +565,44 @@ Status EncodeRefinement(const RefineGeometry& g, const std::vector<float>& input
   s.base = s.y;
   std::vector<std::vector<uint8_t>> payloads;
   for (RefineLayer& L : layers) {
-    // The cells layer: both predictors, the smaller kept.
     std::vector<uint8_t> best;
     State best_state;
-    const int predictors = L.kind == RefineKind::kSparse ? 1 : int(kNumPredictors);
-    uint8_t chosen = 0;
-    for (int predictor = 0; predictor < predictors; ++predictor) {
-      L.predictor = uint8_t(predictor);
+    // Cells and split layers: every predictor (cells: in both frames), the
+    // smallest kept. Coarser tangents only in the local frame: the base
+    // normal can be far from the surface's, and the tangential error then
+    // shows (bench refine).
+    std::vector<std::pair<uint8_t, uint8_t>> choices;  // (predictor, frame)
+    const bool coarse_tangents = L.kind == RefineKind::kCells && L.step_t > L.step_n;
+    if (L.kind == RefineKind::kSparse) {
+      choices.emplace_back(0, 0);
+    } else {
+      if (!coarse_tangents) {
+        for (uint8_t p = 0; p < kNumPredictors; ++p) choices.emplace_back(p, 0);
+      }
+      if (L.kind == RefineKind::kCells) {
+        for (uint8_t p : {kPredictParallelogramBase, kPredictParallelogram, kPredictParallelogramHalfBase}) {
+          choices.emplace_back(p, kFrameLocal);
+        }
+      }
+    }
+    std::pair<uint8_t, uint8_t> chosen{0, 0};
+    for (size_t i = 0; i < choices.size(); ++i) {
+      L.predictor = choices[i].first;
+      L.frame = choices[i].second;
       State t = s;
       RangeEncoder enc;
       Io<true> io;
       io.e = &enc;
       SM_RETURN_IF_ERROR(RunLayer(g, L, &input, plan.sparse_threshold, io, &t));
       std::vector<uint8_t> bytes = enc.Finish();
-      if (predictor == 0 || bytes.size() < best.size()) {
+      if (i == 0 || bytes.size() < best.size()) {
         best = std::move(bytes);
         best_state = std::move(t);
-        chosen = uint8_t(predictor);
+        chosen = choices[i];
       }
     }
-    L.predictor = chosen;
+    L.predictor = chosen.first;
+    L.frame = chosen.second;
     s = std::move(best_state);
     payloads.push_back(std::move(best));
     out->decoded.push_back(ToFloat(s.y, base, g));
@@ -591,8 +652,10 @@ Status ReadRefineHeader(ByteReader* r, RefineHeader* h) {
       if (cells) return Corrupt("refine: a second cells layer");
       cells = true;
       SM_RETURN_IF_ERROR(r->GetU8(&L.predictor));
+      SM_RETURN_IF_ERROR(r->GetU8(&L.frame));
       SM_RETURN_IF_ERROR(r->GetF32(&L.step_n));
       SM_RETURN_IF_ERROR(r->GetF32(&L.step_t));
+      if (L.frame > kFrameLocal) return Corrupt("refine: unknown frame " + std::to_string(L.frame));
       if (L.predictor >= kNumPredictors) return Corrupt("refine: unknown predictor " + std::to_string(L.predictor));
       if (!(L.step_n > 0) || !std::isfinite(L.step_n) || !(L.step_t > 0) || !std::isfinite(L.step_t)) {
         return Corrupt("refine: bad cell steps");

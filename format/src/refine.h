@@ -54,9 +54,15 @@ enum RefinePredictor : uint8_t {
   kNumPredictors = 7,
 };
 
+// The axes of a cells layer's corrections: the base frame, or the normal
+// of the faces across the vertex's parallelograms decoded in the layer
+// (the base frame when there is none).
+constexpr uint8_t kFrameBase = 0, kFrameLocal = 1;
+
 struct RefineLayer {
   RefineKind kind = RefineKind::kCells;
   uint8_t predictor = 0;            // cells, split: a RefinePredictor
+  uint8_t frame = kFrameBase;       // cells
   float step_n = 0, step_t = 0;     // sparse (step_n only), cells
   uint8_t bits_n = 0, bits_t = 0;   // split
 };

@@ -84,7 +84,7 @@ struct EncodeOptions {
   // that from the input. Input units. Rate fields (EncoderSession::Encode).
   double refine_step = 0;
   int refine_tangent_shift = 0;  // 0..4
-  int refine_splits = 2;         // 0..8
+  int refine_splits = 0;         // 0..8; each split layer costs about 0.9 bits/vertex more than coding its precision in the cells layer (bench refine)
   double refine_sparse = 0;
   // Connected components with fewer welded vertices than this are coded in
   // mode tg (at position_bits) inside the bspline stream; -1: grid * grid.
