@@ -369,6 +369,8 @@ int RunRefine(int argc, char** argv) {
   std::vector<double> control = {0.5, 1, 2};  // control codestream bits per vertex
   std::vector<int> splits = {2};
   double sparse = 0;
+  uint32_t patches = 0;
+  int grid = 0;
   for (int i = 0; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "--meshes" && i + 1 < argc) dir = argv[++i];
@@ -378,6 +380,8 @@ int RunRefine(int argc, char** argv) {
     else if (a == "--splits" && i + 1 < argc) splits = ParseList(argv[++i]);
     else if (a == "--control" && i + 1 < argc) control = ParseDoubles(argv[++i]);
     else if (a == "--sparse" && i + 1 < argc) sparse = std::stod(argv[++i]);
+    else if (a == "--patches" && i + 1 < argc) patches = uint32_t(std::stoi(argv[++i]));
+    else if (a == "--grid" && i + 1 < argc) grid = std::stoi(argv[++i]);
     else {
       std::fprintf(stderr, "unknown argument %s\n", a.c_str());
       return 2;
@@ -424,6 +428,8 @@ int RunRefine(int argc, char** argv) {
     const double side = std::max({hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2]});
     EncodeOptions bo;
     bo.mode = GeometryMode::kBspline;
+    bo.patches = patches;
+    bo.grid = grid;
     auto session = EncoderSession::Create(mesh, bo);
     if (!session.ok()) {
       std::fprintf(stderr, "%s: %s\n", name.c_str(), session.status().ToString().c_str());

@@ -146,12 +146,42 @@ double VertexError(const Mesh& mesh, const Trial& t, double diagonal) {
   return diagonal > 0 ? std::sqrt(worst) / diagonal : 0;
 }
 
-// Control codestream sizes the refined candidates start from: a quarter and
-// one bit per vertex (measured: below, the surfaces predict too little;
-// above, the control points cost more than the refinement they save).
-constexpr double kRefineControlBpv[] = {0.25, 1.0};
 uint32_t ControlBytesAt(double bpv, uint32_t num_vertices) {
   return std::max<uint32_t>(128, uint32_t(std::lround(bpv * num_vertices / 8.0)));
+}
+
+// The bases refined candidates start from: the layout `layout` (the plain
+// stream's) over a quarter and one bit per vertex of control codestream,
+// and, on meshes of kSmallBaseMinVertices or more, 6 patches of 8 x 8 over a
+// quarter bit per vertex. Measured (`splinemesh_bench refine`): below a
+// quarter bit the surfaces predict too little, above a bit they cost more
+// than they save; and under refinement a few small patches beat the
+// automatic layout, whose patch labels and control points cost more than
+// the prediction they add (bunny at the step of qp 8: 4.90 against 5.82
+// bits/vertex at the same Hausdorff error; rocker-arm at qp 10: 14.57
+// against 14.81).
+std::string BaseName(const EncodeOptions& o) {
+  return o.patches == 0 && o.grid == 0 ? std::string("auto layout")
+                                       : std::to_string(o.patches) + "x" + std::to_string(o.grid) + "^2";
+}
+
+struct RefineBase {
+  EncodeOptions layout;
+  double control_bpv;
+};
+constexpr uint32_t kSmallBasePatches = 6;
+constexpr int kSmallBaseGrid = 8;
+constexpr uint32_t kSmallBaseMinVertices = 2000;
+std::vector<RefineBase> RefineBases(const EncodeOptions& layout, uint32_t num_vertices) {
+  std::vector<RefineBase> out = {{layout, 0.25}, {layout, 1.0}};
+  if (num_vertices >= kSmallBaseMinVertices &&
+      !(layout.patches == kSmallBasePatches && layout.grid == kSmallBaseGrid)) {
+    EncodeOptions small = layout;
+    small.patches = kSmallBasePatches;
+    small.grid = std::max(kSmallBaseGrid, layout.degree + 1);
+    out.push_back({small, 0.25});
+  }
+  return out;
 }
 
 // tg, largest qp whose stream fits in `bytes`.
@@ -289,7 +319,7 @@ Result<Trial> BsplineAtRate(Coder& coder, const EncodeOptions& options, uint64_t
 double StepAt(const MeshScale& sc, double q) { return sc.side / (std::exp2(q) - 1); }
 
 // Refined bspline streams within `bytes` on the layout of `layout` (mode
-// bspline, no targets): for each control size of kRefineControlBpv, the
+// bspline, no targets): for each base of RefineBases, the
 // finest refinement step that fits (a bisection on the step, sizes only),
 // and a sparse layer over 60% of the plain stream's control bytes with the
 // smallest threshold that fits. The one with the lowest Hausdorff error
@@ -311,8 +341,9 @@ Result<Trial> RefinedAtRate(Coder& coder, const EncodeOptions& layout, uint64_t 
     return Status::Ok();
   };
   const uint32_t nv = coder.mesh().num_vertices();
-  for (double cbpv : kRefineControlBpv) {
-    EncodeOptions o = WithoutTargets(layout);
+  for (const RefineBase& base : RefineBases(layout, nv)) {
+    const double cbpv = base.control_bpv;
+    EncodeOptions o = WithoutTargets(base.layout);
     o.control_bytes = ControlBytesAt(cbpv, nv);
     // Sizes grow with q (the step shrinks); find the largest q that fits.
     double lo = 2, hi = 20;
@@ -334,7 +365,7 @@ Result<Trial> RefinedAtRate(Coder& coder, const EncodeOptions& layout, uint64_t 
       }
     }
     if (!any) continue;
-    std::snprintf(buf, sizeof buf, "control %.2g bpv + refinement to %.1f bits", cbpv, lo);
+    std::snprintf(buf, sizeof buf, "%s, control %.2g bpv + refinement to %.1f bits", BaseName(o).c_str(), cbpv, lo);
     SM_RETURN_IF_ERROR(consider(std::move(fit), buf));
   }
   // A sparse layer: the worst vertices corrected, over fewer control bytes.
@@ -491,7 +522,7 @@ Result<Trial> BsplineAtError(Coder& coder, const EncodeOptions& options, double 
 }
 
 // Refined bspline streams within `max_error` on the layout of `layout`: for
-// each control size of kRefineControlBpv, refinement with equal steps of
+// each base of RefineBases, refinement with equal steps of
 // 2 E / sqrt(3) (every vertex then within E of its input), then, unless
 // `vertex_bound`, steps growing by sqrt(2) while the measured Hausdorff error
 // stays within E; and a sparse layer (threshold 0.7 E) over half the control
@@ -515,8 +546,9 @@ Result<Trial> RefinedAtError(Coder& coder, const EncodeOptions& layout, double m
   // Equal steps of 2E/sqrt(3): a vertex in its cell is within E (a hair
   // less, for the float rounding of the output).
   const double bound_step = 2 * max_error * sc.diagonal / std::sqrt(3.0) * (1 - 1e-6);
-  for (double cbpv : kRefineControlBpv) {
-    EncodeOptions o = WithoutTargets(layout);
+  for (const RefineBase& base : RefineBases(layout, nv)) {
+    const double cbpv = base.control_bpv;
+    EncodeOptions o = WithoutTargets(base.layout);
     o.control_bytes = ControlBytesAt(cbpv, nv);
     std::optional<Trial> good;
     for (int grow = 0; grow < (vertex_bound ? 1 : 5); ++grow) {
@@ -527,7 +559,8 @@ Result<Trial> RefinedAtError(Coder& coder, const EncodeOptions& layout, double m
       good = std::move(t);
     }
     if (good) {
-      std::snprintf(buf, sizeof buf, "control %.2g bpv + refinement step %.3g", cbpv, good->options.refine_step);
+      std::snprintf(buf, sizeof buf, "%s, control %.2g bpv + refinement step %.3g", BaseName(o).c_str(), cbpv,
+                    good->options.refine_step);
       keep(std::move(*good), buf);
     }
   }
@@ -802,8 +835,26 @@ Result<ChosenGeometry> ChooseAndEncodeAtGoal(const Mesh& mesh, const EncodeOptio
   }
   SM_RETURN_IF_ERROR(Measure(mesh, &*tg));
   SM_RETURN_IF_ERROR(Measure(mesh, &*bs, DistortionOptions(), true));
-  const bool pick_bs = FinalHausdorff(*bs) < FinalHausdorff(*tg);
-  const std::string why = "auto, at " + std::to_string(bytes) + " bytes: " + Describe(*tg) + " / " + Describe(*bs);
+  bool pick_bs = FinalHausdorff(*bs) < FinalHausdorff(*tg);
+  std::string why = "auto, at " + std::to_string(bytes) + " bytes: " + Describe(*tg) + " / " + Describe(*bs);
+  if (pick_bs && tg->options.position_bits < 16 && bs->encoded.bytes.size() > tg->encoded.bytes.size()) {
+    // tg meets a rate in whole qp steps, so its stream may be well below the
+    // rate. bspline, larger, must also beat tg's curve at its own size (log
+    // error interpolated between qp and qp + 1), or the smaller tg stream,
+    // nearly as good, is the better trade.
+    EncodeOptions next = tg->options;
+    next.position_bits += 1;
+    SM_ASSIGN_OR_RETURN(Trial t1, coder.Run(next));
+    SM_RETURN_IF_ERROR(Measure(mesh, &t1));
+    const double b0 = double(tg->encoded.bytes.size()), b1 = double(t1.encoded.bytes.size());
+    const double e0 = std::log(std::max(FinalHausdorff(*tg), 1e-300)), e1 = std::log(std::max(FinalHausdorff(t1), 1e-300));
+    const double at = b1 > b0 ? std::exp(e0 + (e1 - e0) * (double(bs->encoded.bytes.size()) - b0) / (b1 - b0))
+                              : FinalHausdorff(*tg);
+    if (!(FinalHausdorff(*bs) < at)) {
+      pick_bs = false;
+      why += " (tg's curve reaches " + Percent(at) + " at the bspline size: tg kept)";
+    }
+  }
   return measured(std::move(pick_bs ? *bs : *tg), why);
 }
 
