@@ -5,6 +5,9 @@
 //
 //   splinemesh_bench tg [--meshes DIR] [--qp 8,10,12,14] [--repeat N] [--json FILE]
 //   splinemesh_bench bspline [--meshes DIR] [--names a,b,...] [--bpv 2,2.5,3,4,6,8] [--json FILE]
+//   splinemesh_bench refine [--meshes DIR] [--names ...] [--qp ...] [--shift ...] [--splits ...] [--control ...]
+//                           [--sparse T] [--patches N] [--grid N]
+//   splinemesh_bench nearlossless [--meshes DIR] [--names ...] [--qp 8,10,12]
 //   splinemesh_bench subdivide IN OUT [--split K]
 //   splinemesh_bench compare [--meshes DIR] [--out DIR] [--jobs N]
 //
@@ -474,6 +477,79 @@ int RunRefine(int argc, char** argv) {
   return 0;
 }
 
+// Near-lossless: for each mesh and qp N, the error bound of N-bit
+// quantization E (half a qp-N cell's diagonal, relative to the bounding-box
+// diagonal) and the streams that keep every vertex within it: tg at qp N,
+// bspline with refinement (`--near-lossless N --mode bspline`) and auto; the
+// largest vertex error each has, against E.
+int RunNearLossless(int argc, char** argv) {
+  std::string dir = "../shared/meshes";
+  std::vector<std::string> names = {"stanford-bunny", "fandisk", "rocker-arm", "cheburashka", "homer"};
+  std::vector<int> qps = {8, 10, 12};
+  for (int i = 0; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (a == "--meshes" && i + 1 < argc) dir = argv[++i];
+    else if (a == "--names" && i + 1 < argc) names = SplitCommas(argv[++i]);
+    else if (a == "--qp" && i + 1 < argc) qps = ParseList(argv[++i]);
+    else {
+      std::fprintf(stderr, "unknown argument %s\n", a.c_str());
+      return 2;
+    }
+  }
+  std::printf("| mesh | qp | bound %% | tg bytes | tg max %% | bspline bytes | bspline max %% | bspline / tg | auto bytes | auto mode |\n");
+  std::printf("|---|---|---|---|---|---|---|---|---|---|\n");
+  for (const std::string& name : names) {
+    std::string path;
+    for (const char* ext : {".obj", ".ply", ".stl"}) {
+      if (std::filesystem::exists(dir + "/" + name + ext)) path = dir + "/" + name + ext;
+    }
+    auto data = ReadMeshFile(path);
+    if (!data.ok()) {
+      std::fprintf(stderr, "%s: %s\n", path.c_str(), data.status().ToString().c_str());
+      return 1;
+    }
+    const Mesh mesh = WeldedMesh(*data);
+    const double diag = ScaleOf(mesh).diagonal;
+    auto max_error = [&](const ChosenGeometry& c) {
+      double worst = 0;
+      for (size_t v = 0; v < c.encoded.vertex_map.size(); ++v) {
+        double d2 = 0;
+        for (int k = 0; k < 3; ++k) {
+          const double d = double(c.decoded.positions[3 * v + k]) - double(mesh.positions[3 * size_t(c.encoded.vertex_map[v]) + k]);
+          d2 += d * d;
+        }
+        worst = std::max(worst, d2);
+      }
+      return std::sqrt(worst) / diag;
+    };
+    for (int qp : qps) {
+      GeometryGoal goal;
+      goal.near_lossless_qp = qp;
+      EncodeOptions tg;
+      tg.position_bits = qp;
+      auto t = ChooseAndEncode(mesh, tg, GeometryGoal());
+      EncodeOptions bo;
+      bo.mode = GeometryMode::kBspline;
+      auto b = ChooseAndEncode(mesh, bo, goal);
+      GeometryGoal ag = goal;
+      ag.auto_mode = true;
+      auto a = ChooseAndEncode(mesh, tg, ag);
+      if (!t.ok() || !b.ok() || !a.ok()) {
+        std::fprintf(stderr, "%s qp %d: %s %s %s\n", name.c_str(), qp, t.status().ToString().c_str(),
+                     b.status().ToString().c_str(), a.status().ToString().c_str());
+        return 1;
+      }
+      std::printf("| %s | %d | %.4f | %zu | %.4f | %zu | %.4f | %.3f | %zu | %s |\n", name.c_str(), qp,
+                  100 * QuantizationError(mesh, qp), t->encoded.bytes.size(), 100 * max_error(*t),
+                  b->encoded.bytes.size(), 100 * max_error(*b),
+                  double(b->encoded.bytes.size()) / double(t->encoded.bytes.size()), a->encoded.bytes.size(),
+                  GeometryModeName(a->options.mode));
+      std::fflush(stdout);
+    }
+  }
+  return 0;
+}
+
 // Splits every triangle into k * k (edge points shared between neighbours),
 // which multiplies the vertex count by about k * k: a large mesh for the
 // scaling measurements (bench/scale.sh). Positions are linear on the input
@@ -586,8 +662,9 @@ int RunCompareBench(int argc, char** argv) {
   };
   const Range ranges[2] = {{2, 8}, {8, 16}};
   std::vector<std::string> baselines;
-  std::map<std::string, std::vector<double>> all[2];  // baseline -> savings over every mesh
-  std::string rows;
+  // [metric: Hausdorff, RMS][range]: baseline -> savings over every mesh
+  std::map<std::string, std::vector<double>> all[2][2];
+  std::string rows[2];
   for (const std::string& path : files) {
     const std::string name = std::filesystem::path(path).stem().string();
     auto data = ReadMeshFile(path);
@@ -615,50 +692,56 @@ int RunCompareBench(int argc, char** argv) {
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     std::fprintf(stderr, "%s: %zu runs in %.1f s\n", name.c_str(), r->points.size(), seconds);
     if (baselines.empty() && !r->savings.empty()) baselines = r->savings[0].codecs;
-    std::string row = "| " + name + " | " + std::to_string(mesh.num_vertices()) + " |";
-    for (const std::string& b : baselines) {
-      for (int k = 0; k < 2; ++k) {
-        double sum = 0;
-        int n = 0, missing = 0;
-        for (const CompareSaving& sv : r->savings) {
-          if (sv.rate < ranges[k].lo || sv.rate > ranges[k].hi) continue;
-          for (size_t i = 0; i < sv.codecs.size(); ++i) {
-            if (sv.codecs[i] != b) continue;
-            if (std::isfinite(sv.saving[i])) {
-              sum += sv.saving[i];
-              ++n;
-              all[k][b].push_back(sv.saving[i]);
-            } else {
-              ++missing;
+    for (int metric = 0; metric < 2; ++metric) {
+      std::string row = "| " + name + " | " + std::to_string(mesh.num_vertices()) + " |";
+      for (const std::string& b : baselines) {
+        for (int k = 0; k < 2; ++k) {
+          double sum = 0;
+          int n = 0, missing = 0;
+          for (const CompareSaving& sv : r->savings) {
+            if (sv.rate < ranges[k].lo || sv.rate > ranges[k].hi) continue;
+            for (size_t i = 0; i < sv.codecs.size(); ++i) {
+              if (sv.codecs[i] != b) continue;
+              const double x = metric == 0 ? sv.saving[i] : sv.saving_rms[i];
+              if (std::isfinite(x)) {
+                sum += x;
+                ++n;
+                all[metric][k][b].push_back(x);
+              } else {
+                ++missing;
+              }
             }
           }
+          char cell[64];
+          if (n == 0) std::snprintf(cell, sizeof cell, " - |");
+          else if (missing) std::snprintf(cell, sizeof cell, " %+.0f%% (%d of %d) |", 100 * sum / n, n, n + missing);
+          else std::snprintf(cell, sizeof cell, " %+.0f%% |", 100 * sum / n);
+          row += cell;
         }
-        char cell[64];
-        if (n == 0) std::snprintf(cell, sizeof cell, " - |");
-        else if (missing) std::snprintf(cell, sizeof cell, " %+.0f%% (%d of %d) |", 100 * sum / n, n, n + missing);
-        else std::snprintf(cell, sizeof cell, " %+.0f%% |", 100 * sum / n);
-        row += cell;
+      }
+      rows[metric] += row + "\n";
+    }
+  }
+  for (int metric = 0; metric < 2; ++metric) {
+    std::printf("%sMean bit saving of splinemesh (encode, mode auto) at equal %s, over our rates\n"
+                "2-8 and 8-16 bits per vertex (rates 2,3,4,6,8,12,16; \"(n of m)\": rates where the baseline's sweep\n"
+                "reaches our error):\n\n| mesh | vertices |",
+                metric ? "\n" : "", metric ? "RMS surface distance" : "symmetric Hausdorff error");
+    for (const std::string& b : baselines) std::printf(" %s 2-8 | %s 8-16 |", b.c_str(), b.c_str());
+    std::printf("\n|---|---|");
+    for (size_t i = 0; i < baselines.size(); ++i) std::printf("---|---|");
+    std::printf("\n%s| all meshes | |", rows[metric].c_str());
+    for (const std::string& b : baselines) {
+      for (int k = 0; k < 2; ++k) {
+        const std::vector<double>& v = all[metric][k][b];
+        double sum = 0;
+        for (double x : v) sum += x;
+        if (v.empty()) std::printf(" - |");
+        else std::printf(" %+.0f%% |", 100 * sum / double(v.size()));
       }
     }
-    rows += row + "\n";
+    std::printf("\n");
   }
-  std::printf("Mean bit saving of splinemesh (encode, mode auto) at equal symmetric Hausdorff error, over our rates\n"
-              "2-8 and 8-16 bits per vertex (rates 2,3,4,6,8,12,16; \"(n of m)\": rates where the baseline's sweep\n"
-              "reaches our error):\n\n| mesh | vertices |");
-  for (const std::string& b : baselines) std::printf(" %s 2-8 | %s 8-16 |", b.c_str(), b.c_str());
-  std::printf("\n|---|---|");
-  for (size_t i = 0; i < baselines.size(); ++i) std::printf("---|---|");
-  std::printf("\n%s| all meshes | |", rows.c_str());
-  for (const std::string& b : baselines) {
-    for (int k = 0; k < 2; ++k) {
-      const std::vector<double>& v = all[k][b];
-      double sum = 0;
-      for (double x : v) sum += x;
-      if (v.empty()) std::printf(" - |");
-      else std::printf(" %+.0f%% |", 100 * sum / double(v.size()));
-    }
-  }
-  std::printf("\n");
   return 0;
 }
 
@@ -668,6 +751,7 @@ int RunCompareBench(int argc, char** argv) {
 int main(int argc, char** argv) {
   if (argc >= 2 && std::strcmp(argv[1], "tg") == 0) return splinemesh::RunTg(argc - 2, argv + 2);
   if (argc >= 2 && std::strcmp(argv[1], "bspline") == 0) return splinemesh::RunBspline(argc - 2, argv + 2);
+  if (argc >= 2 && std::strcmp(argv[1], "nearlossless") == 0) return splinemesh::RunNearLossless(argc - 2, argv + 2);
   if (argc >= 2 && std::strcmp(argv[1], "refine") == 0) return splinemesh::RunRefine(argc - 2, argv + 2);
   if (argc >= 2 && std::strcmp(argv[1], "subdivide") == 0) return splinemesh::RunSubdivide(argc - 2, argv + 2);
   if (argc >= 2 && std::strcmp(argv[1], "compare") == 0) return splinemesh::RunCompareBench(argc - 2, argv + 2);
@@ -675,6 +759,9 @@ int main(int argc, char** argv) {
                "usage: splinemesh_bench tg [--meshes DIR] [--qp 8,10,12,14] [--repeat N] [--json FILE]\n"
                "       splinemesh_bench bspline [--meshes DIR] [--names a,b] [--bpv 2,3,4] [--patches N] [--grid N]"
                " [--json FILE]\n"
+               "       splinemesh_bench refine [--names a,b] [--qp 8,10] [--shift 0,1] [--splits 0,2] [--control 0.25,1]"
+               " [--sparse T] [--patches N] [--grid N]\n"
+               "       splinemesh_bench nearlossless [--names a,b] [--qp 8,10,12]\n"
                "       splinemesh_bench subdivide IN OUT [--split K]\n"
                "       splinemesh_bench compare [--meshes DIR] [--out DIR] [--jobs N]\n");
   return 2;

@@ -214,12 +214,18 @@ std::vector<std::string> AllCompareCodecs() {
   return {"splinemesh", "bspline", "tg", "draco", "meshopt", "meshopt+zstd", "spectral"};
 }
 
-double BytesAtHausdorff(const std::vector<const ComparePoint*>& sweep_in, double hausdorff) {
+double BytesAtHausdorff(const std::vector<const ComparePoint*>& sweep, double hausdorff) {
+  return BytesAtError(sweep, hausdorff, false);
+}
+
+double BytesAtError(const std::vector<const ComparePoint*>& sweep_in, double error, bool rms) {
   std::vector<const ComparePoint*> sweep = sweep_in;
   std::sort(sweep.begin(), sweep.end(), [](const ComparePoint* a, const ComparePoint* b) { return a->bytes < b->bytes; });
-  if (sweep.empty() || !(hausdorff > 0)) return -1;
-  auto e = [](const ComparePoint* p) { return std::log(std::max(p->distortion.hausdorff, 1e-12)); };
-  const double target = std::log(hausdorff);
+  if (sweep.empty() || !(error > 0)) return -1;
+  auto e = [rms](const ComparePoint* p) {
+    return std::log(std::max(rms ? p->distortion.rms : p->distortion.hausdorff, 1e-12));
+  };
+  const double target = std::log(error);
   bool any_above = false;
   for (size_t i = 0; i < sweep.size(); ++i) {
     if (e(sweep[i]) > target) any_above = true;
@@ -327,6 +333,7 @@ Result<CompareResult> RunCompare(const Mesh& mesh, const CompareOptions& options
       s.rate = rate;
       s.ours_bytes = mine->bytes;
       s.ours_hausdorff = mine->distortion.hausdorff;
+      s.ours_rms = mine->distortion.rms;
       for (const std::string& c : CodecsIn(r)) {
         if (c == ours || c == "bspline" || c == "splinemesh") continue;
         std::vector<const ComparePoint*> sweep;
@@ -337,6 +344,9 @@ Result<CompareResult> RunCompare(const Mesh& mesh, const CompareOptions& options
         s.codecs.push_back(c);
         s.baseline_bytes.push_back(b);
         s.saving.push_back(b > 0 ? 1.0 - double(s.ours_bytes) / b : std::numeric_limits<double>::quiet_NaN());
+        const double br = BytesAtError(sweep, s.ours_rms, true);
+        s.baseline_bytes_rms.push_back(br);
+        s.saving_rms.push_back(br > 0 ? 1.0 - double(s.ours_bytes) / br : std::numeric_limits<double>::quiet_NaN());
       }
       r.savings.push_back(std::move(s));
     }
@@ -440,11 +450,17 @@ Status WriteCompareOutputs(const CompareResult& r, const Mesh& mesh, const std::
   json points = json::array(), savings = json::array();
   for (const ComparePoint& p : r.points) points.push_back(PointJson(p));
   for (const CompareSaving& s : r.savings) {
-    json row = {{"bits_per_vertex", s.rate}, {"ours_bytes", s.ours_bytes}, {"ours_hausdorff", s.ours_hausdorff}};
+    json row = {{"bits_per_vertex", s.rate},
+                {"ours_bytes", s.ours_bytes},
+                {"ours_hausdorff", s.ours_hausdorff},
+                {"ours_rms", s.ours_rms}};
     json per = json::object();
     for (size_t i = 0; i < s.codecs.size(); ++i) {
       per[s.codecs[i]] = {{"bytes_at_equal_hausdorff", s.baseline_bytes[i] > 0 ? json(s.baseline_bytes[i]) : json(nullptr)},
                           {"saving", std::isfinite(s.saving[i]) ? json(s.saving[i]) : json(nullptr)},
+                          {"bytes_at_equal_rms",
+                           s.baseline_bytes_rms[i] > 0 ? json(s.baseline_bytes_rms[i]) : json(nullptr)},
+                          {"saving_at_equal_rms", std::isfinite(s.saving_rms[i]) ? json(s.saving_rms[i]) : json(nullptr)},
                           {"note", s.baseline_bytes[i] == -2   ? "better than our error over its whole sweep"
                                    : s.baseline_bytes[i] < 0 ? "never reaches our error"
                                                              : ""}};

@@ -56,10 +56,13 @@ struct ComparePoint {
 struct CompareSaving {
   double rate = 0;         // requested bpv
   size_t ours_bytes = 0;
-  double ours_hausdorff = 0;
+  double ours_hausdorff = 0, ours_rms = 0;
   std::vector<std::string> codecs;
   std::vector<double> baseline_bytes;
   std::vector<double> saving;  // 1 - ours / baseline; NaN when baseline_bytes < 0
+  // The same at equal RMS surface distance.
+  std::vector<double> baseline_bytes_rms;
+  std::vector<double> saving_rms;
 };
 
 struct CompareResult {
@@ -71,6 +74,8 @@ struct CompareResult {
 
 // The bytes a codec's sweep needs for `hausdorff` (see CompareSaving).
 double BytesAtHausdorff(const std::vector<const ComparePoint*>& sweep, double hausdorff);
+// ... for a Hausdorff (rms false) or RMS (rms true) error.
+double BytesAtError(const std::vector<const ComparePoint*>& sweep, double error, bool rms);
 
 Result<CompareResult> RunCompare(const Mesh& mesh, const CompareOptions& options);
 

@@ -16,7 +16,8 @@ constexpr int kContexts = 12;      // neighbour activity, in 1/2 bit-length unit
 constexpr int kMaxLength = 25;     // |residual| < 2^25
 constexpr int kMaxDepth = 24;      // split bits per component, over all split layers
 constexpr int kDepthContexts = 5;
-constexpr uint32_t kMaxParallelograms = 8;  // per vertex, the first in corner order
+constexpr uint32_t kMaxParallelograms = 8;
+constexpr int kMaxSubset = 4;  // parallelograms the subset predictor chooses from  // per vertex, the first in corner order
 
 int BitLength(uint64_t v) {
   int n = 0;
@@ -34,6 +35,8 @@ struct Models {
   BitModel sign[3];
   BitModel mantissa[3][kMaxLength + 1][8];   // top three bits below the leading one
   BitModel split[2][3][kDepthContexts];      // [type][cell class][depth]
+  BitModel use_all[kMaxSubset + 1];          // subset predictor: all parallelograms, by their number
+  BitModel subset[kMaxSubset + 1][1 << kMaxSubset];
 };
 
 // One coding interface for both directions, so that the encoder and the
@@ -290,13 +293,69 @@ Status RunLayer(const RefineGeometry& g, const RefineLayer& L, const std::vector
     }
     for (uint32_t v : g.order) {
       const NeighbourContext nc = Neighbours(g, v, done, len);
-      double pred[3];
-      Predict(g, v, cells ? L.predictor : int(kPredictCurrent), done, x, s->y, s->base, pred);
       // The axes of this vertex's correction.
       const double* frame = &g.frame[9 * size_t(v)];
       if (cells && L.frame == kFrameLocal) {
         LocalFrame(g, v, done, x, &s->cell_frame[9 * size_t(v)]);
         frame = &s->cell_frame[9 * size_t(v)];
+      }
+      double pred[3];
+      if (cells && L.predictor == kPredictParallelogramSubset) {
+        // The mean of a subset of the first four decoded parallelograms,
+        // chosen by the encoder and coded (as mode tg's selection); the mean
+        // correction where there is none.
+        uint32_t cand[kMaxSubset];
+        int n = 0;
+        for (uint32_t k = g.par_start[v]; k < g.par_start[v + 1] && n < kMaxSubset; ++k) {
+          if (done[g.par[3 * size_t(k)]] && done[g.par[3 * size_t(k) + 1]] && done[g.par[3 * size_t(k) + 2]]) {
+            cand[n++] = k;
+          }
+        }
+        auto subset_mean = [&](uint32_t mask, double out[3]) {
+          int used = 0;
+          out[0] = out[1] = out[2] = 0;
+          for (int i = 0; i < n; ++i) {
+            if (!(mask >> i & 1)) continue;
+            const uint32_t* t = &g.par[3 * size_t(cand[i])];
+            for (int c = 0; c < 3; ++c) out[c] += x[3 * size_t(t[0]) + c] + x[3 * size_t(t[1]) + c] - x[3 * size_t(t[2]) + c];
+            ++used;
+          }
+          for (int c = 0; c < 3; ++c) out[c] /= used;
+        };
+        if (n == 0) {
+          Predict(g, v, kPredictMeanCorrection, done, x, s->y, s->base, pred);
+        } else {
+          const uint32_t all = (1u << n) - 1;
+          uint32_t mask = all;
+          if constexpr (kEncode) {
+            if (n >= 2) {
+              double best = 1e300;
+              for (uint32_t mk = 1; mk <= all; ++mk) {
+                double p[3], r[3], cost = 0;
+                subset_mean(mk, p);
+                for (int c = 0; c < 3; ++c) r[c] = target(v, c) - p[c];
+                for (int k = 0; k < 3; ++k) cost += std::log2(1.0 + std::abs(Dot(r, frame + 3 * k) / step[k]));
+                if (cost < best) {
+                  best = cost;
+                  mask = mk;
+                }
+              }
+            }
+          }
+          if (n >= 2 && !io.Bit(&m->use_all[n], mask == all)) {
+            uint32_t node = 1, got = 0;
+            for (int i = 0; i < n; ++i) {
+              const int bit = io.Bit(&m->subset[n][node], int(mask >> i & 1));
+              got |= uint32_t(bit) << i;
+              node = (node << 1) | uint32_t(bit);
+            }
+            if (got == 0) return Corrupt("refine: empty parallelogram selection");
+            mask = got;
+          }
+          subset_mean(mask, pred);
+        }
+      } else {
+        Predict(g, v, cells ? L.predictor : int(kPredictCurrent), done, x, s->y, s->base, pred);
       }
       int32_t q[3] = {0, 0, 0};
       if constexpr (kEncode) {
@@ -577,10 +636,13 @@ Status EncodeRefinement(const RefineGeometry& g, const std::vector<float>& input
       choices.emplace_back(0, 0);
     } else {
       if (!coarse_tangents) {
-        for (uint8_t p = 0; p < kNumPredictors; ++p) choices.emplace_back(p, 0);
+        for (uint8_t p = 0; p < kNumPredictors; ++p) {
+          if (p != kPredictParallelogramSubset || L.kind == RefineKind::kCells) choices.emplace_back(p, 0);
+        }
       }
       if (L.kind == RefineKind::kCells) {
-        for (uint8_t p : {kPredictParallelogramBase, kPredictParallelogram, kPredictParallelogramHalfBase}) {
+        for (uint8_t p : {kPredictParallelogramBase, kPredictParallelogram, kPredictParallelogramHalfBase,
+                          kPredictParallelogramSubset}) {
           choices.emplace_back(p, kFrameLocal);
         }
       }
@@ -663,7 +725,9 @@ Status ReadRefineHeader(ByteReader* r, RefineHeader* h) {
     } else {
       if (!cells) return Corrupt("refine: a split layer before the cells layer");
       SM_RETURN_IF_ERROR(r->GetU8(&L.predictor));
-      if (L.predictor >= kNumPredictors) return Corrupt("refine: unknown predictor " + std::to_string(L.predictor));
+      if (L.predictor >= kPredictParallelogramSubset) {
+        return Corrupt("refine: unknown split predictor " + std::to_string(L.predictor));
+      }
       uint8_t bits;
       SM_RETURN_IF_ERROR(r->GetU8(&bits));
       L.bits_n = bits & 15;

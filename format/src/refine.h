@@ -51,7 +51,8 @@ enum RefinePredictor : uint8_t {
   kPredictParallelogramBase = 4,        // the same, moved along the normal to b(v)
   kPredictParallelogram = 5,            // the parallelograms' mean
   kPredictParallelogramHalfBase = 6,    // the parallelograms' mean, moved half way along the normal to b(v)
-  kNumPredictors = 7,
+  kPredictParallelogramSubset = 7,      // cells only: the mean of a coded subset of the first 4 parallelograms
+  kNumPredictors = 8,
 };
 
 // The axes of a cells layer's corrections: the base frame, or the normal
