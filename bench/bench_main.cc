@@ -373,7 +373,7 @@ int RunRefine(int argc, char** argv) {
   std::vector<int> splits = {2};
   double sparse = 0;
   uint32_t patches = 0;
-  int grid = 0;
+  int grid = 0, steps = 2;
   for (int i = 0; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "--meshes" && i + 1 < argc) dir = argv[++i];
@@ -385,6 +385,7 @@ int RunRefine(int argc, char** argv) {
     else if (a == "--sparse" && i + 1 < argc) sparse = std::stod(argv[++i]);
     else if (a == "--patches" && i + 1 < argc) patches = uint32_t(std::stoi(argv[++i]));
     else if (a == "--grid" && i + 1 < argc) grid = std::stoi(argv[++i]);
+    else if (a == "--steps" && i + 1 < argc) steps = std::stoi(argv[++i]);
     else {
       std::fprintf(stderr, "unknown argument %s\n", a.c_str());
       return 2;
@@ -433,6 +434,7 @@ int RunRefine(int argc, char** argv) {
     bo.mode = GeometryMode::kBspline;
     bo.patches = patches;
     bo.grid = grid;
+    bo.stretch_steps = steps;
     auto session = EncoderSession::Create(mesh, bo);
     if (!session.ok()) {
       std::fprintf(stderr, "%s: %s\n", name.c_str(), session.status().ToString().c_str());
