@@ -457,12 +457,20 @@ Result<Probe> ProbeAtError(Coder& coder, const EncodeOptions& o, double max_erro
 // probe needs the fewest bytes, growth from the probe's estimate until a
 // stream holds and a bisection towards the last size that did not, each
 // step a full encode at that size.
+constexpr double kHopelessFloor = 1.5;
+
 Result<Trial> BsplineAtError(Coder& coder, const EncodeOptions& options, double max_error, bool search) {
   EncodeOptions o = WithoutTargets(options);
   o.mode = GeometryMode::kBspline;
   SM_ASSIGN_OR_RETURN(Probe chosen, ProbeAtError(coder, o, max_error));
   std::string note;
-  const std::vector<std::pair<uint32_t, int>> others = search ? OtherLayouts(options, chosen.trial) : decltype(others)();
+  // Layout floors differ by tens of percent, not by factors: when the
+  // automatic layout's floor is far above the bound, the others will not
+  // reach it either (refinement layers will), and probing them costs
+  // seconds per 100k vertices.
+  const bool hopeless = !chosen.reaches && chosen.floor > kHopelessFloor * max_error;
+  const std::vector<std::pair<uint32_t, int>> others =
+      search && !hopeless ? OtherLayouts(options, chosen.trial) : decltype(others)();
   auto describe = [&](const Probe& p) {
     return LayoutName(p.trial) + (p.reaches ? " about " + std::to_string(p.good) + " codestream bytes"
                                             : " floor " + Percent(p.floor));
@@ -551,12 +559,20 @@ Result<Trial> RefinedAtError(Coder& coder, const EncodeOptions& layout, double m
     EncodeOptions o = WithoutTargets(base.layout);
     o.control_bytes = ControlBytesAt(cbpv, nv);
     std::optional<Trial> good;
-    for (int grow = 0; grow < (vertex_bound ? 1 : 5); ++grow) {
+    int grow = 0;
+    for (; grow < (vertex_bound ? 1 : 5); ++grow) {
       o.refine_step = bound_step * std::pow(std::sqrt(2.0), grow);
       SM_ASSIGN_OR_RETURN(Trial t, coder.Run(o));
       SM_ASSIGN_OR_RETURN(bool ok, within(&t));
       if (!ok) break;
       good = std::move(t);
+    }
+    if (good && !vertex_bound && grow < 5) {
+      // Between the last step within the bound and the first beyond it.
+      o.refine_step = bound_step * std::pow(std::sqrt(2.0), grow - 0.5);
+      SM_ASSIGN_OR_RETURN(Trial t, coder.Run(o));
+      SM_ASSIGN_OR_RETURN(bool ok, within(&t));
+      if (ok) good = std::move(t);
     }
     if (good) {
       std::snprintf(buf, sizeof buf, "%s, control %.2g bpv + refinement step %.3g", BaseName(o).c_str(), cbpv,
