@@ -172,9 +172,12 @@ struct RefineBase {
 constexpr uint32_t kSmallBasePatches = 6;
 constexpr int kSmallBaseGrid = 8;
 constexpr uint32_t kSmallBaseMinVertices = 2000;
-std::vector<RefineBase> RefineBases(const EncodeOptions& layout, uint32_t num_vertices) {
-  std::vector<RefineBase> out = {{layout, 0.25}, {layout, 1.0}};
-  if (num_vertices >= kSmallBaseMinVertices &&
+// Above GeometryGoal::search_max_vertices (`large`), only the small base:
+// each refined encode costs about 25 s per million vertices.
+std::vector<RefineBase> RefineBases(const EncodeOptions& layout, uint32_t num_vertices, bool large) {
+  std::vector<RefineBase> out;
+  if (!large) out = {{layout, 0.25}, {layout, 1.0}};
+  if ((large || num_vertices >= kSmallBaseMinVertices) &&
       !(layout.patches == kSmallBasePatches && layout.grid == kSmallBaseGrid)) {
     EncodeOptions small = layout;
     small.patches = kSmallBasePatches;
@@ -341,7 +344,7 @@ Result<Trial> RefinedAtRate(Coder& coder, const EncodeOptions& layout, uint64_t 
     return Status::Ok();
   };
   const uint32_t nv = coder.mesh().num_vertices();
-  for (const RefineBase& base : RefineBases(layout, nv)) {
+  for (const RefineBase& base : RefineBases(layout, nv, false)) {
     const double cbpv = base.control_bpv;
     EncodeOptions o = WithoutTargets(base.layout);
     o.control_bytes = ControlBytesAt(cbpv, nv);
@@ -537,7 +540,7 @@ Result<Trial> BsplineAtError(Coder& coder, const EncodeOptions& options, double 
 // bytes `plain` used, if there is a plain stream. The smallest stream within
 // the bound wins; kInvalidArgument if none is.
 Result<Trial> RefinedAtError(Coder& coder, const EncodeOptions& layout, double max_error, bool vertex_bound,
-                             const Trial* plain, const MeshScale& sc) {
+                             const Trial* plain, const MeshScale& sc, bool large) {
   std::optional<Trial> best;
   std::string note;
   char buf[160];
@@ -554,20 +557,21 @@ Result<Trial> RefinedAtError(Coder& coder, const EncodeOptions& layout, double m
   // Equal steps of 2E/sqrt(3): a vertex in its cell is within E (a hair
   // less, for the float rounding of the output).
   const double bound_step = 2 * max_error * sc.diagonal / std::sqrt(3.0) * (1 - 1e-6);
-  for (const RefineBase& base : RefineBases(layout, nv)) {
+  const int max_grow = vertex_bound ? 1 : large ? 2 : 5;
+  for (const RefineBase& base : RefineBases(layout, nv, large)) {
     const double cbpv = base.control_bpv;
     EncodeOptions o = WithoutTargets(base.layout);
     o.control_bytes = ControlBytesAt(cbpv, nv);
     std::optional<Trial> good;
     int grow = 0;
-    for (; grow < (vertex_bound ? 1 : 5); ++grow) {
+    for (; grow < max_grow; ++grow) {
       o.refine_step = bound_step * std::pow(std::sqrt(2.0), grow);
       SM_ASSIGN_OR_RETURN(Trial t, coder.Run(o));
       SM_ASSIGN_OR_RETURN(bool ok, within(&t));
       if (!ok) break;
       good = std::move(t);
     }
-    if (good && !vertex_bound && grow < 5) {
+    if (good && !vertex_bound && !large && grow < max_grow) {
       // Between the last step within the bound and the first beyond it.
       o.refine_step = bound_step * std::pow(std::sqrt(2.0), grow - 0.5);
       SM_ASSIGN_OR_RETURN(Trial t, coder.Run(o));
@@ -580,7 +584,7 @@ Result<Trial> RefinedAtError(Coder& coder, const EncodeOptions& layout, double m
       keep(std::move(*good), buf);
     }
   }
-  if (plain != nullptr && !vertex_bound && !plain->encoded.stats.bspline.layer_bytes.empty()) {
+  if (plain != nullptr && !vertex_bound && !large && !plain->encoded.stats.bspline.layer_bytes.empty()) {
     EncodeOptions o = WithoutTargets(layout);
     o.control_bytes = std::max<uint32_t>(128, plain->encoded.stats.bspline.layer_bytes.back() / 2);
     o.refine_sparse = 0.7 * max_error * sc.diagonal;
@@ -616,6 +620,12 @@ Result<Trial> BsplineBestAtRate(Coder& coder, const EncodeOptions& options, uint
                                 bool search) {
   SM_ASSIGN_OR_RETURN(Trial plain, BsplineAtRate(coder, options, bytes, search));
   if (goal.no_refine) return plain;
+  if (coder.mesh().num_vertices() > goal.search_max_vertices) {
+    // A bisection of refined encodes costs minutes per million vertices.
+    plain.note = (plain.note.empty() ? "" : plain.note + "; ") + "refinement not searched above " +
+                 std::to_string(goal.search_max_vertices) + " vertices (--mode bspline --refine-qp N sets it)";
+    return plain;
+  }
   DistortionOptions sparse;
   sparse.samples = std::max<size_t>(20000, 2 * size_t(coder.mesh().num_vertices()));
   SM_RETURN_IF_ERROR(Measure(coder.mesh(), &plain, sparse, true));
@@ -636,7 +646,8 @@ Result<Trial> BsplineBestAtError(Coder& coder, const EncodeOptions& options, dou
   EncodeOptions layout = WithoutTargets(plain.ok() ? plain->options : options);
   layout.mode = GeometryMode::kBspline;
   Result<Trial> refined =
-      RefinedAtError(coder, layout, max_error, goal.vertex_bound, plain.ok() ? &*plain : nullptr, ScaleOf(coder.mesh()));
+      RefinedAtError(coder, layout, max_error, goal.vertex_bound, plain.ok() ? &*plain : nullptr, ScaleOf(coder.mesh()),
+                     coder.mesh().num_vertices() > goal.search_max_vertices);
   if (!refined.ok()) {
     if (plain.ok()) return plain;
     return goal.vertex_bound ? refined.status()
