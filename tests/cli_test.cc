@@ -133,7 +133,9 @@ TEST_F(Cli, RefinementLayersDecodeByCountAndByPrefix) {
   for (size_t k = 0; k < layers.size(); ++k) {
     SCOPED_TRACE("layer " + std::to_string(k + 1));
     const double e = layers[k]["vertex_max_error"].get<double>();
-    if (k >= 2) EXPECT_LE(e, prev);
+    if (k >= 2) {
+      EXPECT_LE(e, prev);
+    }
     prev = e;
     const std::string a = dir_ + "/a.obj", b = dir_ + "/b.obj";
     ASSERT_EQ(RunCli("decode " + out + " " + a + " -q --layers " + std::to_string(k + 1)), 0);

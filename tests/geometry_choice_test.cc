@@ -173,7 +173,9 @@ TEST(GeometryChoice, NearLosslessBoundsEveryVertex) {
         worst = std::max(worst, std::sqrt(d2));
       }
       EXPECT_LE(worst, bound) << GeometryModeName(mode);
-      if (mode == GeometryMode::kBspline) EXPECT_GT(c->encoded.stats.bspline.refine_layers, 0u);
+      if (mode == GeometryMode::kBspline) {
+        EXPECT_GT(c->encoded.stats.bspline.refine_layers, 0u);
+      }
     }
     GeometryGoal auto_goal = goal;
     auto_goal.auto_mode = true;

@@ -83,10 +83,14 @@ TEST(Robustness, RefinedBsplineStreams) {
   prefix.allow_prefix = true;
   for (size_t n = 0; n < bytes.size(); ++n) {
     auto r = Decode(bytes.data(), n);
-    if (n != control_end) EXPECT_FALSE(r.ok()) << n;
+    if (n != control_end) {
+      EXPECT_FALSE(r.ok()) << n;
+    }
     ExpectValid(r);
     auto p = Decode(bytes.data(), n, prefix);
-    if (n >= control_end) EXPECT_TRUE(p.ok()) << n << ": " << p.status().ToString();
+    if (n >= control_end) {
+      EXPECT_TRUE(p.ok()) << n << ": " << p.status().ToString();
+    }
     ExpectValid(p);
   }
   std::mt19937 rng(2024);

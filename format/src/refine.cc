@@ -150,7 +150,7 @@ void FrameFromNormal(const double* dir, double* out) {
 
 // The position a vertex's cell is centred on, its cell indices at depth dn
 // (normal) and dt (tangents).
-void CellCentre(const RefineGeometry& g, const State& s, uint32_t v, int dn, int dt, double out[3]) {
+void CellCentre(const State& s, uint32_t v, int dn, int dt, double out[3]) {
   for (int c = 0; c < 3; ++c) out[c] = s.origin[3 * size_t(v) + c];
   for (int k = 0; k < 3; ++k) {
     const int d = k == 0 ? dn : dt;
@@ -462,7 +462,7 @@ Status RunLayer(const RefineGeometry& g, const RefineLayer& L, const std::vector
       miss[2 * size_t(v)] = vmiss[0];
       miss[2 * size_t(v) + 1] = vmiss[1];
       // Where the vertex is now, for the next vertices' predictions.
-      CellCentre(g, *s, v, s->dn + L.bits_n, s->dt + L.bits_t, &x[3 * size_t(v)]);
+      CellCentre(*s, v, s->dn + L.bits_n, s->dt + L.bits_t, &x[3 * size_t(v)]);
       done[v] = 1;
       if ((++count & 1023) == 0 && io.failed()) return Truncated("refine: layer data ends early");
     }
