@@ -84,6 +84,26 @@ std::vector<double> ParseDoubles(const std::string& s) {
   return out;
 }
 
+// The welded mesh `name` (.obj, .ply or .stl) of `dir`; prints why not and
+// returns false when it cannot be read.
+bool LoadNamedMesh(const std::string& dir, const std::string& name, Mesh* mesh) {
+  std::string path;
+  for (const char* ext : {".obj", ".ply", ".stl"}) {
+    if (std::filesystem::exists(dir + "/" + name + ext)) path = dir + "/" + name + ext;
+  }
+  if (path.empty()) {
+    std::fprintf(stderr, "%s: not found in %s\n", name.c_str(), dir.c_str());
+    return false;
+  }
+  auto data = ReadMeshFile(path);
+  if (!data.ok()) {
+    std::fprintf(stderr, "%s: %s\n", path.c_str(), data.status().ToString().c_str());
+    return false;
+  }
+  *mesh = WeldedMesh(*data);
+  return true;
+}
+
 int RunTg(int argc, char** argv) {
   std::string dir = "../shared/meshes";
   std::vector<int> qps = {8, 10, 12, 14};
@@ -238,20 +258,8 @@ int RunBspline(int argc, char** argv) {
   std::printf("|---|---|---|---|---|---|---|---|\n");
   std::string json = "[\n";
   for (const std::string& name : names) {
-    std::string path;
-    for (const char* ext : {".obj", ".ply", ".stl"}) {
-      if (std::filesystem::exists(dir + "/" + name + ext)) path = dir + "/" + name + ext;
-    }
-    if (path.empty()) {
-      std::fprintf(stderr, "%s: not found in %s\n", name.c_str(), dir.c_str());
-      return 1;
-    }
-    auto data = ReadMeshFile(path);
-    if (!data.ok()) {
-      std::fprintf(stderr, "%s: %s\n", path.c_str(), data.status().ToString().c_str());
-      return 1;
-    }
-    const Mesh mesh = WeldedMesh(*data);
+    Mesh mesh;
+    if (!LoadNamedMesh(dir, name, &mesh)) return 1;
     const double nv = mesh.num_vertices();
     std::vector<RdPoint> draco;
     std::string dj;
@@ -394,16 +402,8 @@ int RunRefine(int argc, char** argv) {
   std::printf("| mesh | control bpv | qp | shift | splits | bpv | Hausdorff %% | RMS %% | Draco bpv (H) | tg bpv (H) | Draco bpv (RMS) | dec ms |\n");
   std::printf("|---|---|---|---|---|---|---|---|---|---|---|---|\n");
   for (const std::string& name : names) {
-    std::string path;
-    for (const char* ext : {".obj", ".ply", ".stl"}) {
-      if (std::filesystem::exists(dir + "/" + name + ext)) path = dir + "/" + name + ext;
-    }
-    auto data = ReadMeshFile(path);
-    if (!data.ok()) {
-      std::fprintf(stderr, "%s: %s\n", path.c_str(), data.status().ToString().c_str());
-      return 1;
-    }
-    const Mesh mesh = WeldedMesh(*data);
+    Mesh mesh;
+    if (!LoadNamedMesh(dir, name, &mesh)) return 1;
     const double nv = mesh.num_vertices();
     std::vector<RdPoint> draco, tg;
     for (int q = 3; q <= 16; ++q) {
@@ -501,16 +501,8 @@ int RunNearLossless(int argc, char** argv) {
   std::printf("| mesh | qp | bound %% | tg bytes | tg max %% | bspline bytes | bspline max %% | bspline / tg | auto bytes | auto mode |\n");
   std::printf("|---|---|---|---|---|---|---|---|---|---|\n");
   for (const std::string& name : names) {
-    std::string path;
-    for (const char* ext : {".obj", ".ply", ".stl"}) {
-      if (std::filesystem::exists(dir + "/" + name + ext)) path = dir + "/" + name + ext;
-    }
-    auto data = ReadMeshFile(path);
-    if (!data.ok()) {
-      std::fprintf(stderr, "%s: %s\n", path.c_str(), data.status().ToString().c_str());
-      return 1;
-    }
-    const Mesh mesh = WeldedMesh(*data);
+    Mesh mesh;
+    if (!LoadNamedMesh(dir, name, &mesh)) return 1;
     const double diag = ScaleOf(mesh).diagonal;
     auto max_error = [&](const ChosenGeometry& c) {
       double worst = 0;

@@ -32,36 +32,14 @@ EncodeOptions Bspline(uint32_t patches = 12, int grid = 10) {
   return o;
 }
 
-double Diagonal(const Mesh& m) {
-  double lo[3] = {1e300, 1e300, 1e300}, hi[3] = {-1e300, -1e300, -1e300};
-  for (size_t i = 0; i < m.positions.size(); ++i) {
-    lo[i % 3] = std::min(lo[i % 3], double(m.positions[i]));
-    hi[i % 3] = std::max(hi[i % 3], double(m.positions[i]));
-  }
-  return std::sqrt((hi[0] - lo[0]) * (hi[0] - lo[0]) + (hi[1] - lo[1]) * (hi[1] - lo[1]) + (hi[2] - lo[2]) * (hi[2] - lo[2]));
-}
+using test::Diagonal;
 
 double RmsError(const Mesh& in, const std::vector<float>& pos, const std::vector<uint32_t>& vertex_map) {
-  double s = 0;
-  for (size_t v = 0; v < vertex_map.size(); ++v) {
-    for (int k = 0; k < 3; ++k) {
-      const double d = double(pos[3 * v + k]) - in.positions[3 * vertex_map[v] + k];
-      s += d * d;
-    }
-  }
-  return std::sqrt(s / double(std::max<size_t>(1, vertex_map.size())));
+  return test::RmsVertexError(in, pos, vertex_map);
 }
 
-// Vertices that shared a position in the input share one after decoding.
 void ExpectNoCracks(const Mesh& in, const std::vector<float>& pos, const std::vector<uint32_t>& vertex_map) {
-  std::map<std::array<float, 3>, std::array<float, 3>> seen;
-  for (size_t v = 0; v < vertex_map.size(); ++v) {
-    const uint32_t s = vertex_map[v];
-    const std::array<float, 3> key = {in.positions[3 * s], in.positions[3 * s + 1], in.positions[3 * s + 2]};
-    const std::array<float, 3> got = {pos[3 * v], pos[3 * v + 1], pos[3 * v + 2]};
-    auto [it, inserted] = seen.emplace(key, got);
-    ASSERT_TRUE(inserted || it->second == got) << "vertex " << v << " cracks away from its twin";
-  }
+  EXPECT_EQ(test::CrackedVertex(in, pos, vertex_map), "");
 }
 
 class BsplineGenerated : public ::testing::TestWithParam<std::pair<std::string, Mesh>> {};

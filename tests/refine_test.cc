@@ -54,41 +54,11 @@ EncodeOptions Refined(const Mesh& m, int qp, int splits, double sparse_fraction)
   return o;
 }
 
-// The farthest a decoded vertex is from its input position.
-double MaxVertexError(const Mesh& in, const std::vector<float>& pos, const std::vector<uint32_t>& map) {
-  double worst = 0;
-  for (size_t v = 0; v < map.size(); ++v) {
-    double d2 = 0;
-    for (int k = 0; k < 3; ++k) {
-      const double d = double(pos[3 * v + k]) - double(in.positions[3 * size_t(map[v]) + k]);
-      d2 += d * d;
-    }
-    worst = std::max(worst, d2);
-  }
-  return std::sqrt(worst);
-}
+using test::MaxVertexError;
+using test::RmsVertexError;
 
-double RmsVertexError(const Mesh& in, const std::vector<float>& pos, const std::vector<uint32_t>& map) {
-  double s = 0;
-  for (size_t v = 0; v < map.size(); ++v) {
-    for (int k = 0; k < 3; ++k) {
-      const double d = double(pos[3 * v + k]) - double(in.positions[3 * size_t(map[v]) + k]);
-      s += d * d;
-    }
-  }
-  return std::sqrt(s / double(std::max<size_t>(1, map.size())));
-}
-
-// Vertices that shared a position in the input share one after decoding.
 void ExpectNoCracks(const Mesh& in, const std::vector<float>& pos, const std::vector<uint32_t>& map) {
-  std::map<std::array<float, 3>, std::array<float, 3>> seen;
-  for (size_t v = 0; v < map.size(); ++v) {
-    const uint32_t s = map[v];
-    const std::array<float, 3> key = {in.positions[3 * s], in.positions[3 * s + 1], in.positions[3 * s + 2]};
-    const std::array<float, 3> got = {pos[3 * v], pos[3 * v + 1], pos[3 * v + 2]};
-    auto [it, inserted] = seen.emplace(key, got);
-    ASSERT_TRUE(inserted || it->second == got) << "vertex " << v << " cracks away from its twin";
-  }
+  EXPECT_EQ(test::CrackedVertex(in, pos, map), "");
 }
 
 class RefineGenerated : public ::testing::TestWithParam<std::pair<std::string, Mesh>> {};

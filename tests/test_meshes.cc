@@ -463,4 +463,51 @@ bool SameTriangleSet(const Mesh& input, const Mesh& decoded, const std::vector<u
   return a == b;
 }
 
+double MaxVertexError(const Mesh& input, const std::vector<float>& decoded, const std::vector<uint32_t>& vertex_map) {
+  double worst = 0;
+  for (size_t v = 0; v < vertex_map.size(); ++v) {
+    double d2 = 0;
+    for (int k = 0; k < 3; ++k) {
+      const double d = double(decoded[3 * v + k]) - double(input.positions[3 * size_t(vertex_map[v]) + k]);
+      d2 += d * d;
+    }
+    worst = std::max(worst, d2);
+  }
+  return std::sqrt(worst);
+}
+
+double RmsVertexError(const Mesh& input, const std::vector<float>& decoded, const std::vector<uint32_t>& vertex_map) {
+  double s = 0;
+  for (size_t v = 0; v < vertex_map.size(); ++v) {
+    for (int k = 0; k < 3; ++k) {
+      const double d = double(decoded[3 * v + k]) - double(input.positions[3 * size_t(vertex_map[v]) + k]);
+      s += d * d;
+    }
+  }
+  return std::sqrt(s / double(std::max<size_t>(1, vertex_map.size())));
+}
+
+std::string CrackedVertex(const Mesh& input, const std::vector<float>& decoded, const std::vector<uint32_t>& vertex_map) {
+  std::map<std::array<float, 3>, std::array<float, 3>> seen;
+  for (size_t v = 0; v < vertex_map.size(); ++v) {
+    const uint32_t s = vertex_map[v];
+    const std::array<float, 3> key = {input.positions[3 * s], input.positions[3 * s + 1], input.positions[3 * s + 2]};
+    const std::array<float, 3> got = {decoded[3 * v], decoded[3 * v + 1], decoded[3 * v + 2]};
+    auto [it, inserted] = seen.emplace(key, got);
+    if (!inserted && it->second != got) return "vertex " + std::to_string(v) + " cracks away from its twin";
+  }
+  return "";
+}
+
+double Diagonal(const Mesh& mesh) {
+  double lo[3] = {1e300, 1e300, 1e300}, hi[3] = {-1e300, -1e300, -1e300};
+  for (size_t i = 0; i < mesh.positions.size(); ++i) {
+    lo[i % 3] = std::min(lo[i % 3], double(mesh.positions[i]));
+    hi[i % 3] = std::max(hi[i % 3], double(mesh.positions[i]));
+  }
+  double d2 = 0;
+  for (int k = 0; k < 3; ++k) d2 += (hi[k] - lo[k]) * (hi[k] - lo[k]);
+  return std::sqrt(d2);
+}
+
 }  // namespace splinemesh::test

@@ -49,6 +49,18 @@ std::string CompareConnectivity(const Mesh& input, const Mesh& decoded, const st
 // decoded vertices through vertex_map: independent of face_map.
 bool SameTriangleSet(const Mesh& input, const Mesh& decoded, const std::vector<uint32_t>& vertex_map);
 
+// Decoded vertex v against input vertex vertex_map[v]: the largest and
+// the RMS distance, in input units.
+double MaxVertexError(const Mesh& input, const std::vector<float>& decoded, const std::vector<uint32_t>& vertex_map);
+double RmsVertexError(const Mesh& input, const std::vector<float>& decoded, const std::vector<uint32_t>& vertex_map);
+
+// Vertices that shared a position in the input must share one after
+// decoding (no cracks): empty on success, else the first that does not.
+std::string CrackedVertex(const Mesh& input, const std::vector<float>& decoded, const std::vector<uint32_t>& vertex_map);
+
+// The input's bounding-box diagonal.
+double Diagonal(const Mesh& mesh);
+
 }  // namespace splinemesh::test
 
 #endif  // SPLINEMESH_TESTS_TEST_MESHES_H_

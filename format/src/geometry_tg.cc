@@ -20,15 +20,6 @@ constexpr int kMaxLength = 18;        // bit length of |residual| for bits <= 16
 constexpr int kMaxCandidates = 4;     // parallelograms considered per vertex
 constexpr int kMaxAdaptiveMantissa = 6;  // mantissa bits below the leading one coded adaptively, at most
 
-int BitLength(uint32_t v) {
-  int n = 0;
-  while (v) {
-    ++n;
-    v >>= 1;
-  }
-  return n;
-}
-
 // Vertex -> corners of the TG faces that have no dummy vertex.
 struct CornerIndex {
   std::vector<uint32_t> start;  // per TG vertex + 1

@@ -21,6 +21,16 @@
 
 namespace splinemesh {
 
+// Bits in v (0 for 0): the length the integer codes binarize first.
+inline int BitLength(uint32_t v) {
+  int n = 0;
+  while (v) {
+    ++n;
+    v >>= 1;
+  }
+  return n;
+}
+
 // Probability that the next bit is 0, in 1/65536 units, with an adaptation rate
 // that starts fast (like a frequency count) and settles at 1/2^kMaxShift.
 struct BitModel {

@@ -16,17 +16,8 @@ constexpr int kContexts = 12;      // neighbour activity, in 1/2 bit-length unit
 constexpr int kMaxLength = 25;     // |residual| < 2^25
 constexpr int kMaxDepth = 24;      // split bits per component, over all split layers
 constexpr int kDepthContexts = 5;
-constexpr uint32_t kMaxParallelograms = 8;
-constexpr int kMaxSubset = 4;  // parallelograms the subset predictor chooses from  // per vertex, the first in corner order
-
-int BitLength(uint64_t v) {
-  int n = 0;
-  while (v) {
-    ++n;
-    v >>= 1;
-  }
-  return n;
-}
+constexpr uint32_t kMaxParallelograms = 8;  // per vertex, the first in corner order
+constexpr int kMaxSubset = 4;               // parallelograms the subset predictor chooses from
 
 // Adaptive models of one layer.
 struct Models {
