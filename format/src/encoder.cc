@@ -215,21 +215,22 @@ Result<EncodedMesh> EncoderSession::Encode(const EncodeOptions& rate) const {
       std::lock_guard<std::mutex> lock(S.cache_mutex);
       if (S.cache && S.cache_key == key) cached = S.cache;
     }
-    if (cached) {
-      bspline = *cached;
-      SM_RETURN_IF_ERROR(EncodeBsplineRefine(*S.bspline, options, &bspline));
-    } else {
+    if (targets) {
       SM_RETURN_IF_ERROR(EncodeBsplineControl(*S.bspline, options, fixed, num_vertices, &bspline));
-      if (!targets) {
-        auto control_only = std::make_shared<BsplineEncoding>(bspline);
-        control_only->decoded.resize(control_only->control_layers);
-        control_only->refine.clear();
-        control_only->refine_end.clear();
-        control_only->stats.refine_layers = 0;
+    } else {
+      if (!cached) {
+        // The control layers alone, kept for the next rate.
+        EncodeOptions control_only = options;
+        control_only.refine_step = control_only.refine_sparse = 0;
+        auto control = std::make_shared<BsplineEncoding>();
+        SM_RETURN_IF_ERROR(EncodeBsplineControl(*S.bspline, control_only, fixed, num_vertices, control.get()));
+        cached = control;
         std::lock_guard<std::mutex> lock(S.cache_mutex);
         S.cache_key = key;
-        S.cache = std::move(control_only);
+        S.cache = std::move(control);
       }
+      bspline = *cached;
+      SM_RETURN_IF_ERROR(EncodeBsplineRefine(*S.bspline, options, &bspline));
     }
   }
 

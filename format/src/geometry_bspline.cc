@@ -729,9 +729,7 @@ Status EncodeBsplineControl(const BsplineAnalysis& A, const EncodeOptions& optio
   st.image_ms += Ms(t2, t3);
   st.verify_ms = Ms(t3, Clock::now());
   out->control_layers = out->decoded.size();
-  out->refine.clear();
-  out->refine_end.clear();
-  return refine ? EncodeBsplineRefine(A, options, out) : Status::Ok();
+  return EncodeBsplineRefine(A, options, out);
 }
 
 Status EncodeBsplineRefine(const BsplineAnalysis& A, const EncodeOptions& options, BsplineEncoding* out) {
@@ -741,8 +739,7 @@ Status EncodeBsplineRefine(const BsplineAnalysis& A, const EncodeOptions& option
   BsplineStats& st = out->stats;
   st.refine_layers = 0;
   const Patches& P = A.P;
-  const bool refine = options.refine_step > 0 || options.refine_sparse > 0;
-  if (refine && P.num_patches > 0) {
+  if ((options.refine_step > 0 || options.refine_sparse > 0) && P.num_patches > 0) {
     std::vector<uint8_t> refinable(A.num_welded, 0);
     for (const auto& ww : A.wedge_welded) {
       for (uint32_t w : ww) refinable[w] = 1;
@@ -989,19 +986,17 @@ Status DecodeGeometryBspline(ByteReader* pr, ByteReader* cr, ByteReader* rr, boo
   for (size_t i = 0; i < P.loose.size(); ++i) {
     for (int k = 0; k < 3; ++k) (*positions)[3 * size_t(P.loose[i]) + k] = loose_pos[3 * i + k];
   }
-  if (refine_layers > 0) {
-    for (float x : *positions) {
-      if (!std::isfinite(x)) return Corrupt("control: a decoded position is not finite");
-    }
-    std::vector<uint8_t> refinable(layout.num_welded, 0);
-    for (uint32_t w = 0; w < layout.num_welded; ++w) refinable[w] = count[w] > 0;
-    const RefineGeometry rg = BuildRefineGeometry(cs.full, *positions, refinable, GeometryCodingOrder(tg, layout));
-    SM_RETURN_IF_ERROR(DecodeRefinement(rg, rr, truncated_last, refine_layers, positions));
-  }
   // Control points far outside their box (only a damaged stream has them)
   // can take a surface past the binary32 range.
   for (float x : *positions) {
     if (!std::isfinite(x)) return Corrupt("control: a decoded position is not finite");
+  }
+  if (refine_layers > 0) {
+    // DecodeRefinement checks the positions it writes.
+    std::vector<uint8_t> refinable(layout.num_welded, 0);
+    for (uint32_t w = 0; w < layout.num_welded; ++w) refinable[w] = count[w] > 0;
+    const RefineGeometry rg = BuildRefineGeometry(cs.full, *positions, refinable, GeometryCodingOrder(tg, layout));
+    SM_RETURN_IF_ERROR(DecodeRefinement(rg, rr, truncated_last, refine_layers, positions));
   }
   return Status::Ok();
 }

@@ -98,7 +98,6 @@ bool CodeSigned(Io<kEncode>& io, Models* m, int type, int ctx, int32_t* v) {
 struct State {
   std::vector<double> y;          // current positions, 3 per welded vertex
   std::vector<double> base;       // positions before refinement
-  bool has_cells = false;
   std::vector<double> origin;     // cells: the prediction each cell is centred on
   std::vector<int64_t> cell;      // cells: 3 per welded vertex, at depth dn (normal) / dt (tangents)
   std::vector<double> cell_frame; // cells: the frame of each vertex's cell, 9 per welded vertex
@@ -109,6 +108,18 @@ struct State {
 const double* Axis(const RefineGeometry& g, uint32_t v, int k) { return &g.frame[9 * size_t(v) + 3 * size_t(k)]; }
 
 double Dot(const double* a, const double* b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
+
+void Cross(const double* a, const double* b, double* out) {
+  out[0] = a[1] * b[2] - a[2] * b[1];
+  out[1] = a[2] * b[0] - a[0] * b[2];
+  out[2] = a[0] * b[1] - a[1] * b[0];
+}
+
+// Parallelogram k: are its three vertices decoded in this layer?
+bool ParallelogramDone(const RefineGeometry& g, uint32_t k, const std::vector<uint8_t>& done) {
+  const uint32_t* t = &g.par[3 * size_t(k)];
+  return done[t[0]] && done[t[1]] && done[t[2]];
+}
 
 // A frame from a normal direction (not normalized; (0, 0, 1) if it has no
 // length): the unit normal, then the tangent from the axis least aligned
@@ -134,9 +145,7 @@ void FrameFromNormal(const double* dir, double* out) {
   for (int c = 0; c < 3; ++c) t1[c] = e[c] - dn * n[c];
   const double tl = std::sqrt(Dot(t1, t1));
   for (int c = 0; c < 3; ++c) t1[c] /= tl;
-  t2[0] = n[1] * t1[2] - n[2] * t1[1];
-  t2[1] = n[2] * t1[0] - n[0] * t1[2];
-  t2[2] = n[0] * t1[1] - n[1] * t1[0];
+  Cross(n, t1, t2);
 }
 
 // The position a vertex's cell is centred on, its cell indices at depth dn
@@ -193,8 +202,8 @@ void Predict(const RefineGeometry& g, uint32_t v, int mode, const std::vector<ui
     double sum[3] = {0, 0, 0};
     int n = 0;
     for (uint32_t k = g.par_start[v]; k < g.par_start[v + 1]; ++k) {
+      if (!ParallelogramDone(g, k, done)) continue;
       const uint32_t pa = g.par[3 * size_t(k)], pb = g.par[3 * size_t(k) + 1], po = g.par[3 * size_t(k) + 2];
-      if (!done[pa] || !done[pb] || !done[po]) continue;
       for (int c = 0; c < 3; ++c) {
         const double xa = x[3 * size_t(pa) + c], xb = x[3 * size_t(pb) + c], xo = x[3 * size_t(po) + c];
         sum[c] += mode == kPredictCorrectionParallelogram
@@ -243,16 +252,15 @@ void LocalFrame(const RefineGeometry& g, uint32_t v, const std::vector<uint8_t>&
   double n[3] = {0, 0, 0};
   int count = 0;
   for (uint32_t k = g.par_start[v]; k < g.par_start[v + 1]; ++k) {
+    if (!ParallelogramDone(g, k, done)) continue;
     const uint32_t pa = g.par[3 * size_t(k)], pb = g.par[3 * size_t(k) + 1], po = g.par[3 * size_t(k) + 2];
-    if (!done[pa] || !done[pb] || !done[po]) continue;
-    double e1[3], e2[3];
+    double e1[3], e2[3], f[3];
     for (int c = 0; c < 3; ++c) {
       e1[c] = x[3 * size_t(pb) + c] - x[3 * size_t(po) + c];
       e2[c] = x[3 * size_t(pa) + c] - x[3 * size_t(po) + c];
     }
-    n[0] += e1[1] * e2[2] - e1[2] * e2[1];
-    n[1] += e1[2] * e2[0] - e1[0] * e2[2];
-    n[2] += e1[0] * e2[1] - e1[1] * e2[0];
+    Cross(e1, e2, f);
+    for (int c = 0; c < 3; ++c) n[c] += f[c];
     ++count;
   }
   const double len2 = Dot(n, n);
@@ -261,6 +269,65 @@ void LocalFrame(const RefineGeometry& g, uint32_t v, const std::vector<uint8_t>&
     return;
   }
   FrameFromNormal(n, out);
+}
+
+// Predictor kPredictParallelogramSubset: the mean of a subset of the first
+// kMaxSubset decoded parallelograms, chosen by the encoder (the cheapest
+// residual in the cell axes `frame`) and coded, as mode tg's selection; the
+// mean correction where there is none.
+template <bool kEncode>
+Status PredictSubset(const RefineGeometry& g, uint32_t v, const std::vector<uint8_t>& done,
+                     const std::vector<double>& x, const State& s, const double* frame, const double step[3],
+                     const std::vector<float>* input, Io<kEncode>& io, Models* m, double pred[3]) {
+  uint32_t cand[kMaxSubset];
+  int n = 0;
+  for (uint32_t k = g.par_start[v]; k < g.par_start[v + 1] && n < kMaxSubset; ++k) {
+    if (ParallelogramDone(g, k, done)) cand[n++] = k;
+  }
+  if (n == 0) {
+    Predict(g, v, kPredictMeanCorrection, done, x, s.y, s.base, pred);
+    return Status::Ok();
+  }
+  auto subset_mean = [&](uint32_t mask, double out[3]) {
+    int used = 0;
+    out[0] = out[1] = out[2] = 0;
+    for (int i = 0; i < n; ++i) {
+      if (!(mask >> i & 1)) continue;
+      const uint32_t* t = &g.par[3 * size_t(cand[i])];
+      for (int c = 0; c < 3; ++c) out[c] += x[3 * size_t(t[0]) + c] + x[3 * size_t(t[1]) + c] - x[3 * size_t(t[2]) + c];
+      ++used;
+    }
+    for (int c = 0; c < 3; ++c) out[c] /= used;
+  };
+  const uint32_t all = (1u << n) - 1;
+  uint32_t mask = all;
+  if constexpr (kEncode) {
+    if (n >= 2) {
+      double best = 1e300;
+      for (uint32_t mk = 1; mk <= all; ++mk) {
+        double p[3], r[3], cost = 0;
+        subset_mean(mk, p);
+        for (int c = 0; c < 3; ++c) r[c] = double((*input)[3 * size_t(v) + c]) - p[c];
+        for (int k = 0; k < 3; ++k) cost += std::log2(1.0 + std::abs(Dot(r, frame + 3 * k) / step[k]));
+        if (cost < best) {
+          best = cost;
+          mask = mk;
+        }
+      }
+    }
+  }
+  if (n >= 2 && !io.Bit(&m->use_all[n], mask == all)) {
+    uint32_t node = 1, got = 0;
+    for (int i = 0; i < n; ++i) {
+      const int bit = io.Bit(&m->subset[n][node], int(mask >> i & 1));
+      got |= uint32_t(bit) << i;
+      node = (node << 1) | uint32_t(bit);
+    }
+    if (got == 0) return Corrupt("refine: empty parallelogram selection");
+    mask = got;
+  }
+  subset_mean(mask, pred);
+  return Status::Ok();
 }
 
 // One layer, both directions. `input` only when encoding; `threshold`: the
@@ -292,59 +359,7 @@ Status RunLayer(const RefineGeometry& g, const RefineLayer& L, const std::vector
       }
       double pred[3];
       if (cells && L.predictor == kPredictParallelogramSubset) {
-        // The mean of a subset of the first four decoded parallelograms,
-        // chosen by the encoder and coded (as mode tg's selection); the mean
-        // correction where there is none.
-        uint32_t cand[kMaxSubset];
-        int n = 0;
-        for (uint32_t k = g.par_start[v]; k < g.par_start[v + 1] && n < kMaxSubset; ++k) {
-          if (done[g.par[3 * size_t(k)]] && done[g.par[3 * size_t(k) + 1]] && done[g.par[3 * size_t(k) + 2]]) {
-            cand[n++] = k;
-          }
-        }
-        auto subset_mean = [&](uint32_t mask, double out[3]) {
-          int used = 0;
-          out[0] = out[1] = out[2] = 0;
-          for (int i = 0; i < n; ++i) {
-            if (!(mask >> i & 1)) continue;
-            const uint32_t* t = &g.par[3 * size_t(cand[i])];
-            for (int c = 0; c < 3; ++c) out[c] += x[3 * size_t(t[0]) + c] + x[3 * size_t(t[1]) + c] - x[3 * size_t(t[2]) + c];
-            ++used;
-          }
-          for (int c = 0; c < 3; ++c) out[c] /= used;
-        };
-        if (n == 0) {
-          Predict(g, v, kPredictMeanCorrection, done, x, s->y, s->base, pred);
-        } else {
-          const uint32_t all = (1u << n) - 1;
-          uint32_t mask = all;
-          if constexpr (kEncode) {
-            if (n >= 2) {
-              double best = 1e300;
-              for (uint32_t mk = 1; mk <= all; ++mk) {
-                double p[3], r[3], cost = 0;
-                subset_mean(mk, p);
-                for (int c = 0; c < 3; ++c) r[c] = target(v, c) - p[c];
-                for (int k = 0; k < 3; ++k) cost += std::log2(1.0 + std::abs(Dot(r, frame + 3 * k) / step[k]));
-                if (cost < best) {
-                  best = cost;
-                  mask = mk;
-                }
-              }
-            }
-          }
-          if (n >= 2 && !io.Bit(&m->use_all[n], mask == all)) {
-            uint32_t node = 1, got = 0;
-            for (int i = 0; i < n; ++i) {
-              const int bit = io.Bit(&m->subset[n][node], int(mask >> i & 1));
-              got |= uint32_t(bit) << i;
-              node = (node << 1) | uint32_t(bit);
-            }
-            if (got == 0) return Corrupt("refine: empty parallelogram selection");
-            mask = got;
-          }
-          subset_mean(mask, pred);
-        }
+        SM_RETURN_IF_ERROR(PredictSubset(g, v, done, x, *s, frame, step, input, io, m.get(), pred));
       } else {
         Predict(g, v, cells ? L.predictor : int(kPredictCurrent), done, x, s->y, s->base, pred);
       }
@@ -394,7 +409,6 @@ Status RunLayer(const RefineGeometry& g, const RefineLayer& L, const std::vector
       if ((++count & 1023) == 0 && io.failed()) return Truncated("refine: layer data ends early");
     }
     if (cells) {
-      s->has_cells = true;
       s->step_n = L.step_n;
       s->step_t = L.step_t;
       s->dn = s->dt = 0;
@@ -534,28 +548,28 @@ RefineGeometry BuildRefineGeometry(const Surface& surface, const std::vector<flo
   }
   // Parallelograms: at each corner of v, the face's other two vertices and
   // the vertex across the edge between them (the first kMaxParallelograms).
-  std::vector<uint32_t> pcount(W, 0);
-  for (CornerId c = 0; c < surface.corners.size(); ++c) {
+  // The parallelogram at corner c, if it has one of refinable vertices.
+  auto parallelogram = [&](CornerId c, uint32_t t[4]) {
     const CornerId o = surface.opposite[c];
-    if (o == kInvalidId) continue;
-    const uint32_t v = welded(c), a = welded(NextCorner(c)), b = welded(PrevCorner(c)), ov = welded(o);
-    if (!refinable[v] || !refinable[a] || !refinable[b] || !refinable[ov] || ov == v) continue;
-    if (pcount[v] < kMaxParallelograms) ++pcount[v];
+    if (o == kInvalidId) return false;
+    t[0] = welded(c);
+    t[1] = welded(NextCorner(c));
+    t[2] = welded(PrevCorner(c));
+    t[3] = welded(o);
+    return refinable[t[0]] && refinable[t[1]] && refinable[t[2]] && refinable[t[3]] && t[3] != t[0];
+  };
+  std::vector<uint32_t> pcount(W, 0);
+  uint32_t t[4];  // v, a, b, o
+  for (CornerId c = 0; c < surface.corners.size(); ++c) {
+    if (parallelogram(c, t) && pcount[t[0]] < kMaxParallelograms) ++pcount[t[0]];
   }
   g.par_start.assign(size_t(W) + 1, 0);
   for (uint32_t v = 0; v < W; ++v) g.par_start[v + 1] = g.par_start[v] + pcount[v];
   g.par.resize(size_t(g.par_start[W]) * 3);
   std::fill(pcount.begin(), pcount.end(), 0);
   for (CornerId c = 0; c < surface.corners.size(); ++c) {
-    const CornerId o = surface.opposite[c];
-    if (o == kInvalidId) continue;
-    const uint32_t v = welded(c), a = welded(NextCorner(c)), b = welded(PrevCorner(c)), ov = welded(o);
-    if (!refinable[v] || !refinable[a] || !refinable[b] || !refinable[ov] || ov == v) continue;
-    if (pcount[v] == kMaxParallelograms) continue;
-    uint32_t* at = &g.par[3 * size_t(g.par_start[v] + pcount[v]++)];
-    at[0] = a;
-    at[1] = b;
-    at[2] = ov;
+    if (!parallelogram(c, t) || pcount[t[0]] == kMaxParallelograms) continue;
+    std::copy(t + 1, t + 4, &g.par[3 * size_t(g.par_start[t[0]] + pcount[t[0]]++)]);
   }
   for (FaceId f = 0; f < surface.num_faces(); ++f) {
     uint32_t w[3];
@@ -565,7 +579,8 @@ RefineGeometry BuildRefineGeometry(const Surface& surface, const std::vector<flo
       e1[c] = double(base[3 * size_t(w[1]) + c]) - double(base[3 * size_t(w[0]) + c]);
       e2[c] = double(base[3 * size_t(w[2]) + c]) - double(base[3 * size_t(w[0]) + c]);
     }
-    const double n[3] = {e1[1] * e2[2] - e1[2] * e2[1], e1[2] * e2[0] - e1[0] * e2[2], e1[0] * e2[1] - e1[1] * e2[0]};
+    double n[3];
+    Cross(e1, e2, n);
     for (int k = 0; k < 3; ++k) {
       for (int c = 0; c < 3; ++c) normal[3 * size_t(w[k]) + c] += n[c];
     }
@@ -672,7 +687,6 @@ Status EncodeRefinement(const RefineGeometry& g, const std::vector<float>& input
     out->layer_end.push_back(w.size());
   }
   out->section = w.Take();
-  out->layers = layers;
   return Status::Ok();
 }
 
@@ -742,9 +756,8 @@ Status ReadRefineHeader(ByteReader* r, RefineHeader* h) {
 }
 
 Status DecodeRefinement(const RefineGeometry& g, ByteReader* r, bool truncated, int layers,
-                        std::vector<float>* positions, int* decoded_layers) {
+                        std::vector<float>* positions) {
   RefineHeader h;
-  if (decoded_layers) *decoded_layers = 0;
   const Status header = ReadRefineHeader(r, &h);
   // A prefix that ends inside the header holds the control layers only.
   if (truncated && header.code() == StatusCode::kTruncated) return Status::Ok();
@@ -778,7 +791,6 @@ Status DecodeRefinement(const RefineGeometry& g, ByteReader* r, bool truncated, 
       (*positions)[3 * size_t(v) + c] = x;
     }
   }
-  if (decoded_layers) *decoded_layers = use;
   if (use < int(h.layers.size())) {
     // Leave the reader at the end either way.
     const uint8_t* rest;

@@ -95,7 +95,6 @@ struct RefineEncoding {
   std::vector<uint8_t> section;                // the refine section payload
   std::vector<size_t> layer_end;               // payload bytes up to the end of each layer
   std::vector<std::vector<float>> decoded;     // welded positions after each layer
-  std::vector<RefineLayer> layers;
 };
 
 // Codes `plan` (checked; kInvalidArgument on bad values). `input`: the
@@ -115,7 +114,7 @@ Status ReadRefineHeader(ByteReader* r, RefineHeader* h);
 // decode the complete layers it holds (none when the cut is inside its
 // header or first layer). Safe on untrusted input.
 Status DecodeRefinement(const RefineGeometry& g, ByteReader* r, bool truncated, int layers,
-                        std::vector<float>* positions, int* decoded_layers = nullptr);
+                        std::vector<float>* positions);
 
 }  // namespace splinemesh
 
