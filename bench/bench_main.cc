@@ -424,12 +424,7 @@ int RunRefine(int argc, char** argv) {
       if (!d.ok()) return 1;
       tg.push_back({8.0 * e->bytes.size() / nv, d->hausdorff, d->rms});
     }
-    float lo[3] = {1e30f, 1e30f, 1e30f}, hi[3] = {-1e30f, -1e30f, -1e30f};
-    for (size_t i = 0; i < mesh.positions.size(); ++i) {
-      lo[i % 3] = std::min(lo[i % 3], mesh.positions[i]);
-      hi[i % 3] = std::max(hi[i % 3], mesh.positions[i]);
-    }
-    const double side = std::max({hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2]});
+    const double side = ScaleOf(mesh).side;
     EncodeOptions bo;
     bo.mode = GeometryMode::kBspline;
     bo.patches = patches;
@@ -505,16 +500,7 @@ int RunNearLossless(int argc, char** argv) {
     if (!LoadNamedMesh(dir, name, &mesh)) return 1;
     const double diag = ScaleOf(mesh).diagonal;
     auto max_error = [&](const ChosenGeometry& c) {
-      double worst = 0;
-      for (size_t v = 0; v < c.encoded.vertex_map.size(); ++v) {
-        double d2 = 0;
-        for (int k = 0; k < 3; ++k) {
-          const double d = double(c.decoded.positions[3 * v + k]) - double(mesh.positions[3 * size_t(c.encoded.vertex_map[v]) + k]);
-          d2 += d * d;
-        }
-        worst = std::max(worst, d2);
-      }
-      return std::sqrt(worst) / diag;
+      return MaxVertexError(mesh, c.decoded, c.encoded.vertex_map) / diag;
     };
     for (int qp : qps) {
       GeometryGoal goal;

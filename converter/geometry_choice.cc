@@ -133,17 +133,7 @@ EncodeOptions WithoutTargets(EncodeOptions o) {
 
 // The farthest any vertex moved, relative to the diagonal.
 double VertexError(const Mesh& mesh, const Trial& t, double diagonal) {
-  double worst = 0;
-  const std::vector<uint32_t>& map = t.encoded.vertex_map;
-  for (size_t i = 0; i < map.size(); ++i) {
-    double d2 = 0;
-    for (int k = 0; k < 3; ++k) {
-      const double d = double(t.decoded.positions[3 * i + k]) - double(mesh.positions[3 * size_t(map[i]) + k]);
-      d2 += d * d;
-    }
-    worst = std::max(worst, d2);
-  }
-  return diagonal > 0 ? std::sqrt(worst) / diagonal : 0;
+  return diagonal > 0 ? MaxVertexError(mesh, t.decoded, t.encoded.vertex_map) / diagonal : 0;
 }
 
 uint32_t ControlBytesAt(double bpv, uint32_t num_vertices) {
@@ -321,6 +311,33 @@ Result<Trial> BsplineAtRate(Coder& coder, const EncodeOptions& options, uint64_t
 // The step of q-bit quantization on the largest side, for continuous q.
 double StepAt(const MeshScale& sc, double q) { return sc.side / (std::exp2(q) - 1); }
 
+// The finest of a one-parameter family of encodes that fits in `bytes`:
+// `set(o, x)` sets the refinement for parameter x, and sizes grow from
+// `coarse` towards `fine`. The coarse end first (nothing if it does not
+// fit), then a bisection, `steps` encodes in all. Returns the stream and its
+// parameter.
+Result<std::optional<std::pair<Trial, double>>> FinestThatFits(Coder& coder, EncodeOptions o, uint64_t bytes,
+                                                               double coarse, double fine, int steps,
+                                                               void (*set)(EncodeOptions*, double, const MeshScale&),
+                                                               const MeshScale& sc) {
+  std::optional<std::pair<Trial, double>> fit;
+  double good = coarse, bad = fine;
+  for (int it = 0; it < steps; ++it) {
+    const double x = it == 0 ? coarse : 0.5 * (good + bad);
+    set(&o, x, sc);
+    SM_ASSIGN_OR_RETURN(Trial t, coder.Run(o));
+    if (t.encoded.bytes.size() <= bytes) {
+      good = x;
+      fit.emplace(std::move(t), x);
+    } else if (it == 0) {
+      break;  // even the coarsest does not fit
+    } else {
+      bad = x;
+    }
+  }
+  return fit;
+}
+
 // Refined bspline streams within `bytes` on the layout of `layout` (mode
 // bspline, no targets): for each base of RefineBases, the
 // finest refinement step that fits (a bisection on the step, sizes only),
@@ -348,54 +365,30 @@ Result<Trial> RefinedAtRate(Coder& coder, const EncodeOptions& layout, uint64_t 
     const double cbpv = base.control_bpv;
     EncodeOptions o = WithoutTargets(base.layout);
     o.control_bytes = ControlBytesAt(cbpv, nv);
-    // Sizes grow with q (the step shrinks); find the largest q that fits.
-    double lo = 2, hi = 20;
-    Trial fit;
-    bool any = false;
-    for (int it = 0; it < 8; ++it) {
-      const double q = it == 0 ? lo : 0.5 * (lo + hi);
-      o.refine_step = StepAt(sc, q);
-      Result<Trial> t = coder.Run(o);
-      if (!t.ok()) return t.status();
-      if (t->encoded.bytes.size() <= bytes) {
-        lo = q;
-        fit = std::move(*t);
-        any = true;
-      } else if (it == 0) {
-        break;  // even the coarsest refinement does not fit
-      } else {
-        hi = q;
-      }
-    }
-    if (!any) continue;
-    std::snprintf(buf, sizeof buf, "%s, control %.2g bpv + refinement to %.1f bits", BaseName(o).c_str(), cbpv, lo);
-    SM_RETURN_IF_ERROR(consider(std::move(fit), buf));
+    // The step of q-bit quantization, q from 2 (coarse) to 20.
+    SM_ASSIGN_OR_RETURN(auto fit, FinestThatFits(
+                                      coder, o, bytes, 2, 20, 8,
+                                      [](EncodeOptions* e, double q, const MeshScale& m) { e->refine_step = StepAt(m, q); },
+                                      sc));
+    if (!fit) continue;
+    std::snprintf(buf, sizeof buf, "%s, control %.2g bpv + refinement to %.1f bits", BaseName(o).c_str(), cbpv,
+                  fit->second);
+    SM_RETURN_IF_ERROR(consider(std::move(fit->first), buf));
   }
   // A sparse layer: the worst vertices corrected, over fewer control bytes.
   if (!best.encoded.stats.bspline.layer_bytes.empty() && sc.diagonal > 0) {
     EncodeOptions o = WithoutTargets(layout);
     o.control_bytes = std::max<uint32_t>(128, uint32_t(0.6 * best.encoded.stats.bspline.layer_bytes.back()));
-    double lo = std::log(1e-4), hi = std::log(0.05);  // threshold, relative to the diagonal
-    Trial fit;
-    bool any = false;
-    for (int it = 0; it < 7; ++it) {
-      const double x = it == 0 ? hi : 0.5 * (lo + hi);
-      o.refine_sparse = std::exp(x) * sc.diagonal;
-      Result<Trial> t = coder.Run(o);
-      if (!t.ok()) return t.status();
-      if (t->encoded.bytes.size() <= bytes) {
-        hi = x;
-        fit = std::move(*t);
-        any = true;
-      } else if (it == 0) {
-        break;
-      } else {
-        lo = x;
-      }
-    }
-    if (any) {
-      std::snprintf(buf, sizeof buf, "sparse refinement beyond %s", Percent(std::exp(hi)).c_str());
-      SM_RETURN_IF_ERROR(consider(std::move(fit), buf));
+    // The threshold, relative to the diagonal, in log from 5% (coarse) to 0.01%.
+    SM_ASSIGN_OR_RETURN(auto fit, FinestThatFits(
+                                      coder, o, bytes, std::log(0.05), std::log(1e-4), 7,
+                                      [](EncodeOptions* e, double x, const MeshScale& m) {
+                                        e->refine_sparse = std::exp(x) * m.diagonal;
+                                      },
+                                      sc));
+    if (fit) {
+      std::snprintf(buf, sizeof buf, "sparse refinement beyond %s", Percent(std::exp(fit->second)).c_str());
+      SM_RETURN_IF_ERROR(consider(std::move(fit->first), buf));
     }
   }
   if (!note.empty()) {
@@ -682,6 +675,19 @@ std::string Describe(const Trial& t) {
 }
 
 }  // namespace
+
+double MaxVertexError(const Mesh& input, const Mesh& decoded, const std::vector<uint32_t>& vertex_map) {
+  double worst = 0;
+  for (size_t i = 0; i < vertex_map.size(); ++i) {
+    double d2 = 0;
+    for (int k = 0; k < 3; ++k) {
+      const double d = double(decoded.positions[3 * i + k]) - double(input.positions[3 * size_t(vertex_map[i]) + k]);
+      d2 += d * d;
+    }
+    worst = std::max(worst, d2);
+  }
+  return std::sqrt(worst);
+}
 
 MeshScale ScaleOf(const Mesh& mesh) {
   MeshScale sc;

@@ -73,6 +73,10 @@ struct MeshScale {
 };
 MeshScale ScaleOf(const Mesh& mesh);
 
+// The farthest decoded vertex i lies from input vertex vertex_map[i]
+// (input units).
+double MaxVertexError(const Mesh& input, const Mesh& decoded, const std::vector<uint32_t>& vertex_map);
+
 // The error of N-bit quantization (qp N) relative to the diagonal: half
 // the diagonal of a quantization cell, the farthest a vertex moves.
 double QuantizationError(const Mesh& mesh, int qp);
