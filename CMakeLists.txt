@@ -24,6 +24,7 @@ set(SPLINEMESH_SHARED_DIR "${CMAKE_CURRENT_SOURCE_DIR}/../shared" CACHE PATH "Sh
 add_subdirectory(format)
 add_subdirectory(metrics)
 add_subdirectory(converter)
+add_subdirectory(evaluation)
 add_subdirectory(validator)
 add_subdirectory(samples)
 

@@ -1,6 +1,6 @@
 find_package(draco REQUIRED)
 add_executable(splinemesh_bench bench_main.cc)
-target_link_libraries(splinemesh_bench PRIVATE splinemesh_converter splinemesh_io splinemesh_format splinemesh_metrics draco::draco)
+target_link_libraries(splinemesh_bench PRIVATE splinemesh_evaluation splinemesh_converter splinemesh_io splinemesh_format splinemesh_metrics draco::draco)
 
 # `cmake --build build --target bench_compare`: splinemesh compare over every
 # mesh of ../shared/meshes (outputs in build/compare/<mesh>/) and the summary

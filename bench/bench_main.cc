@@ -34,9 +34,9 @@
 #include <string>
 #include <vector>
 
-#include "distortion.h"
 #include "baselines.h"
 #include "compare.h"
+#include "distortion.h"
 #include "geometry_choice.h"
 #include "mesh_io.h"
 #include "splinemesh/splinemesh.h"

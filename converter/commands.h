@@ -35,17 +35,6 @@ struct DecodeJob {
 };
 Status RunDecode(const DecodeJob& job, std::ostream& log);
 
-struct CompareJob {
-  std::string input;    // .gltf .glb .obj .ply .stl
-  std::string out_dir;  // results.json, results.csv, rd.png/svg, renders/, index.html; empty: table only
-  std::vector<double> rates = {2, 3, 4, 6, 8, 12, 16};
-  std::vector<std::string> codecs;  // empty: all
-  int jobs = 2;
-  bool quiet = false;
-};
-// Prints the savings table (and a progress line on a terminal).
-Status RunCompareCommand(const CompareJob& job, std::ostream& log);
-
 // Bytes and bits per vertex per section and per primitive.
 Status RunInfo(const std::string& input, bool json, std::ostream& out);
 

@@ -11,6 +11,7 @@
 
 #include "commands.h"
 #include "compare.h"
+#include "compare_command.h"
 #include "mesh_io.h"
 #include "validate.h"
 

@@ -1,31 +1,33 @@
-# The codec library: no glTF dependency. Encoder and decoder sources are listed
+# The codec library: no glTF dependency. Sources by pipeline stage (see
+# format/src/README.md); encoder-only and decoder-only sources are listed
 # apart so that a decoder-only library is possible.
 set(SPLINEMESH_FORMAT_COMMON
-  src/status.cc
-  src/range_coder.cc
-  src/stream_format.cc
-  src/tg_state.cc
+  src/core/status.cc
+  src/container/stream_format.cc
+  src/entropy/range_coder.cc
+  src/connectivity/tg_state.cc
+  src/connectivity/surface.cc
 )
 set(SPLINEMESH_FORMAT_DECODER
   src/decoder.cc
-  src/surface.cc
-  src/parameterization.cc
-  src/bspline.cc
-  src/j2k.cc
+  src/bspline/patch_disc.cc
+  src/bspline/parameterization.cc
+  src/bspline/surface_fit.cc
+  src/bspline/j2k.cc
 )
 set(SPLINEMESH_FORMAT_ENCODER
   src/encoder.cc
-  src/manifold.cc
-  src/segmentation.cc
-  src/metis_lock.cc
+  src/connectivity/manifold.cc
+  src/bspline/segmentation.cc
+  src/bspline/metis_lock.cc
 )
 # Coders whose encoder and decoder share one file (shared models and contexts).
 set(SPLINEMESH_FORMAT_CODERS
-  src/tg_coder.cc
-  src/topology.cc
-  src/geometry_tg.cc
-  src/geometry_bspline.cc
-  src/refine.cc
+  src/connectivity/tg_coder.cc
+  src/connectivity/topology.cc
+  src/tg/geometry_tg.cc
+  src/bspline/geometry_bspline.cc
+  src/refine/refine.cc
 )
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)

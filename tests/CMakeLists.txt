@@ -37,7 +37,7 @@ if(TARGET splinemesh_converter)
   gtest_discover_tests(geometry_choice_test DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 
   add_executable(compare_test compare_test.cc)
-  target_link_libraries(compare_test PRIVATE splinemesh_test_support splinemesh_converter nlohmann_json::nlohmann_json GTest::gtest_main)
+  target_link_libraries(compare_test PRIVATE splinemesh_test_support splinemesh_evaluation nlohmann_json::nlohmann_json GTest::gtest_main)
   gtest_discover_tests(compare_test DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 
   add_executable(metrics_crosscheck_test metrics_crosscheck_test.cc)

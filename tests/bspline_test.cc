@@ -12,11 +12,12 @@
 #include <random>
 #include <thread>
 
-#include "bspline.h"
+#include "bspline/patch_disc.h"
+#include "bspline/segmentation.h"
+#include "bspline/surface_fit.h"
+#include "connectivity/surface.h"
 #include "mesh_io.h"
-#include "segmentation.h"
 #include "splinemesh/splinemesh.h"
-#include "surface.h"
 #include "test_meshes.h"
 #include "test_paths.h"
 

@@ -4,14 +4,14 @@
 #include <memory>
 #include <string>
 
-#include "byte_io.h"
-#include "geometry_bspline.h"
-#include "geometry_tg.h"
-#include "refine.h"
+#include "bspline/geometry_bspline.h"
+#include "connectivity/tg_coder.h"
+#include "connectivity/topology.h"
+#include "container/byte_io.h"
+#include "container/stream_format.h"
+#include "refine/refine.h"
 #include "splinemesh/splinemesh.h"
-#include "stream_format.h"
-#include "tg_coder.h"
-#include "topology.h"
+#include "tg/geometry_tg.h"
 
 namespace splinemesh {
 

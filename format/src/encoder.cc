@@ -9,14 +9,14 @@
 #include <string>
 #include <unordered_map>
 
-#include "byte_io.h"
-#include "geometry_bspline.h"
-#include "geometry_tg.h"
-#include "manifold.h"
+#include "bspline/geometry_bspline.h"
+#include "connectivity/manifold.h"
+#include "connectivity/tg_coder.h"
+#include "connectivity/topology.h"
+#include "container/byte_io.h"
+#include "container/stream_format.h"
 #include "splinemesh/splinemesh.h"
-#include "stream_format.h"
-#include "tg_coder.h"
-#include "topology.h"
+#include "tg/geometry_tg.h"
 
 namespace splinemesh {
 

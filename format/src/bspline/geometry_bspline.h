@@ -1,0 +1,75 @@
+// Copyright 2026 The splinemesh Authors. Licensed under the Apache License 2.0.
+//
+// Geometry mode `bspline`: the method of A. Gribok et al. (../shared/seed/):
+// the surface is cut into disc patches (segmentation.h), each parameterized
+// from connectivity alone (parameterization.h) and approximated by a
+// B-spline surface (bspline.h) whose control points are coded as JPEG 2000
+// images with quality layers (j2k.h). The decoder recomputes the
+// parameterization and samples each surface at its vertices; a vertex in
+// several patches (a border) or on a cut gets the mean of its evaluations,
+// so there are no cracks.
+//
+// Two sections: `patches` (patch of every face, cut paths, patch grid
+// parameters, loose vertex positions) and `control` (quantization box, image
+// layout, layer table, the codestream).
+#ifndef SPLINEMESH_BSPLINE_GEOMETRY_BSPLINE_H_
+#define SPLINEMESH_BSPLINE_GEOMETRY_BSPLINE_H_
+
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+#include "connectivity/tg_coder.h"
+#include "connectivity/topology.h"
+#include "splinemesh/splinemesh.h"
+#include "splinemesh/status.h"
+
+namespace splinemesh {
+
+class ByteReader;
+
+struct BsplineEncoding {
+  std::vector<uint8_t> patches;  // section payloads
+  std::vector<uint8_t> control;
+  std::vector<uint32_t> layer_end;            // codestream bytes up to each layer
+  size_t codestream_offset = 0;               // of the codestream within `control`
+  size_t control_layers = 0;                  // entries of `decoded` from control layers
+  std::vector<uint8_t> refine;                // refine section payload; empty: none
+  std::vector<size_t> refine_end;             // refine payload bytes up to each refinement layer
+  std::vector<std::vector<float>> decoded;    // welded positions for 1..K layers, then each refinement layer
+  BsplineStats stats;
+};
+
+// The rate-independent part of the encoder: segmentation, parameterization,
+// fits, the patches section and the residual image. Encoding the control
+// section at several rates from one analysis repeats none of it.
+struct BsplineAnalysis;
+Status AnalyzeBspline(const std::vector<float>& positions, const TgConnectivity& tg, const Layout& layout,
+                      const EncodeOptions& options, std::shared_ptr<const BsplineAnalysis>* analysis);
+// Uses the rate fields of `options`: layers, layer_bytes, control_bytes,
+// target_bytes, target_bpv, refine_*.
+Status EncodeBsplineControl(const BsplineAnalysis& analysis, const EncodeOptions& options, size_t fixed_bytes,
+                            uint32_t num_vertices, BsplineEncoding* out);
+
+// Replaces the refinement of `out` (an EncodeBsplineControl result) with
+// the one options.refine_* ask for (none when they are 0).
+Status EncodeBsplineRefine(const BsplineAnalysis& analysis, const EncodeOptions& options, BsplineEncoding* out);
+
+// Both steps. `positions`: welded positions (3 floats each) in welded order.
+// `fixed_bytes`: the stream bytes before the patches section, for targets
+// on the whole stream (options.target_bytes / target_bpv).
+Status EncodeGeometryBspline(const std::vector<float>& positions, const TgConnectivity& tg, const Layout& layout,
+                             const EncodeOptions& options, size_t fixed_bytes, uint32_t num_vertices,
+                             BsplineEncoding* out);
+
+// Decodes with the first `layers` layers, control then refinement (0: all).
+// `truncated`: the last section present (control, or refine when there is
+// one; `refine` may be null) was cut short; decode the complete layers it
+// holds. Safe on untrusted input.
+Status DecodeGeometryBspline(ByteReader* patches, ByteReader* control, ByteReader* refine, bool truncated,
+                             const TgConnectivity& tg, const Layout& layout, int layers,
+                             std::vector<float>* positions);
+
+}  // namespace splinemesh
+
+#endif  // SPLINEMESH_BSPLINE_GEOMETRY_BSPLINE_H_

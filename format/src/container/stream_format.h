@@ -1,0 +1,69 @@
+// Copyright 2026 The splinemesh Authors. Licensed under the Apache License 2.0.
+//
+// The stream container, in one place: magic, version, section ids and the
+// parsed header. See spec/README.md, "Bitstream".
+//
+//   stream  := magic "SPLM" | u8 major | u8 minor | section*
+//   section := u8 id | varint length | payload[length]
+//
+// Sections appear once each, in id order. An id with bit 0x80 set marks an
+// optional section a decoder may skip; any other unknown id is an error.
+#ifndef SPLINEMESH_CONTAINER_STREAM_FORMAT_H_
+#define SPLINEMESH_CONTAINER_STREAM_FORMAT_H_
+
+#include <cstdint>
+#include <vector>
+
+#include "container/byte_io.h"
+#include "splinemesh/splinemesh.h"
+
+namespace splinemesh {
+
+constexpr uint8_t kMagic[4] = {'S', 'P', 'L', 'M'};
+
+enum SectionId : uint8_t {
+  kSectionHeader = 1,
+  kSectionConnectivity = 2,
+  kSectionTopology = 3,
+  kSectionGeometryTg = 4,   // mode tg
+  kSectionPatches = 5,      // mode bspline (version 1.1)
+  kSectionControl = 6,      // mode bspline (version 1.1)
+  kSectionRefine = 7,       // mode bspline, optional: refinement layers (version 1.2)
+  kSectionOptionalFlag = 0x80,
+};
+const char* SectionName(uint8_t id);
+
+struct StreamHeader {
+  GeometryMode mode = GeometryMode::kTg;
+  uint32_t num_vertices = 0;  // decoded vertices
+  uint32_t num_faces = 0;     // decoded faces
+  uint32_t num_welded = 0;    // distinct positions
+};
+
+struct Section {
+  uint8_t id;
+  size_t offset;  // of the payload, from the start of the stream
+  const uint8_t* data;
+  size_t size;
+  bool truncated = false;  // a control or refine section cut short (prefix decoding)
+};
+
+// Version 1.0 for mode tg (so that 1.0 decoders read it), 1.1 for bspline,
+// 1.2 for bspline with refinement layers.
+void WriteStreamStart(ByteWriter* out, GeometryMode mode, bool refined = false);
+void WriteSection(ByteWriter* out, uint8_t id, const std::vector<uint8_t>& payload);
+void WriteHeader(const StreamHeader& h, ByteWriter* out);
+
+// Checks magic and version and splits the stream into its known sections
+// (optional unknown ones are skipped). Fails on a missing required section;
+// anything but optional sections after the mode's last section is
+// kTrailingData.
+// With `allow_prefix`, the last section of a bspline stream (control or
+// refine) may end early.
+Status ReadSections(const uint8_t* data, size_t size, std::vector<Section>* sections, int* minor = nullptr,
+                    bool allow_prefix = false);
+Status ReadHeader(const Section& s, StreamHeader* h);
+
+}  // namespace splinemesh
+
+#endif  // SPLINEMESH_CONTAINER_STREAM_FORMAT_H_

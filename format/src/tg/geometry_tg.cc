@@ -1,0 +1,536 @@
+// Copyright 2026 The splinemesh Authors. Licensed under the Apache License 2.0.
+#include "tg/geometry_tg.h"
+
+#include <algorithm>
+#include <cfloat>
+#include <cmath>
+#include <memory>
+#include <string>
+
+#include "container/byte_io.h"
+#include "entropy/range_coder.h"
+
+namespace splinemesh {
+
+namespace {
+
+constexpr int kActivityBuckets = 16;  // neighbour activity, in 1/2 bit-length units
+constexpr int kLengthContexts = 6;    // residual length contexts per coordinate
+constexpr int kMaxLength = 18;        // bit length of |residual| for bits <= 16, plus slack
+constexpr int kMaxCandidates = 4;     // parallelograms considered per vertex
+constexpr int kMaxAdaptiveMantissa = 6;  // mantissa bits below the leading one coded adaptively, at most
+
+// Vertex -> corners of the TG faces that have no dummy vertex.
+struct CornerIndex {
+  std::vector<uint32_t> start;  // per TG vertex + 1
+  std::vector<CornerId> corners;
+  CornerIndex(const TgConnectivity& tg, const Layout& L) {
+    start.assign(size_t(tg.num_vertices) + 1, 0);
+    const size_t n = tg.faces.size();
+    auto real = [&](CornerId c) {
+      const CornerId b = 3 * FaceOf(c);
+      return L.welded_of[tg.faces[b]] != kInvalidId && L.welded_of[tg.faces[b + 1]] != kInvalidId &&
+             L.welded_of[tg.faces[b + 2]] != kInvalidId;
+    };
+    for (CornerId c = 0; c < n; ++c) {
+      if (real(c)) ++start[tg.faces[c] + 1];
+    }
+    for (size_t v = 0; v < tg.num_vertices; ++v) start[v + 1] += start[v];
+    corners.resize(start.back());
+    std::vector<uint32_t> fill(start.begin(), start.end() - 1);
+    for (CornerId c = 0; c < n; ++c) {
+      if (real(c)) corners[fill[tg.faces[c]]++] = c;
+    }
+  }
+};
+
+// The order in which welded vertices are coded: a traversal of the real
+// faces that prefers faces whose new vertex can be predicted from the most
+// faces already traversed (the prediction-degree traversal of Cohen-Or et
+// al., "Multi-way geometry encoding", 2002, as in Draco). A vertex is coded
+// when the first face containing it is traversed, so it always has at least
+// one parallelogram, except at the start of a component or a boundary.
+// Components start at their first face in TG order; loose vertices come
+// last, in welded order.
+std::vector<uint32_t> GeometryOrder(const TgConnectivity& tg, const Layout& L) {
+  const uint32_t num_faces = uint32_t(tg.faces.size() / 3);
+  auto welded = [&](CornerId c) { return L.welded_of[tg.faces[c]]; };
+  auto real_face = [&](FaceId f) {
+    return welded(3 * f) != kInvalidId && welded(3 * f + 1) != kInvalidId && welded(3 * f + 2) != kInvalidId;
+  };
+  std::vector<uint8_t> face_done(num_faces, 0), vertex_done(L.num_welded, 0);
+  std::vector<uint32_t> degree(L.num_welded, 0);
+  std::vector<uint32_t> order;
+  order.reserve(L.num_welded);
+  auto visit = [&](uint32_t w) {
+    if (!vertex_done[w]) {
+      vertex_done[w] = 1;
+      order.push_back(w);
+    }
+  };
+  // The corner, across the edge opposite corner c, of a real face not yet
+  // traversed; kInvalidId if there is none.
+  auto neighbour = [&](CornerId c) -> CornerId {
+    const CornerId o = tg.opposite[c];
+    if (o == kInvalidId || face_done[FaceOf(o)] || !real_face(FaceOf(o))) return kInvalidId;
+    return o;
+  };
+  // 0: the face brings no new vertex; 1: its vertex is seen by two or more
+  // traversed faces; 2: by one.
+  constexpr int kPriorities = 3;
+  std::vector<CornerId> stacks[kPriorities];
+  auto priority = [&](CornerId c) {
+    const uint32_t w = welded(c);
+    if (vertex_done[w]) return 0;
+    return ++degree[w] > 1 ? 1 : 2;
+  };
+  for (FaceId start = 0; start < num_faces; ++start) {
+    if (face_done[start] || !real_face(start)) continue;
+    CornerId c = 3 * start;
+    visit(welded(NextCorner(c)));
+    visit(welded(PrevCorner(c)));
+    visit(welded(c));
+    stacks[0].push_back(c);
+    int best = 0;
+    for (;;) {
+      c = kInvalidId;
+      for (int p = best; p < kPriorities; ++p) {
+        if (!stacks[p].empty()) {
+          c = stacks[p].back();
+          stacks[p].pop_back();
+          best = p;
+          break;
+        }
+      }
+      if (c == kInvalidId) break;
+      if (face_done[FaceOf(c)]) continue;
+      for (;;) {
+        face_done[FaceOf(c)] = 1;
+        visit(welded(c));
+        // The faces across the two edges at this corner's vertex; go on
+        // directly when the next one is known to be the best.
+        const CornerId right = neighbour(NextCorner(c));
+        const CornerId left = neighbour(PrevCorner(c));
+        if (left != kInvalidId) {
+          const int p = priority(left);
+          if (right == kInvalidId && p <= best) {
+            c = left;
+            continue;
+          }
+          stacks[p].push_back(left);
+          best = std::min(best, p);
+        }
+        if (right != kInvalidId) {
+          const int p = priority(right);
+          if (p <= best) {
+            c = right;
+            continue;
+          }
+          stacks[p].push_back(right);
+          best = std::min(best, p);
+        }
+        break;
+      }
+    }
+  }
+  for (uint32_t w = 0; w < L.num_welded; ++w) visit(w);  // loose vertices
+  return order;
+}
+
+// What both sides know before coding a vertex: the parallelogram predictions
+// around it (the first kMaxCandidates in corner order), the fallback
+// prediction and the neighbours' residual activity.
+struct Candidates {
+  int n = 0;
+  int32_t par[kMaxCandidates][3];
+  int32_t fallback[3];
+  int activity = 0;
+};
+
+// Shared by encoder and decoder: predictions of a welded vertex from the
+// vertices already decoded.
+class Predictor {
+ public:
+  Predictor(const TgConnectivity& tg, const Layout& L, int bits)
+      : tg_(tg), L_(L), index_(tg, L), max_q_((1 << bits) - 1), res_len_(size_t(L.num_welded) * 3, 0),
+        done_(L.num_welded, 0) {
+    // Welded vertex -> its TG vertices (the master and glued copies).
+    copies_start_.assign(size_t(L.num_welded) + 1, 0);
+    for (VertexId d = 0; d < tg.num_vertices; ++d) {
+      if (L.welded_of[d] != kInvalidId) ++copies_start_[L.welded_of[d] + 1];
+    }
+    for (size_t w = 0; w < L.num_welded; ++w) copies_start_[w + 1] += copies_start_[w];
+    copies_.resize(copies_start_.back());
+    std::vector<uint32_t> fill(copies_start_.begin(), copies_start_.end() - 1);
+    for (VertexId d = 0; d < tg.num_vertices; ++d) {
+      if (L.welded_of[d] != kInvalidId) copies_[fill[L.welded_of[d]]++] = d;
+    }
+  }
+
+  void Gather(uint32_t w, const std::vector<int32_t>& q, Candidates* out) const {
+    Candidates& cd = *out;
+    cd.n = 0;
+    int64_t nsum[3] = {0, 0, 0};
+    int nnb = 0;
+    int act_sum = 0;
+    ForEachCorner(w, [&](CornerId c, uint32_t wa, uint32_t wb) {
+      // Neighbours through this corner's outgoing edge (each edge is seen
+      // once from each side, so count the `a` end only).
+      if (IsDone(wa)) {
+        for (int k = 0; k < 3; ++k) nsum[k] += q[3 * wa + k];
+        act_sum += res_len_[3 * wa] + res_len_[3 * wa + 1] + res_len_[3 * wa + 2];
+        ++nnb;
+      }
+      const uint32_t wo = Opposite(c);
+      if (cd.n == kMaxCandidates || !IsDone(wa) || !IsDone(wb) || !IsDone(wo)) return;
+      for (int k = 0; k < 3; ++k) cd.par[cd.n][k] = q[3 * wa + k] + q[3 * wb + k] - q[3 * wo + k];
+      ++cd.n;
+    });
+    if (nnb > 0) {
+      for (int k = 0; k < 3; ++k) cd.fallback[k] = Clamp(RoundDiv(nsum[k], nnb));
+      cd.activity = std::min(kActivityBuckets - 1, (2 * act_sum + 3 * nnb / 2) / (3 * nnb));
+    } else if (last_ != kInvalidId) {
+      for (int k = 0; k < 3; ++k) cd.fallback[k] = q[3 * last_ + k];
+      cd.activity = std::min(kActivityBuckets - 1,
+                             2 * (res_len_[3 * last_] + res_len_[3 * last_ + 1] + res_len_[3 * last_ + 2]) / 3);
+    } else {
+      for (int k = 0; k < 3; ++k) cd.fallback[k] = (max_q_ + 1) / 2;
+      cd.activity = kActivityBuckets - 1;
+    }
+  }
+
+  // The mean of the parallelograms selected by `mask` (bit i = candidate i),
+  // or the fallback when none is.
+  void Predict(const Candidates& cd, uint32_t mask, int32_t pred[3]) const {
+    int used = 0;
+    int64_t sum[3] = {0, 0, 0};
+    for (int i = 0; i < cd.n; ++i) {
+      if (!(mask >> i & 1)) continue;
+      for (int k = 0; k < 3; ++k) sum[k] += cd.par[i][k];
+      ++used;
+    }
+    for (int k = 0; k < 3; ++k) pred[k] = used > 0 ? Clamp(RoundDiv(sum[k], used)) : cd.fallback[k];
+  }
+
+  void Done(uint32_t w, const int32_t r[3]) {
+    for (int k = 0; k < 3; ++k) res_len_[3 * w + k] = uint8_t(BitLength(uint32_t(std::abs(r[k]))));
+    done_[w] = 1;
+    last_ = w;
+  }
+
+  int32_t max_q() const { return max_q_; }
+
+ private:
+  bool IsDone(uint32_t w) const { return w != kInvalidId && done_[w]; }
+  // Welded vertex across the edge opposite corner c, or kInvalidId.
+  uint32_t Opposite(CornerId c) const {
+    const CornerId o = tg_.opposite[c];
+    return o == kInvalidId ? kInvalidId : L_.welded_of[tg_.faces[o]];
+  }
+  template <typename F>
+  void ForEachCorner(uint32_t w, F&& f) const {
+    for (uint32_t i = copies_start_[w]; i < copies_start_[w + 1]; ++i) {
+      const VertexId d = copies_[i];
+      for (uint32_t j = index_.start[d]; j < index_.start[d + 1]; ++j) {
+        const CornerId c = index_.corners[j];
+        f(c, L_.welded_of[tg_.faces[NextCorner(c)]], L_.welded_of[tg_.faces[PrevCorner(c)]]);
+      }
+    }
+  }
+  static int32_t RoundDiv(int64_t s, int n) { return int32_t(s >= 0 ? (s + n / 2) / n : -((-s + n / 2) / n)); }
+  int32_t Clamp(int32_t v) const { return std::clamp<int32_t>(v, 0, max_q_); }
+
+  const TgConnectivity& tg_;
+  const Layout& L_;
+  CornerIndex index_;
+  int32_t max_q_;
+  std::vector<uint8_t> res_len_;
+  std::vector<uint8_t> done_;
+  std::vector<uint32_t> copies_start_, copies_;
+  uint32_t last_ = kInvalidId;
+};
+
+struct ResidualModels {
+  // Parallelogram selection: "all of them" per candidate count, then the
+  // subset as a binary tree per candidate count.
+  BitModel use_all[kMaxCandidates + 1];
+  BitModel subset[kMaxCandidates + 1][1 << kMaxCandidates];
+  BitTreeModel<5> length[3][kLengthContexts];
+  BitModel sign[3];
+  BitModel mantissa[3][kMaxLength + 1][1 << kMaxAdaptiveMantissa];
+};
+
+// The length context of coordinate k: the neighbours' activity blended with
+// the lengths of this vertex's coordinates already coded (weights 2 : 1 each).
+int LengthContext(int activity, int k, const int* prev_len) {
+  int num = 2 * activity;
+  const int den = 2 + k;
+  for (int i = 0; i < k; ++i) num += 2 * prev_len[i];
+  return std::min(kLengthContexts - 1, num / (3 * den));
+}
+
+void EncodeResidual(RangeEncoder* e, ResidualModels* m, int k, int len_ctx, int adaptive, int32_t r) {
+  const uint32_t mag = uint32_t(std::abs(r));
+  const int len = BitLength(mag);
+  m->length[k][len_ctx].Encode(e, uint32_t(len));
+  if (len == 0) return;
+  e->EncodeBit(&m->sign[k], r < 0);
+  // Bits below the leading one: the top `adaptive` ones adaptive (a binary
+  // tree per length), the rest direct.
+  int i = len - 2;
+  uint32_t node = 1;
+  for (int j = 0; j < adaptive && i >= 0; ++j, --i) {
+    const int bit = (mag >> i) & 1;
+    e->EncodeBit(&m->mantissa[k][len][node], bit);
+    node = (node << 1) | uint32_t(bit);
+  }
+  if (i >= 0) e->EncodeDirectBits(mag & ((1u << (i + 1)) - 1), i + 1);
+}
+
+// Returns INT32_MIN on an impossible length.
+int32_t DecodeResidual(RangeDecoder* d, ResidualModels* m, int k, int len_ctx, int adaptive) {
+  const int len = int(m->length[k][len_ctx].Decode(d));
+  if (len == 0) return 0;
+  if (len > kMaxLength) return INT32_MIN;
+  const bool neg = d->DecodeBit(&m->sign[k]) != 0;
+  uint32_t mag = 1;
+  int i = len - 2;
+  uint32_t node = 1;
+  for (int j = 0; j < adaptive && i >= 0; ++j, --i) {
+    const int bit = d->DecodeBit(&m->mantissa[k][len][node]);
+    mag = (mag << 1) | uint32_t(bit);
+    node = (node << 1) | uint32_t(bit);
+  }
+  if (i >= 0) mag = (mag << (i + 1)) | d->DecodeDirectBits(i + 1);
+  return neg ? -int32_t(mag) : int32_t(mag);
+}
+
+void EncodeSelection(RangeEncoder* e, ResidualModels* m, int n, uint32_t mask) {
+  const uint32_t all = (1u << n) - 1;
+  e->EncodeBit(&m->use_all[n], mask == all);
+  if (mask == all) return;
+  uint32_t node = 1;
+  for (int i = 0; i < n; ++i) {
+    const int bit = (mask >> i) & 1;
+    e->EncodeBit(&m->subset[n][node], bit);
+    node = (node << 1) | uint32_t(bit);
+  }
+}
+
+uint32_t DecodeSelection(RangeDecoder* d, ResidualModels* m, int n) {
+  const uint32_t all = (1u << n) - 1;
+  if (d->DecodeBit(&m->use_all[n])) return all;
+  uint32_t node = 1, mask = 0;
+  for (int i = 0; i < n; ++i) {
+    const int bit = d->DecodeBit(&m->subset[n][node]);
+    mask |= uint32_t(bit) << i;
+    node = (node << 1) | uint32_t(bit);
+  }
+  return mask;
+}
+
+// Approximate bits of a residual vector, for choosing a selection.
+double ResidualCost(const int32_t r[3]) {
+  double c = 0;
+  for (int k = 0; k < 3; ++k) c += 2.0 * std::log2(1.0 + std::abs(double(r[k])));
+  return c;
+}
+
+// Flags byte: bit 0 parallelogram selection; bits 1-3 the number of
+// adaptive mantissa bits.
+constexpr uint8_t kFlagSelection = 1;
+constexpr int kMantissaShift = 1;
+constexpr uint8_t kMantissaMask = 7 << kMantissaShift;
+
+// Range-coded residuals in geometry order. With `select`, every vertex with
+// two or more parallelograms also codes which of them its prediction
+// averages, chosen by the encoder for the cheapest residual (the idea of
+// Draco's constrained multi-parallelogram prediction).
+std::vector<uint8_t> CodeResiduals(const std::vector<int32_t>& q, bool select, int adaptive, int bits,
+                                   const TgConnectivity& tg, const Layout& layout, const std::vector<uint32_t>& order) {
+  RangeEncoder enc;
+  auto models = std::make_unique<ResidualModels>();
+  Predictor pred(tg, layout, bits);
+  Candidates cd;
+  for (uint32_t w : order) {
+    pred.Gather(w, q, &cd);
+    const uint32_t all = (1u << cd.n) - 1;
+    uint32_t mask = all;
+    if (select && cd.n >= 2) {
+      double best_cost = 1e30;
+      for (uint32_t m = 1; m <= all; ++m) {
+        int32_t p[3], r[3];
+        pred.Predict(cd, m, p);
+        for (int k = 0; k < 3; ++k) r[k] = q[3 * w + k] - p[k];
+        const double cost = ResidualCost(r);
+        if (cost < best_cost) {
+          best_cost = cost;
+          mask = m;
+        }
+      }
+      EncodeSelection(&enc, models.get(), cd.n, mask);
+    }
+    int32_t p[3], r[3];
+    int lens[3];
+    pred.Predict(cd, mask, p);
+    for (int k = 0; k < 3; ++k) {
+      r[k] = q[3 * w + k] - p[k];
+      EncodeResidual(&enc, models.get(), k, LengthContext(cd.activity, k, lens), adaptive, r[k]);
+      lens[k] = BitLength(uint32_t(std::abs(r[k])));
+    }
+    pred.Done(w, r);
+  }
+  return enc.Finish();
+}
+
+struct Quantizer {
+  float min[3];
+  float range;
+  int bits;
+  // In double, then rounded once to float.
+  float Dequantize(int k, int32_t q) const {
+    const double step = range > 0 ? double(range) / double((1 << bits) - 1) : 0.0;
+    return float(double(min[k]) + double(q) * step);
+  }
+};
+
+// The coding order, restricted to the flagged vertices.
+std::vector<uint32_t> CodingOrder(const TgConnectivity& tg, const Layout& layout, const std::vector<uint8_t>* only) {
+  std::vector<uint32_t> order = GeometryOrder(tg, layout);
+  if (only != nullptr) {
+    order.erase(std::remove_if(order.begin(), order.end(), [&](uint32_t w) { return !(*only)[w]; }), order.end());
+  }
+  return order;
+}
+
+}  // namespace
+
+std::vector<uint32_t> GeometryCodingOrder(const TgConnectivity& tg, const Layout& layout) {
+  return GeometryOrder(tg, layout);
+}
+
+Status EncodeGeometryTg(const std::vector<float>& positions, int bits, const TgConnectivity& tg,
+                        const Layout& layout, ByteWriter* out, std::vector<float>* decoded,
+                        const std::vector<uint8_t>* only) {
+  if (bits < 1 || bits > 16) return InvalidArgument("position bits must be in 1..16");
+  const uint32_t n = layout.num_welded;
+  const std::vector<uint32_t> order = CodingOrder(tg, layout, only);
+  Quantizer qz{{0, 0, 0}, 0, bits};
+  if (!order.empty()) {
+    float mx[3];
+    for (int k = 0; k < 3; ++k) qz.min[k] = mx[k] = positions[3 * size_t(order[0]) + k];
+    for (uint32_t v : order) {
+      for (int k = 0; k < 3; ++k) {
+        qz.min[k] = std::min(qz.min[k], positions[3 * v + k]);
+        mx[k] = std::max(mx[k], positions[3 * v + k]);
+      }
+    }
+    for (int k = 0; k < 3; ++k) qz.range = std::max(qz.range, mx[k] - qz.min[k]);
+    if (!std::isfinite(qz.range)) return InvalidArgument("positions span more than the float range");
+    for (int k = 0; k < 3; ++k) {
+      // The decoder requires |min + range| to be a float (spec: geometry_tg).
+      if (!(std::abs(double(qz.min[k]) + double(qz.range)) <= double(FLT_MAX))) {
+        return InvalidArgument("positions too large for mode tg (|min + range| exceeds the float range)");
+      }
+    }
+  }
+  const int32_t max_q = (1 << bits) - 1;
+  const double scale = qz.range > 0 ? double(max_q) / double(qz.range) : 0.0;
+  std::vector<int32_t> q(size_t(n) * 3, 0);
+  for (uint32_t v : order) {
+    for (size_t i = 3 * size_t(v); i < 3 * size_t(v) + 3; ++i) {
+      const double t = std::floor((double(positions[i]) - qz.min[i % 3]) * scale + 0.5);
+      q[i] = int32_t(std::clamp(t, 0.0, double(max_q)));
+    }
+  }
+
+  out->PutU8(uint8_t(bits));
+  for (int k = 0; k < 3; ++k) out->PutF32(qz.min[k]);
+  out->PutF32(qz.range);
+  // Code with and without parallelogram selection, with 3 or 5 adaptive
+  // mantissa bits (5 pays on coarse meshes with large residuals); keep the
+  // smallest.
+  std::vector<uint8_t> best;
+  uint8_t best_flags = 0;
+  for (int select = 0; select <= 1; ++select) {
+    for (int adaptive : {3, 5}) {
+      std::vector<uint8_t> coded = CodeResiduals(q, select != 0, adaptive, bits, tg, layout, order);
+      if (best.empty() || coded.size() < best.size()) {
+        best = std::move(coded);
+        best_flags = uint8_t((select ? kFlagSelection : 0) | (adaptive << kMantissaShift));
+      }
+    }
+  }
+  out->PutU8(best_flags);
+  out->PutBytes(best);
+
+  decoded->assign(q.size(), 0.0f);
+  for (uint32_t v : order) {
+    for (size_t i = 3 * size_t(v); i < 3 * size_t(v) + 3; ++i) (*decoded)[i] = qz.Dequantize(int(i % 3), q[i]);
+  }
+  return Status::Ok();
+}
+
+Status DecodeGeometryTg(ByteReader* in, const TgConnectivity& tg, const Layout& layout,
+                        std::vector<float>* positions, const std::vector<uint8_t>* only) {
+  uint8_t bits;
+  SM_RETURN_IF_ERROR(in->GetU8(&bits));
+  if (bits < 1 || bits > 16) return Corrupt("geometry: position bits " + std::to_string(bits) + " outside 1..16");
+  Quantizer qz;
+  qz.bits = bits;
+  for (int k = 0; k < 3; ++k) SM_RETURN_IF_ERROR(in->GetF32(&qz.min[k]));
+  SM_RETURN_IF_ERROR(in->GetF32(&qz.range));
+  // The whole box must be finite in float, so every decoded position is.
+  if (!std::isfinite(qz.range) || qz.range < 0) return Corrupt("geometry: bad quantization range");
+  for (int k = 0; k < 3; ++k) {
+    if (!std::isfinite(qz.min[k]) || !(std::abs(double(qz.min[k]) + double(qz.range)) <= double(FLT_MAX))) {
+      return Corrupt("geometry: quantization box outside the float range");
+    }
+  }
+  uint8_t flags;
+  SM_RETURN_IF_ERROR(in->GetU8(&flags));
+  if (flags & ~(kFlagSelection | kMantissaMask)) return Corrupt("geometry: unknown flags " + std::to_string(flags));
+  const bool select = (flags & kFlagSelection) != 0;
+  const int adaptive = (flags & kMantissaMask) >> kMantissaShift;
+  if (adaptive > kMaxAdaptiveMantissa) return Corrupt("geometry: " + std::to_string(adaptive) + " adaptive mantissa bits");
+  const uint32_t n = layout.num_welded;
+  const size_t payload = in->remaining();
+  const uint8_t* bytes = nullptr;
+  SM_RETURN_IF_ERROR(in->GetBytes(payload, &bytes));
+  RangeDecoder dec(bytes, payload);
+  auto models = std::make_unique<ResidualModels>();
+  Predictor pred(tg, layout, bits);
+  const int32_t max_q = pred.max_q();
+  std::vector<int32_t> q(size_t(n) * 3);
+  Candidates cd;
+  uint32_t count = 0;
+  const std::vector<uint32_t> order = CodingOrder(tg, layout, only);
+  for (uint32_t w : order) {
+    pred.Gather(w, q, &cd);
+    uint32_t mask = (1u << cd.n) - 1;
+    if (select && cd.n >= 2) {
+      mask = DecodeSelection(&dec, models.get(), cd.n);
+      if (mask == 0) return Corrupt("geometry: empty parallelogram selection");
+    }
+    int32_t p[3], r[3];
+    int lens[3];
+    pred.Predict(cd, mask, p);
+    for (int k = 0; k < 3; ++k) {
+      r[k] = DecodeResidual(&dec, models.get(), k, LengthContext(cd.activity, k, lens), adaptive);
+      const int64_t v = int64_t(p[k]) + r[k];
+      if (r[k] == INT32_MIN || v < 0 || v > max_q) return Corrupt("geometry: position outside the quantization box");
+      q[3 * w + k] = int32_t(v);
+      lens[k] = BitLength(uint32_t(std::abs(r[k])));
+    }
+    pred.Done(w, r);
+    if ((++count & 1023) == 0) SM_RETURN_IF_ERROR(DecoderStatus(dec, "geometry", false));
+  }
+  SM_RETURN_IF_ERROR(DecoderStatus(dec, "geometry", true));
+  positions->assign(q.size(), 0.0f);
+  for (uint32_t v : order) {
+    for (size_t i = 3 * size_t(v); i < 3 * size_t(v) + 3; ++i) (*positions)[i] = qz.Dequantize(int(i % 3), q[i]);
+  }
+  return Status::Ok();
+}
+
+}  // namespace splinemesh

@@ -1,0 +1,40 @@
+#!/usr/bin/env bash
+# Prints a SHA-256 per encoded output, for checking that a change leaves the
+# streams byte-identical: run it before and after, then diff the two lists.
+#
+#   scripts/stream-digests.sh BUILD_DIR [SHARED_DIR] > digests.txt
+#
+# Encodes every mesh of SHARED_DIR/meshes (default ../shared) in mode tg,
+# plain bspline, refined bspline and the default rate control at 4 bits per
+# vertex, and every glTF asset of SHARED_DIR/gltf with the defaults. Also
+# lists the golden streams of tests/golden.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+BUILD=${1:?usage: scripts/stream-digests.sh BUILD_DIR [SHARED_DIR]}
+SHARED=${2:-../shared}
+CLI="$BUILD/converter/splinemesh"
+TMP=$(mktemp -d)
+trap 'rm -rf "$TMP"' EXIT
+
+sha256sum tests/golden/*.splm | awk '{print $1, "golden/" substr($2, index($2, "golden/") + 7)}'
+
+run() {  # name input options...
+  local name=$1 in=$2
+  shift 2
+  if "$CLI" encode "$in" "$TMP/out.glb" -q "$@" > "$TMP/log" 2>&1; then
+    echo "$(sha256sum < "$TMP/out.glb" | cut -c1-64) $name"
+  else
+    echo "error $name: $(head -c 200 "$TMP/log" | tr '\n' ' ')"
+  fi
+}
+
+for mesh in "$SHARED"/meshes/*.obj; do
+  base=$(basename "$mesh" .obj)
+  run "$base tg-qp12" "$mesh" --mode tg --qp 12
+  run "$base bspline" "$mesh" --mode bspline
+  run "$base bspline-refine-qp10" "$mesh" --mode bspline --refine-qp 10
+  run "$base auto-bpv4" "$mesh" --bpv 4
+done
+find "$SHARED/gltf" \( -name '*.gltf' -o -name '*.glb' \) | sort | while read -r asset; do
+  run "gltf:${asset#"$SHARED"/gltf/}" "$asset"
+done
