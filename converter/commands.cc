@@ -57,7 +57,9 @@ double SectionBits(const StreamStats& s, const std::string& name) {
   return bits;
 }
 
-json StatsJson(const StreamStats& s) {
+// `from_encoder`: with what only the encoder knows (fit errors, times);
+// without, what Inspect reads off a stream.
+json StatsJson(const StreamStats& s, bool from_encoder) {
   json sections = json::object();
   for (const auto& sec : s.sections) sections[sec.name] = sec.bytes;
   json j = {{"mode", GeometryModeName(s.mode)},
@@ -80,20 +82,21 @@ json StatsJson(const StreamStats& s) {
                     {"grid", b.grid},
                     {"patch_faces", b.patch_faces},
                     {"patch_boundary", b.patch_boundary},
-                    {"patch_fit_max_error", b.patch_fit_max_error},
                     {"cut_paths", b.cut_paths},
                     {"cut_edges", b.cut_edges},
                     {"tg_components", b.tg_components},
                     {"tg_vertices", b.tg_vertices},
                     {"layer_codestream_bytes", b.layer_bytes},
-                    {"refine_layers", b.refine_layers},
-                    {"times_ms",
-                     {{"segment", b.segment_ms},
-                      {"parameterize_cpu", b.parameterize_ms},
-                      {"fit_cpu", b.fit_ms},
-                      {"parameterize_and_fit", b.patches_wall_ms},
-                      {"images", b.image_ms},
-                      {"decode_layers", b.verify_ms}}}};
+                    {"refine_layers", b.refine_layers}};
+    if (from_encoder) {
+      j["bspline"]["patch_fit_max_error"] = b.patch_fit_max_error;
+      j["bspline"]["times_ms"] = {{"segment", b.segment_ms},
+                                  {"parameterize_cpu", b.parameterize_ms},
+                                  {"fit_cpu", b.fit_ms},
+                                  {"parameterize_and_fit", b.patches_wall_ms},
+                                  {"images", b.image_ms},
+                                  {"decode_layers", b.verify_ms}};
+    }
   }
   return j;
 }
@@ -155,7 +158,7 @@ Status RunEncode(const EncodeJob& job, std::ostream& log) {
       j["encode_ms"] = p.encode_ms;
       j["choose_ms"] = p.choose_ms;
       j["verify_decode_ms"] = p.decode_ms;
-      j["stream"] = StatsJson(p.stats);
+      j["stream"] = StatsJson(p.stats, true);
       auto distortion_json = [](const Distortion& d) {
         return json{{"hausdorff", d.hausdorff}, {"mean", d.mean},     {"rms", d.rms},
                     {"psnr", d.psnr},           {"diagonal", d.diagonal}, {"samples", d.forward.samples + d.backward.samples},
@@ -318,7 +321,7 @@ Status RunInfo(const std::string& input, bool as_json, std::ostream& out) {
         continue;
       }
       const uint8_t* data = m.buffers[bv.buffer].data.data() + bv.byteOffset;
-      Result<StreamStats> st = Inspect(data, bv.byteLength);
+      Result<StreamStats> st = Inspect(data, bv.byteLength, InspectDepth::kStructure);
       if (!st.ok()) {
         j["error"] = st.status().ToString();
         prims.push_back(j);
@@ -334,7 +337,7 @@ Status RunInfo(const std::string& input, bool as_json, std::ostream& out) {
         secs.push_back({{"name", s.name}, {"bytes", s.bytes}, {"bits_per_vertex", 8.0 * double(s.bytes) / nv}});
       }
       j["sections"] = secs;
-      j["stream"] = StatsJson(*st);
+      j["stream"] = StatsJson(*st, false);
       prims.push_back(j);
     }
   }

@@ -10,10 +10,13 @@ set(SPLINEMESH_FORMAT_COMMON
 )
 set(SPLINEMESH_FORMAT_DECODER
   src/decoder.cc
+  src/inspect.cc
   src/bspline/patch_disc.cc
   src/bspline/parameterization.cc
   src/bspline/surface_fit.cc
   src/bspline/j2k.cc
+  src/bspline/control_image.cc
+  src/bspline/reconstruct.cc
 )
 set(SPLINEMESH_FORMAT_ENCODER
   src/encoder.cc
@@ -27,6 +30,8 @@ set(SPLINEMESH_FORMAT_CODERS
   src/connectivity/topology.cc
   src/tg/geometry_tg.cc
   src/bspline/geometry_bspline.cc
+  src/bspline/patches_section.cc
+  src/bspline/control_section.cc
   src/refine/refine.cc
 )
 

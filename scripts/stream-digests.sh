@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
-# Prints a SHA-256 per encoded output, for checking that a change leaves the
-# streams byte-identical: run it before and after, then diff the two lists.
+# Prints a SHA-256 per encoded output and per decoding of it, for checking
+# that a change leaves the streams and the decoded meshes byte-identical: run
+# it before and after, then diff the two lists.
 #
 #   scripts/stream-digests.sh BUILD_DIR [SHARED_DIR] > digests.txt
 #
@@ -23,6 +24,11 @@ run() {  # name input options...
   shift 2
   if "$CLI" encode "$in" "$TMP/out.glb" -q "$@" > "$TMP/log" 2>&1; then
     echo "$(sha256sum < "$TMP/out.glb" | cut -c1-64) $name"
+    if "$CLI" decode "$TMP/out.glb" "$TMP/out.glb.ply" -q > "$TMP/log" 2>&1; then
+      echo "$(sha256sum < "$TMP/out.glb.ply" | cut -c1-64) $name decoded"
+    else
+      echo "error $name decoded: $(head -c 200 "$TMP/log" | tr '\n' ' ')"
+    fi
   else
     echo "error $name: $(head -c 200 "$TMP/log" | tr '\n' ' ')"
   fi

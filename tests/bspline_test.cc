@@ -165,6 +165,33 @@ std::vector<std::pair<std::string, Mesh>> BsplineMeshes() {
   return all;
 }
 
+// Inspect's structure pass reads the patches section's counts back.
+TEST_P(BsplineGenerated, InspectReportsThePatches) {
+  // Every component in patches, and small components in tg (the default).
+  for (int tg_component_vertices : {0, -1}) {
+    EncodeOptions o = Bspline();
+    o.tg_component_vertices = tg_component_vertices;
+    auto enc = Encode(GetParam().second, o);
+    ASSERT_TRUE(enc.ok()) << enc.status().ToString();
+    auto st = Inspect(enc->bytes.data(), enc->bytes.size(), InspectDepth::kStructure);
+    ASSERT_TRUE(st.ok()) << st.status().ToString();
+    const BsplineStats& e = enc->stats.bspline;
+    const BsplineStats& b = st->bspline;
+    EXPECT_EQ(b.patches, e.patches);
+    EXPECT_EQ(b.grid, e.grid);
+    EXPECT_EQ(b.cut_paths, e.cut_paths);
+    EXPECT_EQ(b.cut_edges, e.cut_edges);
+    EXPECT_EQ(b.tg_components, e.tg_components);
+    EXPECT_EQ(b.tg_vertices, e.tg_vertices);
+    EXPECT_EQ(b.patch_faces, e.patch_faces);
+    EXPECT_EQ(b.patch_boundary, e.patch_boundary);
+    EXPECT_EQ(b.layer_bytes, e.layer_bytes);
+    EXPECT_EQ(b.layer_prefix, e.layer_prefix);
+    EXPECT_EQ(st->splits, enc->stats.splits);
+    EXPECT_EQ(st->merges, enc->stats.merges);
+  }
+}
+
 INSTANTIATE_TEST_SUITE_P(Generated, BsplineGenerated, ::testing::ValuesIn(BsplineMeshes()),
                          [](const auto& info) { return info.param.first; });
 

@@ -25,6 +25,13 @@ int RunCli(const std::string& args) {
   return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
 }
 
+// Runs the CLI with its standard output in `out`.
+int RunCliTo(const std::string& args, const std::string& out) {
+  const std::string cmd = std::string(SPLINEMESH_CLI) + " " + args + " > " + out + " 2>/dev/null";
+  const int rc = std::system(cmd.c_str());
+  return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
+}
+
 class Cli : public ::testing::Test {
  protected:
   void SetUp() override {
@@ -164,6 +171,27 @@ TEST_F(Cli, EncodeDecodeInfoValidate) {
   EXPECT_EQ(RunCli("decode " + dir_ + "/t.glb " + dir_ + "/t.gltf"), 0);
   EXPECT_EQ(RunCli("decode " + dir_ + "/t.glb " + dir_ + "/t.ply"), 0);
   EXPECT_EQ(RunCli("encode " + dir_ + "/t.gltf " + dir_ + "/t2.gltf"), 0);
+}
+
+// info --json reports what the stream holds, as the encoder's report does.
+TEST_F(Cli, InfoReadsTheStructureOffTheStream) {
+  const std::string in = dir_ + "/torus.obj", out = dir_ + "/b.glb", rep = dir_ + "/b.json", info = dir_ + "/i.json";
+  ASSERT_EQ(RunCli("encode " + in + " " + out + " --mode bspline --patches 6 --grid 8 --report " + rep), 0);
+  ASSERT_EQ(RunCliTo("info --json " + out, info), 0);
+  const nlohmann::json r = nlohmann::json::parse(std::ifstream(rep))["primitives"][0]["stream"];
+  const nlohmann::json i = nlohmann::json::parse(std::ifstream(info))["primitives"][0]["stream"];
+  for (const char* key : {"splits", "merges", "jumps", "components", "dummy_vertices", "welded_vertices"}) {
+    EXPECT_EQ(i[key], r[key]) << key;
+  }
+  EXPECT_GT(r["merges"].get<int>(), 0);  // a torus needs a merge
+  for (const char* key : {"patches", "grid", "cut_paths", "cut_edges", "tg_components", "patch_faces", "patch_boundary",
+                          "layer_codestream_bytes"}) {
+    EXPECT_EQ(i["bspline"][key], r["bspline"][key]) << key;
+  }
+  EXPECT_GT(r["bspline"]["cut_paths"].get<int>(), 0);  // the torus patches need cuts
+  // What only the encoder knows is not made up.
+  EXPECT_FALSE(i["bspline"].contains("times_ms"));
+  EXPECT_FALSE(i["bspline"].contains("patch_fit_max_error"));
 }
 
 TEST_F(Cli, BadInputIsExitOne) {

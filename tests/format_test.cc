@@ -96,6 +96,46 @@ TEST_P(GeneratedMeshTest, EncodingIsDeterministic) {
   EXPECT_EQ(a->bytes, b->bytes);
 }
 
+// Inspect reads off a stream what the encoder counted; the headers alone
+// give the counts their headers hold, the structure the rest.
+TEST(Inspect, ReportsWhatTheEncoderCounted) {
+  uint32_t splits = 0, merges = 0, jumps = 0;
+  for (const auto& [name, mesh] : test::AllGeneratedMeshes()) {
+    SCOPED_TRACE(name);
+    auto enc = Encode(mesh, EncodeOptions());
+    ASSERT_TRUE(enc.ok()) << enc.status().ToString();
+    const StreamStats& e = enc->stats;
+    for (InspectDepth depth : {InspectDepth::kHeaders, InspectDepth::kStructure}) {
+      auto st = Inspect(enc->bytes.data(), enc->bytes.size(), depth);
+      ASSERT_TRUE(st.ok()) << st.status().ToString();
+      EXPECT_EQ(st->num_vertices, e.num_vertices);
+      EXPECT_EQ(st->num_faces, e.num_faces);
+      EXPECT_EQ(st->welded_vertices, e.welded_vertices);
+      EXPECT_EQ(st->manifold_vertices, e.manifold_vertices);
+      EXPECT_EQ(st->dummy_vertices, e.dummy_vertices);
+      EXPECT_EQ(st->components, e.components);
+      EXPECT_EQ(st->non_manifold_copies, e.non_manifold_copies);
+      EXPECT_EQ(st->degenerate_faces, e.degenerate_faces);
+      EXPECT_EQ(st->loose_vertices, e.loose_vertices);
+      EXPECT_EQ(st->seam_vertices, e.seam_vertices);
+      EXPECT_EQ(st->position_bits, e.position_bits);
+      ASSERT_EQ(st->sections.size(), e.sections.size());
+      for (size_t i = 0; i < e.sections.size(); ++i) EXPECT_EQ(st->sections[i].bytes, e.sections[i].bytes);
+      if (depth == InspectDepth::kStructure) {
+        EXPECT_EQ(st->splits, e.splits);
+        EXPECT_EQ(st->merges, e.merges);
+        EXPECT_EQ(st->jumps, e.jumps);
+      }
+    }
+    splits += e.splits;
+    merges += e.merges;
+    jumps += e.jumps;
+  }
+  // The set exercises every operation (else the test above checks zeros).
+  EXPECT_GT(splits, 0u);
+  EXPECT_GT(merges, 0u);
+}
+
 INSTANTIATE_TEST_SUITE_P(Generated, GeneratedMeshTest, ::testing::ValuesIn(test::AllGeneratedMeshes()),
                          [](const auto& info) { return info.param.first; });
 

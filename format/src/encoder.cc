@@ -200,14 +200,10 @@ Result<EncodedMesh> EncoderSession::Encode(const EncodeOptions& rate) const {
     SM_RETURN_IF_ERROR(
         EncodeGeometryTg(S.welded_positions, options.position_bits, tg, layout, &geometry, &decoded_positions));
   } else {
-    // Bytes before the patches section: preamble, then three sections of
-    // id + length + payload.
-    auto framed = [](size_t n) {
-      size_t v = 1;
-      for (size_t x = n; x >= 0x80; x >>= 7) ++v;
-      return 1 + v + n;
-    };
-    const size_t fixed = 6 + framed(4 + 5 * 3) + framed(connectivity.size()) + framed(topology.size());
+    // Bytes before the patches section: preamble, header, connectivity and
+    // topology sections.
+    const size_t fixed = kPreambleBytes + SectionBytes(StreamHeader::kPayloadBound) +
+                         SectionBytes(connectivity.size()) + SectionBytes(topology.size());
     const bool targets = options.target_bytes > 0 || options.target_bpv > 0;
     State::ControlKey key{options.layers, options.layer_bytes, options.control_bytes};
     std::shared_ptr<const BsplineEncoding> cached;

@@ -193,8 +193,17 @@ class EncoderSession {
 // checked against the stream size first.
 Result<Mesh> Decode(const uint8_t* data, size_t size, const DecodeOptions& options = DecodeOptions());
 
-// Reads only the header and section table. Safe on untrusted input.
-Result<StreamStats> Inspect(const uint8_t* data, size_t size);
+enum class InspectDepth {
+  kHeaders,    // the section table and every section's header: fast, constant work per section
+  kStructure,  // also decodes the connectivity, topology and patches sections (linear time; no
+               // parameterization, image or geometry decoding) for what only they hold: splits,
+               // merges and jumps, cut paths and edges, tg components, patch sizes
+};
+
+// What a stream holds, for reports: sizes, counts, the layer table. Fields
+// only the encoder knows (times, fit errors) stay 0 / empty, and so do those
+// `depth` does not reach. Safe on untrusted input.
+Result<StreamStats> Inspect(const uint8_t* data, size_t size, InspectDepth depth = InspectDepth::kHeaders);
 
 }  // namespace splinemesh
 

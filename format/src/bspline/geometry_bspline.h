@@ -1,17 +1,19 @@
 // Copyright 2026 The splinemesh Authors. Licensed under the Apache License 2.0.
 //
-// Geometry mode `bspline`: the method of A. Gribok et al. (../shared/seed/):
-// the surface is cut into disc patches (segmentation.h), each parameterized
-// from connectivity alone (parameterization.h) and approximated by a
-// B-spline surface (bspline.h) whose control points are coded as JPEG 2000
-// images with quality layers (j2k.h). The decoder recomputes the
-// parameterization and samples each surface at its vertices; a vertex in
-// several patches (a border) or on a cut gets the mean of its evaluations,
-// so there are no cracks.
+// Geometry mode `bspline`, after "A multiple B-Spline representation for
+// progressive 3D mesh compression" (../shared/seed/): the surface is cut into
+// disc patches (bspline/segmentation.h), each parameterized from
+// connectivity alone (bspline/parameterization.h) and approximated by a
+// B-spline surface (bspline/surface_fit.h) whose control points are coded as
+// a JPEG 2000 image with quality layers (bspline/control_image.h,
+// bspline/j2k.h). The decoder recomputes the parameterization and samples
+// each surface at its vertices (bspline/reconstruct.h); a vertex in several
+// patches (a border) or on a cut gets the mean of its evaluations, so there
+// are no cracks. Optional refinement layers follow (refine/refine.h).
 //
-// Two sections: `patches` (patch of every face, cut paths, patch grid
-// parameters, loose vertex positions) and `control` (quantization box, image
-// layout, layer table, the codestream).
+// Sections: `patches` (bspline/patches_section.h), `control`
+// (bspline/control_section.h) and optionally `refine`. This file only runs
+// the stages in order.
 #ifndef SPLINEMESH_BSPLINE_GEOMETRY_BSPLINE_H_
 #define SPLINEMESH_BSPLINE_GEOMETRY_BSPLINE_H_
 
@@ -66,9 +68,11 @@ Status EncodeGeometryBspline(const std::vector<float>& positions, const TgConnec
 // `truncated`: the last section present (control, or refine when there is
 // one; `refine` may be null) was cut short; decode the complete layers it
 // holds. Safe on untrusted input.
+// With `stats`, also fills what the sections say (patches, grid, cut paths,
+// tg components, layer ends) for reports.
 Status DecodeGeometryBspline(ByteReader* patches, ByteReader* control, ByteReader* refine, bool truncated,
                              const TgConnectivity& tg, const Layout& layout, int layers,
-                             std::vector<float>* positions);
+                             std::vector<float>* positions, BsplineStats* stats = nullptr);
 
 }  // namespace splinemesh
 

@@ -205,10 +205,7 @@ Status EncodeTgConnectivity(const ManifoldMesh& mesh, ByteWriter* out, TgConnect
     return Internal("connectivity encoder: conquest did not cover the mesh");
   }
 
-  out->PutVarint(num_vertices);
-  out->PutVarint(num_vertices - mesh.num_real_vertices);
-  out->PutVarint(num_faces);
-  out->PutVarint(components);
+  ConnectivityHeader{num_vertices, num_vertices - mesh.num_real_vertices, num_faces, components}.Write(out);
   out->PutBytes(enc.Finish());
 
   r.num_vertices = num_vertices;
@@ -223,14 +220,28 @@ Status EncodeTgConnectivity(const ManifoldMesh& mesh, ByteWriter* out, TgConnect
   return Status::Ok();
 }
 
-Status DecodeTgConnectivity(ByteReader* in, TgConnectivity* result) {
-  uint64_t num_vertices, num_dummies, num_faces, num_components;
-  SM_RETURN_IF_ERROR(in->GetCount(kMaxVertices, &num_vertices, "vertex count"));
-  SM_RETURN_IF_ERROR(in->GetCount(num_vertices, &num_dummies, "dummy vertex count"));
-  SM_RETURN_IF_ERROR(in->GetCount(kMaxFaces, &num_faces, "face count"));
-  SM_RETURN_IF_ERROR(in->GetCount(num_faces, &num_components, "component count"));
+void ConnectivityHeader::Write(ByteWriter* w) const {
+  w->PutVarint(num_vertices);
+  w->PutVarint(num_dummies);
+  w->PutVarint(num_faces);
+  w->PutVarint(num_components);
+}
+
+Status ConnectivityHeader::Read(ByteReader* r) {
+  SM_RETURN_IF_ERROR(r->GetCount(kMaxVertices, &num_vertices, "vertex count"));
+  SM_RETURN_IF_ERROR(r->GetCount(num_vertices, &num_dummies, "dummy vertex count"));
+  SM_RETURN_IF_ERROR(r->GetCount(kMaxFaces, &num_faces, "face count"));
+  SM_RETURN_IF_ERROR(r->GetCount(num_faces, &num_components, "component count"));
   // Every vertex of a closed manifold has degree >= 2 and sum(degree) = 3F.
   if (2 * num_vertices > 3 * num_faces) return Corrupt("connectivity: too few faces for the vertex count");
+  return Status::Ok();
+}
+
+Status DecodeTgConnectivity(ByteReader* in, TgConnectivity* result) {
+  ConnectivityHeader h;
+  SM_RETURN_IF_ERROR(h.Read(in));
+  const uint64_t num_vertices = h.num_vertices, num_dummies = h.num_dummies, num_faces = h.num_faces,
+                 num_components = h.num_components;
   // Each coded face costs at least a fraction of a bit; a payload this small
   // cannot describe that many faces (keeps allocations proportional to input).
   // The bound: every vertex costs at least five binary decisions (is-add and
@@ -251,6 +262,7 @@ Status DecodeTgConnectivity(ByteReader* in, TgConnectivity* result) {
   TgModels models;
   uint64_t dummies_left = num_dummies;
   TgConnectivity& r = *result;
+  r = TgConnectivity();
   r.dummy.clear();
   r.dummy.reserve(num_vertices);
 
@@ -301,6 +313,7 @@ Status DecodeTgConnectivity(ByteReader* in, TgConnectivity* result) {
           return Corrupt("connectivity: split offset out of range");
         }
         target = state.Walk(nf, backward ? -int32_t(mag + 1) : int32_t(mag + 2));
+        ++r.num_splits;
       } else if (dec.DecodeBit(&models.is_merge)) {
         const uint64_t depth = uint64_t(models.merge_depth.Decode(&dec)) + 1;
         if (depth >= state.stack_depth()) return Corrupt("connectivity: merge with a list not on the stack");
@@ -311,6 +324,7 @@ Status DecodeTgConnectivity(ByteReader* in, TgConnectivity* result) {
           return Corrupt("connectivity: merge offset out of range");
         }
         target = state.Walk(state.list_focus(list), backward ? -int32_t(mag + 1) : int32_t(mag));
+        ++r.num_merges;
       } else {
         const VertexId w = dec.DecodeUniform(state.num_vertices());
         uint32_t count = 0;
@@ -319,6 +333,7 @@ Status DecodeTgConnectivity(ByteReader* in, TgConnectivity* result) {
         const uint32_t instance = dec.DecodeUniform(count);
         target = state.first_node(w);
         for (uint32_t i = 0; i < instance; ++i) target = state.node(target).vnext;
+        ++r.num_jumps;
       }
       SM_RETURN_IF_ERROR(state.ConquerNode(target));
     }

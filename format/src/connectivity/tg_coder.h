@@ -32,8 +32,22 @@ struct TgConnectivity {
   // corner its first corner stands for (the others follow in order).
   std::vector<VertexId> mesh_vertex;
   std::vector<CornerId> mesh_corner;
-  // Statistics.
+  // Statistics (both sides).
   uint32_t num_splits = 0, num_merges = 0, num_jumps = 0;
+};
+
+// The connectivity section's header; the range-coded conquest follows it
+// to the end of the section.
+struct ConnectivityHeader {
+  uint64_t num_vertices = 0;  // dummies included
+  uint64_t num_dummies = 0;
+  uint64_t num_faces = 0;     // dummy faces included
+  uint64_t num_components = 0;
+
+  void Write(ByteWriter* w) const;
+  // Checks the counts against the format's caps and each other. Safe on
+  // untrusted input.
+  Status Read(ByteReader* r);
 };
 
 // `mesh` must be closed (CloseBoundaries) with dummy vertices at ids >=

@@ -139,9 +139,7 @@ Status EncodeTopology(const TopologyEncoderInput& in, ByteWriter* out, Layout* l
   L.num_glued = uint32_t(glue.size());
   L.num_degenerate = uint32_t(in.degenerate_input->size());
 
-  out->PutVarint(glue.size());
-  out->PutVarint(L.num_loose);
-  out->PutVarint(in.degenerate_input->size());
+  TopologyHeader{glue.size(), L.num_loose, in.degenerate_input->size()}.Write(out);
 
   // Glue: (TG vertex delta, master welded id < masters seen so far).
   {
@@ -226,13 +224,25 @@ Status EncodeTopology(const TopologyEncoderInput& in, ByteWriter* out, Layout* l
   return Status::Ok();
 }
 
+void TopologyHeader::Write(ByteWriter* w) const {
+  w->PutVarint(num_glued);
+  w->PutVarint(num_loose);
+  w->PutVarint(num_degenerate);
+}
+
+Status TopologyHeader::Read(ByteReader* r, uint64_t max_glued, uint64_t max_loose, uint64_t max_degenerate) {
+  SM_RETURN_IF_ERROR(r->GetCount(max_glued, &num_glued, "glue count"));
+  SM_RETURN_IF_ERROR(r->GetCount(max_loose, &num_loose, "loose vertex count"));
+  SM_RETURN_IF_ERROR(r->GetCount(max_degenerate, &num_degenerate, "degenerate face count"));
+  return Status::Ok();
+}
+
 Status DecodeTopology(ByteReader* in, const TgConnectivity& tg, uint32_t num_vertices, uint32_t num_faces,
                       uint32_t num_welded, Layout* layout) {
   Layout& L = *layout;
-  uint64_t num_glue, num_loose, num_degenerate;
-  SM_RETURN_IF_ERROR(in->GetCount(tg.num_vertices, &num_glue, "glue count"));
-  SM_RETURN_IF_ERROR(in->GetCount(num_welded, &num_loose, "loose vertex count"));
-  SM_RETURN_IF_ERROR(in->GetCount(num_faces, &num_degenerate, "degenerate face count"));
+  TopologyHeader h;
+  SM_RETURN_IF_ERROR(h.Read(in, tg.num_vertices, num_welded, num_faces));
+  const uint64_t num_glue = h.num_glued, num_loose = h.num_loose, num_degenerate = h.num_degenerate;
   const uint8_t* bytes;
   const size_t payload = in->remaining();
   SM_RETURN_IF_ERROR(in->GetBytes(payload, &bytes));

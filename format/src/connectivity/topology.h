@@ -66,6 +66,19 @@ Status EncodeTopology(const TopologyEncoderInput& in, ByteWriter* out, Layout* l
                       std::vector<uint32_t>* vertex_map, std::vector<uint32_t>* face_map,
                       std::vector<uint32_t>* welded_input_of);
 
+// The topology section's header; the range-coded rest follows it to the
+// end of the section.
+struct TopologyHeader {
+  uint64_t num_glued = 0;       // vertex copies glued back (non-manifold cuts)
+  uint64_t num_loose = 0;       // welded vertices in no manifold face
+  uint64_t num_degenerate = 0;  // faces with a repeated welded vertex
+
+  void Write(ByteWriter* w) const;
+  // Checks the counts against the connectivity's vertices, the welded
+  // vertices and the faces. Safe on untrusted input.
+  Status Read(ByteReader* r, uint64_t max_glued, uint64_t max_loose, uint64_t max_degenerate);
+};
+
 // Decoder side. Safe on untrusted input; `num_vertices` / `num_faces` /
 // `num_welded` are the header's declared totals, checked here.
 Status DecodeTopology(ByteReader* in, const TgConnectivity& tg, uint32_t num_vertices, uint32_t num_faces,

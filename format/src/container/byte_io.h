@@ -16,6 +16,17 @@
 
 namespace splinemesh {
 
+// Longest varints: of any 64-bit value, and of one below 2^35.
+constexpr size_t kMaxVarintBytes = 10;
+constexpr size_t kMaxVarint32Bytes = 5;
+
+// Bytes of v as a varint.
+inline size_t VarintSize(uint64_t v) {
+  size_t n = 1;
+  for (; v >= 0x80; v >>= 7) ++n;
+  return n;
+}
+
 class ByteWriter {
  public:
   void PutU8(uint8_t v) { bytes_.push_back(v); }

@@ -53,7 +53,9 @@ Status ReadSections(const uint8_t* data, size_t size, std::vector<Section>* sect
   if (data == nullptr && size != 0) return InvalidArgument("null stream");
   ByteReader r(data, size, "stream");
   const uint8_t* magic;
-  if (size < 6) return Truncated("stream: " + std::to_string(size) + " bytes is shorter than the 6-byte preamble");
+  if (size < kPreambleBytes) {
+    return Truncated("stream: " + std::to_string(size) + " bytes is shorter than the 6-byte preamble");
+  }
   SM_RETURN_IF_ERROR(r.GetBytes(4, &magic));
   for (int i = 0; i < 4; ++i) {
     if (magic[i] != kMagic[i]) return Corrupt("stream: bad magic, not a splinemesh stream");
@@ -136,6 +138,20 @@ Status ReadSections(const uint8_t* data, size_t size, std::vector<Section>* sect
                                                       : Corrupt(std::string("stream: missing section ") +
                                                                 SectionName(id));
     }
+  }
+  return Status::Ok();
+}
+
+const Section* FindSection(const std::vector<Section>& sections, uint8_t id) {
+  for (const Section& s : sections) {
+    if (s.id == id) return &s;
+  }
+  return nullptr;
+}
+
+Status CheckConsumed(const ByteReader& r, const char* name) {
+  if (r.remaining() != 0) {
+    return Corrupt(std::string(name) + ": " + std::to_string(r.remaining()) + " bytes left unread");
   }
   return Status::Ok();
 }

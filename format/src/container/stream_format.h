@@ -20,6 +20,12 @@
 namespace splinemesh {
 
 constexpr uint8_t kMagic[4] = {'S', 'P', 'L', 'M'};
+constexpr size_t kPreambleBytes = 6;  // magic, major, minor
+
+// A section's bytes with its framing (id, varint length).
+inline size_t SectionBytes(size_t payload) { return 1 + VarintSize(payload) + payload; }
+// The framing of a section shorter than 2^35 bytes is at most this.
+constexpr size_t kMaxSectionFramingBytes = 1 + kMaxVarint32Bytes;
 
 enum SectionId : uint8_t {
   kSectionHeader = 1,
@@ -34,6 +40,11 @@ enum SectionId : uint8_t {
 const char* SectionName(uint8_t id);
 
 struct StreamHeader {
+  // A bound on the header payload (mode, three varints) that rate targets
+  // budget for; it keeps three bytes of slack (1 + 3 * 5 would do), kept so
+  // that streams made for a target stay as they were.
+  static constexpr size_t kPayloadBound = 4 + 3 * kMaxVarint32Bytes;
+
   GeometryMode mode = GeometryMode::kTg;
   uint32_t num_vertices = 0;  // decoded vertices
   uint32_t num_faces = 0;     // decoded faces
@@ -63,6 +74,12 @@ void WriteHeader(const StreamHeader& h, ByteWriter* out);
 Status ReadSections(const uint8_t* data, size_t size, std::vector<Section>* sections, int* minor = nullptr,
                     bool allow_prefix = false);
 Status ReadHeader(const Section& s, StreamHeader* h);
+
+// The section with `id`, or null. ReadSections guarantees the mode's
+// required sections.
+const Section* FindSection(const std::vector<Section>& sections, uint8_t id);
+// kCorrupt unless every byte of a section payload was read.
+Status CheckConsumed(const ByteReader& r, const char* name);
 
 }  // namespace splinemesh
 

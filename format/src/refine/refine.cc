@@ -6,6 +6,7 @@
 #include <memory>
 #include <string>
 
+#include "entropy/coder_io.h"
 #include "entropy/range_coder.h"
 
 namespace splinemesh {
@@ -28,45 +29,6 @@ struct Models {
   BitModel split[2][3][kDepthContexts];      // [type][cell class][depth]
   BitModel use_all[kMaxSubset + 1];          // subset predictor: all parallelograms, by their number
   BitModel subset[kMaxSubset + 1][1 << kMaxSubset];
-};
-
-// One coding interface for both directions, so that the encoder and the
-// decoder run the same code with the same contexts.
-template <bool kEncode>
-struct Io {
-  RangeEncoder* e = nullptr;
-  RangeDecoder* d = nullptr;
-  int Bit(BitModel* m, int bit) {
-    if constexpr (kEncode) {
-      e->EncodeBit(m, bit);
-      return bit;
-    } else {
-      return d->DecodeBit(m);
-    }
-  }
-  uint32_t Direct(uint32_t v, int n) {
-    if constexpr (kEncode) {
-      e->EncodeDirectBits(v, n);
-      return v;
-    } else {
-      return d->DecodeDirectBits(n);
-    }
-  }
-  uint32_t Tree(BitTreeModel<5>* m, uint32_t v) {
-    if constexpr (kEncode) {
-      m->Encode(e, v);
-      return v;
-    } else {
-      return m->Decode(d);
-    }
-  }
-  bool failed() const {
-    if constexpr (kEncode) {
-      return false;
-    } else {
-      return d->failed();
-    }
-  }
 };
 
 // A signed integer: bit length (adaptive, by context), sign, the top three

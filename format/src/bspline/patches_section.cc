@@ -1,0 +1,342 @@
+// Copyright 2026 The splinemesh Authors. Licensed under the Apache License 2.0.
+#include "bspline/patches_section.h"
+
+#include <algorithm>
+#include <memory>
+#include <string>
+
+#include "bspline/box.h"
+#include "bspline/segmentation.h"
+#include "bspline/surface_fit.h"
+#include "entropy/coder_io.h"
+#include "entropy/range_coder.h"
+#include "tg/geometry_tg.h"
+
+namespace splinemesh {
+
+namespace {
+
+struct LabelModels {
+  static constexpr int kRanks = 4;
+  BitModel rank[4][3][kRanks];  // [edge neighbours][distinct candidates - 1, capped][rank]
+  BitModel is_new[2];
+  UIntModel path_count, path_length;
+};
+
+// Candidate labels for face f: the labels of the faces before f around its
+// three vertices, those across its edges counting three times, most
+// frequent first (ties: smaller label). Returns the number of faces across
+// its edges that come before it.
+int Candidates(const Surface& s, const std::vector<uint32_t>& label, FaceId f, std::vector<uint32_t>* out) {
+  std::vector<std::pair<uint32_t, uint32_t>> counts;  // (label, count)
+  auto add = [&](uint32_t l, uint32_t w) {
+    for (auto& c : counts) {
+      if (c.first == l) {
+        c.second += w;
+        return;
+      }
+    }
+    counts.emplace_back(l, w);
+  };
+  int edge_neighbours = 0;
+  for (int k = 0; k < 3; ++k) {
+    const CornerId o = s.opposite[3 * f + k];
+    if (o != kInvalidId && FaceOf(o) < f) {
+      add(label[FaceOf(o)], 3);
+      ++edge_neighbours;
+    }
+    const VertexId v = s.corners[3 * f + k];
+    for (uint32_t i = s.vertex_start[v]; i < s.vertex_start[v + 1]; ++i) {
+      const FaceId g = FaceOf(s.vertex_corners[i]);
+      if (g < f) add(label[g], 1);
+    }
+  }
+  std::sort(counts.begin(), counts.end(), [](const auto& x, const auto& y) {
+    return x.second != y.second ? x.second > y.second : x.first < y.first;
+  });
+  out->clear();
+  for (const auto& c : counts) out->push_back(c.first);
+  return edge_neighbours;
+}
+
+// The neighbours of vertex a through edges of patch faces, sorted.
+std::vector<VertexId> PatchNeighbours(const Surface& s, const std::vector<uint32_t>& face_patch, uint32_t patch,
+                                      VertexId a) {
+  std::vector<VertexId> out;
+  for (uint32_t i = s.vertex_start[a]; i < s.vertex_start[a + 1]; ++i) {
+    const CornerId c = s.vertex_corners[i];
+    if (face_patch[FaceOf(c)] != patch) continue;
+    out.push_back(s.corners[NextCorner(c)]);
+    out.push_back(s.corners[PrevCorner(c)]);
+  }
+  std::sort(out.begin(), out.end());
+  out.erase(std::unique(out.begin(), out.end()), out.end());
+  return out;
+}
+
+// The range-coded part of the section, both directions: the patch label of
+// every surface face (ranked among its decoded neighbours' labels, or new,
+// or uniform among those seen), then each patch's cut paths (count, length,
+// first vertex uniform, each next vertex uniform among the patch neighbours
+// of the previous one). Encoding reads `face_patch` and `paths`; decoding
+// writes them and `cut`.
+template <bool kEncode>
+Status CodePatchLabels(Io<kEncode>& io, const Surface& s, uint32_t num_patches, std::vector<uint32_t>* face_patch,
+                       std::vector<uint8_t>* cut, CutPaths* paths) {
+  const uint32_t nf = s.num_faces();
+  auto models = std::make_unique<LabelModels>();
+  if constexpr (!kEncode) {
+    face_patch->assign(nf, 0);
+    paths->assign(num_patches, {});
+  }
+  uint32_t used = 0;
+  std::vector<uint32_t> cand;
+  for (FaceId f = 0; f < nf; ++f) {
+    const uint32_t label = kEncode ? (*face_patch)[f] : 0;
+    const int en = Candidates(s, *face_patch, f, &cand);
+    const int distinct = std::max(std::min<int>(int(cand.size()), 3) - 1, 0);
+    bool ranked = false;
+    uint32_t coded = 0;
+    for (int r = 0; r < int(cand.size()) && r < LabelModels::kRanks; ++r) {
+      if (io.Bit(&models->rank[en][distinct][r], cand[size_t(r)] == label)) {
+        coded = cand[size_t(r)];
+        ranked = true;
+        break;
+      }
+    }
+    if (!ranked) {
+      const bool is_new = used == 0 || io.Bit(&models->is_new[cand.empty()], label == used);
+      if (is_new) {
+        if (kEncode && label != used) return Internal("bspline: patch labels not in order of first face");
+        if (used >= num_patches) return Corrupt("patches: more patches than declared");
+        coded = used++;
+      } else {
+        if (kEncode && label > used) return Internal("bspline: patch labels not in order of first face");
+        coded = io.Uniform(label, used);
+      }
+    }
+    if constexpr (!kEncode) (*face_patch)[f] = coded;
+    if ((f & 1023) == 0) SM_RETURN_IF_ERROR(io.Check("patches", false));
+  }
+  if (used != num_patches) {
+    return kEncode ? Internal("bspline: a patch without faces") : Corrupt("patches: fewer patches than declared");
+  }
+  if constexpr (!kEncode) cut->assign(s.corners.size(), 0);
+  for (uint32_t p = 0; p < num_patches; ++p) {
+    std::vector<std::vector<VertexId>>& patch_paths = (*paths)[p];
+    const uint32_t count = io.UInt(&models->path_count, uint32_t(patch_paths.size()));
+    if (count > nf) return Corrupt("patches: too many cut paths");
+    for (uint32_t k = 0; k < count; ++k) {
+      if constexpr (!kEncode) patch_paths.emplace_back();
+      std::vector<VertexId>& path = patch_paths[k];
+      const uint64_t length = uint64_t(io.UInt(&models->path_length, kEncode ? uint32_t(path.size() - 2) : 0)) + 2;
+      if (length > uint64_t(s.num_vertices) + 1) return Corrupt("patches: cut path too long");
+      const VertexId first = io.Uniform(kEncode ? path[0] : 0, s.num_vertices);
+      if constexpr (!kEncode) path.push_back(first);
+      for (uint64_t i = 1; i < length; ++i) {
+        const std::vector<VertexId> nbrs = PatchNeighbours(s, *face_patch, p, path[i - 1]);
+        uint32_t at = 0;
+        if constexpr (kEncode) {
+          const auto it = std::lower_bound(nbrs.begin(), nbrs.end(), path[i]);
+          if (it == nbrs.end() || *it != path[i]) return Internal("bspline: cut path leaves its patch");
+          at = uint32_t(it - nbrs.begin());
+        } else if (nbrs.empty()) {
+          return Corrupt("patches: cut path leaves its patch");
+        }
+        at = io.Uniform(at, uint32_t(nbrs.size()));
+        if constexpr (!kEncode) path.push_back(nbrs[at]);
+      }
+      SM_RETURN_IF_ERROR(io.Check("patches", false));
+      if constexpr (!kEncode) {
+        if (!CutPath(s, *face_patch, p, path, cut)) return Corrupt("patches: cut along a missing edge");
+      }
+    }
+  }
+  return io.Check("patches", true);
+}
+
+}  // namespace
+
+void PatchesHeader::Write(ByteWriter* w) const {
+  w->PutVarint(num_patches);
+  w->PutU8(degree);
+  w->PutVarint(grid);
+  w->PutU8(stretch_steps);
+}
+
+Status PatchesHeader::Read(ByteReader* r, uint64_t max_patches) {
+  uint64_t patches, g;
+  SM_RETURN_IF_ERROR(r->GetCount(max_patches, &patches, "patch count"));
+  SM_RETURN_IF_ERROR(r->GetU8(&degree));
+  SM_RETURN_IF_ERROR(r->GetCount(kMaxGrid, &g, "grid size"));
+  SM_RETURN_IF_ERROR(r->GetU8(&stretch_steps));
+  if (degree < 1 || degree > kMaxDegree || g < uint64_t(degree) + 1 || stretch_steps > kMaxStretchSteps) {
+    return Corrupt("patches: bad B-spline parameters");
+  }
+  num_patches = uint32_t(patches);
+  grid = uint32_t(g);
+  return Status::Ok();
+}
+
+ComponentSplit SplitComponents(const TgConnectivity& tg, const Layout& layout) {
+  ComponentSplit cs;
+  cs.full = BuildSurface(tg, layout);
+  cs.component = SurfaceComponents(cs.full, &cs.num_components);
+  return cs;
+}
+
+namespace {
+
+std::vector<uint32_t> LooseVertices(const Surface& full, uint32_t num_welded) {
+  std::vector<uint8_t> covered(num_welded, 0);
+  for (VertexId v : full.corners) covered[full.welded_of[v]] = 1;
+  std::vector<uint32_t> loose;
+  for (uint32_t w = 0; w < num_welded; ++w) {
+    if (!covered[w]) loose.push_back(w);
+  }
+  return loose;
+}
+
+}  // namespace
+
+void ApplySplit(Patches* P, uint32_t num_welded) {
+  ComponentSplit* cs = &P->split;
+  std::vector<uint8_t> is_tg(cs->num_components, 0);
+  for (uint32_t c : cs->tg_components) is_tg[c] = 1;
+  std::vector<uint8_t> keep(cs->full.num_faces(), 1);
+  cs->tg_vertex.assign(num_welded, 0);
+  for (FaceId f = 0; f < cs->full.num_faces(); ++f) {
+    if (!is_tg[cs->component[f]]) continue;
+    keep[f] = 0;
+    for (int k = 0; k < 3; ++k) cs->tg_vertex[cs->full.welded_of[cs->full.corners[3 * f + k]]] = 1;
+  }
+  P->surface = cs->tg_components.empty() ? cs->full : SubSurface(cs->full, keep);
+  P->loose = LooseVertices(cs->full, num_welded);
+}
+
+namespace {
+
+std::vector<double> LoosePositions(const Patches& P, const std::vector<float>& positions) {
+  std::vector<double> lp;
+  for (uint32_t w : P.loose) {
+    for (int k = 0; k < 3; ++k) lp.push_back(positions[3 * size_t(w) + k]);
+  }
+  return lp;
+}
+
+}  // namespace
+
+std::vector<float> LooseAsDecoded(const Patches& P, const std::vector<float>& positions) {
+  const std::vector<double> lp = LoosePositions(P, positions);
+  const Box lb = BoxOf(lp);
+  std::vector<float> out(lp.size());
+  for (size_t i = 0; i < lp.size(); ++i) out[i] = float(lb.Dequantize(int(i % 3), lb.Quantize(int(i % 3), lp[i])));
+  return out;
+}
+
+Status WritePatchesSection(const Patches& P, const CutPaths& paths, const std::vector<float>& positions,
+                           const std::vector<uint8_t>& tg_payload, ByteWriter* w) {
+  P.header().Write(w);
+  w->PutVarint(P.loose.size());
+  if (!P.loose.empty()) {
+    // Loose vertices: 16-bit positions on their own box.
+    const std::vector<double> lp = LoosePositions(P, positions);
+    const Box lb = BoxOf(lp);
+    for (int k = 0; k < 3; ++k) w->PutF32(lb.min[k]);
+    w->PutF32(lb.range);
+    for (size_t i = 0; i < lp.size(); ++i) w->PutU16(uint16_t(lb.Quantize(int(i % 3), lp[i])));
+  }
+  // Components coded in mode tg: their ids (gaps between increasing ids),
+  // then a geometry_tg payload for their vertices.
+  const std::vector<uint32_t>& ids = P.split.tg_components;
+  w->PutVarint(ids.size());
+  for (size_t i = 0; i < ids.size(); ++i) w->PutVarint(ids[i] - (i ? ids[i - 1] + 1 : 0));
+  if (!ids.empty()) {
+    w->PutVarint(tg_payload.size());
+    w->PutBytes(tg_payload);
+  }
+  RangeEncoder enc;
+  Io<true> io;
+  io.e = &enc;
+  std::vector<uint32_t> face_patch = P.face_patch;  // encoding only reads these
+  CutPaths coded_paths = paths;
+  SM_RETURN_IF_ERROR(CodePatchLabels(io, P.surface, P.num_patches, &face_patch, nullptr, &coded_paths));
+  w->PutBytes(enc.Finish());
+  return Status::Ok();
+}
+
+Status ReadPatchesSection(ByteReader* r, const TgConnectivity& tg, const Layout& layout, Patches* P,
+                          std::vector<float>* fixed, PatchesInfo* info) {
+  ComponentSplit& cs = P->split;
+  cs = SplitComponents(tg, layout);
+  PatchesHeader h;
+  SM_RETURN_IF_ERROR(h.Read(r, std::max<uint64_t>(cs.full.num_faces(), 1)));
+  P->num_patches = h.num_patches;
+  P->degree = h.degree;
+  P->grid = h.grid;
+  P->stretch_steps = h.stretch_steps;
+  fixed->assign(size_t(layout.num_welded) * 3, 0.0f);
+  // The loose vertices follow from the connectivity; the section only
+  // confirms their count.
+  P->loose = LooseVertices(cs.full, layout.num_welded);
+  uint64_t num_loose;
+  SM_RETURN_IF_ERROR(r->GetCount(layout.num_welded, &num_loose, "loose vertex count"));
+  if (num_loose != P->loose.size()) return Corrupt("patches: loose vertex count differs from the connectivity");
+  if (num_loose > 0) {
+    Box lb;
+    for (int k = 0; k < 3; ++k) SM_RETURN_IF_ERROR(r->GetF32(&lb.min[k]));
+    SM_RETURN_IF_ERROR(r->GetF32(&lb.range));
+    if (!lb.Valid()) return Corrupt("patches: bad loose vertex box");
+    for (uint64_t i = 0; i < num_loose * 3; ++i) {
+      uint16_t q = 0;
+      SM_RETURN_IF_ERROR(r->GetU16(&q));
+      (*fixed)[3 * size_t(P->loose[i / 3]) + i % 3] = float(lb.Dequantize(int(i % 3), q));
+    }
+  }
+  uint64_t num_tg;
+  SM_RETURN_IF_ERROR(r->GetCount(cs.num_components, &num_tg, "tg component count"));
+  for (uint64_t i = 0; i < num_tg; ++i) {
+    uint64_t gap;
+    SM_RETURN_IF_ERROR(r->GetVarint(&gap));
+    if (gap >= cs.num_components) return Corrupt("patches: tg component id out of range");
+    const uint64_t id = gap + (i ? uint64_t(cs.tg_components.back()) + 1 : 0);
+    if (id >= cs.num_components) return Corrupt("patches: tg component id out of range");
+    cs.tg_components.push_back(uint32_t(id));
+  }
+  ApplySplit(P, layout.num_welded);
+  const uint32_t nf = P->surface.num_faces();
+  if ((nf > 0) != (P->num_patches > 0)) return Corrupt("patches: patch count does not fit the faces");
+  if (P->num_patches > std::max<uint32_t>(nf, 1)) return Corrupt("patches: more patches than faces");
+  PatchesInfo local;
+  if (info == nullptr) info = &local;
+  *info = PatchesInfo();
+  if (num_tg > 0) {
+    uint64_t tg_size;
+    SM_RETURN_IF_ERROR(r->GetCount(r->remaining(), &tg_size, "tg component bytes"));
+    const uint8_t* tg_bytes;
+    SM_RETURN_IF_ERROR(r->GetBytes(size_t(tg_size), &tg_bytes));
+    ByteReader tr(tg_bytes, size_t(tg_size), "patches (tg components)");
+    std::vector<float> tg_pos;
+    SM_RETURN_IF_ERROR(DecodeGeometryTg(&tr, tg, layout, &tg_pos, &cs.tg_vertex));
+    for (uint32_t w = 0; w < layout.num_welded; ++w) {
+      if (!cs.tg_vertex[w]) continue;
+      ++info->tg_vertices;
+      for (int k = 0; k < 3; ++k) (*fixed)[3 * size_t(w) + k] = tg_pos[3 * size_t(w) + k];
+    }
+  }
+  const uint8_t* bytes;
+  const size_t payload = r->remaining();
+  SM_RETURN_IF_ERROR(r->GetBytes(payload, &bytes));
+  RangeDecoder dec(bytes, payload);
+  Io<false> io;
+  io.d = &dec;
+  CutPaths paths;
+  SM_RETURN_IF_ERROR(CodePatchLabels(io, P->surface, P->num_patches, &P->face_patch, &P->cut, &paths));
+  for (const auto& patch_paths : paths) {
+    info->cut_paths += uint32_t(patch_paths.size());
+    for (const auto& path : patch_paths) info->cut_edges += uint32_t(path.size() - 1);
+  }
+  return Status::Ok();
+}
+
+}  // namespace splinemesh

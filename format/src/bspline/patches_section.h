@@ -1,0 +1,105 @@
+// Copyright 2026 The splinemesh Authors. Licensed under the Apache License 2.0.
+//
+// The patches section of a bspline stream (spec/README.md, "Patches
+// section"): which faces form which patch, where each patch is cut to a disc,
+// the B-spline parameters, the loose vertices and the connected components
+// coded in mode tg instead of as surfaces.
+//
+//   header       PatchesHeader (patch count, degree, grid, stretch steps)
+//   loose        varint count; if > 0: Box (3 f32 min, f32 range), u16 x 3 each
+//   tg           varint count; varint id gaps; if > 0: varint size, geometry_tg payload
+//   labels       range coded to the end of the section: the patch of every
+//                surface face, then every patch's cut paths (CodePatchLabels)
+#ifndef SPLINEMESH_BSPLINE_PATCHES_SECTION_H_
+#define SPLINEMESH_BSPLINE_PATCHES_SECTION_H_
+
+#include <cstdint>
+#include <vector>
+
+#include "connectivity/surface.h"
+#include "connectivity/tg_coder.h"
+#include "connectivity/topology.h"
+#include "container/byte_io.h"
+#include "splinemesh/status.h"
+
+namespace splinemesh {
+
+constexpr uint32_t kMaxGrid = 64;        // control points per side
+constexpr int kMaxStretchSteps = 64;
+
+struct PatchesHeader {
+  uint32_t num_patches = 0;
+  uint8_t degree = 2;
+  uint32_t grid = 24;
+  uint8_t stretch_steps = 0;
+
+  void Write(ByteWriter* w) const;
+  // Checks every field's range; `max_patches` caps the patch count (the
+  // surface's faces, at least 1). Safe on untrusted input.
+  Status Read(ByteReader* r, uint64_t max_patches);
+};
+
+// The split of the surface between patches and mode tg: whole connected
+// components too small for a patch are coded with the tg geometry coder.
+struct ComponentSplit {
+  Surface full;                         // every surface face
+  std::vector<uint32_t> component;      // per face of `full`
+  uint32_t num_components = 0;
+  std::vector<uint32_t> tg_components;  // increasing ids
+  std::vector<uint8_t> tg_vertex;       // per welded vertex: in a tg component
+};
+
+// `full` and `component` from the connectivity; no tg component yet.
+ComponentSplit SplitComponents(const TgConnectivity& tg, const Layout& layout);
+
+// What both sides know once the connectivity and the patches section are
+// decoded.
+struct Patches {
+  Surface surface;                 // the faces the patches partition (no tg component)
+  uint32_t num_patches = 0;
+  int degree = 2;
+  uint32_t grid = 24;
+  int stretch_steps = 0;
+  std::vector<uint32_t> face_patch;  // per face of `surface`
+  std::vector<uint8_t> cut;          // per corner of `surface`: the opposite edge is cut
+  std::vector<uint32_t> loose;       // welded vertices no surface face uses, increasing
+  ComponentSplit split;
+
+  PatchesHeader header() const {
+    return {num_patches, uint8_t(degree), grid, uint8_t(stretch_steps)};
+  }
+};
+
+// Sets split.tg_vertex and `surface` (the faces outside tg components) from
+// split.tg_components, and `loose`.
+void ApplySplit(Patches* P, uint32_t num_welded);
+
+// Cut paths of every patch: per patch, paths of surface vertex ids along
+// patch edges (as SegmentSurface gives them).
+using CutPaths = std::vector<std::vector<std::vector<VertexId>>>;
+
+// Writes the section. `positions`: welded positions (loose vertices are
+// quantized from them); `tg_payload`: geometry_tg of the tg components (when
+// there are some).
+Status WritePatchesSection(const Patches& P, const CutPaths& paths, const std::vector<float>& positions,
+                           const std::vector<uint8_t>& tg_payload, ByteWriter* w);
+
+// The loose vertices' positions as the section stores them (16 bits on
+// their box), for the encoder's picture of what the decoder has.
+std::vector<float> LooseAsDecoded(const Patches& P, const std::vector<float>& positions);
+
+// What the section says beyond `Patches`, for reports.
+struct PatchesInfo {
+  uint32_t cut_paths = 0, cut_edges = 0;
+  uint32_t tg_vertices = 0;
+};
+
+// Reads the section into `P` and the welded positions it gives (loose and
+// tg component vertices; 0 elsewhere) into `fixed`, 3 per welded vertex.
+// Safe on untrusted input.
+Status ReadPatchesSection(ByteReader* r, const TgConnectivity& tg, const Layout& layout, Patches* P,
+                          std::vector<float>* fixed, PatchesInfo* info = nullptr);
+
+}  // namespace splinemesh
+
+#endif  // SPLINEMESH_BSPLINE_PATCHES_SECTION_H_
