@@ -21,10 +21,11 @@ constexpr int kExitOk = 0;
 constexpr int kExitBadInput = 1;
 constexpr int kExitUsage = 2;
 
+// A command's failure is about its input (usage errors are caught here,
+// before any command runs, and go through Usage).
 int Fail(const splinemesh::Status& s) {
   std::cerr << "splinemesh: error: " << s.message() << "\n";
-  return s.code() == splinemesh::StatusCode::kInvalidArgument && s.message().rfind("usage:", 0) == 0 ? kExitUsage
-                                                                                                   : kExitBadInput;
+  return kExitBadInput;
 }
 
 int Usage(const std::string& message) {

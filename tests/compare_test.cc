@@ -16,8 +16,11 @@
 #include <map>
 #include <sstream>
 
+#include "baselines.h"
+#include "mesh_io.h"
 #include "render.h"
 #include "test_meshes.h"
+#include "test_paths.h"
 
 namespace splinemesh {
 namespace {
@@ -217,6 +220,29 @@ TEST(Compare, RejectsBadRequests) {
   o.rates = {-1};
   EXPECT_EQ(RunCompare(m, o).status().code(), StatusCode::kInvalidArgument);
   EXPECT_EQ(RunCompare(Mesh(), CompareOptions()).status().code(), StatusCode::kInvalidArgument);
+}
+
+// Our lossless connectivity (connectivity and topology sections) against
+// Draco run through libdraco (edgebreaker, -cl 10) at one position bit,
+// where its stream is almost all connectivity: smaller on every shared mesh.
+TEST(Baselines, ConnectivitySmallerThanDracoAtOneBit) {
+  const std::vector<std::string> files = test::SharedMeshes();
+  if (files.empty()) GTEST_SKIP() << "no meshes in " << test::SharedDir() << "/meshes";
+  for (const std::string& path : files) {
+    SCOPED_TRACE(path);
+    auto data = ReadMeshFile(path);
+    ASSERT_TRUE(data.ok()) << data.status().ToString();
+    const Mesh mesh = WeldedMesh(*data);  // the same input for both, as compare gives it
+    auto enc = Encode(mesh, EncodeOptions());
+    ASSERT_TRUE(enc.ok()) << enc.status().ToString();
+    size_t ours = 0;
+    for (const auto& s : enc->stats.sections) {
+      if (s.name == "connectivity" || s.name == "topology") ours += s.bytes;
+    }
+    const std::vector<uint8_t> draco = DracoEncode(mesh, 10, 1);
+    ASSERT_FALSE(draco.empty());
+    EXPECT_LT(ours, draco.size()) << "ours " << ours << " bytes, Draco at qp 1 " << draco.size() << " bytes";
+  }
 }
 
 }  // namespace

@@ -55,24 +55,5 @@ TEST(SharedMeshes, RoundTripIsExact) {
   }
 }
 
-// The connectivity section on the bunny is smaller than Draco's whole
-// stream at one position bit (6470 bytes, draco_encoder -cl 10 -qp 1).
-TEST(SharedMeshes, BunnyConnectivityBeatsDraco) {
-  const std::string path = test::SharedDir() + "/meshes/stanford-bunny.obj";
-  auto data = ReadMeshFile(path);
-  if (!data.ok()) GTEST_SKIP() << path << " not available";
-  Mesh mesh;
-  mesh.positions = data->positions;
-  mesh.indices = data->indices;
-  auto enc = Encode(mesh, EncodeOptions());
-  ASSERT_TRUE(enc.ok());
-  size_t bytes = 0;
-  for (const auto& s : enc->stats.sections) {
-    if (s.name == "connectivity" || s.name == "topology") bytes += s.bytes;
-  }
-  const double bpv = 8.0 * double(bytes) / 34834.0;  // referenced vertices
-  EXPECT_LT(bpv, 1.3) << "connectivity " << bytes << " bytes";
-}
-
 }  // namespace
 }  // namespace splinemesh

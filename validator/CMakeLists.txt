@@ -33,5 +33,6 @@ if(SPLINEMESH_BUILD_TESTS)
     test/robustness_test.cc
   )
   target_link_libraries(validator_test PRIVATE splinemesh_validator GTest::gtest_main)
+  target_compile_definitions(validator_test PRIVATE SPLINEMESH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   gtest_discover_tests(validator_test DISCOVERY_TIMEOUT 60)
 endif()

@@ -6,7 +6,10 @@
 #include <gtest/gtest.h>
 
 #include <cctype>
+#include <fstream>
+#include <iterator>
 #include <set>
+#include <string>
 
 #include "issues.h"
 #include "json_util.h"
@@ -49,6 +52,21 @@ TEST(Catalog, MarkdownHasOneRowPerCode) {
   EXPECT_NE(md.find("| `EXT_BSPLINE_STREAM_DECODE_FAILED` | Error | JSON pointer |"), std::string::npos);
   EXPECT_NE(md.find("| `GLB_INVALID_MAGIC` | Error | byte offset |"), std::string::npos);
   EXPECT_NE(md.find("| `EXT_BSPLINE_UNKNOWN_MODE` | Information |"), std::string::npos);
+}
+
+// The spec's issue table is the catalog's Markdown, byte for byte (after a
+// catalog change: splinemesh validate --list-issues into spec/README.md).
+TEST(Catalog, SpecTableIsTheCatalog) {
+  std::ifstream f(std::string(SPLINEMESH_SOURCE_DIR) + "/spec/README.md");
+  ASSERT_TRUE(f) << "cannot read spec/README.md";
+  const std::string spec((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
+  const std::string begin = "<!-- BEGIN GENERATED: splinemesh validate --list-issues -->\n";
+  const std::string end = "<!-- END GENERATED -->";
+  const size_t a = spec.find(begin), b = spec.find(end);
+  ASSERT_NE(a, std::string::npos);
+  ASSERT_NE(b, std::string::npos);
+  ASSERT_LT(a, b);
+  EXPECT_EQ(spec.substr(a + begin.size(), b - a - begin.size()), IssueCatalogMarkdown());
 }
 
 TEST(Catalog, FormatFillsNamedPlaceholders) {

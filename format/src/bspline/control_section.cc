@@ -167,7 +167,10 @@ ControlQuantization QuantizeControl(const std::vector<std::vector<double>>& cont
       }
     }
   }
-  // The residual box is centred on zero so that zero sits on a sample.
+  // The residual box is centred on zero. Zero itself falls between two
+  // samples (32767 and 32768: the range has 65535 steps), so a zero
+  // residual decodes as half a step; the samples' precision makes that
+  // harmless (spec, "Control section").
   cq.rbox.range = float(2 * mag);
   if (double(cq.rbox.range) < 2 * mag) cq.rbox.range = std::nextafter(cq.rbox.range, FLT_MAX);
   for (int k = 0; k < 3; ++k) cq.rbox.min[k] = -cq.rbox.range / 2;
