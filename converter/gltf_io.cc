@@ -128,9 +128,13 @@ Result<LoadedModel> LoadGltf(const std::string& path) {
   if (!f) return IoError("cannot open " + path);
   std::string bytes((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
   if (f.bad()) return IoError("cannot read " + path);
+  return LoadGltfFromBytes(std::move(bytes), fs::path(path).parent_path().string(), path);
+}
+
+Result<LoadedModel> LoadGltfFromBytes(std::string bytes, const std::string& base_dir, const std::string& name) {
   const bool glb = bytes.size() >= 4 && std::memcmp(bytes.data(), "glTF", 4) == 0;
   LoadedModel out;
-  out.base_dir = fs::path(path).parent_path().string();
+  out.base_dir = base_dir;
 
   // Find the JSON text (the first chunk of a GLB) and patch it if needed.
   Placeholders ph;
@@ -180,7 +184,7 @@ Result<LoadedModel> LoadGltf(const std::string& path) {
   if (!ok) {
     std::string msg = err.empty() ? warn : err;
     while (!msg.empty() && msg.back() == '\n') msg.pop_back();
-    return InvalidArgument("cannot read glTF " + path + ": " + msg);
+    return InvalidArgument("cannot read glTF " + name + ": " + msg);
   }
   RemovePlaceholders(ph, &out.model);
   if (!warn.empty()) {

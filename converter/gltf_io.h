@@ -25,6 +25,9 @@ struct LoadedModel {
 
 // Reads .gltf or .glb (by content: GLB starts with "glTF").
 Result<LoadedModel> LoadGltf(const std::string& path);
+// The same from bytes in memory; external resources are read relative to
+// `base_dir`; `name` is used in messages. Safe on untrusted input.
+Result<LoadedModel> LoadGltfFromBytes(std::string bytes, const std::string& base_dir, const std::string& name);
 
 // Writes .glb or .gltf (by extension). A .gltf gets its buffer in
 // "<stem>.bin" next to it; external images are copied next to it when the

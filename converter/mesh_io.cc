@@ -436,7 +436,8 @@ Result<MeshData> ReadPly(const std::string& bytes) {
           continue;
         }
         double count;
-        if (!r.Read(p.count_type, &count) || count < 0 || count > 1e6) {
+        // NaN fails every comparison: test for the good range, not the bad.
+        if (!r.Read(p.count_type, &count) || !(count >= 0 && count <= 1e6) || count != std::floor(count)) {
           return InvalidArgument("PLY: bad list length in " + e.name);
         }
         for (int j = 0; j < int(count); ++j) {
@@ -458,7 +459,9 @@ Result<MeshData> ReadPly(const std::string& bytes) {
       } else if (is_face && ilist >= 0) {
         if (list.size() < 3) return InvalidArgument("PLY: face with fewer than 3 vertices");
         for (double x : list) {
-          if (x < 0 || x >= double(mesh.num_vertices())) return InvalidArgument("PLY: face index out of range");
+          if (!(x >= 0 && x < double(mesh.num_vertices())) || x != std::floor(x)) {
+            return InvalidArgument("PLY: face index out of range or not an integer");
+          }
         }
         for (size_t k = 1; k + 1 < list.size(); ++k) {
           mesh.indices.insert(mesh.indices.end(), {uint32_t(list[0]), uint32_t(list[k]), uint32_t(list[k + 1])});

@@ -15,6 +15,7 @@ PACKAGES=(
   libgtest-dev libgmock-dev libbenchmark-dev
   libpng-dev libzstd-dev gnuplot-nox
   meshlab xvfb xauth libgl1-mesa-dri
+  clang libclang-rt-14-dev
 )
 command -v node > /dev/null 2>&1 && command -v npm > /dev/null 2>&1 || PACKAGES+=(nodejs npm)
 $SUDO apt-get update

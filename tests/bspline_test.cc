@@ -5,13 +5,16 @@
 // layers, discs, determinism, rate targets, damaged streams.
 #include <gtest/gtest.h>
 
-#include <cmath>
 #include <array>
+#include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <map>
 #include <random>
+#include <string>
 #include <thread>
 
+#include "bspline/parameterization.h"
 #include "bspline/patch_disc.h"
 #include "bspline/segmentation.h"
 #include "bspline/surface_fit.h"
@@ -251,26 +254,103 @@ TEST(Bspline, ResampledFitEncodesAndDecodes) {
   ExpectNoCracks(mesh, db->positions, b->vertex_map);
 }
 
+// The surface of a mesh whose indices are its vertex ids.
+Surface SurfaceOf(const Mesh& m) {
+  Surface s;
+  s.num_vertices = m.num_vertices();
+  s.corners = m.indices;
+  s.opposite.assign(m.indices.size(), kInvalidId);
+  std::map<std::pair<uint32_t, uint32_t>, CornerId> edge_corner;  // directed edge (a, b) -> corner opposite it
+  for (CornerId c = 0; c < m.indices.size(); ++c) {
+    const uint32_t f = c / 3, k = c % 3;
+    edge_corner[{m.indices[3 * f + (k + 1) % 3], m.indices[3 * f + (k + 2) % 3]}] = c;
+  }
+  for (const auto& [e, c] : edge_corner) {
+    auto it = edge_corner.find({e.second, e.first});
+    if (it != edge_corner.end()) s.opposite[c] = it->second;
+  }
+  s.vertex_start.assign(size_t(s.num_vertices) + 1, 0);
+  for (VertexId v : s.corners) ++s.vertex_start[v + 1];
+  for (size_t v = 0; v < s.num_vertices; ++v) s.vertex_start[v + 1] += s.vertex_start[v];
+  s.vertex_corners.resize(s.corners.size());
+  std::vector<uint32_t> fill(s.vertex_start.begin(), s.vertex_start.end() - 1);
+  for (CornerId c = 0; c < s.corners.size(); ++c) s.vertex_corners[fill[s.corners[c]]++] = c;
+  return s;
+}
+
+PatchDisc WholeDisc(const Mesh& m) {
+  const Surface s = SurfaceOf(m);
+  std::vector<FaceId> faces(m.num_faces());
+  for (FaceId f = 0; f < faces.size(); ++f) faces[f] = f;
+  return BuildPatchDisc(s, std::vector<uint32_t>(faces.size(), 0), 0, faces, std::vector<uint8_t>(s.corners.size(), 0));
+}
+
+// The configuration that made two decoders disagree: interior wedges all of
+// whose other neighbours lie on one side of the square. Their faces have zero
+// area in exact arithmetic; rounding can leave them a few ulps either side
+// of 0, which a threshold near 0 (the old 1e-300) turns into a different
+// stretch weight. Here: a "bump" on each side of a grid (the boundary edge
+// (a, c) becomes interior, with new boundary vertices b1, b2 and interior
+// vertices v1, v2 that see only each other and a, b1, b2, c). Their faces
+// must count as degenerate (kDegenerateArea2) and the two solver orderings
+// agree to rounding. (In this construction both orderings happen to round
+// the bump exactly; the outside decoder met the rounding on larger meshes,
+// which the end-to-end test below decodes.)
+TEST(Parameterization, ZeroAreaFacesDoNotDependOnRounding) {
+  Mesh m = test::Grid(16, 16);
+  const PatchDisc plain = WholeDisc(m);
+  ASSERT_TRUE(plain.is_disc());
+  const std::vector<uint32_t>& loop = plain.loops[0];
+  ASSERT_EQ(loop.size(), 64u);  // each bump adds 2 boundary wedges, away from the corners
+  std::vector<uint32_t> bump_vertices;
+  for (size_t side = 0; side < 4; ++side) {
+    // The loop starts at its lowest vertex; corners sit near its quarter
+    // points, so the middle of each quarter is inside one side.
+    size_t start = 0;
+    for (size_t i = 1; i < loop.size(); ++i) {
+      if (plain.wedge_vertex[loop[i]] < plain.wedge_vertex[loop[start]]) start = i;
+    }
+    const size_t at = (start + 16 * side + 7) % loop.size();
+    const uint32_t a = plain.wedge_vertex[loop[at]], c = plain.wedge_vertex[loop[(at + 1) % loop.size()]];
+    const uint32_t b1 = m.num_vertices(), b2 = b1 + 1, v1 = b1 + 2, v2 = b1 + 3;
+    for (int k = 0; k < 12; ++k) m.positions.push_back(0.5f * float(k));
+    // The boundary half-edge a -> c is the grid face's own (interior on its
+    // left); the new faces take c -> a, a -> b1 -> b2 -> c becomes the
+    // boundary, and the interior vertices v1, v2 (joined to each other, so
+    // that the solve couples them) see only a, b1, b2 and c besides.
+    m.indices.insert(m.indices.end(), {c, a, v1, v1, a, b1, v1, b1, v2, v2, b1, b2, v2, b2, c, v2, c, v1});
+    bump_vertices.push_back(v1);
+    bump_vertices.push_back(v2);
+  }
+  const PatchDisc d = WholeDisc(m);
+  ASSERT_TRUE(d.is_disc()) << "euler " << d.euler << ", " << d.loops.size() << " loops";
+  std::vector<double> amd, natural;
+  ASSERT_TRUE(Parameterize(d, kStretchSteps, &amd, SolverOrdering::kAmd).ok());
+  ASSERT_TRUE(Parameterize(d, kStretchSteps, &natural, SolverOrdering::kNatural).ok());
+  double diff = 0;
+  for (size_t i = 0; i < amd.size(); ++i) diff = std::max(diff, std::abs(amd[i] - natural[i]));
+  EXPECT_LE(diff, 1e-12);
+  int on_side = 0, zero_faces = 0;
+  for (uint32_t w = 0; w < d.num_wedges(); ++w) {
+    if (std::find(bump_vertices.begin(), bump_vertices.end(), d.wedge_vertex[w]) == bump_vertices.end()) continue;
+    const double u = amd[2 * w], t = amd[2 * w + 1];
+    on_side += std::min({u, 1 - u, t, 1 - t}) <= 1e-12;
+  }
+  for (uint32_t f = 0; f < d.faces.size(); ++f) {
+    const uint32_t* w = &d.corner_wedge[3 * f];
+    const double area2 = (amd[2 * w[1]] - amd[2 * w[0]]) * (amd[2 * w[2] + 1] - amd[2 * w[0] + 1]) -
+                         (amd[2 * w[2]] - amd[2 * w[0]]) * (amd[2 * w[1] + 1] - amd[2 * w[0] + 1]);
+    zero_faces += std::abs(area2) <= kDegenerateArea2;
+  }
+  EXPECT_EQ(on_side, 8) << "every bump's interior vertices lie on a side of the square";
+  EXPECT_GE(zero_faces, 24) << "six zero-area faces per bump";
+}
+
 // A disc and a torus in one patch have Euler characteristic 1 + 0 and one
 // boundary loop: only the connectivity test tells them from a disc (and
 // their parameterization system would be singular).
 TEST(Bspline, DiscTestRequiresOneComponent) {
-  auto surface_of = [](const Mesh& m) {
-    Surface s;
-    s.num_vertices = m.num_vertices();
-    s.corners = m.indices;
-    s.opposite.assign(m.indices.size(), kInvalidId);
-    std::map<std::pair<uint32_t, uint32_t>, CornerId> edge_corner;  // directed edge (a, b) -> corner opposite it
-    for (CornerId c = 0; c < m.indices.size(); ++c) {
-      const uint32_t f = c / 3, k = c % 3;
-      edge_corner[{m.indices[3 * f + (k + 1) % 3], m.indices[3 * f + (k + 2) % 3]}] = c;
-    }
-    for (const auto& [e, c] : edge_corner) {
-      auto it = edge_corner.find({e.second, e.first});
-      if (it != edge_corner.end()) s.opposite[c] = it->second;
-    }
-    return s;
-  };
+  auto surface_of = [](const Mesh& m) { return SurfaceOf(m); };
   const Mesh disc = test::Disc(4, 12), both = test::Concat({test::Disc(4, 12), test::Torus(12, 8)});
   for (const Mesh* m : {&disc, &both}) {
     const Surface s = surface_of(*m);
@@ -366,6 +446,71 @@ TEST(Bspline, ByteTargetsAreMetWithinThreePercent) {
   auto r = Encode(mesh, tiny);
   ASSERT_FALSE(r.ok());
   EXPECT_NE(r.status().message().find("too small"), std::string::npos);
+}
+
+// Decoders that follow the spec agree: a second fill-reducing ordering of
+// the parameterization's solves (other rounding) decodes every stream to
+// within the spec's bound of the reference, here on generated meshes with
+// the layouts that exposed the old fold threshold (degree 1 on 2 x 2 grids,
+// many patches) and on every shared mesh with the default layout.
+TEST(Bspline, SecondSolverOrderingAgreesWithinTheBound) {
+  constexpr double kBound = 1e-6;  // of the bounding-box diagonal (spec, "Numerical accuracy")
+  struct Case {
+    std::string name;
+    Mesh mesh;
+    EncodeOptions o;
+  };
+  std::vector<Case> cases;
+  for (auto& [name, mesh] : test::AllGeneratedMeshes()) {
+    if (mesh.num_faces() < 20) continue;
+    cases.push_back({name + " 12x10^2", mesh, Bspline()});
+    EncodeOptions d1 = Bspline(4, 2);
+    d1.degree = 1;
+    cases.push_back({name + " degree 1, 4x2^2", mesh, d1});
+    cases.push_back({name + " 40x3^2", mesh, Bspline(40, 3)});
+  }
+  for (const std::string& path : test::SharedMeshes()) {
+    auto data = ReadMeshFile(path);
+    if (!data.ok()) continue;
+    Mesh m;
+    m.positions = data->positions;
+    m.indices = data->indices;
+    EncodeOptions o;
+    o.mode = GeometryMode::kBspline;
+    cases.push_back({path, m, o});
+    if (m.num_vertices() < 20000) {
+      EncodeOptions many = o;
+      many.patches = 200;
+      many.grid = 4;
+      cases.push_back({path + " 200x4^2", m, many});
+    }
+  }
+  double worst = 0;
+  std::string worst_case;
+  int decoded = 0;
+  for (const Case& c : cases) {
+    SCOPED_TRACE(c.name);
+    auto enc = Encode(c.mesh, c.o);
+    if (!enc.ok()) continue;  // a layout some tiny meshes cannot take
+    auto a = Decode(enc->bytes.data(), enc->bytes.size());
+    DecodeOptions second;
+    second.second_solver_ordering = true;
+    auto b = Decode(enc->bytes.data(), enc->bytes.size(), second);
+    ASSERT_TRUE(a.ok() && b.ok());
+    ++decoded;
+    Mesh reference;
+    reference.positions = a->positions;
+    const double diag = Diagonal(reference);  // of the reference's decoded positions, as the spec has it
+    double d = 0;
+    for (size_t i = 0; i < a->positions.size(); ++i) d = std::max(d, double(std::abs(a->positions[i] - b->positions[i])));
+    if (d / diag > worst) {
+      worst = d / diag;
+      worst_case = c.name;
+    }
+    EXPECT_LE(d, kBound * diag) << c.name;
+  }
+  EXPECT_GT(decoded, 20);
+  std::printf("largest difference: %.3g of the diagonal (%s), %d streams\n", worst, worst_case.c_str(), decoded);
 }
 
 TEST(Bspline, DamagedStreamsNeverCrash) {

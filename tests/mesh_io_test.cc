@@ -1,6 +1,7 @@
 // Copyright 2026 The splinemesh Authors. Licensed under the Apache License 2.0.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstring>
 
 #include "mesh_io.h"
@@ -74,6 +75,24 @@ TEST(MeshIo, PlyTruncatedIsAnError) {
   EXPECT_FALSE(ReadPly(header + body).ok());                   // no face data
   EXPECT_FALSE(ReadPly(header + body.substr(0, 10)).ok());     // short vertices
   EXPECT_FALSE(ReadPly("ply\nformat ascii 1.0\nelement vertex 1000000000\nend_header\n").ok());
+}
+
+// Found by fuzz_mesh_readers: a float list length or face index that is NaN
+// passed the range checks (NaN fails every comparison) and was converted to
+// an integer (undefined behaviour); a fractional index was truncated.
+TEST(MeshIo, PlyNonIntegerListLengthsAndIndicesAreErrors) {
+  const std::string header =
+      "ply\nformat binary_little_endian 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
+      "property float z\nelement face 1\nproperty list float float vertex_indices\nend_header\n";
+  const std::string vertices(36, '\0');
+  auto f32 = [](float v) { return std::string(reinterpret_cast<const char*>(&v), 4); };
+  const float nan = std::nanf("");
+  const std::string good = f32(3) + f32(0) + f32(1) + f32(2);
+  ASSERT_TRUE(ReadPly(header + vertices + good).ok());
+  EXPECT_FALSE(ReadPly(header + vertices + f32(nan) + f32(0) + f32(1) + f32(2)).ok());    // NaN length
+  EXPECT_FALSE(ReadPly(header + vertices + f32(2.5f) + f32(0) + f32(1) + f32(2)).ok());  // fractional length
+  EXPECT_FALSE(ReadPly(header + vertices + f32(3) + f32(0) + f32(nan) + f32(2)).ok());    // NaN index
+  EXPECT_FALSE(ReadPly(header + vertices + f32(3) + f32(0) + f32(1.5f) + f32(2)).ok());  // fractional index
 }
 
 TEST(MeshIo, StlBinaryAndAsciiWeldCorners) {

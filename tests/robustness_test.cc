@@ -5,7 +5,12 @@
 // never a crash or a hang. CI runs this suite under ASan and UBSan too.
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <random>
+#include <string>
 
 #include "splinemesh/splinemesh.h"
 #include "test_meshes.h"
@@ -105,6 +110,135 @@ TEST(Robustness, RefinedBsplineStreams) {
       ExpectValid(Decode(bad.data(), bad.size(), d));
     }
   }
+}
+
+// Damage aimed at each part of a bspline stream with every section kind:
+// the patches section (labels, cut paths, loose vertices, a tg component),
+// the control header and corners, the JPEG 2000 codestream (OpenJPEG and
+// the parameterization then see hostile input) and the refine section.
+// Flipped bits, runs of 0xFF and 0x00, and in-place truncation of the
+// codestream: a Status or a well-formed mesh with finite positions.
+TEST(Robustness, BsplineSectionsDamaged) {
+  Mesh mesh = test::Concat({test::Icosphere(2), test::Disc(4, 10), test::Tetrahedron()});
+  mesh.positions.insert(mesh.positions.end(), {5.0f, 5.0f, 5.0f});  // a loose vertex
+  EncodeOptions o;
+  o.mode = GeometryMode::kBspline;
+  o.patches = 4;
+  o.grid = 6;
+  o.layers = 3;
+  o.refine_step = 0.01;
+  o.refine_splits = 1;
+  auto e = Encode(mesh, o);
+  ASSERT_TRUE(e.ok()) << e.status().ToString();
+  ASSERT_GT(e->stats.bspline.tg_components, 0u);
+  const std::vector<uint8_t>& bytes = e->bytes;
+  // Section ranges (framing included), in stream order.
+  std::vector<std::pair<std::string, std::pair<size_t, size_t>>> parts;
+  size_t at = 0;
+  for (const auto& sec : e->stats.sections) {
+    parts.push_back({sec.name, {at, at + sec.bytes}});
+    at += sec.bytes;
+  }
+  ASSERT_EQ(at, bytes.size());
+  const size_t codestream = e->layer_prefix[0] - e->stats.bspline.layer_bytes[0];
+  const size_t codestream_end = e->layer_prefix[o.layers - 1];
+  std::pair<size_t, size_t> control{0, 0};
+  for (auto& p : parts) {
+    if (p.first == "control") control = p.second;
+  }
+  ASSERT_LT(control.first, codestream);
+  parts.push_back({"control header and corners", {control.first, codestream}});
+  parts.push_back({"codestream", {codestream, codestream_end}});
+  std::mt19937 rng(4242);
+  auto check = [&](const std::vector<uint8_t>& bad, const std::string& what) {
+    SCOPED_TRACE(what);
+    for (bool prefix : {false, true}) {
+      DecodeOptions d;
+      d.allow_prefix = prefix;
+      d.layers = int(rng() % 6);
+      auto r = Decode(bad.data(), bad.size(), d);
+      ExpectValid(r);
+      if (r.ok()) {
+        for (float x : r->positions) ASSERT_TRUE(std::isfinite(x));
+      }
+    }
+    (void)Inspect(bad.data(), bad.size(), InspectDepth::kStructure);
+  };
+  for (const auto& [name, range] : parts) {
+    if (name == "header" || range.second <= range.first) continue;
+    const size_t n = range.second - range.first;
+    for (int trial = 0; trial < 60; ++trial) {
+      std::vector<uint8_t> bad = bytes;
+      const int flips = 1 + int(rng() % 4);
+      for (int f = 0; f < flips; ++f) bad[range.first + rng() % n] ^= uint8_t(1u << (rng() % 8));
+      check(bad, name + " flips");
+    }
+    for (int trial = 0; trial < 20; ++trial) {
+      std::vector<uint8_t> bad = bytes;
+      const size_t start = range.first + rng() % n, len = 1 + rng() % std::min<size_t>(n, 16);
+      const uint8_t fill = trial % 2 ? 0xFF : 0x00;
+      for (size_t i = start; i < std::min(start + len, range.second); ++i) bad[i] = fill;
+      check(bad, name + " run");
+    }
+  }
+  // The codestream cut short in place (the layer table still says more).
+  for (size_t cut = codestream; cut < codestream_end; cut += std::max<size_t>(1, (codestream_end - codestream) / 40)) {
+    std::vector<uint8_t> bad(bytes.begin(), bytes.begin() + long(cut));
+    check(bad, "codestream cut at " + std::to_string(cut));
+  }
+}
+
+// Inputs the fuzzers found (tests/fuzz_regressions/README.md).
+TEST(Robustness, FuzzRegressions) {
+  const std::string dir = std::string(SPLINEMESH_SOURCE_DIR) + "/tests/fuzz_regressions";
+  int files = 0;
+  for (const auto& entry : std::filesystem::directory_iterator(dir)) {
+    if (entry.path().extension() != ".splm") continue;
+    SCOPED_TRACE(entry.path().string());
+    std::ifstream f(entry.path(), std::ios::binary);
+    const std::vector<uint8_t> bytes((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
+    ASSERT_FALSE(bytes.empty());
+    ++files;
+    for (bool prefix : {false, true}) {
+      DecodeOptions d;
+      d.allow_prefix = prefix;
+      d.layers = prefix ? int(bytes.size() % 19) : 0;
+      ExpectValid(Decode(bytes.data(), bytes.size(), d));
+    }
+    (void)Inspect(bytes.data(), bytes.size(), InspectDepth::kStructure);
+  }
+  EXPECT_GE(files, 2);
+}
+
+// The JPEG 2000 main header is checked before OpenJPEG reads it: an image
+// of another size, or the right size in many tiles, is CORRUPT at once.
+TEST(Robustness, JpegHeaderIsCheckedFirst) {
+  EncodeOptions o;
+  o.mode = GeometryMode::kBspline;
+  o.patches = 4;
+  o.grid = 6;
+  auto e = Encode(test::Icosphere(2), o);
+  ASSERT_TRUE(e.ok()) << e.status().ToString();
+  const size_t cs = e->layer_prefix[0] - e->stats.bspline.layer_bytes[0];
+  const std::vector<uint8_t>& bytes = e->bytes;
+  ASSERT_EQ(bytes[cs], 0xFF);
+  ASSERT_EQ(bytes[cs + 1], 0x4F);
+  ASSERT_EQ(bytes[cs + 3], 0x51);
+  auto put32 = [](std::vector<uint8_t>* b, size_t at, uint32_t v) {
+    for (int i = 0; i < 4; ++i) (*b)[at + size_t(i)] = uint8_t(v >> (24 - 8 * i));
+  };
+  const size_t siz = cs + 4;  // Lsiz at siz, Rsiz, then Xsiz at siz + 4
+  std::vector<uint8_t> tall = bytes;
+  put32(&tall, siz + 8, 1u << 20);  // Ysiz
+  auto r = Decode(tall.data(), tall.size());
+  EXPECT_EQ(r.status().code(), StatusCode::kCorrupt);
+  EXPECT_NE(r.status().message().find("wrong shape"), std::string::npos) << r.status().message();
+  std::vector<uint8_t> tiles = bytes;
+  put32(&tiles, siz + 20, 1);  // XTsiz
+  put32(&tiles, siz + 24, 1);  // YTsiz
+  r = Decode(tiles.data(), tiles.size());
+  EXPECT_EQ(r.status().code(), StatusCode::kCorrupt);
+  EXPECT_NE(r.status().message().find("not one tile"), std::string::npos) << r.status().message();
 }
 
 TEST(Robustness, RandomBytesNeverCrash) {

@@ -44,7 +44,7 @@ Result<Mesh> Decode(const uint8_t* data, size_t size, const DecodeOptions& optio
     std::unique_ptr<ByteReader> rr;
     if (rs != nullptr) rr = std::make_unique<ByteReader>(rs->data, rs->size, "refine");
     SM_RETURN_IF_ERROR(DecodeGeometryBspline(&pr, &kr, rr.get(), (rs ? rs : ks)->truncated, tg, layout,
-                                             options.layers, &welded_positions));
+                                             options, &welded_positions));
   } else {
     const Section* gs = FindSection(sections, kSectionGeometryTg);
     if (gs == nullptr) {

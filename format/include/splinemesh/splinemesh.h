@@ -157,6 +157,11 @@ struct DecodeOptions {
   // section, as a progressive loader has it, and decode the complete layers
   // it holds.
   bool allow_prefix = false;
+  // Conformance testing: solve mode bspline's parameterization systems with
+  // another fill-reducing ordering than the reference's (they round
+  // differently). The positions then differ from the reference decoder's by
+  // no more than the spec's bound ("Numerical accuracy").
+  bool second_solver_ordering = false;
 };
 
 // Fails with kInvalidArgument on an index out of range, a non-finite position,

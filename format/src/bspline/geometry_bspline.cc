@@ -352,8 +352,9 @@ Status EncodeGeometryBspline(const std::vector<float>& positions, const TgConnec
 }
 
 Status DecodeGeometryBspline(ByteReader* pr, ByteReader* cr, ByteReader* rr, bool truncated_last,
-                             const TgConnectivity& tg, const Layout& layout, int layers,
+                             const TgConnectivity& tg, const Layout& layout, const DecodeOptions& options,
                              std::vector<float>* positions, BsplineStats* stats) {
+  const int layers = options.layers;
   const bool truncated = truncated_last && rr == nullptr;  // the control section was cut
   // 1. The patches section (bspline/patches_section.h).
   Patches P;
@@ -404,7 +405,9 @@ Status DecodeGeometryBspline(ByteReader* pr, ByteReader* cr, ByteReader* rr, boo
   } else {
     const GridLayout g = MakeLayout(P.num_patches, P.grid);
     if (uint64_t(g.width()) * g.height() > (1u << 26)) return LimitExceeded("control: image too large");
-    SM_RETURN_IF_ERROR(ParameterizePatches(P, FacesByPatch(P.face_patch, P.num_patches), &maps));
+    SM_RETURN_IF_ERROR(ParameterizePatches(P, FacesByPatch(P.face_patch, P.num_patches), &maps, false,
+                                           options.second_solver_ordering ? SolverOrdering::kNatural
+                                                                          : SolverOrdering::kAmd));
     const ImageShape shape{g.width(), g.height(), 3, kSampleBits};
     SM_ASSIGN_OR_RETURN(std::vector<int32_t> img, DecodeJ2k(codestream, h.layer_end[size_t(use) - 1], shape));
     SM_RETURN_IF_ERROR(

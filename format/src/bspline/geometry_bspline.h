@@ -64,14 +64,14 @@ Status EncodeGeometryBspline(const std::vector<float>& positions, const TgConnec
                              const EncodeOptions& options, size_t fixed_bytes, uint32_t num_vertices,
                              BsplineEncoding* out);
 
-// Decodes with the first `layers` layers, control then refinement (0: all).
+// Decodes with the first options.layers layers, control then refinement (0: all).
 // `truncated`: the last section present (control, or refine when there is
 // one; `refine` may be null) was cut short; decode the complete layers it
 // holds. Safe on untrusted input.
 // With `stats`, also fills what the sections say (patches, grid, cut paths,
 // tg components, layer ends) for reports.
 Status DecodeGeometryBspline(ByteReader* patches, ByteReader* control, ByteReader* refine, bool truncated,
-                             const TgConnectivity& tg, const Layout& layout, int layers,
+                             const TgConnectivity& tg, const Layout& layout, const DecodeOptions& options,
                              std::vector<float>* positions, BsplineStats* stats = nullptr);
 
 }  // namespace splinemesh

@@ -171,7 +171,45 @@ Result<J2kStream> EncodeJ2k(const std::vector<int32_t>& samples, const ImageShap
   return out;
 }
 
+namespace {
+
+uint32_t Be(const uint8_t* p, int n) {
+  uint32_t v = 0;
+  for (int i = 0; i < n; ++i) v = (v << 8) | p[i];
+  return v;
+}
+
+}  // namespace
+
+Status CheckJ2kHeader(const uint8_t* data, size_t size, const ImageShape& expected) {
+  // SOC, then SIZ: Lsiz Rsiz Xsiz Ysiz XOsiz YOsiz XTsiz YTsiz XTOsiz YTOsiz Csiz
+  // (2, 2, 4 x 8, 2 bytes), then Ssiz XRsiz YRsiz per component.
+  const size_t need = 4 + 38 + 3 * size_t(expected.components);
+  if (size < need) return Corrupt("control images: JPEG 2000 main header cut short");
+  if (Be(data, 2) != 0xFF4F || Be(data + 2, 2) != 0xFF51) return Corrupt("control images: not a JPEG 2000 codestream");
+  const uint8_t* z = data + 4;
+  const uint32_t lsiz = Be(z, 2), xsiz = Be(z + 4, 4), ysiz = Be(z + 8, 4), xo = Be(z + 12, 4), yo = Be(z + 16, 4);
+  const uint32_t xt = Be(z + 20, 4), yt = Be(z + 24, 4), xto = Be(z + 28, 4), yto = Be(z + 32, 4), csiz = Be(z + 36, 2);
+  if (csiz != expected.components || lsiz != 38 + 3 * csiz || xo > xsiz || yo > ysiz ||
+      xsiz - xo != expected.width || ysiz - yo != expected.height) {
+    return Corrupt("control images: JPEG 2000 image of the wrong shape");
+  }
+  // One tile covering the image (what the encoder writes; many tiny tiles
+  // would make OpenJPEG allocate per tile before any check of ours).
+  if (xt == 0 || yt == 0 || xto > xo || yto > yo || (xsiz - xto - 1) / xt != 0 || (ysiz - yto - 1) / yt != 0) {
+    return Corrupt("control images: the JPEG 2000 image is not one tile");
+  }
+  for (uint32_t c = 0; c < csiz; ++c) {
+    const uint8_t* q = z + 38 + 3 * c;
+    if (q[0] != uint8_t(expected.precision - 1) || q[1] != 1 || q[2] != 1) {
+      return Corrupt("control images: JPEG 2000 components of the wrong format");
+    }
+  }
+  return Status::Ok();
+}
+
 Result<std::vector<int32_t>> DecodeJ2k(const uint8_t* data, size_t size, const ImageShape& expected) {
+  SM_RETURN_IF_ERROR(CheckJ2kHeader(data, size, expected));
   Buffer in;
   in.data.assign(data, data + size);
   in.data.push_back(0xFF);

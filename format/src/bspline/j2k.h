@@ -31,9 +31,16 @@ struct J2kStream {
 Result<J2kStream> EncodeJ2k(const std::vector<int32_t>& samples, const ImageShape& shape,
                             const std::vector<uint32_t>& layer_bytes, int resolutions);
 
+// kCorrupt unless the codestream starts with SOC and a SIZ marker of
+// `expected`'s size, components and unsigned precision, without
+// subsampling, in one tile: checked before OpenJPEG reads anything, so
+// that a hostile header cannot make it allocate for a larger image or for
+// many tiles.
+Status CheckJ2kHeader(const uint8_t* data, size_t size, const ImageShape& expected);
+
 // Decodes a prefix (`size` bytes, ending at a layer boundary) of a stream
-// written by EncodeJ2k. Safe on untrusted input: OpenJPEG's errors become a
-// kCorrupt status; the shape must match `expected`.
+// written by EncodeJ2k. Safe on untrusted input: CheckJ2kHeader first, then
+// OpenJPEG's errors become a kCorrupt status.
 Result<std::vector<int32_t>> DecodeJ2k(const uint8_t* data, size_t size, const ImageShape& expected);
 
 }  // namespace splinemesh

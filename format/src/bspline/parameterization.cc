@@ -9,8 +9,13 @@
 
 namespace splinemesh {
 
-Status Parameterize(const PatchDisc& d, int stretch_steps, std::vector<double>* uv_out) {
-  if (!d.is_disc()) return Internal("parameterization: patch is not a disc");
+namespace {
+
+// The weighted Laplacian systems, solved with `Solver` (a sparse LDL^T
+// whose fill-reducing ordering is its template argument: the ordering
+// changes the rounding, not the exact solution).
+template <typename Solver>
+Status Solve(const PatchDisc& d, int stretch_steps, std::vector<double>* uv_out) {
   const uint32_t nw = d.num_wedges();
   const uint32_t nf = uint32_t(d.faces.size());
   std::vector<double> uv(size_t(nw) * 2, 0.0);
@@ -105,7 +110,7 @@ Status Parameterize(const PatchDisc& d, int stretch_steps, std::vector<double>* 
   std::vector<double> face_stretch2(nf), vertex_stretch(nw);
   std::vector<uint32_t> vertex_faces(nw);
 
-  Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> solver;
+  Solver solver;
   bool analyzed = false;
   for (int step = 0; step <= stretch_steps; ++step) {
     if (step > 0) {
@@ -120,7 +125,7 @@ Status Parameterize(const PatchDisc& d, int stretch_steps, std::vector<double>* 
         const double s3 = uv[2 * w2], t3 = uv[2 * w2 + 1];
         const double area2 = (s2 - s1) * (t3 - t1) - (s3 - s1) * (t2 - t1);
         double sigma2;
-        if (area2 <= 1e-300) {
+        if (area2 <= kDegenerateArea2) {
           sigma2 = 1e12;  // folded or degenerate: as stretched as it gets
         } else {
           double ss[2], st[2];
@@ -182,6 +187,17 @@ Status Parameterize(const PatchDisc& d, int stretch_steps, std::vector<double>* 
   }
   *uv_out = std::move(uv);
   return Status::Ok();
+}
+
+}  // namespace
+
+Status Parameterize(const PatchDisc& d, int stretch_steps, std::vector<double>* uv, SolverOrdering ordering) {
+  if (!d.is_disc()) return Internal("parameterization: patch is not a disc");
+  using Matrix = Eigen::SparseMatrix<double>;
+  if (ordering == SolverOrdering::kNatural) {
+    return Solve<Eigen::SimplicialLDLT<Matrix, Eigen::Lower, Eigen::NaturalOrdering<int>>>(d, stretch_steps, uv);
+  }
+  return Solve<Eigen::SimplicialLDLT<Matrix>>(d, stretch_steps, uv);
 }
 
 }  // namespace splinemesh

@@ -28,9 +28,24 @@ namespace splinemesh {
 // Steps after Tutte's map; part of the format.
 constexpr int kStretchSteps = 2;
 
+// A face whose doubled signed (u, v) area is at most this counts as folded
+// or degenerate in the stretch steps; part of the format (spec,
+// "Parameterization"). It is far above the rounding of the solves (about
+// 1e-16 on the unit square), so that two decoders whose solvers round
+// differently classify the same faces: interior wedges whose neighbours all
+// lie on one side of the square have exactly zero-area faces, which rounding
+// alone puts on either side of a threshold near 0.
+constexpr double kDegenerateArea2 = 1e-12;
+
+// The sparse solver's fill-reducing ordering: the reference uses AMD;
+// kNatural is a second ordering that rounds differently (for the test that
+// conforming decoders agree within the spec's bound).
+enum class SolverOrdering { kAmd, kNatural };
+
 // (u, v) per wedge of a disc, 2 values each, in [0, 1]^2. Fails on a patch
 // that is not a disc.
-Status Parameterize(const PatchDisc& disc, int stretch_steps, std::vector<double>* uv);
+Status Parameterize(const PatchDisc& disc, int stretch_steps, std::vector<double>* uv,
+                    SolverOrdering ordering = SolverOrdering::kAmd);
 
 }  // namespace splinemesh
 

@@ -36,7 +36,7 @@ std::vector<double> ControlPoints(const std::vector<int32_t>& residual, const st
 }
 
 Status ParameterizePatches(const Patches& P, const std::vector<std::vector<FaceId>>& faces, PatchMaps* maps,
-                           bool keep_triangles) {
+                           bool keep_triangles, SolverOrdering ordering) {
   maps->uv.assign(P.num_patches, {});
   maps->wedge_welded.assign(P.num_patches, {});
   maps->boundary.assign(P.num_patches, 0);
@@ -46,7 +46,7 @@ Status ParameterizePatches(const Patches& P, const std::vector<std::vector<FaceI
     const PatchDisc d = BuildPatchDisc(P.surface, P.face_patch, p, faces[p], P.cut);
     if (!d.is_disc()) return Corrupt("patches: patch " + std::to_string(p) + " is not a disc");
     const auto t0 = std::chrono::steady_clock::now();
-    SM_RETURN_IF_ERROR(Parameterize(d, P.stretch_steps, &maps->uv[p]));
+    SM_RETURN_IF_ERROR(Parameterize(d, P.stretch_steps, &maps->uv[p], ordering));
     maps->ms[p] = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
     maps->wedge_welded[p].resize(d.num_wedges());
     for (uint32_t w = 0; w < d.num_wedges(); ++w) maps->wedge_welded[p][w] = P.surface.welded_of[d.wedge_vertex[w]];

@@ -16,6 +16,7 @@
 
 #include "bspline/box.h"
 #include "bspline/control_image.h"
+#include "bspline/parameterization.h"
 #include "bspline/patches_section.h"
 #include "splinemesh/status.h"
 
@@ -44,7 +45,7 @@ struct PatchMaps {
 // result does not depend on the thread count). kCorrupt if a patch is not
 // a disc.
 Status ParameterizePatches(const Patches& P, const std::vector<std::vector<FaceId>>& faces, PatchMaps* maps,
-                           bool keep_triangles = false);
+                           bool keep_triangles = false, SolverOrdering ordering = SolverOrdering::kAmd);
 
 // Per welded vertex: 1 if some patch evaluates it.
 std::vector<uint8_t> EvaluatedVertices(const PatchMaps& maps, uint32_t num_welded);

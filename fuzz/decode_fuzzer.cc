@@ -1,0 +1,38 @@
+// Copyright 2026 The splinemesh Authors. Licensed under the Apache License 2.0.
+//
+// libFuzzer target: Decode on arbitrary bytes, whole and as a progressive
+// prefix with a layer count. A decoded mesh must be well formed (indices in
+// range, finite positions): anything else is a silently wrong output.
+#include <cmath>
+#include <cstddef>
+#include <cstdint>
+
+#include "splinemesh/splinemesh.h"
+
+namespace {
+
+void CheckMesh(const splinemesh::Mesh& m) {
+  const uint32_t n = m.num_vertices();
+  for (uint32_t i : m.indices) {
+    if (i >= n) __builtin_trap();
+  }
+  for (float x : m.positions) {
+    if (!std::isfinite(x)) __builtin_trap();
+  }
+  if (m.indices.size() % 3 != 0) __builtin_trap();
+}
+
+}  // namespace
+
+extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
+  auto whole = splinemesh::Decode(data, size);
+  if (whole.ok()) CheckMesh(*whole);
+  splinemesh::DecodeOptions o;
+  o.allow_prefix = true;
+  o.layers = int(size % 19);  // 0 (all) .. 18, past the 16 + 16 layers a stream can have
+  auto prefix = splinemesh::Decode(data, size, o);
+  if (prefix.ok()) CheckMesh(*prefix);
+  // A whole stream that decodes also decodes as a prefix of itself.
+  if (whole.ok() && !splinemesh::Decode(data, size, splinemesh::DecodeOptions{0, true}).ok()) __builtin_trap();
+  return 0;
+}
