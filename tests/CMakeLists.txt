@@ -16,6 +16,10 @@ add_executable(format_test format_test.cc robustness_test.cc golden_test.cc)
 target_link_libraries(format_test PRIVATE splinemesh_test_support splinemesh_format_internal GTest::gtest_main)
 gtest_discover_tests(format_test DISCOVERY_TIMEOUT 60)
 
+add_executable(stages_test stages_test.cc)
+target_link_libraries(stages_test PRIVATE splinemesh_test_support splinemesh_format_internal GTest::gtest_main)
+gtest_discover_tests(stages_test DISCOVERY_TIMEOUT 60)
+
 add_executable(bspline_test bspline_test.cc)
 target_link_libraries(bspline_test PRIVATE splinemesh_test_support splinemesh_format_internal splinemesh_io GTest::gtest_main)
 gtest_discover_tests(bspline_test DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
