@@ -308,10 +308,11 @@ TEST(Parameterization, ZeroAreaFacesDoNotDependOnRounding) {
     // points, so the middle of each quarter is inside one side.
     size_t start = 0;
     for (size_t i = 1; i < loop.size(); ++i) {
-      if (plain.wedge_vertex[loop[i]] < plain.wedge_vertex[loop[start]]) start = i;
+      if (plain.wedge_vertex[Wedge(loop[i])] < plain.wedge_vertex[Wedge(loop[start])]) start = i;
     }
     const size_t at = (start + 16 * side + 7) % loop.size();
-    const uint32_t a = plain.wedge_vertex[loop[at]], c = plain.wedge_vertex[loop[(at + 1) % loop.size()]];
+    const uint32_t a = plain.wedge_vertex[Wedge(loop[at])].value(),
+                   c = plain.wedge_vertex[Wedge(loop[(at + 1) % loop.size()])].value();
     const uint32_t b1 = m.num_vertices(), b2 = b1 + 1, v1 = b1 + 2, v2 = b1 + 3;
     for (int k = 0; k < 12; ++k) m.positions.push_back(0.5f * float(k));
     // The boundary half-edge a -> c is the grid face's own (interior on its
@@ -332,7 +333,7 @@ TEST(Parameterization, ZeroAreaFacesDoNotDependOnRounding) {
   EXPECT_LE(diff, 1e-12);
   int on_side = 0, zero_faces = 0;
   for (uint32_t w = 0; w < d.num_wedges(); ++w) {
-    if (std::find(bump_vertices.begin(), bump_vertices.end(), d.wedge_vertex[w]) == bump_vertices.end()) continue;
+    if (std::find(bump_vertices.begin(), bump_vertices.end(), d.wedge_vertex[Wedge(w)].value()) == bump_vertices.end()) continue;
     const double u = amd[2 * w], t = amd[2 * w + 1];
     on_side += std::min({u, 1 - u, t, 1 - t}) <= 1e-12;
   }

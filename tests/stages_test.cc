@@ -38,8 +38,7 @@ Surface SurfaceOf(const Mesh& m) {
   s.num_vertices = m.num_vertices();
   s.corners = m.indices;
   s.opposite.assign(m.indices.size(), kInvalidId);
-  s.welded_of.resize(s.num_vertices);
-  std::iota(s.welded_of.begin(), s.welded_of.end(), 0u);
+  for (uint32_t v = 0; v < s.num_vertices; ++v) s.welded_of.push_back(WeldedVertex(v));
   std::map<std::pair<uint32_t, uint32_t>, CornerId> edge_corner;  // directed edge (a, b) -> corner opposite it
   for (CornerId c = 0; c < m.indices.size(); ++c) {
     const uint32_t f = c / 3, k = c % 3;

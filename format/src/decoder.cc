@@ -56,12 +56,7 @@ Result<Mesh> Decode(const uint8_t* data, size_t size, const DecodeOptions& optio
   }
 
   Mesh mesh;
-  mesh.positions.resize(size_t(header.num_vertices) * 3);
-  for (uint32_t w = 0; w < layout.num_welded; ++w) {
-    for (uint32_t v = layout.first_output[w]; v < layout.first_output[w + 1]; ++v) {
-      for (int k = 0; k < 3; ++k) mesh.positions[3 * v + k] = welded_positions[3 * w + k];
-    }
-  }
+  mesh.positions = OutputPositions(layout, welded_positions, header.num_vertices);
   mesh.indices = std::move(layout.output_faces);
   return mesh;
 }

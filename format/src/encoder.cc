@@ -267,13 +267,7 @@ Result<EncodedMesh> EncoderSession::Encode(const EncodeOptions& rate) const {
     const size_t refine_start = total - bspline.refine.size();
     for (size_t end : bspline.refine_end) result.layer_prefix.push_back(refine_start + end);
     for (size_t k = 0; k < bspline.decoded.size(); ++k) {
-      std::vector<float> pos(size_t(num_vertices) * 3);
-      for (uint32_t w = 0; w < layout.num_welded; ++w) {
-        for (uint32_t v = layout.first_output[w]; v < layout.first_output[w + 1]; ++v) {
-          for (int c = 0; c < 3; ++c) pos[3 * size_t(v) + c] = bspline.decoded[k][3 * size_t(w) + c];
-        }
-      }
-      result.layer_positions.push_back(std::move(pos));
+      result.layer_positions.push_back(OutputPositions(layout, bspline.decoded[k], num_vertices));
     }
     stats.bspline = bspline.stats;
     stats.bspline.layer_prefix = result.layer_prefix;

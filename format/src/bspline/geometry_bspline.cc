@@ -56,7 +56,7 @@ Status CheckOptions(const EncodeOptions& options) {
 std::vector<uint32_t> SmallComponents(const ComponentSplit& cs, uint64_t limit) {
   std::vector<std::vector<uint32_t>> welded(cs.num_components);
   for (FaceId f = 0; f < cs.full.num_faces(); ++f) {
-    for (int k = 0; k < 3; ++k) welded[cs.component[f]].push_back(cs.full.welded_of[cs.full.corners[3 * f + k]]);
+    for (int k = 0; k < 3; ++k) welded[cs.component[f]].push_back(cs.full.welded_at(3 * f + k));
   }
   std::vector<uint32_t> small;
   for (uint32_t c = 0; c < cs.num_components; ++c) {
@@ -76,7 +76,7 @@ void ChooseLayout(const Surface& surface, uint32_t num_welded, const EncodeOptio
   uint32_t patch_vertices = 0;
   std::vector<uint8_t> seen(num_welded, 0);
   for (VertexId v : surface.corners) {
-    const uint32_t w = surface.welded_of[v];
+    const uint32_t w = surface.welded_of[TgVertex(v)].value();
     patch_vertices += seen[w] == 0;
     seen[w] = 1;
   }
@@ -147,10 +147,10 @@ Status AnalyzeBspline(const std::vector<float>& positions, const TgConnectivity&
   std::vector<double> fit_ms(P.num_patches, 0.0), fit_max(P.num_patches, 0.0);
   SM_RETURN_IF_ERROR(ParallelFor(P.num_patches, 0, [&](uint32_t p) -> Status {
     const std::vector<double>& uv = A->maps.uv[p];
-    const std::vector<uint32_t>& welded = A->maps.wedge_welded[p];
+    const IndexMap<Wedge, WeldedVertex>& welded = A->maps.wedge_welded[p];
     std::vector<double> xyz(welded.size() * 3);
-    for (size_t w = 0; w < welded.size(); ++w) {
-      for (int k = 0; k < 3; ++k) xyz[3 * w + k] = positions[3 * size_t(welded[w]) + k];
+    for (Wedge w(0); w < Wedge(uint32_t(welded.size())); ++w) {
+      for (int k = 0; k < 3; ++k) xyz[3 * size_t(w.value()) + k] = positions[3 * size_t(welded[w].value()) + k];
     }
     const auto b = Clock::now();
     if (options.resampled_fit) {

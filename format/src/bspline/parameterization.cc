@@ -26,7 +26,8 @@ Status Solve(const PatchDisc& d, int stretch_steps, std::vector<double>* uv_out)
   size_t start = 0;
   for (size_t i = 1; i < L; ++i) {
     const uint32_t a = loop[i], b = loop[start];
-    if (d.wedge_vertex[a] < d.wedge_vertex[b] || (d.wedge_vertex[a] == d.wedge_vertex[b] && a < b)) start = i;
+    const TgVertex va = d.wedge_vertex[Wedge(a)], vb = d.wedge_vertex[Wedge(b)];
+    if (va < vb || (va == vb && a < b)) start = i;
   }
   std::rotate(loop.begin(), loop.begin() + std::ptrdiff_t(start), loop.end());
   static const double kCorner[5][2] = {{0, 0}, {1, 0}, {1, 1}, {0, 1}, {0, 0}};

@@ -54,7 +54,7 @@ PatchDisc BuildPatchDisc(const Surface& s, const std::vector<uint32_t>& face_pat
     const uint32_t r = corners.Find(lc);
     if (wedge_of_root[r] == kInvalidId) {
       wedge_of_root[r] = uint32_t(d.wedge_vertex.size());
-      d.wedge_vertex.push_back(s.corners[3 * faces[lc / 3] + lc % 3]);
+      d.wedge_vertex.push_back(TgVertex(s.corners[3 * faces[lc / 3] + lc % 3]));
     }
     d.corner_wedge[lc] = wedge_of_root[r];
   }

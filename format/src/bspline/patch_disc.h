@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "connectivity/surface.h"
+#include "core/index.h"
 #include "core/mesh_util.h"
 
 namespace splinemesh {
@@ -20,7 +21,7 @@ namespace splinemesh {
 struct PatchDisc {
   std::vector<FaceId> faces;            // surface faces, increasing
   std::vector<uint32_t> corner_wedge;   // per face in `faces`, 3 wedge ids (local)
-  std::vector<VertexId> wedge_vertex;   // per wedge: TG vertex
+  IndexMap<Wedge, TgVertex> wedge_vertex;  // per wedge: its TG vertex
   std::vector<std::vector<uint32_t>> loops;  // boundary loops, wedge ids in order (interior on the left)
   int euler = 0;                        // V - E + F of the wedge mesh
   uint32_t components = 0;              // face classes joined across inner edges

@@ -189,7 +189,7 @@ namespace {
 
 std::vector<uint32_t> LooseVertices(const Surface& full, uint32_t num_welded) {
   std::vector<uint8_t> covered(num_welded, 0);
-  for (VertexId v : full.corners) covered[full.welded_of[v]] = 1;
+  for (VertexId v : full.corners) covered[full.welded_of[TgVertex(v)].value()] = 1;
   std::vector<uint32_t> loose;
   for (uint32_t w = 0; w < num_welded; ++w) {
     if (!covered[w]) loose.push_back(w);
@@ -208,7 +208,7 @@ void ApplySplit(Patches* P, uint32_t num_welded) {
   for (FaceId f = 0; f < cs->full.num_faces(); ++f) {
     if (!is_tg[cs->component[f]]) continue;
     keep[f] = 0;
-    for (int k = 0; k < 3; ++k) cs->tg_vertex[cs->full.welded_of[cs->full.corners[3 * f + k]]] = 1;
+    for (int k = 0; k < 3; ++k) cs->tg_vertex[cs->full.welded_at(3 * f + k)] = 1;
   }
   P->surface = cs->tg_components.empty() ? cs->full : SubSurface(cs->full, keep);
   P->loose = LooseVertices(cs->full, num_welded);

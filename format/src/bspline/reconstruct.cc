@@ -49,7 +49,7 @@ Status ParameterizePatches(const Patches& P, const std::vector<std::vector<FaceI
     SM_RETURN_IF_ERROR(Parameterize(d, P.stretch_steps, &maps->uv[p], ordering));
     maps->ms[p] = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
     maps->wedge_welded[p].resize(d.num_wedges());
-    for (uint32_t w = 0; w < d.num_wedges(); ++w) maps->wedge_welded[p][w] = P.surface.welded_of[d.wedge_vertex[w]];
+    for (Wedge w(0); w < Wedge(d.num_wedges()); ++w) maps->wedge_welded[p][w] = P.surface.welded_of[d.wedge_vertex[w]];
     maps->boundary[p] = uint32_t(d.loops[0].size());
     if (keep_triangles) maps->triangles[p] = d.corner_wedge;
     return Status::Ok();
@@ -59,7 +59,7 @@ Status ParameterizePatches(const Patches& P, const std::vector<std::vector<FaceI
 std::vector<uint8_t> EvaluatedVertices(const PatchMaps& maps, uint32_t num_welded) {
   std::vector<uint8_t> out(num_welded, 0);
   for (const auto& ww : maps.wedge_welded) {
-    for (uint32_t w : ww) out[w] = 1;
+    for (WeldedVertex w : ww) out[w.value()] = 1;
   }
   return out;
 }
@@ -81,7 +81,7 @@ Status EvaluatePatches(const Patches& P, const PatchMaps& maps, const std::vecto
   std::vector<uint32_t> count(num_welded, 0);
   for (uint32_t p = 0; p < P.num_patches; ++p) {
     for (size_t w = 0; w < maps.wedge_welded[p].size(); ++w) {
-      const size_t v = maps.wedge_welded[p][w];
+      const size_t v = maps.wedge_welded[p][Wedge(uint32_t(w))].value();
       for (int k = 0; k < 3; ++k) sum[3 * v + k] += xyz[p][3 * w + k];
       ++count[v];
     }

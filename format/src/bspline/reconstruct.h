@@ -35,7 +35,7 @@ std::vector<double> ControlPoints(const std::vector<int32_t>& residual, const st
 // Every patch's map to the square.
 struct PatchMaps {
   std::vector<std::vector<double>> uv;              // per patch: (u, v) of every wedge
-  std::vector<std::vector<uint32_t>> wedge_welded;  // per patch: welded vertex of every wedge
+  std::vector<IndexMap<Wedge, WeldedVertex>> wedge_welded;  // per patch: welded vertex of every wedge
   std::vector<uint32_t> boundary;                   // per patch: wedges on its boundary loop
   std::vector<double> ms;                           // per patch: parameterization time
   std::vector<std::vector<uint32_t>> triangles;     // per patch: 3 wedges per face (with keep_triangles)

@@ -26,7 +26,7 @@ class Geometry {
  public:
   Geometry(const Surface& s, const std::vector<float>& positions) : s_(s), pos_(positions) {}
   Vec3 P(VertexId v) const {
-    const uint32_t w = s_.welded_of[v];
+    const uint32_t w = s_.welded_of[TgVertex(v)].value();
     return {pos_[3 * w], pos_[3 * w + 1], pos_[3 * w + 2]};
   }
   Vec3 Normal(FaceId f) const {
@@ -328,11 +328,11 @@ Result<Segmentation> SegmentSurface(const Surface& s, const std::vector<float>& 
       const PatchDisc d = BuildPatchDisc(s, seg.face_patch, p, faces, seg.cut);
       if (d.loops.size() <= 1) break;
       std::vector<VertexId> from;
-      for (uint32_t w : d.loops[0]) from.push_back(d.wedge_vertex[w]);
+      for (uint32_t w : d.loops[0]) from.push_back(d.wedge_vertex[Wedge(w)].value());
       std::vector<uint8_t> in_first(s.num_vertices, 0), target(s.num_vertices, 0);
       for (VertexId v : from) in_first[v] = 1;
       for (size_t l = 1; l < d.loops.size(); ++l) {
-        for (uint32_t w : d.loops[l]) target[d.wedge_vertex[w]] = !in_first[d.wedge_vertex[w]];
+        for (uint32_t w : d.loops[l]) target[d.wedge_vertex[Wedge(w)].value()] = !in_first[d.wedge_vertex[Wedge(w)].value()];
       }
       std::vector<VertexId> path = ShortestPath(s, seg.face_patch, p, seg.cut, from, target);
       if (path.size() < 2 || !CutPath(s, seg.face_patch, p, path, &seg.cut)) {
@@ -345,12 +345,13 @@ Result<Segmentation> SegmentSurface(const Surface& s, const std::vector<float>& 
     std::vector<uint8_t> on_boundary(s.num_vertices, 0);
     std::vector<VertexId> boundary;
     for (uint32_t w : d.loops[0]) {
-      on_boundary[d.wedge_vertex[w]] = 1;
-      boundary.push_back(d.wedge_vertex[w]);
+      on_boundary[d.wedge_vertex[Wedge(w)].value()] = 1;
+      boundary.push_back(d.wedge_vertex[Wedge(w)].value());
     }
     double interior = 0, best = -1;
     VertexId apex = kInvalidId;
-    for (VertexId v : d.wedge_vertex) {
+    for (TgVertex t : d.wedge_vertex) {
+      const VertexId v = t.value();
       if (on_boundary[v]) continue;
       interior += kv[v];
       if (kv[v] > best) {

@@ -12,6 +12,7 @@
 
 #include "connectivity/tg_coder.h"
 #include "connectivity/topology.h"
+#include "core/index.h"
 #include "core/mesh_util.h"
 #include "splinemesh/status.h"
 
@@ -21,10 +22,12 @@ struct Surface {
   uint32_t num_vertices = 0;         // TG vertex id space (dummies included, never used)
   std::vector<VertexId> corners;     // #F by 3 TG vertex ids
   std::vector<CornerId> opposite;    // per corner: the corner across the edge opposite it, or kInvalidId
-  std::vector<uint32_t> welded_of;   // per TG vertex: welded id (kInvalidId for dummies)
+  IndexMap<TgVertex, WeldedVertex> welded_of;  // per TG vertex (invalid for dummies)
   std::vector<uint32_t> vertex_start, vertex_corners;  // TG vertex -> its corners (CSR)
 
   uint32_t num_faces() const { return uint32_t(corners.size() / 3); }
+  // The welded vertex at corner c, as an index into positions.
+  uint32_t welded_at(CornerId c) const { return welded_of[TgVertex(corners[c])].value(); }
 };
 
 Surface BuildSurface(const TgConnectivity& tg, const Layout& layout);

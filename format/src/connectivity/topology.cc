@@ -88,9 +88,9 @@ class CornerCopyCoder {
 void AppendTgFaces(const TgConnectivity& tg, Layout* layout) {
   const uint32_t num_tg_faces = uint32_t(tg.faces.size() / 3);
   for (FaceId t = 0; t < num_tg_faces; ++t) {
-    const uint32_t a = layout->welded_of[tg.faces[3 * t]];
-    const uint32_t b = layout->welded_of[tg.faces[3 * t + 1]];
-    const uint32_t c = layout->welded_of[tg.faces[3 * t + 2]];
+    const uint32_t a = layout->welded_of[TgVertex(tg.faces[3 * t])].value();
+    const uint32_t b = layout->welded_of[TgVertex(tg.faces[3 * t + 1])].value();
+    const uint32_t c = layout->welded_of[TgVertex(tg.faces[3 * t + 2])].value();
     if (a == kInvalidId || b == kInvalidId || c == kInvalidId) continue;  // dummy face
     layout->welded_faces.push_back(a);
     layout->welded_faces.push_back(b);
@@ -113,7 +113,7 @@ Status EncodeTopology(const TopologyEncoderInput& in, ByteWriter* out, Layout* l
   std::vector<uint32_t> order_of_input_welded(in.num_input_welded, kInvalidId);
   std::vector<uint32_t>& input_of = *welded_input_of;
   input_of.clear();
-  L.welded_of.assign(tg.num_vertices, kInvalidId);
+  L.welded_of.assign(tg.num_vertices, WeldedVertex::Invalid());
   std::vector<std::pair<uint32_t, uint32_t>> glue;
   for (VertexId d = 0; d < tg.num_vertices; ++d) {
     if (tg.dummy[d]) continue;
@@ -125,7 +125,7 @@ Status EncodeTopology(const TopologyEncoderInput& in, ByteWriter* out, Layout* l
     } else {
       glue.emplace_back(d, order_of_input_welded[iw]);
     }
-    L.welded_of[d] = order_of_input_welded[iw];
+    L.welded_of[TgVertex(d)] = WeldedVertex(order_of_input_welded[iw]);
   }
   const uint32_t num_masters = uint32_t(input_of.size());
   for (uint32_t iw = 0; iw < in.num_input_welded; ++iw) {
@@ -170,11 +170,11 @@ Status EncodeTopology(const TopologyEncoderInput& in, ByteWriter* out, Layout* l
   const uint32_t num_input_vertices = uint32_t(in.welded_of_input->size());
   std::vector<uint32_t> copies(L.num_welded, 0);
   for (uint32_t i = 0; i < num_input_vertices; ++i) ++copies[order_of_input_welded[(*in.welded_of_input)[i]]];
-  L.first_output.assign(L.num_welded + 1, 0);
+  L.first_output.assign(L.num_welded + 1, OutputVertex(0));
   for (uint32_t w = 0; w < L.num_welded; ++w) {
     enc.EncodeBit(&models.single_copy, copies[w] == 1);
     if (copies[w] != 1) models.extra_copies.Encode(&enc, copies[w] - 2);
-    L.first_output[w + 1] = L.first_output[w] + copies[w];
+    L.first_output[WeldedVertex(w + 1)] = L.first_output[WeldedVertex(w)] + copies[w];
   }
 
   // Decoded faces and the copy each corner uses.
@@ -212,16 +212,26 @@ Status EncodeTopology(const TopologyEncoderInput& in, ByteWriter* out, Layout* l
     }
     if (copy_of_input[iv] == kInvalidId) copy_of_input[iv] = seen[w]++;
     copy_coder.Encode(&enc, &models, w, copies[w], copy_of_input[iv]);
-    L.output_faces[k] = L.first_output[w] + copy_of_input[iv];
+    L.output_faces[k] = L.first_output[WeldedVertex(w)].value() + copy_of_input[iv];
   }
-  vertex_map->assign(L.first_output.back(), kInvalidId);
+  vertex_map->assign(L.first_output.back().value(), kInvalidId);
   for (uint32_t i = 0; i < num_input_vertices; ++i) {
     const uint32_t w = order_of_input_welded[(*in.welded_of_input)[i]];
     if (copy_of_input[i] == kInvalidId) copy_of_input[i] = seen[w]++;  // unreferenced copies last
-    (*vertex_map)[L.first_output[w] + copy_of_input[i]] = i;
+    (*vertex_map)[L.first_output[WeldedVertex(w)].value() + copy_of_input[i]] = i;
   }
   out->PutBytes(enc.Finish());
   return Status::Ok();
+}
+
+std::vector<float> OutputPositions(const Layout& layout, const std::vector<float>& welded, uint32_t num_output) {
+  std::vector<float> out(size_t(num_output) * 3);
+  for (WeldedVertex w(0); w < WeldedVertex(layout.num_welded); ++w) {
+    for (OutputVertex v = layout.first_copy(w); v < layout.end_copy(w); ++v) {
+      for (int k = 0; k < 3; ++k) out[3 * size_t(v.value()) + k] = welded[3 * size_t(w.value()) + k];
+    }
+  }
+  return out;
 }
 
 void TopologyHeader::Write(ByteWriter* w) const {
@@ -250,7 +260,7 @@ Status DecodeTopology(ByteReader* in, const TgConnectivity& tg, uint32_t num_ver
   TopologyModels models;
 
   // Glue and welded order of the TG vertices.
-  L.welded_of.assign(tg.num_vertices, kInvalidId);
+  L.welded_of.assign(tg.num_vertices, WeldedVertex::Invalid());
   L.master.clear();
   {
     uint64_t glue_left = num_glue;
@@ -260,12 +270,12 @@ Status DecodeTopology(ByteReader* in, const TgConnectivity& tg, uint32_t num_ver
       if (next_glue == d) {
         const uint32_t masters = uint32_t(L.master.size());
         if (masters == 0) return Corrupt("topology: glue before any vertex");
-        L.welded_of[d] = dec.DecodeUniform(masters);
+        L.welded_of[TgVertex(d)] = WeldedVertex(dec.DecodeUniform(masters));
         if (--glue_left > 0) next_glue = uint64_t(d) + 1 + models.glue_delta.Decode(&dec);
         else next_glue = UINT64_MAX;
       } else {
         if (next_glue < d) return Corrupt("topology: glue names a dummy vertex");
-        L.welded_of[d] = uint32_t(L.master.size());
+        L.welded_of[TgVertex(d)] = WeldedVertex(uint32_t(L.master.size()));
         L.master.push_back(d);
       }
       SM_RETURN_IF_ERROR(DecoderStatus(dec, "topology", false));
@@ -296,15 +306,15 @@ Status DecodeTopology(ByteReader* in, const TgConnectivity& tg, uint32_t num_ver
 
   // Copies.
   std::vector<uint32_t> copies(num_welded);
-  L.first_output.assign(size_t(num_welded) + 1, 0);
+  L.first_output.assign(size_t(num_welded) + 1, OutputVertex(0));
   for (uint32_t w = 0; w < num_welded; ++w) {
     const uint64_t c = dec.DecodeBit(&models.single_copy) ? 1 : uint64_t(models.extra_copies.Decode(&dec)) + 2;
-    if (L.first_output[w] + c > num_vertices) return Corrupt("topology: more vertex copies than declared vertices");
+    if (L.first_output[WeldedVertex(w)].value() + c > num_vertices) return Corrupt("topology: more vertex copies than declared vertices");
     copies[w] = uint32_t(c);
-    L.first_output[w + 1] = L.first_output[w] + copies[w];
+    L.first_output[WeldedVertex(w + 1)] = L.first_output[WeldedVertex(w)] + copies[w];
     SM_RETURN_IF_ERROR(DecoderStatus(dec, "topology", false));
   }
-  if (L.first_output.back() != num_vertices) return Corrupt("topology: vertex copies differ from the header");
+  if (L.first_output.back().value() != num_vertices) return Corrupt("topology: vertex copies differ from the header");
 
   CornerCopyCoder copy_coder(num_welded);
   L.output_faces.resize(L.welded_faces.size());
@@ -312,7 +322,7 @@ Status DecodeTopology(ByteReader* in, const TgConnectivity& tg, uint32_t num_ver
     const uint32_t w = L.welded_faces[k];
     const uint32_t copy = copy_coder.Decode(&dec, &models, w, copies[w]);
     if (copy == kInvalidId || copy >= copies[w]) return Corrupt("topology: corner uses a copy that does not exist");
-    L.output_faces[k] = L.first_output[w] + copy;
+    L.output_faces[k] = L.first_output[WeldedVertex(w)].value() + copy;
   }
   return DecoderStatus(dec, "topology", true);
 }

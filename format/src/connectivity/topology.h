@@ -22,6 +22,7 @@
 #include <vector>
 
 #include "connectivity/tg_coder.h"
+#include "core/index.h"
 #include "core/mesh_util.h"
 #include "splinemesh/status.h"
 
@@ -33,16 +34,19 @@ class ByteWriter;
 struct Layout {
   uint32_t num_welded = 0;
   uint32_t num_loose = 0;
-  std::vector<uint32_t> welded_of;      // per TG vertex; kInvalidId for dummies
-  std::vector<uint32_t> master;         // per welded vertex: the TG vertex that introduced it, or kInvalidId
-  std::vector<uint32_t> first_output;   // per welded vertex + 1: first decoded vertex (prefix sums of copies)
+  IndexMap<TgVertex, WeldedVertex> welded_of;        // per TG vertex; invalid for dummies
+  std::vector<uint32_t> master;                      // per welded vertex: the TG vertex that introduced it, or kInvalidId
+  IndexMap<WeldedVertex, OutputVertex> first_output; // per welded vertex + 1: first decoded vertex (prefix sums of copies)
   std::vector<uint32_t> output_faces;   // #F by 3 decoded vertex ids
   std::vector<uint32_t> welded_faces;   // the same faces in welded ids
   std::vector<FaceId> tg_face;          // per decoded face from TG: its TG face; kInvalidId for degenerate ones
   uint32_t num_glued = 0;
   uint32_t num_degenerate = 0;
 
-  uint32_t num_output_vertices() const { return first_output.empty() ? 0 : first_output.back(); }
+  uint32_t num_output_vertices() const { return first_output.empty() ? 0 : first_output.back().value(); }
+  // The decoded copies of welded vertex w: [first, end).
+  OutputVertex first_copy(WeldedVertex w) const { return first_output[w]; }
+  OutputVertex end_copy(WeldedVertex w) const { return first_output[w + 1]; }
 };
 
 // Encoder side. `welded_of_mesh_vertex[v]` is the input-welded id of manifold
@@ -65,6 +69,10 @@ struct TopologyEncoderInput {
 Status EncodeTopology(const TopologyEncoderInput& in, ByteWriter* out, Layout* layout,
                       std::vector<uint32_t>* vertex_map, std::vector<uint32_t>* face_map,
                       std::vector<uint32_t>* welded_input_of);
+
+// Decoded positions (3 per output vertex, `num_output` of them) from welded
+// ones: every copy of a welded vertex gets its position.
+std::vector<float> OutputPositions(const Layout& layout, const std::vector<float>& welded, uint32_t num_output);
 
 // The topology section's header; the range-coded rest follows it to the
 // end of the section.

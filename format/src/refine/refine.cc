@@ -479,7 +479,7 @@ RefineGeometry BuildRefineGeometry(const Surface& surface, const std::vector<flo
     if (refinable[v]) g.order.push_back(v);
   }
   std::vector<double> normal(size_t(W) * 3, 0.0);
-  auto welded = [&](CornerId c) { return surface.welded_of[surface.corners[c]]; };
+  auto welded = [&](CornerId c) { return surface.welded_at(c); };
   // Neighbours: both other vertices of every face at a refinable vertex,
   // gathered per vertex (CSR), then sorted and deduplicated in place.
   std::vector<uint32_t> start(size_t(W) + 1, 0);

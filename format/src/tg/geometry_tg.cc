@@ -29,8 +29,8 @@ struct CornerIndex {
     const size_t n = tg.faces.size();
     auto real = [&](CornerId c) {
       const CornerId b = 3 * FaceOf(c);
-      return L.welded_of[tg.faces[b]] != kInvalidId && L.welded_of[tg.faces[b + 1]] != kInvalidId &&
-             L.welded_of[tg.faces[b + 2]] != kInvalidId;
+      return L.welded_of[TgVertex(tg.faces[b])].value() != kInvalidId && L.welded_of[TgVertex(tg.faces[b + 1])].value() != kInvalidId &&
+             L.welded_of[TgVertex(tg.faces[b + 2])].value() != kInvalidId;
     };
     for (CornerId c = 0; c < n; ++c) {
       if (real(c)) ++start[tg.faces[c] + 1];
@@ -54,7 +54,7 @@ struct CornerIndex {
 // last, in welded order.
 std::vector<uint32_t> GeometryOrder(const TgConnectivity& tg, const Layout& L) {
   const uint32_t num_faces = uint32_t(tg.faces.size() / 3);
-  auto welded = [&](CornerId c) { return L.welded_of[tg.faces[c]]; };
+  auto welded = [&](CornerId c) { return L.welded_of[TgVertex(tg.faces[c])].value(); };
   auto real_face = [&](FaceId f) {
     return welded(3 * f) != kInvalidId && welded(3 * f + 1) != kInvalidId && welded(3 * f + 2) != kInvalidId;
   };
@@ -157,13 +157,13 @@ class Predictor {
     // Welded vertex -> its TG vertices (the master and glued copies).
     copies_start_.assign(size_t(L.num_welded) + 1, 0);
     for (VertexId d = 0; d < tg.num_vertices; ++d) {
-      if (L.welded_of[d] != kInvalidId) ++copies_start_[L.welded_of[d] + 1];
+      if (L.welded_of[TgVertex(d)].value() != kInvalidId) ++copies_start_[L.welded_of[TgVertex(d)].value() + 1];
     }
     for (size_t w = 0; w < L.num_welded; ++w) copies_start_[w + 1] += copies_start_[w];
     copies_.resize(copies_start_.back());
     std::vector<uint32_t> fill(copies_start_.begin(), copies_start_.end() - 1);
     for (VertexId d = 0; d < tg.num_vertices; ++d) {
-      if (L.welded_of[d] != kInvalidId) copies_[fill[L.welded_of[d]]++] = d;
+      if (L.welded_of[TgVertex(d)].value() != kInvalidId) copies_[fill[L.welded_of[TgVertex(d)].value()]++] = d;
     }
   }
 
@@ -225,7 +225,7 @@ class Predictor {
   // Welded vertex across the edge opposite corner c, or kInvalidId.
   uint32_t Opposite(CornerId c) const {
     const CornerId o = tg_.opposite[c];
-    return o == kInvalidId ? kInvalidId : L_.welded_of[tg_.faces[o]];
+    return o == kInvalidId ? kInvalidId : L_.welded_of[TgVertex(tg_.faces[o])].value();
   }
   template <typename F>
   void ForEachCorner(uint32_t w, F&& f) const {
@@ -233,7 +233,7 @@ class Predictor {
       const VertexId d = copies_[i];
       for (uint32_t j = index_.start[d]; j < index_.start[d + 1]; ++j) {
         const CornerId c = index_.corners[j];
-        f(c, L_.welded_of[tg_.faces[NextCorner(c)]], L_.welded_of[tg_.faces[PrevCorner(c)]]);
+        f(c, L_.welded_of[TgVertex(tg_.faces[NextCorner(c)])].value(), L_.welded_of[TgVertex(tg_.faces[PrevCorner(c)])].value());
       }
     }
   }
