@@ -500,7 +500,7 @@ int RunNearLossless(int argc, char** argv) {
     if (!LoadNamedMesh(dir, name, &mesh)) return 1;
     const double diag = ScaleOf(mesh).diagonal;
     auto max_error = [&](const ChosenGeometry& c) {
-      return MaxVertexError(mesh, c.decoded, c.encoded.vertex_map) / diag;
+      return MaxVertexError(mesh, c.decoded.positions, c.encoded.vertex_map) / diag;
     };
     for (int qp : qps) {
       GeometryGoal goal;

@@ -133,7 +133,7 @@ EncodeOptions WithoutTargets(EncodeOptions o) {
 
 // The farthest any vertex moved, relative to the diagonal.
 double VertexError(const Mesh& mesh, const Trial& t, double diagonal) {
-  return diagonal > 0 ? MaxVertexError(mesh, t.decoded, t.encoded.vertex_map) / diagonal : 0;
+  return diagonal > 0 ? MaxVertexError(mesh, t.decoded.positions, t.encoded.vertex_map) / diagonal : 0;
 }
 
 uint32_t ControlBytesAt(double bpv, uint32_t num_vertices) {
@@ -653,6 +653,147 @@ Result<Trial> BsplineBestAtError(Coder& coder, const EncodeOptions& options, dou
   return refined;
 }
 
+// One mode's rate control: its stream for each kind of goal.
+class ModeSearcher {
+ public:
+  virtual ~ModeSearcher() = default;
+  // The stream of a whole-stream size in bytes.
+  virtual Result<Trial> AtRate(uint64_t bytes) = 0;
+  // The smallest stream whose surface is within max_error (symmetric
+  // Hausdorff, relative to the diagonal).
+  virtual Result<Trial> AtError(double max_error) = 0;
+  // The smallest stream that keeps every vertex within max_error.
+  virtual Result<Trial> AtVertexBound(double max_error) = 0;
+  // No goal: the mode's own defaults.
+  virtual Result<Trial> Default() = 0;
+
+  Result<Trial> Within(double max_error, bool vertex_bound) {
+    return vertex_bound ? AtVertexBound(max_error) : AtError(max_error);
+  }
+  // The goal: an error bound, else a rate, else the defaults.
+  Result<Trial> At(const GeometryGoal& goal, uint64_t rate) {
+    if (goal.max_error > 0) return Within(goal.max_error, goal.vertex_bound);
+    return rate > 0 ? AtRate(rate) : Default();
+  }
+};
+
+// tg: whole qp steps (TgAtRate, TgAtError, TgAtVertexBound); by default --qp.
+class TgSearcher : public ModeSearcher {
+ public:
+  TgSearcher(Coder& coder, const EncodeOptions& options) : coder_(coder), options_(options) {}
+  Result<Trial> AtRate(uint64_t bytes) override { return TgAtRate(coder_, options_, bytes); }
+  Result<Trial> AtError(double max_error) override { return TgAtError(coder_, options_, max_error); }
+  Result<Trial> AtVertexBound(double max_error) override {
+    return TgAtVertexBound(coder_, options_, max_error, ScaleOf(coder_.mesh()));
+  }
+  Result<Trial> Default() override {
+    EncodeOptions o = WithoutTargets(options_);
+    o.mode = GeometryMode::kTg;
+    return coder_.Run(o);
+  }
+
+ private:
+  Coder& coder_;
+  EncodeOptions options_;
+};
+
+// bspline: plain streams with the layout search and refined ones, as the
+// goal allows (BsplineBestAtRate, BsplineBestAtError); by default the
+// options' layout and rate.
+class BsplineSearcher : public ModeSearcher {
+ public:
+  BsplineSearcher(Coder& coder, const EncodeOptions& options, const GeometryGoal& goal, bool search)
+      : coder_(coder), options_(options), goal_(goal), search_(search) {}
+  Result<Trial> AtRate(uint64_t bytes) override { return BsplineBestAtRate(coder_, options_, bytes, goal_, search_); }
+  Result<Trial> AtError(double max_error) override {
+    GeometryGoal g = goal_;
+    g.vertex_bound = false;
+    return BsplineBestAtError(coder_, options_, max_error, g, search_);
+  }
+  Result<Trial> AtVertexBound(double max_error) override {
+    GeometryGoal g = goal_;
+    g.vertex_bound = true;
+    return BsplineBestAtError(coder_, options_, max_error, g, search_);
+  }
+  Result<Trial> Default() override {
+    EncodeOptions o = options_;
+    o.mode = GeometryMode::kBspline;
+    return coder_.Run(o);
+  }
+
+ private:
+  Coder& coder_;
+  EncodeOptions options_;
+  GeometryGoal goal_;
+  bool search_;
+};
+
+std::string Describe(const Trial& t);
+
+// A choice and why.
+struct Pick {
+  Trial trial;
+  std::string why;
+};
+
+// The comparator across modes (auto): both at the goal, and the better.
+// Within an error bound: the smaller stream. At a rate (with none: at the
+// size of tg's default stream): the lower Hausdorff error, a larger bspline
+// stream only if it also beats tg's curve at its own size.
+Result<Pick> CompareModes(const Mesh& mesh, Coder& coder, ModeSearcher& tg_search, ModeSearcher& bs_search,
+                          const GeometryGoal& goal, uint64_t rate) {
+  if (goal.max_error > 0) {
+    Result<Trial> tg = tg_search.Within(goal.max_error, goal.vertex_bound);
+    Result<Trial> bs = bs_search.Within(goal.max_error, goal.vertex_bound);
+    if (!tg.ok() && !bs.ok()) {
+      return InvalidArgument("no mode reaches " + Percent(goal.max_error) + ": " + tg.status().message() + "; " +
+                             bs.status().message());
+    }
+    const bool pick_bs = bs.ok() && (!tg.ok() || bs->encoded.bytes.size() < tg->encoded.bytes.size());
+    const std::string why = "auto, within " + Percent(goal.max_error) + ": " +
+                            (tg.ok() ? Describe(*tg) : "tg cannot") + " / " + (bs.ok() ? Describe(*bs) : "bspline cannot");
+    return Pick{std::move(pick_bs ? *bs : *tg), why};
+  }
+  Result<Trial> tg = rate > 0 ? tg_search.AtRate(rate) : tg_search.Default();
+  const uint64_t bytes = rate > 0 ? rate : (tg.ok() ? tg->encoded.bytes.size() : 0);
+  Result<Trial> bs = bs_search.AtRate(bytes);
+  if (!tg.ok() && !bs.ok()) {
+    return InvalidArgument("no mode fits " + std::to_string(bytes) + " bytes: " + tg.status().message() + "; " +
+                           bs.status().message());
+  }
+  if (!bs.ok()) {
+    SM_RETURN_IF_ERROR(Measure(mesh, &*tg));
+    return Pick{std::move(*tg), "auto: " + Describe(*tg) + " (bspline: " + bs.status().message() + ")"};
+  }
+  if (!tg.ok()) {
+    SM_RETURN_IF_ERROR(Measure(mesh, &*bs, DistortionOptions(), true));
+    return Pick{std::move(*bs), "auto: " + Describe(*bs) + " (tg: " + tg.status().message() + ")"};
+  }
+  SM_RETURN_IF_ERROR(Measure(mesh, &*tg));
+  SM_RETURN_IF_ERROR(Measure(mesh, &*bs, DistortionOptions(), true));
+  bool pick_bs = FinalHausdorff(*bs) < FinalHausdorff(*tg);
+  std::string why = "auto, at " + std::to_string(bytes) + " bytes: " + Describe(*tg) + " / " + Describe(*bs);
+  if (pick_bs && tg->options.position_bits < 16 && bs->encoded.bytes.size() > tg->encoded.bytes.size()) {
+    // tg meets a rate in whole qp steps, so its stream may be well below the
+    // rate. bspline, larger, must also beat tg's curve at its own size (log
+    // error interpolated between qp and qp + 1), or the smaller tg stream,
+    // nearly as good, is the better trade.
+    EncodeOptions next = tg->options;
+    next.position_bits += 1;
+    SM_ASSIGN_OR_RETURN(Trial t1, coder.Run(next));
+    SM_RETURN_IF_ERROR(Measure(mesh, &t1));
+    const double b0 = double(tg->encoded.bytes.size()), b1 = double(t1.encoded.bytes.size());
+    const double e0 = std::log(std::max(FinalHausdorff(*tg), 1e-300)), e1 = std::log(std::max(FinalHausdorff(t1), 1e-300));
+    const double at = b1 > b0 ? std::exp(e0 + (e1 - e0) * (double(bs->encoded.bytes.size()) - b0) / (b1 - b0))
+                              : FinalHausdorff(*tg);
+    if (!(FinalHausdorff(*bs) < at)) {
+      pick_bs = false;
+      why += " (tg's curve reaches " + Percent(at) + " at the bspline size: tg kept)";
+    }
+  }
+  return Pick{std::move(pick_bs ? *bs : *tg), why};
+}
+
 Result<ChosenGeometry> Finish(Trial t, std::string reason) {
   if (!t.verified) SM_RETURN_IF_ERROR(Coder::Verify(&t));
   ChosenGeometry c;
@@ -675,43 +816,6 @@ std::string Describe(const Trial& t) {
 }
 
 }  // namespace
-
-double MaxVertexError(const Mesh& input, const Mesh& decoded, const std::vector<uint32_t>& vertex_map) {
-  double worst = 0;
-  for (size_t i = 0; i < vertex_map.size(); ++i) {
-    double d2 = 0;
-    for (int k = 0; k < 3; ++k) {
-      const double d = double(decoded.positions[3 * i + k]) - double(input.positions[3 * size_t(vertex_map[i]) + k]);
-      d2 += d * d;
-    }
-    worst = std::max(worst, d2);
-  }
-  return std::sqrt(worst);
-}
-
-MeshScale ScaleOf(const Mesh& mesh) {
-  MeshScale sc;
-  if (mesh.positions.empty()) return sc;
-  double lo[3], hi[3];
-  for (int k = 0; k < 3; ++k) lo[k] = hi[k] = mesh.positions[size_t(k)];
-  for (size_t i = 0; i < mesh.positions.size(); ++i) {
-    lo[i % 3] = std::min(lo[i % 3], double(mesh.positions[i]));
-    hi[i % 3] = std::max(hi[i % 3], double(mesh.positions[i]));
-  }
-  double d2 = 0;
-  for (int k = 0; k < 3; ++k) {
-    sc.side = std::max(sc.side, hi[k] - lo[k]);
-    d2 += (hi[k] - lo[k]) * (hi[k] - lo[k]);
-  }
-  sc.diagonal = std::sqrt(d2);
-  return sc;
-}
-
-double QuantizationError(const Mesh& mesh, int qp) {
-  const MeshScale sc = ScaleOf(mesh);
-  if (sc.diagonal <= 0 || qp < 1) return 0;
-  return std::sqrt(3.0) / 2 * sc.side / double((1 << qp) - 1) / sc.diagonal;
-}
 
 uint64_t TargetBytes(const EncodeOptions& options, uint32_t num_vertices) {
   if (options.target_bytes > 0) return options.target_bytes;
@@ -792,103 +896,28 @@ Result<ChosenGeometry> ChooseAndEncodeAtGoal(const Mesh& mesh, const EncodeOptio
     if (!t.note.empty()) why = why.empty() ? t.note : why + "; " + t.note;
     return Finish(std::move(t), std::move(why));
   };
+  TgSearcher tg(coder, options);
+  BsplineSearcher bs(coder, options, goal, search);
 
   if (!goal.auto_mode) {
-    const bool tg = options.mode == GeometryMode::kTg;
+    const bool is_tg = options.mode == GeometryMode::kTg;
+    ModeSearcher& searcher = is_tg ? static_cast<ModeSearcher&>(tg) : bs;
+    SM_ASSIGN_OR_RETURN(Trial t, searcher.At(goal, rate));
+    std::string why;
     if (goal.max_error > 0) {
-      SM_ASSIGN_OR_RETURN(Trial t, tg ? (goal.vertex_bound ? TgAtVertexBound(coder, options, goal.max_error, scale)
-                                                           : TgAtError(coder, options, goal.max_error))
-                                      : BsplineBestAtError(coder, options, goal.max_error, goal, search));
-      const std::string why = "smallest " + std::string(tg ? "tg" : "bspline") + " stream within " +
-                              Percent(goal.max_error) + ": " + Describe(t);
-      return measured(std::move(t), why);
+      why = "smallest " + std::string(is_tg ? "tg" : "bspline") + " stream within " + Percent(goal.max_error) + ": " +
+            Describe(t);
     }
-    if (rate > 0) {
-      SM_ASSIGN_OR_RETURN(Trial t, tg ? TgAtRate(coder, options, rate)
-                                      : BsplineBestAtRate(coder, options, rate, goal, search));
-      return measured(std::move(t), "");
-    }
-    SM_ASSIGN_OR_RETURN(Trial t, coder.Run(options));
-    return measured(std::move(t), "");
+    return measured(std::move(t), why);
   }
-
-  // Auto.
   if (!try_bspline) {
-    Trial t;
-    if (goal.max_error > 0) {
-      SM_ASSIGN_OR_RETURN(t, goal.vertex_bound ? TgAtVertexBound(coder, options, goal.max_error, scale)
-                                               : TgAtError(coder, options, goal.max_error));
-    } else if (rate > 0) {
-      SM_ASSIGN_OR_RETURN(t, TgAtRate(coder, options, rate));
-    } else {
-      EncodeOptions o = WithoutTargets(options);
-      o.mode = GeometryMode::kTg;
-      SM_ASSIGN_OR_RETURN(t, coder.Run(o));
-    }
+    SM_ASSIGN_OR_RETURN(Trial t, tg.At(goal, rate));
     const std::string why = "auto: tg (" + std::to_string(mesh.num_vertices()) + " vertices, fewer than the " +
                             std::to_string(goal.auto_min_vertices) + " that bspline patches need)";
     return measured(std::move(t), why);
   }
-  if (goal.max_error > 0) {
-    Result<Trial> tg = goal.vertex_bound ? TgAtVertexBound(coder, options, goal.max_error, scale)
-                                         : TgAtError(coder, options, goal.max_error);
-    Result<Trial> bs = BsplineBestAtError(coder, options, goal.max_error, goal, search);
-    if (!tg.ok() && !bs.ok()) {
-      return InvalidArgument("no mode reaches " + Percent(goal.max_error) + ": " + tg.status().message() + "; " +
-                             bs.status().message());
-    }
-    const bool pick_bs = bs.ok() && (!tg.ok() || bs->encoded.bytes.size() < tg->encoded.bytes.size());
-    const std::string why = "auto, within " + Percent(goal.max_error) + ": " +
-                            (tg.ok() ? Describe(*tg) : "tg cannot") + " / " + (bs.ok() ? Describe(*bs) : "bspline cannot");
-    return measured(std::move(pick_bs ? *bs : *tg), why);
-  }
-  Result<Trial> tg = Status::Ok();
-  if (rate > 0) {
-    tg = TgAtRate(coder, options, rate);
-  } else {
-    EncodeOptions o = WithoutTargets(options);
-    o.mode = GeometryMode::kTg;
-    tg = coder.Run(o);
-  }
-  const uint64_t bytes = rate > 0 ? rate : (tg.ok() ? tg->encoded.bytes.size() : 0);
-  Result<Trial> bs = BsplineBestAtRate(coder, options, bytes, goal, search);
-  if (!tg.ok() && !bs.ok()) {
-    return InvalidArgument("no mode fits " + std::to_string(bytes) + " bytes: " + tg.status().message() + "; " +
-                           bs.status().message());
-  }
-  if (!bs.ok()) {
-    SM_RETURN_IF_ERROR(Measure(mesh, &*tg));
-    const std::string why = "auto: " + Describe(*tg) + " (bspline: " + bs.status().message() + ")";
-    return measured(std::move(*tg), why);
-  }
-  if (!tg.ok()) {
-    SM_RETURN_IF_ERROR(Measure(mesh, &*bs, DistortionOptions(), true));
-    const std::string why = "auto: " + Describe(*bs) + " (tg: " + tg.status().message() + ")";
-    return measured(std::move(*bs), why);
-  }
-  SM_RETURN_IF_ERROR(Measure(mesh, &*tg));
-  SM_RETURN_IF_ERROR(Measure(mesh, &*bs, DistortionOptions(), true));
-  bool pick_bs = FinalHausdorff(*bs) < FinalHausdorff(*tg);
-  std::string why = "auto, at " + std::to_string(bytes) + " bytes: " + Describe(*tg) + " / " + Describe(*bs);
-  if (pick_bs && tg->options.position_bits < 16 && bs->encoded.bytes.size() > tg->encoded.bytes.size()) {
-    // tg meets a rate in whole qp steps, so its stream may be well below the
-    // rate. bspline, larger, must also beat tg's curve at its own size (log
-    // error interpolated between qp and qp + 1), or the smaller tg stream,
-    // nearly as good, is the better trade.
-    EncodeOptions next = tg->options;
-    next.position_bits += 1;
-    SM_ASSIGN_OR_RETURN(Trial t1, coder.Run(next));
-    SM_RETURN_IF_ERROR(Measure(mesh, &t1));
-    const double b0 = double(tg->encoded.bytes.size()), b1 = double(t1.encoded.bytes.size());
-    const double e0 = std::log(std::max(FinalHausdorff(*tg), 1e-300)), e1 = std::log(std::max(FinalHausdorff(t1), 1e-300));
-    const double at = b1 > b0 ? std::exp(e0 + (e1 - e0) * (double(bs->encoded.bytes.size()) - b0) / (b1 - b0))
-                              : FinalHausdorff(*tg);
-    if (!(FinalHausdorff(*bs) < at)) {
-      pick_bs = false;
-      why += " (tg's curve reaches " + Percent(at) + " at the bspline size: tg kept)";
-    }
-  }
-  return measured(std::move(pick_bs ? *bs : *tg), why);
+  SM_ASSIGN_OR_RETURN(Pick pick, CompareModes(mesh, coder, tg, bs, goal, rate));
+  return measured(std::move(pick.trial), pick.why);
 }
 
 }  // namespace splinemesh

@@ -26,6 +26,7 @@
 #include <vector>
 
 #include "distortion.h"
+#include "scale.h"
 #include "splinemesh/splinemesh.h"
 
 namespace splinemesh {
@@ -66,20 +67,6 @@ struct GeometryGoal {
   // vertex_bound (per mesh, since the error depends on its box).
   int near_lossless_qp = 0;
 };
-
-// The box of a mesh's positions: the largest side and the diagonal.
-struct MeshScale {
-  double side = 0, diagonal = 0;
-};
-MeshScale ScaleOf(const Mesh& mesh);
-
-// The farthest decoded vertex i lies from input vertex vertex_map[i]
-// (input units).
-double MaxVertexError(const Mesh& input, const Mesh& decoded, const std::vector<uint32_t>& vertex_map);
-
-// The error of N-bit quantization (qp N) relative to the diagonal: half
-// the diagonal of a quantization cell, the farthest a vertex moves.
-double QuantizationError(const Mesh& mesh, int qp);
 
 struct ChosenGeometry {
   EncodedMesh encoded;

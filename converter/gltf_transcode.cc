@@ -543,33 +543,12 @@ Status EncodePrimitive(const tinygltf::Model& in, tinygltf::Model* out, int mi, 
     tinygltf::Value::Array layers;
     for (size_t end : enc->layer_prefix) layers.push_back(tinygltf::Value(int(end)));
     if (!layers.empty()) ext["layers"] = tinygltf::Value(layers);
-    double diag = 0;
-    {
-      float lo[3], hi[3];
-      for (int k = 0; k < 3; ++k) lo[k] = hi[k] = mesh.positions.empty() ? 0 : mesh.positions[k];
-      for (size_t i = 0; i < mesh.positions.size(); ++i) {
-        lo[i % 3] = std::min(lo[i % 3], mesh.positions[i]);
-        hi[i % 3] = std::max(hi[i % 3], mesh.positions[i]);
-      }
-      for (int k = 0; k < 3; ++k) diag += double(hi[k] - lo[k]) * double(hi[k] - lo[k]);
-      diag = std::sqrt(diag);
-    }
+    const double diag = ScaleOf(mesh).diagonal;
     for (size_t k = 0; k < enc->layer_positions.size(); ++k) {
       const std::vector<float>& pos = enc->layer_positions[k];
-      double mx = 0, ss = 0;
-      for (uint32_t v = 0; v < dec->num_vertices(); ++v) {
-        const uint32_t src = enc->vertex_map[v];
-        double d2 = 0;
-        for (int c = 0; c < 3; ++c) {
-          const double d = double(pos[3 * v + c]) - double(mesh.positions[3 * src + c]);
-          d2 += d * d;
-        }
-        mx = std::max(mx, d2);
-        ss += d2;
-      }
       rep->layer_prefix.push_back(enc->layer_prefix[k]);
-      rep->layer_max_error.push_back(diag > 0 ? std::sqrt(mx) / diag : 0.0);
-      rep->layer_rms_error.push_back(diag > 0 && dec->num_vertices() ? std::sqrt(ss / dec->num_vertices()) / diag : 0.0);
+      rep->layer_max_error.push_back(diag > 0 ? MaxVertexError(mesh, pos, enc->vertex_map) / diag : 0.0);
+      rep->layer_rms_error.push_back(diag > 0 ? RmsVertexError(mesh, pos, enc->vertex_map) / diag : 0.0);
     }
   }
   prim.extensions[kExtensionName] = tinygltf::Value(ext);

@@ -11,6 +11,8 @@
 #include <thread>
 #include <vector>
 
+#include "scale.h"
+
 namespace splinemesh {
 
 namespace {
@@ -260,17 +262,7 @@ Result<Distortion> MeasureDistortion(const Mesh& reference, const Mesh& test, co
   SM_RETURN_IF_ERROR(CheckMesh(reference, "the reference mesh"));
   SM_RETURN_IF_ERROR(CheckMesh(test, "the test mesh"));
   Distortion d;
-  // The box of the vertices the triangles use.
-  double lo[3], hi[3];
-  for (int k = 0; k < 3; ++k) lo[k] = hi[k] = reference.positions[3 * size_t(reference.indices[0]) + k];
-  for (uint32_t i : reference.indices) {
-    for (int k = 0; k < 3; ++k) {
-      lo[k] = std::min(lo[k], double(reference.positions[3 * size_t(i) + k]));
-      hi[k] = std::max(hi[k], double(reference.positions[3 * size_t(i) + k]));
-    }
-  }
-  d.diagonal = std::sqrt((hi[0] - lo[0]) * (hi[0] - lo[0]) + (hi[1] - lo[1]) * (hi[1] - lo[1]) +
-                         (hi[2] - lo[2]) * (hi[2] - lo[2]));
+  d.diagonal = UsedScale(reference).diagonal;  // the box of the vertices the triangles use
   const size_t count = options.samples > 0
                            ? options.samples
                            : std::max<size_t>(100000, 10 * std::max(reference.num_vertices(), test.num_vertices()));

@@ -7,8 +7,9 @@
 #
 # Encodes every mesh of SHARED_DIR/meshes (default ../shared) in mode tg,
 # plain bspline, refined bspline and the default rate control at 4 bits per
-# vertex, and every glTF asset of SHARED_DIR/gltf with the defaults. Also
-# lists the golden streams of tests/golden.
+# vertex, the smaller ones within an error bound, near-lossless and at a bspline
+# rate, and every glTF asset of SHARED_DIR/gltf with the defaults. Also lists
+# the golden streams of tests/golden.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 BUILD=${1:?usage: scripts/stream-digests.sh BUILD_DIR [SHARED_DIR]}
@@ -40,6 +41,16 @@ for mesh in "$SHARED"/meshes/*.obj; do
   run "$base bspline" "$mesh" --mode bspline
   run "$base bspline-refine-qp10" "$mesh" --mode bspline --refine-qp 10
   run "$base auto-bpv4" "$mesh" --bpv 4
+done
+# The rate control's other goals, on the smaller meshes (each search takes
+# seconds).
+for base in fandisk homer teapot woody beetle; do
+  mesh="$SHARED/meshes/$base.obj"
+  [ -e "$mesh" ] || continue
+  run "$base max-error-0.005" "$mesh" --max-error 0.005
+  run "$base near-lossless-8" "$mesh" --near-lossless 8
+  run "$base bspline-bpv3" "$mesh" --mode bspline --bpv 3
+  run "$base tg-max-error-0.002" "$mesh" --mode tg --max-error 0.002
 done
 find "$SHARED/gltf" \( -name '*.gltf' -o -name '*.glb' \) | sort | while read -r asset; do
   run "gltf:${asset#"$SHARED"/gltf/}" "$asset"

@@ -7,7 +7,7 @@ set(SPLINEMESH_TEST_DEFINES
   SPLINEMESH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 add_library(splinemesh_test_support STATIC test_meshes.cc khronos_validator.cc)
-target_link_libraries(splinemesh_test_support PUBLIC splinemesh_format PRIVATE nlohmann_json::nlohmann_json)
+target_link_libraries(splinemesh_test_support PUBLIC splinemesh_format PRIVATE splinemesh_scale nlohmann_json::nlohmann_json)
 target_compile_definitions(splinemesh_test_support PUBLIC ${SPLINEMESH_TEST_DEFINES})
 target_include_directories(splinemesh_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 

@@ -7,6 +7,8 @@
 #include <map>
 #include <tuple>
 
+#include "scale.h"
+
 namespace splinemesh::test {
 
 namespace {
@@ -464,27 +466,11 @@ bool SameTriangleSet(const Mesh& input, const Mesh& decoded, const std::vector<u
 }
 
 double MaxVertexError(const Mesh& input, const std::vector<float>& decoded, const std::vector<uint32_t>& vertex_map) {
-  double worst = 0;
-  for (size_t v = 0; v < vertex_map.size(); ++v) {
-    double d2 = 0;
-    for (int k = 0; k < 3; ++k) {
-      const double d = double(decoded[3 * v + k]) - double(input.positions[3 * size_t(vertex_map[v]) + k]);
-      d2 += d * d;
-    }
-    worst = std::max(worst, d2);
-  }
-  return std::sqrt(worst);
+  return splinemesh::MaxVertexError(input, decoded, vertex_map);
 }
 
 double RmsVertexError(const Mesh& input, const std::vector<float>& decoded, const std::vector<uint32_t>& vertex_map) {
-  double s = 0;
-  for (size_t v = 0; v < vertex_map.size(); ++v) {
-    for (int k = 0; k < 3; ++k) {
-      const double d = double(decoded[3 * v + k]) - double(input.positions[3 * size_t(vertex_map[v]) + k]);
-      s += d * d;
-    }
-  }
-  return std::sqrt(s / double(std::max<size_t>(1, vertex_map.size())));
+  return splinemesh::RmsVertexError(input, decoded, vertex_map);
 }
 
 std::string CrackedVertex(const Mesh& input, const std::vector<float>& decoded, const std::vector<uint32_t>& vertex_map) {
@@ -499,15 +485,6 @@ std::string CrackedVertex(const Mesh& input, const std::vector<float>& decoded, 
   return "";
 }
 
-double Diagonal(const Mesh& mesh) {
-  double lo[3] = {1e300, 1e300, 1e300}, hi[3] = {-1e300, -1e300, -1e300};
-  for (size_t i = 0; i < mesh.positions.size(); ++i) {
-    lo[i % 3] = std::min(lo[i % 3], double(mesh.positions[i]));
-    hi[i % 3] = std::max(hi[i % 3], double(mesh.positions[i]));
-  }
-  double d2 = 0;
-  for (int k = 0; k < 3; ++k) d2 += (hi[k] - lo[k]) * (hi[k] - lo[k]);
-  return std::sqrt(d2);
-}
+double Diagonal(const Mesh& mesh) { return ScaleOf(mesh).diagonal; }
 
 }  // namespace splinemesh::test
