@@ -1,14 +1,13 @@
 # The codec library: no glTF dependency. Sources by pipeline stage (see
-# format/src/README.md); encoder-only and decoder-only sources are listed
-# apart so that a decoder-only library is possible.
-set(SPLINEMESH_FORMAT_COMMON
+# format/src/README.md). The decoder's sources form a library of their own
+# (splinemesh_decoder: OpenJPEG and Eigen's headers, no METIS); the full
+# library adds the encoder's.
+set(SPLINEMESH_FORMAT_DECODER
   src/core/status.cc
   src/container/stream_format.cc
   src/entropy/range_coder.cc
   src/connectivity/tg_state.cc
   src/connectivity/surface.cc
-)
-set(SPLINEMESH_FORMAT_DECODER
   src/decoder.cc
   src/inspect.cc
   src/bspline/patch_disc.cc
@@ -17,22 +16,22 @@ set(SPLINEMESH_FORMAT_DECODER
   src/bspline/j2k.cc
   src/bspline/control_image.cc
   src/bspline/reconstruct.cc
+  src/bspline/geometry_bspline_decoder.cc
+  # Coders whose encoder and decoder share one file (shared models and
+  # contexts); their encoder halves need nothing the decoder does not.
+  src/connectivity/tg_coder.cc
+  src/connectivity/topology.cc
+  src/tg/geometry_tg.cc
+  src/bspline/patches_section.cc
+  src/bspline/control_section.cc
+  src/refine/refine.cc
 )
 set(SPLINEMESH_FORMAT_ENCODER
   src/encoder.cc
   src/connectivity/manifold.cc
   src/bspline/segmentation.cc
   src/bspline/metis_lock.cc
-)
-# Coders whose encoder and decoder share one file (shared models and contexts).
-set(SPLINEMESH_FORMAT_CODERS
-  src/connectivity/tg_coder.cc
-  src/connectivity/topology.cc
-  src/tg/geometry_tg.cc
   src/bspline/geometry_bspline.cc
-  src/bspline/patches_section.cc
-  src/bspline/control_section.cc
-  src/refine/refine.cc
 )
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
@@ -42,14 +41,20 @@ pkg_check_modules(OPENJPEG REQUIRED IMPORTED_TARGET libopenjp2)
 find_path(METIS_INCLUDE_DIR metis.h REQUIRED)
 find_library(METIS_LIBRARY metis REQUIRED)
 
-add_library(splinemesh_format
-  ${SPLINEMESH_FORMAT_COMMON} ${SPLINEMESH_FORMAT_DECODER} ${SPLINEMESH_FORMAT_ENCODER} ${SPLINEMESH_FORMAT_CODERS})
+add_library(splinemesh_decoder ${SPLINEMESH_FORMAT_DECODER})
+target_include_directories(splinemesh_decoder
+  PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
+  PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_link_libraries(splinemesh_decoder PRIVATE Eigen3::Eigen PkgConfig::OPENJPEG Threads::Threads)
+
+add_library(splinemesh_format ${SPLINEMESH_FORMAT_ENCODER})
 target_include_directories(splinemesh_format
   PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src ${METIS_INCLUDE_DIR})
-target_link_libraries(splinemesh_format PRIVATE Eigen3::Eigen PkgConfig::OPENJPEG ${METIS_LIBRARY} Threads::Threads)
+target_link_libraries(splinemesh_format PUBLIC splinemesh_decoder PRIVATE Eigen3::Eigen ${METIS_LIBRARY} Threads::Threads)
 # Decoded positions must not depend on whether the compiler fuses a multiply
 # and an add (the spec forbids fusing).
+target_compile_options(splinemesh_decoder PRIVATE -ffp-contract=off)
 target_compile_options(splinemesh_format PRIVATE -ffp-contract=off)
 # Internal headers, for the library's own tests.
 add_library(splinemesh_format_internal INTERFACE)

@@ -16,6 +16,12 @@ add_executable(format_test format_test.cc robustness_test.cc golden_test.cc)
 target_link_libraries(format_test PRIVATE splinemesh_test_support splinemesh_format_internal GTest::gtest_main)
 gtest_discover_tests(format_test DISCOVERY_TIMEOUT 60)
 
+# Links the decoder-only library and nothing else of ours.
+add_executable(decoder_only_test decoder_only_test.cc)
+target_link_libraries(decoder_only_test PRIVATE splinemesh_decoder GTest::gtest_main)
+target_compile_definitions(decoder_only_test PRIVATE SPLINEMESH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+gtest_discover_tests(decoder_only_test DISCOVERY_TIMEOUT 60)
+
 add_executable(stages_test stages_test.cc)
 target_link_libraries(stages_test PRIVATE splinemesh_test_support splinemesh_format_internal GTest::gtest_main)
 gtest_discover_tests(stages_test DISCOVERY_TIMEOUT 60)

@@ -91,4 +91,23 @@ PatchDisc BuildPatchDisc(const Surface& s, const std::vector<uint32_t>& face_pat
   return d;
 }
 
+bool CutPath(const Surface& s, const std::vector<uint32_t>& face_patch, uint32_t patch,
+             const std::vector<VertexId>& path, std::vector<uint8_t>* cut) {
+  for (size_t i = 0; i + 1 < path.size(); ++i) {
+    const VertexId a = path[i], b = path[i + 1];
+    bool found = false;
+    for (uint32_t j = s.vertex_start[a]; j < s.vertex_start[a + 1] && !found; ++j) {
+      const CornerId c = s.vertex_corners[j];
+      if (face_patch[FaceOf(c)] != patch || s.corners[NextCorner(c)] != b) continue;
+      const CornerId e = PrevCorner(c);  // the corner opposite edge a -> b
+      const CornerId o = s.opposite[e];
+      if (o == kInvalidId || face_patch[FaceOf(o)] != patch) continue;
+      (*cut)[e] = (*cut)[o] = 1;
+      found = true;
+    }
+    if (!found) return false;
+  }
+  return true;
+}
+
 }  // namespace splinemesh

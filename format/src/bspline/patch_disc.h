@@ -43,6 +43,11 @@ PatchDisc BuildPatchDisc(const Surface& s, const std::vector<uint32_t>& face_pat
 // Faces of each patch, increasing (patch labels must be < num_patches).
 std::vector<std::vector<FaceId>> FacesByPatch(const std::vector<uint32_t>& face_patch, uint32_t num_patches);
 
+// Marks the edges of a vertex path as cut, inside `patch`. Returns false if
+// two consecutive vertices share no edge of the patch.
+bool CutPath(const Surface& s, const std::vector<uint32_t>& face_patch, uint32_t patch,
+             const std::vector<VertexId>& path, std::vector<uint8_t>* cut);
+
 }  // namespace splinemesh
 
 #endif  // SPLINEMESH_BSPLINE_PATCH_DISC_H_

@@ -6,7 +6,7 @@
 #include <string>
 
 #include "bspline/box.h"
-#include "bspline/segmentation.h"
+#include "bspline/patch_disc.h"
 #include "bspline/surface_fit.h"
 #include "entropy/coder_io.h"
 #include "entropy/range_coder.h"

@@ -44,11 +44,6 @@ struct Segmentation {
 Result<Segmentation> SegmentSurface(const Surface& s, const std::vector<float>& positions,
                                     const SegmentationOptions& options);
 
-// Marks the edges of a vertex path as cut, inside `patch`. Returns false if
-// two consecutive vertices share no edge of the patch.
-bool CutPath(const Surface& s, const std::vector<uint32_t>& face_patch, uint32_t patch,
-             const std::vector<VertexId>& path, std::vector<uint8_t>* cut);
-
 }  // namespace splinemesh
 
 #endif  // SPLINEMESH_BSPLINE_SEGMENTATION_H_
