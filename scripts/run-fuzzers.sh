@@ -18,6 +18,8 @@ DICT_DIR="$(cd "$(dirname "$0")/../fuzz" && pwd)"
 FINDINGS="$BUILD/fuzz-findings"
 mkdir -p "$FINDINGS"
 status=0
+passed=0
+failed=0
 for t in "${TARGETS[@]}"; do
   dict="$DICT_DIR/stream.dict"
   case "$t" in validate|gltf_reader) dict="$DICT_DIR/gltf.dict" ;; mesh_readers) dict="" ;; esac
@@ -40,6 +42,7 @@ for t in "${TARGETS[@]}"; do
   ft=$(grep -o 'ft: [0-9]*' "$log" | tail -1 | grep -o '[0-9]*' || echo 0)
   slow=$(ls "$FINDINGS" 2>/dev/null | grep -c "^$t-slow-unit-" || true)
   echo "fuzz_$t: $result, ${SECONDS_PER} s, $execs runs, $rate exec/s, coverage $cov edges, $ft features, $slow slow units"
-  if [ "$result" = FAILED ]; then tail -40 "$log"; fi
+  if [ "$result" = FAILED ]; then tail -40 "$log"; failed=$((failed + 1)); else passed=$((passed + 1)); fi
 done
+echo "fuzz: $passed passed, $failed failed"
 exit $status
