@@ -21,4 +21,4 @@ target_link_libraries(fuzz_mesh_readers PRIVATE splinemesh_io)
 # The seed corpus generator (a plain program).
 add_executable(make_corpus make_corpus.cc ${PROJECT_SOURCE_DIR}/tests/test_meshes.cc)
 target_include_directories(make_corpus PRIVATE ${PROJECT_SOURCE_DIR}/tests)
-target_link_libraries(make_corpus PRIVATE splinemesh_io splinemesh_format)
+target_link_libraries(make_corpus PRIVATE splinemesh_io splinemesh_format splinemesh_scale)
