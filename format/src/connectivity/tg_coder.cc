@@ -6,6 +6,7 @@
 
 #include "connectivity/tg_state.h"
 #include "container/byte_io.h"
+#include "entropy/coder_io.h"
 #include "entropy/range_coder.h"
 
 namespace splinemesh {
@@ -48,21 +49,81 @@ struct TgModels {
 
 constexpr uint32_t kDegreeEscape = 15;
 
-void EncodeDegree(TgModels* m, RangeEncoder* e, int ctx, uint32_t degree) {
-  const uint32_t s = degree - 2;
-  if (s < kDegreeEscape) {
-    m->degree[ctx].Encode(e, s);
-  } else {
-    m->degree[ctx].Encode(e, kDegreeEscape);
-    m->degree_escape.Encode(e, s - kDegreeEscape);
-  }
+// A vertex degree (>= 2): a 4-bit tree by context, an escape beyond.
+// 64-bit so that a corrupt escape cannot wrap around.
+template <bool kEncode>
+uint64_t CodeDegree(Io<kEncode>& io, TgModels* m, int ctx, uint64_t degree) {
+  const uint32_t s = kEncode ? uint32_t(degree - 2) : 0;
+  uint64_t coded = io.Tree(&m->degree[ctx], std::min(s, kDegreeEscape));
+  if (coded == kDegreeEscape) coded += io.UInt(&m->degree_escape, kEncode ? s - kDegreeEscape : 0);
+  return coded + 2;
 }
 
-// 64-bit so that a corrupt escape cannot wrap around.
-uint64_t DecodeDegree(TgModels* m, RangeDecoder* d, int ctx) {
-  uint64_t s = m->degree[ctx].Decode(d);
-  if (s == kDegreeEscape) s += m->degree_escape.Decode(d);
-  return s + 2;
+// One step of the conquest as the stream codes it.
+struct TgOp {
+  Op kind = Op::kAdd;
+  bool dummy = false;    // kAdd
+  uint64_t degree = 0;   // kAdd
+  int32_t offset = 0;    // kSplit: forward 2.., backward -1..; kMerge: forward 0.., backward -1..
+  uint32_t depth = 0;    // kMerge: lists below the current one, 1..
+  uint32_t vertex = 0;   // kJump: the vertex, and which of its boundary nodes
+  uint32_t instance = 0;
+};
+
+// Codes `op` at the state's focus, both directions: the encoder fills it
+// from the mesh first, the decoder reads it after. The ranges only a
+// damaged stream can break are checked here; `dummies_left` counts down on
+// both sides; `r` counts splits, merges and jumps.
+template <bool kEncode>
+Status CodeOp(Io<kEncode>& io, TgModels* m, const TgState& state, uint64_t* dummies_left, TgOp* op,
+              TgConnectivity* r) {
+  if (io.Bit(&m->is_add[TgModels::OpContext(state)], op->kind == Op::kAdd)) {
+    op->kind = Op::kAdd;
+    const bool dummy = *dummies_left > 0 && io.Bit(&m->is_dummy, op->dummy) != 0;
+    op->dummy = dummy;
+    if (dummy) {
+      --*dummies_left;
+      op->degree = uint64_t(io.UInt(&m->dummy_degree, kEncode ? uint32_t(op->degree - 2) : 0)) + 2;
+    } else {
+      op->degree = CodeDegree(io, m, TgModels::DegreeContext(state), op->degree);
+    }
+    return Status::Ok();
+  }
+  if (io.Bit(&m->is_split, op->kind == Op::kSplit)) {
+    op->kind = Op::kSplit;
+    const bool backward = io.Bit(&m->offset_backward, op->offset < 0);
+    const uint32_t mag =
+        io.UInt(&m->offset, kEncode ? (op->offset < 0 ? uint32_t(-op->offset - 1) : uint32_t(op->offset - 2)) : 0);
+    if (mag > (backward ? TgState::kMaxWalk - 1 : TgState::kMaxWalk - 2)) {
+      return Corrupt("connectivity: split offset out of range");
+    }
+    op->offset = backward ? -int32_t(mag + 1) : int32_t(mag + 2);
+    ++r->num_splits;
+    return Status::Ok();
+  }
+  if (io.Bit(&m->is_merge, op->kind == Op::kMerge)) {
+    op->kind = Op::kMerge;
+    const uint64_t depth = uint64_t(io.UInt(&m->merge_depth, kEncode ? op->depth - 1 : 0)) + 1;
+    if (depth >= state.stack_depth()) return Corrupt("connectivity: merge with a list not on the stack");
+    op->depth = uint32_t(depth);
+    const bool backward = io.Bit(&m->merge_backward, op->offset < 0);
+    const uint32_t mag =
+        io.UInt(&m->merge_offset, kEncode ? (op->offset < 0 ? uint32_t(-op->offset - 1) : uint32_t(op->offset)) : 0);
+    if (mag > (backward ? TgState::kMaxWalk - 1 : TgState::kMaxWalk)) {
+      return Corrupt("connectivity: merge offset out of range");
+    }
+    op->offset = backward ? -int32_t(mag + 1) : int32_t(mag);
+    ++r->num_merges;
+    return Status::Ok();
+  }
+  op->kind = Op::kJump;
+  op->vertex = io.Uniform(op->vertex, state.num_vertices());
+  uint32_t count = 0;
+  for (uint32_t n = state.first_node(op->vertex); n != kInvalidId; n = state.node(n).vnext) ++count;
+  if (count == 0) return Corrupt("connectivity: jump to a vertex off the boundary");
+  op->instance = io.Uniform(op->instance, count);
+  ++r->num_jumps;
+  return Status::Ok();
 }
 
 // Position of `target` relative to `from` within kMaxWalk steps, preferring
@@ -103,8 +164,10 @@ Status EncodeTgConnectivity(const ManifoldMesh& mesh, ByteWriter* out, TgConnect
   state.Reserve(num_vertices, num_faces);
   TgModels models;
   RangeEncoder enc;
+  Io<true> io;
+  io.e = &enc;
   std::vector<VertexId> decoded_of(num_vertices, kInvalidId);
-  uint32_t dummies_left = num_vertices - mesh.num_real_vertices;
+  uint64_t dummies_left = num_vertices - mesh.num_real_vertices;
   uint32_t components = 0;
   TgConnectivity& r = *result;
 
@@ -121,7 +184,7 @@ Status EncodeTgConnectivity(const ManifoldMesh& mesh, ByteWriter* out, TgConnect
     for (int i = 0; i < 3; ++i) {
       const VertexId mv = mesh.corners[3 * start + i];
       if (decoded_of[mv] != kInvalidId) return Internal("connectivity encoder: component start vertex seen");
-      models.start_degree.Encode(&enc, degree[mv] - 2);
+      io.UInt(&models.start_degree, degree[mv] - 2);
       tri[i] = add_vertex(mv);
     }
     SM_RETURN_IF_ERROR(state.StartComponent(tri[0], tri[1], tri[2], start));
@@ -136,17 +199,12 @@ Status EncodeTgConnectivity(const ManifoldMesh& mesh, ByteWriter* out, TgConnect
       const FaceId face = state.GateFace(nf);
       const CornerId g = state.node(nf).gate;
       const VertexId wm = mesh.corners[PrevCorner(g)];
-      const int op_ctx = TgModels::OpContext(state);
+      TgOp op;
       if (decoded_of[wm] == kInvalidId) {
-        enc.EncodeBit(&models.is_add[op_ctx], 1);
-        const bool dummy = mesh.IsDummy(wm);
-        if (dummies_left > 0) enc.EncodeBit(&models.is_dummy, dummy);
-        if (dummy) {
-          --dummies_left;
-          models.dummy_degree.Encode(&enc, degree[wm] - 2);
-        } else {
-          EncodeDegree(&models, &enc, TgModels::DegreeContext(state), degree[wm]);
-        }
+        op.kind = Op::kAdd;
+        op.dummy = mesh.IsDummy(wm);
+        op.degree = degree[wm];
+        SM_RETURN_IF_ERROR(CodeOp(io, &models, state, &dummies_left, &op, &r));
         const VertexId w = add_vertex(wm);
         SM_RETURN_IF_ERROR(state.ConquerNew(w));
         continue;
@@ -172,32 +230,18 @@ Status EncodeTgConnectivity(const ManifoldMesh& mesh, ByteWriter* out, TgConnect
         }
       }
       if (target == kInvalidId) return Internal("connectivity encoder: no wedge holds the next face");
-      enc.EncodeBit(&models.is_add[op_ctx], 0);
       const uint32_t list = state.node(target).list;
-      int32_t offset = 0;
-      if (list == state.current_list() && FindNear(state, nf, target, 2, &offset)) {
-        enc.EncodeBit(&models.is_split, 1);
-        enc.EncodeBit(&models.offset_backward, offset < 0);
-        models.offset.Encode(&enc, offset < 0 ? uint32_t(-offset - 1) : uint32_t(offset - 2));
-        ++r.num_splits;
+      if (list == state.current_list() && FindNear(state, nf, target, 2, &op.offset)) {
+        op.kind = Op::kSplit;
+      } else if (list != state.current_list() && FindNear(state, state.list_focus(list), target, 0, &op.offset)) {
+        op.kind = Op::kMerge;
+        op.depth = state.stack_depth() - 1 - state.stack_position(list);
       } else {
-        enc.EncodeBit(&models.is_split, 0);
-        if (list != state.current_list() && FindNear(state, state.list_focus(list), target, 0, &offset)) {
-          enc.EncodeBit(&models.is_merge, 1);
-          const uint32_t depth = state.stack_depth() - 1 - state.stack_position(list);
-          models.merge_depth.Encode(&enc, depth - 1);
-          enc.EncodeBit(&models.merge_backward, offset < 0);
-          models.merge_offset.Encode(&enc, offset < 0 ? uint32_t(-offset - 1) : uint32_t(offset));
-          ++r.num_merges;
-        } else {
-          enc.EncodeBit(&models.is_merge, 0);
-          enc.EncodeUniform(w, state.num_vertices());
-          uint32_t instance = 0;
-          for (uint32_t n = state.first_node(w); n != target; n = state.node(n).vnext) ++instance;
-          enc.EncodeUniform(instance, count);
-          ++r.num_jumps;
-        }
+        op.kind = Op::kJump;
+        op.vertex = w;
+        for (uint32_t n = state.first_node(w); n != target; n = state.node(n).vnext) ++op.instance;
       }
+      SM_RETURN_IF_ERROR(CodeOp(io, &models, state, &dummies_left, &op, &r));
       SM_RETURN_IF_ERROR(state.ConquerNode(target));
     }
   }
@@ -260,6 +304,8 @@ Status DecodeTgConnectivity(ByteReader* in, TgConnectivity* result) {
   TgState state;
   state.Reserve(uint32_t(num_vertices), uint32_t(num_faces));
   TgModels models;
+  Io<false> io;
+  io.d = &dec;
   uint64_t dummies_left = num_dummies;
   TgConnectivity& r = *result;
   r = TgConnectivity();
@@ -276,7 +322,7 @@ Status DecodeTgConnectivity(ByteReader* in, TgConnectivity* result) {
   for (uint64_t comp = 0; comp < num_components; ++comp) {
     VertexId tri[3];
     for (int i = 0; i < 3; ++i) {
-      SM_ASSIGN_OR_RETURN(tri[i], add_vertex(uint64_t(models.start_degree.Decode(&dec)) + 2, false));
+      SM_ASSIGN_OR_RETURN(tri[i], add_vertex(uint64_t(io.UInt(&models.start_degree, 0)) + 2, false));
     }
     SM_RETURN_IF_ERROR(state.StartComponent(tri[0], tri[1], tri[2]));
     while (!state.done()) {
@@ -288,52 +334,21 @@ Status DecodeTgConnectivity(ByteReader* in, TgConnectivity* result) {
         continue;
       }
       const uint32_t nf = state.focus();
-      const int op_ctx = TgModels::OpContext(state);
-      if (dec.DecodeBit(&models.is_add[op_ctx])) {
-        bool dummy = false;
-        if (dummies_left > 0) dummy = dec.DecodeBit(&models.is_dummy) != 0;
-        uint64_t degree;
-        if (dummy) {
-          --dummies_left;
-          degree = uint64_t(models.dummy_degree.Decode(&dec)) + 2;
-        } else {
-          degree = DecodeDegree(&models, &dec, TgModels::DegreeContext(state));
-        }
-        SM_ASSIGN_OR_RETURN(VertexId w, add_vertex(degree, dummy));
+      TgOp op;
+      SM_RETURN_IF_ERROR(CodeOp(io, &models, state, &dummies_left, &op, &r));
+      if (op.kind == Op::kAdd) {
+        SM_ASSIGN_OR_RETURN(VertexId w, add_vertex(op.degree, op.dummy));
         SM_RETURN_IF_ERROR(state.ConquerNew(w));
         continue;
       }
       uint32_t target;
-      // Offsets: forward 2..kMaxWalk (split) or 0..kMaxWalk (merge),
-      // backward 1..kMaxWalk, exactly as the encoder writes them.
-      if (dec.DecodeBit(&models.is_split)) {
-        const bool backward = dec.DecodeBit(&models.offset_backward);
-        const uint32_t mag = models.offset.Decode(&dec);
-        if (mag > (backward ? TgState::kMaxWalk - 1 : TgState::kMaxWalk - 2)) {
-          return Corrupt("connectivity: split offset out of range");
-        }
-        target = state.Walk(nf, backward ? -int32_t(mag + 1) : int32_t(mag + 2));
-        ++r.num_splits;
-      } else if (dec.DecodeBit(&models.is_merge)) {
-        const uint64_t depth = uint64_t(models.merge_depth.Decode(&dec)) + 1;
-        if (depth >= state.stack_depth()) return Corrupt("connectivity: merge with a list not on the stack");
-        const uint32_t list = state.list_below(uint32_t(depth));
-        const bool backward = dec.DecodeBit(&models.merge_backward);
-        const uint32_t mag = models.merge_offset.Decode(&dec);
-        if (mag > (backward ? TgState::kMaxWalk - 1 : TgState::kMaxWalk)) {
-          return Corrupt("connectivity: merge offset out of range");
-        }
-        target = state.Walk(state.list_focus(list), backward ? -int32_t(mag + 1) : int32_t(mag));
-        ++r.num_merges;
+      if (op.kind == Op::kSplit) {
+        target = state.Walk(nf, op.offset);
+      } else if (op.kind == Op::kMerge) {
+        target = state.Walk(state.list_focus(state.list_below(op.depth)), op.offset);
       } else {
-        const VertexId w = dec.DecodeUniform(state.num_vertices());
-        uint32_t count = 0;
-        for (uint32_t n = state.first_node(w); n != kInvalidId; n = state.node(n).vnext) ++count;
-        if (count == 0) return Corrupt("connectivity: jump to a vertex off the boundary");
-        const uint32_t instance = dec.DecodeUniform(count);
-        target = state.first_node(w);
-        for (uint32_t i = 0; i < instance; ++i) target = state.node(target).vnext;
-        ++r.num_jumps;
+        target = state.first_node(op.vertex);
+        for (uint32_t i = 0; i < op.instance; ++i) target = state.node(target).vnext;
       }
       SM_RETURN_IF_ERROR(state.ConquerNode(target));
     }
