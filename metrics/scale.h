@@ -59,19 +59,23 @@ inline MeshScale UsedScale(const Mesh& mesh) {
   });
 }
 
-// The farthest decoded vertex v (3 floats each in `decoded`) lies from
-// input vertex vertex_map[v], in input units.
+// The squared distance of decoded vertex v (3 floats each in `decoded`)
+// from input vertex vertex_map[v].
+inline double VertexDistance2(const Mesh& input, const std::vector<float>& decoded,
+                              const std::vector<uint32_t>& vertex_map, size_t v) {
+  double d2 = 0;
+  for (int k = 0; k < 3; ++k) {
+    const double d = double(decoded[3 * v + k]) - double(input.positions[3 * size_t(vertex_map[v]) + k]);
+    d2 += d * d;
+  }
+  return d2;
+}
+
+// The farthest a decoded vertex lies from its input vertex, in input units.
 inline double MaxVertexError(const Mesh& input, const std::vector<float>& decoded,
                              const std::vector<uint32_t>& vertex_map) {
   double worst = 0;
-  for (size_t v = 0; v < vertex_map.size(); ++v) {
-    double d2 = 0;
-    for (int k = 0; k < 3; ++k) {
-      const double d = double(decoded[3 * v + k]) - double(input.positions[3 * size_t(vertex_map[v]) + k]);
-      d2 += d * d;
-    }
-    worst = std::max(worst, d2);
-  }
+  for (size_t v = 0; v < vertex_map.size(); ++v) worst = std::max(worst, VertexDistance2(input, decoded, vertex_map, v));
   return std::sqrt(worst);
 }
 
@@ -79,14 +83,7 @@ inline double MaxVertexError(const Mesh& input, const std::vector<float>& decode
 inline double RmsVertexError(const Mesh& input, const std::vector<float>& decoded,
                              const std::vector<uint32_t>& vertex_map) {
   double s = 0;
-  for (size_t v = 0; v < vertex_map.size(); ++v) {
-    double d2 = 0;
-    for (int k = 0; k < 3; ++k) {
-      const double d = double(decoded[3 * v + k]) - double(input.positions[3 * size_t(vertex_map[v]) + k]);
-      d2 += d * d;
-    }
-    s += d2;
-  }
+  for (size_t v = 0; v < vertex_map.size(); ++v) s += VertexDistance2(input, decoded, vertex_map, v);
   return vertex_map.empty() ? 0 : std::sqrt(s / double(vertex_map.size()));
 }
 

@@ -20,8 +20,10 @@
 #include "bspline/surface_fit.h"
 #include "connectivity/surface.h"
 #include "mesh_io.h"
+#include "scale.h"
 #include "splinemesh/splinemesh.h"
 #include "test_meshes.h"
+#include "test_surface.h"
 #include "test_paths.h"
 
 namespace splinemesh {
@@ -37,10 +39,6 @@ EncodeOptions Bspline(uint32_t patches = 12, int grid = 10) {
 }
 
 using test::Diagonal;
-
-double RmsError(const Mesh& in, const std::vector<float>& pos, const std::vector<uint32_t>& vertex_map) {
-  return test::RmsVertexError(in, pos, vertex_map);
-}
 
 void ExpectNoCracks(const Mesh& in, const std::vector<float>& pos, const std::vector<uint32_t>& vertex_map) {
   EXPECT_EQ(test::CrackedVertex(in, pos, vertex_map), "");
@@ -247,43 +245,15 @@ TEST(Bspline, ResampledFitEncodesAndDecodes) {
   auto da = Decode(a->bytes.data(), a->bytes.size());
   auto db = Decode(b->bytes.data(), b->bytes.size());
   ASSERT_TRUE(da.ok() && db.ok());
-  const double ea = RmsError(mesh, da->positions, a->vertex_map), eb = RmsError(mesh, db->positions, b->vertex_map);
+  const double ea = RmsVertexError(mesh, da->positions, a->vertex_map), eb = RmsVertexError(mesh, db->positions, b->vertex_map);
   EXPECT_LT(ea, 0.002 * Diagonal(mesh));
   EXPECT_LT(eb, 0.005 * Diagonal(mesh));
   EXPECT_LT(eb, 3 * ea + 1e-9) << "resampled fit far worse than the direct fit";
   ExpectNoCracks(mesh, db->positions, b->vertex_map);
 }
 
-// The surface of a mesh whose indices are its vertex ids.
-Surface SurfaceOf(const Mesh& m) {
-  Surface s;
-  s.num_vertices = m.num_vertices();
-  s.corners = m.indices;
-  s.opposite.assign(m.indices.size(), kInvalidId);
-  std::map<std::pair<uint32_t, uint32_t>, CornerId> edge_corner;  // directed edge (a, b) -> corner opposite it
-  for (CornerId c = 0; c < m.indices.size(); ++c) {
-    const uint32_t f = c / 3, k = c % 3;
-    edge_corner[{m.indices[3 * f + (k + 1) % 3], m.indices[3 * f + (k + 2) % 3]}] = c;
-  }
-  for (const auto& [e, c] : edge_corner) {
-    auto it = edge_corner.find({e.second, e.first});
-    if (it != edge_corner.end()) s.opposite[c] = it->second;
-  }
-  s.vertex_start.assign(size_t(s.num_vertices) + 1, 0);
-  for (VertexId v : s.corners) ++s.vertex_start[v + 1];
-  for (size_t v = 0; v < s.num_vertices; ++v) s.vertex_start[v + 1] += s.vertex_start[v];
-  s.vertex_corners.resize(s.corners.size());
-  std::vector<uint32_t> fill(s.vertex_start.begin(), s.vertex_start.end() - 1);
-  for (CornerId c = 0; c < s.corners.size(); ++c) s.vertex_corners[fill[s.corners[c]]++] = c;
-  return s;
-}
-
-PatchDisc WholeDisc(const Mesh& m) {
-  const Surface s = SurfaceOf(m);
-  std::vector<FaceId> faces(m.num_faces());
-  for (FaceId f = 0; f < faces.size(); ++f) faces[f] = f;
-  return BuildPatchDisc(s, std::vector<uint32_t>(faces.size(), 0), 0, faces, std::vector<uint8_t>(s.corners.size(), 0));
-}
+using test::SurfaceOf;
+using test::WholeDisc;
 
 // The configuration that made two decoders disagree: interior wedges all of
 // whose other neighbours lie on one side of the square. Their faces have zero
@@ -351,14 +321,9 @@ TEST(Parameterization, ZeroAreaFacesDoNotDependOnRounding) {
 // boundary loop: only the connectivity test tells them from a disc (and
 // their parameterization system would be singular).
 TEST(Bspline, DiscTestRequiresOneComponent) {
-  auto surface_of = [](const Mesh& m) { return SurfaceOf(m); };
   const Mesh disc = test::Disc(4, 12), both = test::Concat({test::Disc(4, 12), test::Torus(12, 8)});
   for (const Mesh* m : {&disc, &both}) {
-    const Surface s = surface_of(*m);
-    std::vector<FaceId> faces(m->num_faces());
-    for (FaceId f = 0; f < faces.size(); ++f) faces[f] = f;
-    const PatchDisc d = BuildPatchDisc(s, std::vector<uint32_t>(faces.size(), 0), 0, faces,
-                                       std::vector<uint8_t>(s.corners.size(), 0));
+    const PatchDisc d = WholeDisc(*m);
     EXPECT_EQ(d.euler, 1);
     EXPECT_EQ(d.loops.size(), 1u);
     EXPECT_EQ(d.components, m == &disc ? 1u : 2u);
@@ -400,7 +365,7 @@ TEST(Bspline, ErrorFallsWithEveryLayer) {
   ASSERT_EQ(enc->layer_positions.size(), 5u);
   double prev = 1e300;
   for (size_t k = 0; k < enc->layer_positions.size(); ++k) {
-    const double e = RmsError(mesh, enc->layer_positions[k], enc->vertex_map);
+    const double e = RmsVertexError(mesh, enc->layer_positions[k], enc->vertex_map);
     EXPECT_LE(e, prev) << "layer " << k + 1;
     prev = e;
   }

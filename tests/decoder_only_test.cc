@@ -12,21 +12,13 @@
 #include <string>
 #include <vector>
 
+#include "mesh_digest.h"
 #include "splinemesh/splinemesh.h"
 
 namespace splinemesh {
 namespace {
 
-uint64_t Digest(const Mesh& m) {  // as tests/golden_test.cc records it
-  uint64_t h = 14695981039346656037ull;  // FNV-1a
-  auto add = [&](const void* p, size_t n) {
-    const uint8_t* b = static_cast<const uint8_t*>(p);
-    for (size_t i = 0; i < n; ++i) h = (h ^ b[i]) * 1099511628211ull;
-  };
-  add(m.positions.data(), m.positions.size() * 4);
-  add(m.indices.data(), m.indices.size() * 4);
-  return h;
-}
+using test::Digest;
 
 TEST(DecoderOnly, DecodesTheGoldenStreams) {
   const std::filesystem::path dir = std::filesystem::path(SPLINEMESH_SOURCE_DIR) / "tests" / "golden";

@@ -142,13 +142,7 @@ TEST(GeometryChoice, BsplineAtErrorIsWithinTheBoundAndNotFarAbove) {
 // the smaller stream, so never more bytes than tg at qp N.
 TEST(GeometryChoice, NearLosslessBoundsEveryVertex) {
   const Mesh m = TestMesh();
-  double lo[3] = {1e300, 1e300, 1e300}, hi[3] = {-1e300, -1e300, -1e300};
-  for (size_t i = 0; i < m.positions.size(); ++i) {
-    lo[i % 3] = std::min(lo[i % 3], double(m.positions[i]));
-    hi[i % 3] = std::max(hi[i % 3], double(m.positions[i]));
-  }
-  const double diag = std::sqrt((hi[0] - lo[0]) * (hi[0] - lo[0]) + (hi[1] - lo[1]) * (hi[1] - lo[1]) +
-                                (hi[2] - lo[2]) * (hi[2] - lo[2]));
+  const double diag = ScaleOf(m).diagonal;
   for (int qp : {8, 12}) {
     SCOPED_TRACE("qp " + std::to_string(qp));
     const double bound = QuantizationError(m, qp) * diag;

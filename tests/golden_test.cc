@@ -12,6 +12,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "mesh_digest.h"
 #include "splinemesh/splinemesh.h"
 #include "test_meshes.h"
 #include "test_paths.h"
@@ -32,16 +33,7 @@ std::vector<Golden> Goldens() {
           {"nonmanifold_q8", test::Concat({test::Bowtie(), test::FinEdge(4), test::WithDegenerateFaces()}), 8}};
 }
 
-uint64_t Digest(const Mesh& m) {
-  uint64_t h = 14695981039346656037ull;  // FNV-1a
-  auto add = [&](const void* p, size_t n) {
-    const uint8_t* b = static_cast<const uint8_t*>(p);
-    for (size_t i = 0; i < n; ++i) h = (h ^ b[i]) * 1099511628211ull;
-  };
-  add(m.positions.data(), m.positions.size() * 4);
-  add(m.indices.data(), m.indices.size() * 4);
-  return h;
-}
+using test::Digest;
 
 std::string Path(const std::string& name, const char* ext) {
   return test::SourceDir() + "/tests/golden/" + name + ext;

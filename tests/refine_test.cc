@@ -13,31 +13,12 @@
 #include <map>
 #include <random>
 
+#include "scale.h"
 #include "splinemesh/splinemesh.h"
 #include "test_meshes.h"
 
 namespace splinemesh {
 namespace {
-
-struct Scale {
-  double side = 0, diagonal = 0;
-};
-
-Scale ScaleOf(const Mesh& m) {
-  double lo[3] = {1e300, 1e300, 1e300}, hi[3] = {-1e300, -1e300, -1e300};
-  for (size_t i = 0; i < m.positions.size(); ++i) {
-    lo[i % 3] = std::min(lo[i % 3], double(m.positions[i]));
-    hi[i % 3] = std::max(hi[i % 3], double(m.positions[i]));
-  }
-  Scale s;
-  double d2 = 0;
-  for (int k = 0; k < 3; ++k) {
-    s.side = std::max(s.side, hi[k] - lo[k]);
-    d2 += (hi[k] - lo[k]) * (hi[k] - lo[k]);
-  }
-  s.diagonal = std::sqrt(d2);
-  return s;
-}
 
 EncodeOptions Refined(const Mesh& m, int qp, int splits, double sparse_fraction) {
   EncodeOptions o;
@@ -47,15 +28,13 @@ EncodeOptions Refined(const Mesh& m, int qp, int splits, double sparse_fraction)
   o.tg_component_vertices = 0;  // every component gets patches
   o.layers = 3;
   o.control_bytes = 300;
-  const Scale s = ScaleOf(m);
+  const MeshScale s = ScaleOf(m);
   o.refine_step = qp > 0 ? s.side / double((1 << qp) - 1) : 0;
   o.refine_splits = splits;
   o.refine_sparse = sparse_fraction * s.diagonal;
   return o;
 }
 
-using test::MaxVertexError;
-using test::RmsVertexError;
 
 void ExpectNoCracks(const Mesh& in, const std::vector<float>& pos, const std::vector<uint32_t>& map) {
   EXPECT_EQ(test::CrackedVertex(in, pos, map), "");
@@ -172,7 +151,7 @@ INSTANTIATE_TEST_SUITE_P(Generated, RefineGenerated, ::testing::ValuesIn(RefineM
 // cell's diagonal), as mode tg does.
 TEST(Refine, NearLosslessBoundHoldsAtEveryVertex) {
   const Mesh mesh = test::Concat({test::Torus(60, 30), test::Icosphere(3)});
-  const Scale s = ScaleOf(mesh);
+  const MeshScale s = ScaleOf(mesh);
   for (int qp : {8, 12, 16}) {
     SCOPED_TRACE("qp " + std::to_string(qp));
     auto enc = Encode(mesh, Refined(mesh, qp, 0, 0));

@@ -28,41 +28,13 @@
 #include "connectivity/topology.h"
 #include "container/byte_io.h"
 #include "test_meshes.h"
+#include "test_surface.h"
 
 namespace splinemesh {
 namespace {
 
-// The surface of a mesh whose indices are its vertex ids (welded = vertex).
-Surface SurfaceOf(const Mesh& m) {
-  Surface s;
-  s.num_vertices = m.num_vertices();
-  s.corners = m.indices;
-  s.opposite.assign(m.indices.size(), kInvalidId);
-  for (uint32_t v = 0; v < s.num_vertices; ++v) s.welded_of.push_back(WeldedVertex(v));
-  std::map<std::pair<uint32_t, uint32_t>, CornerId> edge_corner;  // directed edge (a, b) -> corner opposite it
-  for (CornerId c = 0; c < m.indices.size(); ++c) {
-    const uint32_t f = c / 3, k = c % 3;
-    edge_corner[{m.indices[3 * f + (k + 1) % 3], m.indices[3 * f + (k + 2) % 3]}] = c;
-  }
-  for (const auto& [e, c] : edge_corner) {
-    auto it = edge_corner.find({e.second, e.first});
-    if (it != edge_corner.end()) s.opposite[c] = it->second;
-  }
-  s.vertex_start.assign(size_t(s.num_vertices) + 1, 0);
-  for (VertexId v : s.corners) ++s.vertex_start[v + 1];
-  for (size_t v = 0; v < s.num_vertices; ++v) s.vertex_start[v + 1] += s.vertex_start[v];
-  s.vertex_corners.resize(s.corners.size());
-  std::vector<uint32_t> fill(s.vertex_start.begin(), s.vertex_start.end() - 1);
-  for (CornerId c = 0; c < s.corners.size(); ++c) s.vertex_corners[fill[s.corners[c]]++] = c;
-  return s;
-}
-
-PatchDisc WholeDisc(const Mesh& m) {
-  const Surface s = SurfaceOf(m);
-  std::vector<FaceId> faces(m.num_faces());
-  std::iota(faces.begin(), faces.end(), 0u);
-  return BuildPatchDisc(s, std::vector<uint32_t>(faces.size(), 0), 0, faces, std::vector<uint8_t>(s.corners.size(), 0));
-}
+using test::SurfaceOf;
+using test::WholeDisc;
 
 double Area2(const std::vector<double>& uv, const uint32_t* w) {
   return (uv[2 * w[1]] - uv[2 * w[0]]) * (uv[2 * w[2] + 1] - uv[2 * w[0] + 1]) -
@@ -164,12 +136,10 @@ TEST(Manifold, CutsNonManifoldInputAndCloses) {
   for (const auto& [name, mesh] : test::AllGeneratedMeshes()) {
     SCOPED_TRACE(name);
     // Callers remove faces with a repeated vertex first.
+    std::vector<uint32_t> identity(mesh.num_vertices());
+    std::iota(identity.begin(), identity.end(), 0u);
     Mesh clean = mesh;
-    clean.indices.clear();
-    for (uint32_t f = 0; f < mesh.num_faces(); ++f) {
-      const uint32_t a = mesh.indices[3 * f], b = mesh.indices[3 * f + 1], c = mesh.indices[3 * f + 2];
-      if (a != b && b != c && a != c) clean.indices.insert(clean.indices.end(), {a, b, c});
-    }
+    clean.indices = SetDegenerateApart(mesh.indices, identity).faces;
     ExpectManifoldOf(clean);
   }
 }
@@ -193,19 +163,10 @@ TEST(Topology, DecoderRebuildsTheEncodersLayout) {
     const uint32_t nv = mesh.num_vertices();
     std::vector<uint32_t> welded_of_input(nv);
     std::iota(welded_of_input.begin(), welded_of_input.end(), 0u);
-    std::vector<uint32_t> degenerate, kept_face;
-    std::vector<VertexId> faces;
-    for (uint32_t f = 0; f < mesh.num_faces(); ++f) {
-      const uint32_t a = mesh.indices[3 * f], b = mesh.indices[3 * f + 1], c = mesh.indices[3 * f + 2];
-      if (a == b || b == c || a == c) {
-        degenerate.push_back(f);
-        continue;
-      }
-      faces.insert(faces.end(), {a, b, c});
-      kept_face.push_back(f);
-    }
-    ManifoldMesh m = CutToManifold(nv, faces);
-    for (uint32_t& f : m.source_face) f = kept_face[f];
+    const WeldedFaces welded = SetDegenerateApart(mesh.indices, welded_of_input);
+    const std::vector<uint32_t>& degenerate = welded.degenerate;
+    ManifoldMesh m = CutToManifold(nv, welded.faces);
+    for (uint32_t& f : m.source_face) f = welded.input_face[f];
     CloseBoundaries(&m);
     ByteWriter cw, tw;
     TgConnectivity tg;

@@ -465,14 +465,6 @@ bool SameTriangleSet(const Mesh& input, const Mesh& decoded, const std::vector<u
   return a == b;
 }
 
-double MaxVertexError(const Mesh& input, const std::vector<float>& decoded, const std::vector<uint32_t>& vertex_map) {
-  return splinemesh::MaxVertexError(input, decoded, vertex_map);
-}
-
-double RmsVertexError(const Mesh& input, const std::vector<float>& decoded, const std::vector<uint32_t>& vertex_map) {
-  return splinemesh::RmsVertexError(input, decoded, vertex_map);
-}
-
 std::string CrackedVertex(const Mesh& input, const std::vector<float>& decoded, const std::vector<uint32_t>& vertex_map) {
   std::map<std::array<float, 3>, std::array<float, 3>> seen;
   for (size_t v = 0; v < vertex_map.size(); ++v) {

@@ -49,10 +49,7 @@ std::string CompareConnectivity(const Mesh& input, const Mesh& decoded, const st
 // decoded vertices through vertex_map: independent of face_map.
 bool SameTriangleSet(const Mesh& input, const Mesh& decoded, const std::vector<uint32_t>& vertex_map);
 
-// Decoded vertex v against input vertex vertex_map[v]: the largest and
-// the RMS distance, in input units.
-double MaxVertexError(const Mesh& input, const std::vector<float>& decoded, const std::vector<uint32_t>& vertex_map);
-double RmsVertexError(const Mesh& input, const std::vector<float>& decoded, const std::vector<uint32_t>& vertex_map);
+// Per-vertex errors: MaxVertexError and RmsVertexError in metrics/scale.h.
 
 // Vertices that shared a position in the input must share one after
 // decoding (no cracks): empty on success, else the first that does not.

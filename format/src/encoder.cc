@@ -121,23 +121,11 @@ Result<std::unique_ptr<EncoderSession>> EncoderSession::Create(const Mesh& mesh,
   const uint32_t num_input_welded = Weld(mesh.positions, &welded_of_input, &input_welded_positions);
 
   // Faces with a repeated welded vertex stay out of the manifold.
-  std::vector<uint32_t> degenerate, manifold_input_face;
-  std::vector<VertexId> welded_faces;
-  welded_faces.reserve(mesh.indices.size());
-  for (uint32_t f = 0; f < mesh.num_faces(); ++f) {
-    const uint32_t a = welded_of_input[mesh.indices[3 * f]];
-    const uint32_t b = welded_of_input[mesh.indices[3 * f + 1]];
-    const uint32_t c = welded_of_input[mesh.indices[3 * f + 2]];
-    if (a == b || b == c || a == c) {
-      degenerate.push_back(f);
-      continue;
-    }
-    welded_faces.insert(welded_faces.end(), {a, b, c});
-    manifold_input_face.push_back(f);
-  }
+  const WeldedFaces welded = SetDegenerateApart(mesh.indices, welded_of_input);
+  const std::vector<uint32_t>& degenerate = welded.degenerate;
 
-  ManifoldMesh manifold = CutToManifold(num_input_welded, welded_faces);
-  for (uint32_t& f : manifold.source_face) f = manifold_input_face[f];
+  ManifoldMesh manifold = CutToManifold(num_input_welded, welded.faces);
+  for (uint32_t& f : manifold.source_face) f = welded.input_face[f];
   CloseBoundaries(&manifold);
   if (manifold.num_vertices > kMaxVertices || manifold.num_faces() > kMaxFaces) {
     return LimitExceeded("mesh too large: " + std::to_string(manifold.num_vertices) + " vertices and " +

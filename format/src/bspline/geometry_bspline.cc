@@ -120,6 +120,7 @@ Status AnalyzeBspline(const std::vector<float>& positions, const TgConnectivity&
                                                             : uint64_t(split_grid) * uint64_t(split_grid);
   P.split.tg_components = SmallComponents(P.split, limit);
   ApplySplit(&P, layout.num_welded);
+  P.loose = LooseVertices(P.split.full, layout.num_welded);
 
   // 2. Layout and segmentation (bspline/segmentation.h).
   uint32_t patches = 0;
@@ -217,24 +218,15 @@ Status AnalyzeBspline(const std::vector<float>& positions, const TgConnectivity&
   // 16 bits give them and the tg components' as the tg coder gives them.
   // The base positions are the input's elsewhere (what refinement aims at).
   A->fixed.assign(size_t(layout.num_welded) * 3, 0.0f);
+  A->base_positions = positions;
+  auto fix = [&](uint32_t w, const float* p) {
+    for (int k = 0; k < 3; ++k) A->fixed[3 * size_t(w) + k] = A->base_positions[3 * size_t(w) + k] = p[k];
+  };
   for (uint32_t w = 0; w < layout.num_welded; ++w) {
-    if (!P.split.tg_vertex.empty() && P.split.tg_vertex[w]) {
-      for (int k = 0; k < 3; ++k) A->fixed[3 * size_t(w) + k] = tg_positions[3 * size_t(w) + k];
-    }
+    if (!P.split.tg_vertex.empty() && P.split.tg_vertex[w]) fix(w, &tg_positions[3 * size_t(w)]);
   }
   const std::vector<float> loose = LooseAsDecoded(P, positions);
-  for (size_t i = 0; i < P.loose.size(); ++i) {
-    for (int k = 0; k < 3; ++k) A->fixed[3 * size_t(P.loose[i]) + k] = loose[3 * i + k];
-  }
-  A->base_positions = positions;
-  for (uint32_t w = 0; w < layout.num_welded; ++w) {
-    if (!P.split.tg_vertex.empty() && P.split.tg_vertex[w]) {
-      for (int k = 0; k < 3; ++k) A->base_positions[3 * size_t(w) + k] = tg_positions[3 * size_t(w) + k];
-    }
-  }
-  for (uint32_t w : P.loose) {
-    for (int k = 0; k < 3; ++k) A->base_positions[3 * size_t(w) + k] = A->fixed[3 * size_t(w) + k];
-  }
+  for (size_t i = 0; i < P.loose.size(); ++i) fix(P.loose[i], &loose[3 * i]);
   A->num_welded = layout.num_welded;
   A->coding_order = GeometryCodingOrder(tg, layout);
   st.segment_ms = Ms(t0, t1);

@@ -185,19 +185,15 @@ ComponentSplit SplitComponents(const TgConnectivity& tg, const Layout& layout) {
   return cs;
 }
 
-namespace {
-
 std::vector<uint32_t> LooseVertices(const Surface& full, uint32_t num_welded) {
   std::vector<uint8_t> covered(num_welded, 0);
-  for (VertexId v : full.corners) covered[full.welded_of[TgVertex(v)].value()] = 1;
+  for (CornerId c = 0; c < full.corners.size(); ++c) covered[full.welded_at(c)] = 1;
   std::vector<uint32_t> loose;
   for (uint32_t w = 0; w < num_welded; ++w) {
     if (!covered[w]) loose.push_back(w);
   }
   return loose;
 }
-
-}  // namespace
 
 void ApplySplit(Patches* P, uint32_t num_welded) {
   ComponentSplit* cs = &P->split;
@@ -211,7 +207,6 @@ void ApplySplit(Patches* P, uint32_t num_welded) {
     for (int k = 0; k < 3; ++k) cs->tg_vertex[cs->full.welded_at(3 * f + k)] = 1;
   }
   P->surface = cs->tg_components.empty() ? cs->full : SubSurface(cs->full, keep);
-  P->loose = LooseVertices(cs->full, num_welded);
 }
 
 namespace {

@@ -71,8 +71,11 @@ struct Patches {
 };
 
 // Sets split.tg_vertex and `surface` (the faces outside tg components) from
-// split.tg_components, and `loose`.
+// split.tg_components.
 void ApplySplit(Patches* P, uint32_t num_welded);
+
+// The welded vertices no face of `full` uses, increasing (Patches::loose).
+std::vector<uint32_t> LooseVertices(const Surface& full, uint32_t num_welded);
 
 // Cut paths of every patch: per patch, paths of surface vertex ids along
 // patch edges (as SegmentSurface gives them).

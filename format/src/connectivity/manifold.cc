@@ -10,6 +10,23 @@
 
 namespace splinemesh {
 
+WeldedFaces SetDegenerateApart(const std::vector<uint32_t>& indices, const std::vector<uint32_t>& welded_of_input) {
+  WeldedFaces out;
+  out.faces.reserve(indices.size());
+  for (uint32_t f = 0; f < indices.size() / 3; ++f) {
+    const uint32_t a = welded_of_input[indices[3 * f]];
+    const uint32_t b = welded_of_input[indices[3 * f + 1]];
+    const uint32_t c = welded_of_input[indices[3 * f + 2]];
+    if (a == b || b == c || a == c) {
+      out.degenerate.push_back(f);
+      continue;
+    }
+    out.faces.insert(out.faces.end(), {a, b, c});
+    out.input_face.push_back(f);
+  }
+  return out;
+}
+
 ManifoldMesh CutToManifold(uint32_t num_vertices, const std::vector<VertexId>& faces) {
   (void)num_vertices;
   const uint32_t num_corners = uint32_t(faces.size());

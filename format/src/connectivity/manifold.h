@@ -33,6 +33,16 @@ struct ManifoldMesh {
   bool IsDummy(VertexId v) const { return v >= num_real_vertices; }
 };
 
+// The input faces in welded ids (`welded_of_input` per input vertex), split
+// into those the manifold takes and those with a repeated welded vertex,
+// which stay out of it (topology codes them apart).
+struct WeldedFaces {
+  std::vector<VertexId> faces;      // #F by 3 welded ids, faces without a repeated vertex
+  std::vector<uint32_t> input_face; // per such face: its input face
+  std::vector<uint32_t> degenerate; // the other input faces, increasing
+};
+WeldedFaces SetDegenerateApart(const std::vector<uint32_t>& indices, const std::vector<uint32_t>& welded_of_input);
+
 // `faces`: #F by 3 vertex ids in [0, num_vertices), no face with a repeated
 // vertex (callers remove degenerate faces first).
 ManifoldMesh CutToManifold(uint32_t num_vertices, const std::vector<VertexId>& faces);

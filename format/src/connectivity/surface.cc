@@ -3,10 +3,8 @@
 
 #include <algorithm>
 
-
 namespace splinemesh {
 
-namespace {
 void FillVertexCorners(Surface* s) {
   s->vertex_start.assign(size_t(s->num_vertices) + 1, 0);
   for (VertexId v : s->corners) ++s->vertex_start[v + 1];
@@ -15,7 +13,6 @@ void FillVertexCorners(Surface* s) {
   std::vector<uint32_t> fill(s->vertex_start.begin(), s->vertex_start.end() - 1);
   for (CornerId c = 0; c < s->corners.size(); ++c) s->vertex_corners[fill[s->corners[c]]++] = c;
 }
-}  // namespace
 
 Surface BuildSurface(const TgConnectivity& tg, const Layout& layout) {
   Surface s;

@@ -32,6 +32,9 @@ struct Surface {
 
 Surface BuildSurface(const TgConnectivity& tg, const Layout& layout);
 
+// Fills vertex_start and vertex_corners from num_vertices and corners.
+void FillVertexCorners(Surface* s);
+
 // Connected components across the surface's edges: a component id per face,
 // numbered in order of their first face. `count` gets the number.
 std::vector<uint32_t> SurfaceComponents(const Surface& s, uint32_t* count);
