@@ -5,7 +5,7 @@
 //
 //   splinemesh_bench tg [--meshes DIR] [--qp 8,10,12,14] [--repeat N] [--json FILE]
 //   splinemesh_bench bspline [--meshes DIR] [--names a,b,...] [--bpv 2,2.5,3,4,6,8] [--json FILE]
-//   splinemesh_bench refine [--meshes DIR] [--names ...] [--qp ...] [--shift ...] [--splits ...] [--control ...]
+//   splinemesh_bench refine [--meshes DIR] [--names ...] [--qp ...] [--splits ...] [--control ...]
 //                           [--sparse T] [--patches N] [--grid N]
 //   splinemesh_bench nearlossless [--meshes DIR] [--names ...] [--qp 8,10,12]
 //   splinemesh_bench subdivide IN OUT [--split K]
@@ -370,13 +370,12 @@ int RunBspline(int argc, char** argv) {
 
 // Refinement layers: one bspline session per mesh (automatic layout), the
 // control points at --control bytes per vertex, refinement to the step of
-// tg at qp N (N in --qp), tangents 2^shift coarser (--shift); each point next
+// tg at qp N (N in --qp); each point next
 // to Draco and tg at the same Hausdorff / RMS error.
 int RunRefine(int argc, char** argv) {
   std::string dir = "../shared/meshes";
   std::vector<std::string> names = {"stanford-bunny", "fandisk", "rocker-arm", "cheburashka", "homer"};
   std::vector<int> qps = {6, 8, 10, 12, 14};
-  std::vector<int> shifts = {0, 1, 2};
   std::vector<double> control = {0.5, 1, 2};  // control codestream bits per vertex
   std::vector<int> splits = {2};
   double sparse = 0;
@@ -387,7 +386,6 @@ int RunRefine(int argc, char** argv) {
     if (a == "--meshes" && i + 1 < argc) dir = argv[++i];
     else if (a == "--names" && i + 1 < argc) names = SplitCommas(argv[++i]);
     else if (a == "--qp" && i + 1 < argc) qps = ParseList(argv[++i]);
-    else if (a == "--shift" && i + 1 < argc) shifts = ParseList(argv[++i]);
     else if (a == "--splits" && i + 1 < argc) splits = ParseList(argv[++i]);
     else if (a == "--control" && i + 1 < argc) control = ParseDoubles(argv[++i]);
     else if (a == "--sparse" && i + 1 < argc) sparse = std::stod(argv[++i]);
@@ -399,8 +397,8 @@ int RunRefine(int argc, char** argv) {
       return 2;
     }
   }
-  std::printf("| mesh | control bpv | qp | shift | splits | bpv | Hausdorff %% | RMS %% | Draco bpv (H) | tg bpv (H) | Draco bpv (RMS) | dec ms |\n");
-  std::printf("|---|---|---|---|---|---|---|---|---|---|---|---|\n");
+  std::printf("| mesh | control bpv | qp | splits | bpv | Hausdorff %% | RMS %% | Draco bpv (H) | tg bpv (H) | Draco bpv (RMS) | dec ms |\n");
+  std::printf("|---|---|---|---|---|---|---|---|---|---|---|\n");
   for (const std::string& name : names) {
     Mesh mesh;
     if (!LoadNamedMesh(dir, name, &mesh)) return 1;
@@ -437,13 +435,11 @@ int RunRefine(int argc, char** argv) {
     }
     for (double cb : control) {
       for (int qp : qps) {
-        for (int shift : shifts) {
           for (int sp : splits) {
             EncodeOptions r = bo;
             r.layers = 2;
             r.control_bytes = uint32_t(cb * nv / 8);
             r.refine_step = qp > 0 ? side / ((1 << qp) - 1) : 0;
-            r.refine_tangent_shift = shift;
             r.refine_splits = sp;
             r.refine_sparse = sparse * (qp > 0 ? r.refine_step : side / 1023);
             auto e = (*session)->Encode(r);
@@ -462,12 +458,11 @@ int RunRefine(int argc, char** argv) {
             auto d = MeasureDistortion(mesh, *dm);
             if (!d.ok()) return 1;
             const double bpv = 8.0 * e->bytes.size() / nv;
-            std::printf("| %s | %.2f | %d | %d | %d | %.2f | %.4f | %.5f | %.2f | %.2f | %.2f | %.0f |\n", name.c_str(), cb, qp,
-                        shift, sp, bpv, 100 * d->hausdorff, 100 * d->rms, BpvAtError(draco, d->hausdorff, false),
+            std::printf("| %s | %.2f | %d | %d | %.2f | %.4f | %.5f | %.2f | %.2f | %.2f | %.0f |\n", name.c_str(), cb, qp,
+                        sp, bpv, 100 * d->hausdorff, 100 * d->rms, BpvAtError(draco, d->hausdorff, false),
                         BpvAtError(tg, d->hausdorff, false), BpvAtError(draco, d->rms, true), dec_ms);
             std::fflush(stdout);
           }
-        }
       }
     }
   }
@@ -739,7 +734,7 @@ int main(int argc, char** argv) {
                "usage: splinemesh_bench tg [--meshes DIR] [--qp 8,10,12,14] [--repeat N] [--json FILE]\n"
                "       splinemesh_bench bspline [--meshes DIR] [--names a,b] [--bpv 2,3,4] [--patches N] [--grid N]"
                " [--json FILE]\n"
-               "       splinemesh_bench refine [--names a,b] [--qp 8,10] [--shift 0,1] [--splits 0,2] [--control 0.25,1]"
+               "       splinemesh_bench refine [--names a,b] [--qp 8,10] [--splits 0,2] [--control 0.25,1]"
                " [--sparse T] [--patches N] [--grid N]\n"
                "       splinemesh_bench nearlossless [--names a,b] [--qp 8,10,12]\n"
                "       splinemesh_bench subdivide IN OUT [--split K]\n"

@@ -4,14 +4,15 @@
 #
 #   scripts/make-fuzz-corpus.sh BUILD_DIR OUT_DIR
 #
-# OUT_DIR/decode, OUT_DIR/inspect: raw tg, bspline and refined streams and
-# bspline prefixes; OUT_DIR/mesh_readers: OBJ, PLY and STL; OUT_DIR/validate
+# OUT_DIR/decode, OUT_DIR/inspect: raw tg, bspline and refined streams,
+# bspline prefixes and the golden streams; OUT_DIR/mesh_readers: OBJ, PLY and STL; OUT_DIR/validate
 # and OUT_DIR/gltf_reader: GLB and glTF files the CLI writes from those
 # meshes in mode tg, bspline and refined bspline.
 set -euo pipefail
 BUILD=${1:?usage: scripts/make-fuzz-corpus.sh BUILD_DIR OUT_DIR}
 OUT=${2:?usage: scripts/make-fuzz-corpus.sh BUILD_DIR OUT_DIR}
 CLI="$BUILD/converter/splinemesh"
+ROOT=$(cd "$(dirname "$0")/.." && pwd)
 rm -rf "$OUT"
 mkdir -p "$OUT"/{decode,inspect,mesh_readers,validate,gltf_reader}
 TMP=$(mktemp -d)
@@ -22,6 +23,10 @@ export ASAN_OPTIONS=detect_leaks=0
 "$BUILD/fuzz/make_corpus" "$TMP"
 cp "$TMP"/streams/*.splm "$OUT/decode/"
 cp "$TMP"/streams/*.splm "$OUT/inspect/"
+# The golden streams, the refined one of version 1.2 among them (the 1.2
+# reading of refine sections, which the encoder no longer writes).
+cp "$ROOT"/tests/golden/*.splm "$OUT/decode/"
+cp "$ROOT"/tests/golden/*.splm "$OUT/inspect/"
 cp "$TMP"/meshes/* "$OUT/mesh_readers/"
 for obj in "$TMP"/meshes/*.obj; do
   name=$(basename "$obj" .obj)

@@ -30,7 +30,7 @@ add_executable(bspline_test bspline_test.cc)
 target_link_libraries(bspline_test PRIVATE splinemesh_test_support splinemesh_format_internal splinemesh_io splinemesh_scale GTest::gtest_main)
 gtest_discover_tests(bspline_test DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 add_executable(refine_test refine_test.cc)
-target_link_libraries(refine_test PRIVATE splinemesh_test_support splinemesh_format_internal splinemesh_scale GTest::gtest_main)
+target_link_libraries(refine_test PRIVATE splinemesh_test_support splinemesh_format_internal splinemesh_io splinemesh_scale GTest::gtest_main)
 gtest_discover_tests(refine_test DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 
 if(TARGET splinemesh_converter)

@@ -10,6 +10,7 @@
 #include <cstdlib>
 #include <cstring>
 #include <fstream>
+#include <random>
 #include <sstream>
 
 #include "mesh_digest.h"
@@ -66,6 +67,63 @@ TEST(Golden, StreamsOfVersion1_0) {
     EXPECT_EQ(Digest(*dec), digest) << "the decoder reads a version 1.0 stream differently";
     // The encoder is deterministic and unchanged.
     EXPECT_EQ(enc->bytes, golden) << "the encoder output changed; regenerate on purpose";
+  }
+}
+
+// A refined mode bspline stream of version 1.2 (written by the encoder of
+// that version, whose refinement layers were in each vertex's normal frame):
+// it keeps decoding to the same mesh. Decoding mode bspline is not bit-exact
+// across implementations, so the digest is the reference decoder's on the
+// reference toolchain (Debian's GCC and OpenJPEG, as CI builds it).
+TEST(Golden, RefinedStreamOfVersion1_2) {
+  const std::string name = "refined_v1_2";
+  if (std::getenv("SPLINEMESH_UPDATE_GOLDEN_1_2") != nullptr) {
+    // Only with the 1.2 encoder (before 1.3); kept to show how it was made.
+    const Mesh mesh = test::Concat({test::Icosphere(3), test::Torus(24, 12)});
+    EncodeOptions o;
+    o.mode = GeometryMode::kBspline;
+    o.patches = 12;
+    o.grid = 10;
+    o.tg_component_vertices = 0;
+    o.layers = 3;
+    o.control_bytes = 300;
+    o.refine_step = 1.0 / 1023;
+    o.refine_splits = 2;
+    o.refine_sparse = 0.02;
+    auto enc = Encode(mesh, o);
+    ASSERT_TRUE(enc.ok()) << enc.status().ToString();
+    ASSERT_EQ(enc->bytes[5], 2);
+    auto dec = Decode(enc->bytes.data(), enc->bytes.size());
+    ASSERT_TRUE(dec.ok());
+    std::ofstream(Path(name, ".splm"), std::ios::binary)
+        .write(reinterpret_cast<const char*>(enc->bytes.data()), std::streamsize(enc->bytes.size()));
+    std::ofstream(Path(name, ".digest")) << std::hex << Digest(*dec) << "\n";
+    return;
+  }
+  std::ifstream f(Path(name, ".splm"), std::ios::binary);
+  ASSERT_TRUE(f) << "missing " << Path(name, ".splm");
+  std::vector<uint8_t> golden((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
+  ASSERT_GT(golden.size(), 6u);
+  EXPECT_EQ(golden[5], 2) << "a version 1.2 stream";
+  uint64_t digest = 0;
+  std::ifstream(Path(name, ".digest")) >> std::hex >> digest;
+  auto dec = Decode(golden.data(), golden.size());
+  ASSERT_TRUE(dec.ok()) << dec.status().ToString();
+  EXPECT_EQ(Digest(*dec), digest) << "the decoder reads a version 1.2 refined stream differently";
+  auto info = Inspect(golden.data(), golden.size());
+  ASSERT_TRUE(info.ok());
+  EXPECT_GE(info->bspline.refine_layers, 3u);
+  // Damaged 1.2 refine sections (the 1.2 reading, which the encoder no
+  // longer exercises) fail cleanly or decode to valid meshes.
+  const size_t refine_start = info->bspline.layer_prefix[info->bspline.layer_bytes.size() - 1];
+  std::mt19937 rng(12);
+  for (int trial = 0; trial < 200; ++trial) {
+    std::vector<uint8_t> bad = golden;
+    for (int f = 0; f < 2; ++f) bad[refine_start + rng() % (bad.size() - refine_start)] ^= uint8_t(1u << (rng() % 8));
+    auto r = Decode(bad.data(), bad.size());
+    if (r.ok()) {
+      for (uint32_t i : r->indices) ASSERT_LT(i, r->num_vertices());
+    }
   }
 }
 

@@ -1,6 +1,6 @@
 // Copyright 2026 The splinemesh Authors. Licensed under the Apache License 2.0.
 //
-// Refinement layers (mode bspline, stream 1.2): every layer prefix decodes
+// Refinement layers (mode bspline, stream 1.3): every layer prefix decodes
 // to what the encoder predicted with the full connectivity and no cracks,
 // the error never rises from one refinement layer to the next, the bounds
 // the layers promise hold at every vertex, the encoder is deterministic
@@ -9,13 +9,18 @@
 #include <gtest/gtest.h>
 
 #include <array>
+#include <cfloat>
 #include <cmath>
 #include <map>
+#include <cstdio>
 #include <random>
+#include <string>
 
 #include "scale.h"
+#include "mesh_io.h"
 #include "splinemesh/splinemesh.h"
 #include "test_meshes.h"
+#include "test_paths.h"
 
 namespace splinemesh {
 namespace {
@@ -56,7 +61,7 @@ TEST_P(RefineGenerated, EveryLayerPrefixDecodesAndErrorFalls) {
   ASSERT_EQ(enc->layer_prefix.size(), 3u + refine);
   ASSERT_EQ(enc->layer_positions.size(), enc->layer_prefix.size());
   EXPECT_EQ(enc->layer_prefix.back(), enc->bytes.size());
-  EXPECT_EQ(enc->bytes[5], 2) << "refined streams are version 1.2";
+  EXPECT_EQ(enc->bytes[5], 3) << "refined streams are version 1.3";
   auto dec = Decode(enc->bytes.data(), enc->bytes.size());
   ASSERT_TRUE(dec.ok()) << dec.status().ToString();
   EXPECT_EQ(test::CompareConnectivity(input, *dec, enc->vertex_map, enc->face_map), "");
@@ -170,26 +175,37 @@ TEST(Refine, NearLosslessBoundHoldsAtEveryVertex) {
   }
 }
 
-// Coarser tangents: the normal error stays within half the normal step.
-TEST(Refine, TangentShiftKeepsTheNormalStep) {
-  const Mesh mesh = test::Icosphere(4);
-  EncodeOptions o = Refined(mesh, 10, 0, 0);
-  auto fine = Encode(mesh, o);
-  o.refine_tangent_shift = 2;
-  auto coarse = Encode(mesh, o);
-  ASSERT_TRUE(fine.ok() && coarse.ok());
-  EXPECT_LT(coarse->bytes.size(), fine->bytes.size());
-  const double bound = std::sqrt(0.25 + 2 * 4.0) * o.refine_step;  // half the cell diagonal: 1, 4, 4 steps
-  EXPECT_LE(MaxVertexError(mesh, coarse->layer_positions.back(), coarse->vertex_map), bound * (1 + 1e-4));
+// Stream 1.3 refines in world axes: after the cells layer and after every
+// split layer, each coordinate of every refined vertex is within half that
+// layer's step of the input's (the lattice and the cells are axis-aligned).
+TEST(Refine, EveryCoordinateWithinHalfTheStep) {
+  const Mesh mesh = test::Concat({test::Icosphere(4), test::Torus(30, 12)});
+  for (int splits : {0, 2}) {
+    SCOPED_TRACE("splits " + std::to_string(splits));
+    const EncodeOptions o = Refined(mesh, 10, splits, 0);
+    auto enc = Encode(mesh, o);
+    ASSERT_TRUE(enc.ok()) << enc.status().ToString();
+    ASSERT_EQ(enc->stats.bspline.refine_layers, uint32_t(1 + splits));
+    const size_t control = enc->layer_positions.size() - size_t(1 + splits);
+    for (int j = 0; j <= splits; ++j) {
+      const std::vector<float>& p = enc->layer_positions[control + size_t(j)];
+      const double half = 0.5 * std::ldexp(o.refine_step, splits - j);
+      double worst = 0;
+      for (uint32_t d = 0; d < enc->vertex_map.size(); ++d) {
+        const uint32_t v = enc->vertex_map[d];
+        for (int c = 0; c < 3; ++c) {
+          worst = std::max(worst, std::abs(double(p[3 * size_t(d) + c]) - double(mesh.positions[3 * size_t(v) + c])));
+        }
+      }
+      EXPECT_LE(worst, half + 1e-6) << "layer " << j;  // binary32 output: a few ulps of coordinates near 1
+    }
+  }
 }
 
 TEST(Refine, BadOptionsAreErrors) {
   const Mesh mesh = test::Icosphere(2);
   EncodeOptions o = Refined(mesh, 10, 2, 0);
   o.refine_splits = 9;
-  EXPECT_EQ(Encode(mesh, o).status().code(), StatusCode::kInvalidArgument);
-  o = Refined(mesh, 10, 2, 0);
-  o.refine_tangent_shift = 5;
   EXPECT_EQ(Encode(mesh, o).status().code(), StatusCode::kInvalidArgument);
   o = Refined(mesh, 10, 2, 0);
   o.control_bytes = 0;
@@ -209,7 +225,7 @@ TEST(Refine, VersionsAreChecked) {
   ASSERT_FALSE(r.ok());
   EXPECT_EQ(r.status().code(), StatusCode::kCorrupt) << r.status().ToString();
   std::vector<uint8_t> newer = enc->bytes;
-  newer[5] = 3;
+  newer[5] = 4;
   EXPECT_EQ(Decode(newer.data(), newer.size()).status().code(), StatusCode::kUnsupportedVersion);
   EncodeOptions plain = Refined(mesh, 10, 1, 0);
   plain.refine_step = 0;
@@ -252,6 +268,70 @@ TEST(Refine, DamagedRefineSectionsNeverCrash) {
       for (float x : r->positions) ASSERT_TRUE(std::isfinite(x));
     }
   }
+}
+
+// Decoders that agree on the integers agree on the positions (spec,
+// "Numerical accuracy"): with the base moved by up to 1e-6 of the diagonal
+// per coordinate, as another decoder's may be, every refined coordinate
+// moves by no more than the base did, plus the cells layer's step when split
+// layers follow (a split decision may go the other way, but only within the
+// cell). On generated meshes and the shared ones, with and without sparse
+// and split layers.
+TEST(Refine, PerturbedBaseStaysWithinTheBound) {
+  constexpr double kPerturbation = 1e-6;
+  struct Case {
+    std::string name;
+    Mesh mesh;
+    EncodeOptions o;
+  };
+  std::vector<Case> cases;
+  for (auto& [name, mesh] : RefineMeshes()) {
+    cases.push_back({name + " qp 10", mesh, Refined(mesh, 10, 0, 0)});
+    cases.push_back({name + " qp 14, sparse, 2 splits", mesh, Refined(mesh, 14, 2, 0.01)});
+  }
+  for (const std::string& path : test::SharedMeshes()) {
+    auto data = ReadMeshFile(path);
+    if (!data.ok() || data->positions.size() / 3 > 60000) continue;
+    Mesh m;
+    m.positions = data->positions;
+    m.indices = data->indices;
+    for (int qp : {11, 14}) {
+      EncodeOptions o = Refined(m, qp, qp == 14 ? 2 : 0, qp == 14 ? 0.002 : 0);
+      o.patches = 50;
+      o.grid = 24;
+      o.control_bytes = uint32_t(m.num_vertices() / 4);  // about 2 bits per vertex of control layers
+      cases.push_back({path + " qp " + std::to_string(qp), m, o});
+    }
+  }
+  double worst_plain = 0, worst_split = 0;
+  for (const Case& c : cases) {
+    SCOPED_TRACE(c.name);
+    auto enc = Encode(c.mesh, c.o);
+    ASSERT_TRUE(enc.ok()) << enc.status().ToString();
+    ASSERT_GT(enc->stats.bspline.refine_layers, 0u);
+    auto a = Decode(enc->bytes.data(), enc->bytes.size());
+    DecodeOptions moved;
+    moved.base_perturbation = kPerturbation;
+    auto b = Decode(enc->bytes.data(), enc->bytes.size(), moved);
+    ASSERT_TRUE(a.ok() && b.ok());
+    // The perturbation is of the base's diagonal; the bound's D is the
+    // reference's decoded diagonal (they differ by the refinement).
+    Mesh base;
+    base.positions = enc->layer_positions[enc->layer_positions.size() - enc->stats.bspline.refine_layers - 1];
+    double d = 0, largest = 0;
+    for (size_t i = 0; i < a->positions.size(); ++i) {
+      d = std::max(d, double(std::abs(a->positions[i] - b->positions[i])));
+      largest = std::max(largest, double(std::abs(a->positions[i])));
+    }
+    const double cells_step = std::ldexp(c.o.refine_step, c.o.refine_splits);
+    const double bound = kPerturbation * test::Diagonal(base) + 4 * FLT_EPSILON * largest +
+                         (c.o.refine_splits > 0 ? cells_step : 0.0);
+    EXPECT_LE(d, bound);
+    double& worst = c.o.refine_splits > 0 ? worst_split : worst_plain;
+    worst = std::max(worst, d / (kPerturbation * test::Diagonal(base)));
+  }
+  std::printf("largest difference: %.3g x the base's without split layers, %.3g x with them\n", worst_plain,
+              worst_split);
 }
 
 }  // namespace

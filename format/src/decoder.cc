@@ -17,7 +17,8 @@ namespace splinemesh {
 
 Result<Mesh> Decode(const uint8_t* data, size_t size, const DecodeOptions& options) {
   std::vector<Section> sections;
-  SM_RETURN_IF_ERROR(ReadSections(data, size, &sections, nullptr, options.allow_prefix));
+  int minor = 0;
+  SM_RETURN_IF_ERROR(ReadSections(data, size, &sections, &minor, options.allow_prefix));
   StreamHeader header;
   SM_RETURN_IF_ERROR(ReadHeader(*FindSection(sections, kSectionHeader), &header));
 
@@ -43,7 +44,7 @@ Result<Mesh> Decode(const uint8_t* data, size_t size, const DecodeOptions& optio
     ByteReader kr(ks->data, ks->size, "control");
     std::unique_ptr<ByteReader> rr;
     if (rs != nullptr) rr = std::make_unique<ByteReader>(rs->data, rs->size, "refine");
-    SM_RETURN_IF_ERROR(DecodeGeometryBspline(&pr, &kr, rr.get(), (rs ? rs : ks)->truncated, tg, layout,
+    SM_RETURN_IF_ERROR(DecodeGeometryBspline(&pr, &kr, rr.get(), minor, (rs ? rs : ks)->truncated, tg, layout,
                                              options, &welded_positions));
   } else {
     const Section* gs = FindSection(sections, kSectionGeometryTg);

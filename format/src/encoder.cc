@@ -164,7 +164,6 @@ Result<EncodedMesh> EncoderSession::Encode(const EncodeOptions& rate) const {
   options.target_bytes = rate.target_bytes;
   options.target_bpv = rate.target_bpv;
   options.refine_step = rate.refine_step;
-  options.refine_tangent_shift = rate.refine_tangent_shift;
   options.refine_splits = rate.refine_splits;
   options.refine_sparse = rate.refine_sparse;
   if (options.mode == GeometryMode::kTg && (options.position_bits < 1 || options.position_bits > 16)) {

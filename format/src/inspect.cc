@@ -34,7 +34,8 @@ void PatchShapes(const Patches& P, BsplineStats* b) {
 
 Result<StreamStats> Inspect(const uint8_t* data, size_t size, InspectDepth depth) {
   std::vector<Section> sections;
-  SM_RETURN_IF_ERROR(ReadSections(data, size, &sections));
+  int minor = 0;
+  SM_RETURN_IF_ERROR(ReadSections(data, size, &sections, &minor));
   StreamHeader header;
   SM_RETURN_IF_ERROR(ReadHeader(*FindSection(sections, kSectionHeader), &header));
   StreamStats stats;
@@ -108,7 +109,7 @@ Result<StreamStats> Inspect(const uint8_t* data, size_t size, InspectDepth depth
     if (const Section* rs = FindSection(sections, kSectionRefine); rs != nullptr) {
       ByteReader rr(rs->data, rs->size, "refine");
       RefineHeader h;
-      SM_RETURN_IF_ERROR(ReadRefineHeader(&rr, &h));
+      SM_RETURN_IF_ERROR(ReadRefineHeader(&rr, minor, &h));
       for (size_t e : h.layer_end) b.layer_prefix.push_back(rs->offset + e);
       b.refine_layers = uint32_t(h.layers.size());
     }

@@ -297,7 +297,7 @@ TEST(Layers, BadLayersAreErrors) {
   EXPECT_EQ(Issues(ValidateGltf(a)), Codes{"EXT_BSPLINE_LAYER_PREFIX_INVALID@" + kExt + "/layers/0"});
 }
 
-// Refinement layers (stream 1.2) are layers too: the extension lists them
+// Refinement layers (streams 1.2 and 1.3) are layers too: the extension lists them
 // after the control layers, and each of their prefixes must decode.
 TEST(Layers, RefinementLayersAreListedAndChecked) {
   AssetOptions o = BsplineAsset();

@@ -32,7 +32,7 @@ namespace splinemesh {
 // The stream version this library writes. It decodes every version with the
 // same major number and a minor number up to this one.
 constexpr int kStreamVersionMajor = 1;
-constexpr int kStreamVersionMinor = 2;  // 1.1 adds geometry mode bspline, 1.2 its refinement layers
+constexpr int kStreamVersionMinor = 3;  // 1.1 adds geometry mode bspline, 1.2 its refinement layers, 1.3 exact ones
 
 struct Mesh {
   std::vector<float> positions;   // #V by 3, x y z
@@ -75,15 +75,13 @@ struct EncodeOptions {
   double cap_cut_curvature = 1.0;     // radians; < 0 disables the cap cuts
   int stretch_steps = 2;              // stretch-reducing steps after Tutte
   int corner_bits = 8;                // patch corner control points: bits on their box (1..16)
-  // Refinement layers (mode bspline; stream 1.2): after the control layers,
-  // per-vertex corrections in each vertex's normal / tangent frame (a cells
-  // layer, then `refine_splits` bit-plane layers), so that the error along
-  // the normal ends within refine_step / 2 and along the tangents within
-  // refine_step * 2^refine_tangent_shift / 2. 0: no refinement. With
-  // refine_sparse > 0 a first layer corrects only the vertices farther than
-  // that from the input. Input units. Rate fields (EncoderSession::Encode).
+  // Refinement layers (mode bspline; stream 1.3): after the control layers,
+  // per-vertex corrections on a lattice in world axes (a cells layer, then
+  // `refine_splits` bit-plane layers), so that every coordinate ends within
+  // refine_step / 2 of the input's. 0: no refinement. With refine_sparse > 0
+  // a first layer corrects only the vertices farther than that from the
+  // input. Input units. Rate fields (EncoderSession::Encode).
   double refine_step = 0;
-  int refine_tangent_shift = 0;  // 0..4
   int refine_splits = 0;         // 0..8; each split layer costs about 0.9 bits/vertex more than coding its precision in the cells layer (bench refine)
   double refine_sparse = 0;
   // Connected components with fewer welded vertices than this are coded in
@@ -162,6 +160,11 @@ struct DecodeOptions {
   // differently). The positions then differ from the reference decoder's by
   // no more than the spec's bound ("Numerical accuracy").
   bool second_solver_ordering = false;
+  // Conformance testing: before the refinement layers, move every base
+  // coordinate by a deterministic pseudo-random amount of at most this
+  // fraction of the base's bounding-box diagonal, as the base of another
+  // decoder may differ ("Numerical accuracy"). 0: none.
+  double base_perturbation = 0;
 };
 
 // Fails with kInvalidArgument on an index out of range, a non-finite position,

@@ -323,7 +323,6 @@ Status EncodeBsplineRefine(const BsplineAnalysis& A, const EncodeOptions& option
                                                   EvaluatedVertices(A.maps, A.num_welded), A.coding_order);
     RefinePlan plan;
     plan.step = options.refine_step;
-    plan.tangent_shift = options.refine_tangent_shift;
     plan.splits = options.refine_splits;
     plan.sparse_threshold = options.refine_sparse;
     RefineEncoding re;

@@ -65,12 +65,13 @@ Status EncodeGeometryBspline(const std::vector<float>& positions, const TgConnec
                              BsplineEncoding* out);
 
 // Decodes with the first options.layers layers, control then refinement (0: all).
+// `minor`: the stream's minor version (how to read `refine`).
 // `truncated`: the last section present (control, or refine when there is
 // one; `refine` may be null) was cut short; decode the complete layers it
 // holds. Safe on untrusted input.
 // With `stats`, also fills what the sections say (patches, grid, cut paths,
 // tg components, layer ends) for reports.
-Status DecodeGeometryBspline(ByteReader* patches, ByteReader* control, ByteReader* refine, bool truncated,
+Status DecodeGeometryBspline(ByteReader* patches, ByteReader* control, ByteReader* refine, int minor, bool truncated,
                              const TgConnectivity& tg, const Layout& layout, const DecodeOptions& options,
                              std::vector<float>* positions, BsplineStats* stats = nullptr);
 

@@ -3,7 +3,9 @@
 // The bspline mode's decoder, stage by stage (the encoder is in
 // geometry_bspline.cc; this file needs none of its dependencies, METIS
 // among them, so that a decoder-only library is possible).
+#include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <string>
 
 #include "bspline/box.h"
@@ -18,8 +20,32 @@
 #include "tg/geometry_tg.h"
 
 namespace splinemesh {
+namespace {
 
-Status DecodeGeometryBspline(ByteReader* pr, ByteReader* cr, ByteReader* rr, bool truncated_last,
+// DecodeOptions::base_perturbation: each coordinate moves by up to
+// `fraction` of the diagonal, from a fixed hash of its index (splitmix64).
+void PerturbBase(double fraction, std::vector<float>* positions) {
+  double lo[3] = {HUGE_VAL, HUGE_VAL, HUGE_VAL}, hi[3] = {-HUGE_VAL, -HUGE_VAL, -HUGE_VAL};
+  for (size_t i = 0; i < positions->size(); ++i) {
+    lo[i % 3] = std::min(lo[i % 3], double((*positions)[i]));
+    hi[i % 3] = std::max(hi[i % 3], double((*positions)[i]));
+  }
+  double d2 = 0;
+  for (int k = 0; k < 3; ++k) d2 += hi[k] > lo[k] ? (hi[k] - lo[k]) * (hi[k] - lo[k]) : 0.0;
+  const double amount = fraction * std::sqrt(d2);
+  for (size_t i = 0; i < positions->size(); ++i) {
+    uint64_t z = (uint64_t(i) + 1) * 0x9E3779B97F4A7C15ull;
+    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+    z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+    z ^= z >> 31;
+    const double r = double(z >> 11) / double(1ull << 53) * 2 - 1;  // [-1, 1)
+    (*positions)[i] = float(double((*positions)[i]) + r * amount);
+  }
+}
+
+}  // namespace
+
+Status DecodeGeometryBspline(ByteReader* pr, ByteReader* cr, ByteReader* rr, int minor, bool truncated_last,
                              const TgConnectivity& tg, const Layout& layout, const DecodeOptions& options,
                              std::vector<float>* positions, BsplineStats* stats) {
   const int layers = options.layers;
@@ -89,9 +115,10 @@ Status DecodeGeometryBspline(ByteReader* pr, ByteReader* cr, ByteReader* rr, boo
   // 4. Refinement layers (refine/refine.h); DecodeRefinement checks the
   // positions it writes.
   if (refine_layers > 0) {
+    if (options.base_perturbation > 0) PerturbBase(options.base_perturbation, positions);
     const RefineGeometry rg = BuildRefineGeometry(P.split.full, *positions, EvaluatedVertices(maps, layout.num_welded),
                                                   GeometryCodingOrder(tg, layout));
-    SM_RETURN_IF_ERROR(DecodeRefinement(rg, rr, truncated_last, refine_layers, positions));
+    SM_RETURN_IF_ERROR(DecodeRefinement(rg, rr, minor, truncated_last, refine_layers, positions));
   }
   return Status::Ok();
 }

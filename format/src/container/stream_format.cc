@@ -31,7 +31,7 @@ const char* GeometryModeName(GeometryMode mode) {
 void WriteStreamStart(ByteWriter* out, GeometryMode mode, bool refined) {
   out->PutBytes(kMagic, 4);
   out->PutU8(kStreamVersionMajor);
-  out->PutU8(mode == GeometryMode::kTg ? 0 : refined ? 2 : 1);
+  out->PutU8(mode == GeometryMode::kTg ? 0 : refined ? 3 : 1);
 }
 
 void WriteSection(ByteWriter* out, uint8_t id, const std::vector<uint8_t>& payload) {

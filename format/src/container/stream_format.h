@@ -34,7 +34,7 @@ enum SectionId : uint8_t {
   kSectionGeometryTg = 4,   // mode tg
   kSectionPatches = 5,      // mode bspline (version 1.1)
   kSectionControl = 6,      // mode bspline (version 1.1)
-  kSectionRefine = 7,       // mode bspline, optional: refinement layers (version 1.2)
+  kSectionRefine = 7,       // mode bspline, optional: refinement layers (version 1.2; exact layers 1.3)
   kSectionOptionalFlag = 0x80,
 };
 const char* SectionName(uint8_t id);
@@ -60,7 +60,8 @@ struct Section {
 };
 
 // Version 1.0 for mode tg (so that 1.0 decoders read it), 1.1 for bspline,
-// 1.2 for bspline with refinement layers.
+// 1.3 for bspline with refinement layers (1.2 streams, with layers in
+// normal frames, still decode).
 void WriteStreamStart(ByteWriter* out, GeometryMode mode, bool refined = false);
 void WriteSection(ByteWriter* out, uint8_t id, const std::vector<uint8_t>& payload);
 void WriteHeader(const StreamHeader& h, ByteWriter* out);

@@ -19,6 +19,7 @@ constexpr int kMaxDepth = 24;      // split bits per component, over all split l
 constexpr int kDepthContexts = 5;
 constexpr uint32_t kMaxParallelograms = 8;  // per vertex, the first in corner order
 constexpr int kMaxSubset = 4;               // parallelograms the subset predictor chooses from
+constexpr int64_t kMaxLattice = int64_t(1) << 31;  // |K| of a 1.3 cells layer
 
 // Adaptive models of one layer.
 struct Models {
@@ -57,6 +58,34 @@ bool CodeSigned(Io<kEncode>& io, Models* m, int type, int ctx, int32_t* v) {
   return true;
 }
 
+// Neighbour state of a vertex in the current layer: the activity contexts
+// (first component, the other two) and the zero-flag context.
+struct NeighbourContext {
+  int activity[2] = {kContexts - 1, kContexts - 1};  // half bits of length, per component
+  int zero = 0;
+};
+
+// A vertex's residual: a zero flag, then each component (CodeSigned) with a
+// context from the neighbours' lengths and the components before it. `len`:
+// the three bit lengths, for the next vertices' contexts.
+template <bool kEncode>
+Status CodeResidual(Io<kEncode>& io, Models* m, const NeighbourContext& nc, int32_t q[3], uint8_t len[3]) {
+  const int zero = io.Bit(&m->zero[nc.zero], (q[0] | q[1] | q[2]) == 0);
+  if (zero) {
+    q[0] = q[1] = q[2] = 0;
+    return Status::Ok();
+  }
+  int own = 0;  // this vertex's lengths so far, in half bits, weighted as the neighbours
+  for (int k = 0; k < 3; ++k) {
+    const int type = k == 0 ? 0 : 1;
+    const int ctx = std::min(kContexts - 1, (2 * nc.activity[type] + own) / (2 + k));
+    if (!CodeSigned(io, m, k, ctx, &q[k])) return Corrupt("refine: impossible residual length");
+    len[k] = uint8_t(BitLength(uint32_t(std::abs(q[k]))));
+    own += 4 * len[k];
+  }
+  return Status::Ok();
+}
+
 struct State {
   std::vector<double> y;          // current positions, 3 per welded vertex
   std::vector<double> base;       // positions before refinement
@@ -65,6 +94,7 @@ struct State {
   std::vector<double> cell_frame; // cells: the frame of each vertex's cell, 9 per welded vertex
   double step_n = 0, step_t = 0;
   int dn = 0, dt = 0;
+  bool world = false;             // stream 1.3: cells in world axes (cell_frame unused)
 };
 
 const double* Axis(const RefineGeometry& g, uint32_t v, int k) { return &g.frame[9 * size_t(v) + 3 * size_t(k)]; }
@@ -113,6 +143,14 @@ void FrameFromNormal(const double* dir, double* out) {
 // The position a vertex's cell is centred on, its cell indices at depth dn
 // (normal) and dt (tangents).
 void CellCentre(const State& s, uint32_t v, int dn, int dt, double out[3]) {
+  if (s.world) {
+    for (int k = 0; k < 3; ++k) {
+      const int d = k == 0 ? dn : dt;
+      const double t = (double(s.cell[3 * size_t(v) + k]) + 0.5) / std::ldexp(1.0, d) - 0.5;
+      out[k] = s.origin[3 * size_t(v) + k] + t * (k == 0 ? s.step_n : s.step_t);
+    }
+    return;
+  }
   for (int c = 0; c < 3; ++c) out[c] = s.origin[3 * size_t(v) + c];
   for (int k = 0; k < 3; ++k) {
     const int d = k == 0 ? dn : dt;
@@ -122,13 +160,6 @@ void CellCentre(const State& s, uint32_t v, int dn, int dt, double out[3]) {
     for (int c = 0; c < 3; ++c) out[c] += t * step * e[c];
   }
 }
-
-// Neighbour state of vertex v in the current layer: the activity contexts
-// (normal, tangent) and the zero-flag context.
-struct NeighbourContext {
-  int activity[2] = {kContexts - 1, kContexts - 1};  // half bits of length, per component
-  int zero = 0;
-};
 
 NeighbourContext Neighbours(const RefineGeometry& g, uint32_t v, const std::vector<uint8_t>& done,
                             const std::vector<uint8_t>& len) {
@@ -292,11 +323,198 @@ Status PredictSubset(const RefineGeometry& g, uint32_t v, const std::vector<uint
   return Status::Ok();
 }
 
+// Stream 1.3 (exact layers): every prediction below is an integer function
+// of integers decoded before it, so two decoders whose base positions differ
+// by rounding decode the same integers, and their positions differ only as
+// much as their bases do.
+
+// The mean of `n` integers summing to `sum`, rounded half up.
+int64_t RoundedMean(int64_t sum, int64_t n) {
+  const int64_t a = 2 * sum + n, b = 2 * n;
+  return a >= 0 ? a / b : -((-a + b - 1) / b);
+}
+
+// The prediction of a 1.3 cells layer's lattice coordinates K of vertex v
+// (a LatticePredictor) from the vertices already decoded in the layer;
+// `target`: the encoder's K, for choosing the subset.
+template <bool kEncode>
+Status PredictLattice(const RefineGeometry& g, uint32_t v, int mode, const std::vector<uint8_t>& done,
+                      const std::vector<int64_t>& K, const int64_t* target, Io<kEncode>& io, Models* m,
+                      int64_t out[3]) {
+  out[0] = out[1] = out[2] = 0;
+  if (mode == kLatticeZero) return Status::Ok();
+  if (mode == kLatticeParallelogram || mode == kLatticeSubset) {
+    const int limit = mode == kLatticeSubset ? kMaxSubset : int(kMaxParallelograms);
+    uint32_t cand[kMaxParallelograms];
+    int n = 0;
+    for (uint32_t k = g.par_start[v]; k < g.par_start[v + 1] && n < limit; ++k) {
+      if (ParallelogramDone(g, k, done)) cand[n++] = k;
+    }
+    if (n > 0) {
+      auto subset_mean = [&](uint32_t mask, int64_t p[3]) {
+        int64_t sum[3] = {0, 0, 0}, used = 0;
+        for (int i = 0; i < n; ++i) {
+          if (!(mask >> i & 1)) continue;
+          const uint32_t* t = &g.par[3 * size_t(cand[i])];
+          for (int c = 0; c < 3; ++c) sum[c] += (K[3 * size_t(t[0]) + c] + K[3 * size_t(t[1]) + c]) - K[3 * size_t(t[2]) + c];
+          ++used;
+        }
+        for (int c = 0; c < 3; ++c) p[c] = RoundedMean(sum[c], used);
+      };
+      const uint32_t all = (1u << n) - 1;
+      uint32_t mask = all;
+      if (mode == kLatticeSubset) {
+        if constexpr (kEncode) {
+          double best = 1e300;
+          for (uint32_t mk = 1; n >= 2 && mk <= all; ++mk) {
+            int64_t p[3];
+            subset_mean(mk, p);
+            double cost = 0;
+            for (int c = 0; c < 3; ++c) cost += std::log2(1.0 + double(std::abs(target[c] - p[c])));
+            if (cost < best) {
+              best = cost;
+              mask = mk;
+            }
+          }
+        }
+        if (n >= 2 && !io.Bit(&m->use_all[n], mask == all)) {
+          uint32_t node = 1, got = 0;
+          for (int i = 0; i < n; ++i) {
+            const int bit = io.Bit(&m->subset[n][node], int(mask >> i & 1));
+            got |= uint32_t(bit) << i;
+            node = (node << 1) | uint32_t(bit);
+          }
+          if (got == 0) return Corrupt("refine: empty parallelogram selection");
+          mask = got;
+        }
+      }
+      subset_mean(mask, out);
+      return Status::Ok();
+    }
+  }
+  // The mean of the decoded neighbours (and the parallelograms' fallback).
+  int64_t sum[3] = {0, 0, 0}, n = 0;
+  for (uint32_t k = g.nbr_start[v]; k < g.nbr_start[v + 1]; ++k) {
+    const uint32_t u = g.nbr[k];
+    if (!done[u]) continue;
+    for (int c = 0; c < 3; ++c) sum[c] += K[3 * size_t(u) + c];
+    ++n;
+  }
+  if (n > 0) {
+    for (int c = 0; c < 3; ++c) out[c] = RoundedMean(sum[c], n);
+  }
+  return Status::Ok();
+}
+
+// A stream 1.3 cells layer: each vertex's position is ref + K * step in
+// world axes, ref its position before the layer (kReferencePrevious) or the
+// layer's origin (kReferenceOrigin), K integers coded against the
+// prediction. The cells of the split layers are centred on these.
+template <bool kEncode>
+Status RunLatticeCells(const RefineGeometry& g, const RefineLayer& L, const std::vector<float>* input,
+                       Io<kEncode>& io, State* s) {
+  auto m = std::make_unique<Models>();
+  const uint32_t W = g.num_welded;
+  std::vector<uint8_t> done(W, 0), len(size_t(W) * 3, 0);
+  std::vector<int64_t> K(size_t(W) * 3, 0);
+  const double step = L.step_n;
+  const bool origin = L.reference == kReferenceOrigin;
+  std::vector<double> x = s->y;
+  s->origin.assign(size_t(W) * 3, 0.0);
+  s->cell.assign(size_t(W) * 3, 0);
+  uint32_t count = 0;
+  for (uint32_t v : g.order) {
+    double ref[3];
+    for (int c = 0; c < 3; ++c) ref[c] = origin ? double(L.origin[c]) : s->y[3 * size_t(v) + c];
+    const NeighbourContext nc = Neighbours(g, v, done, len);
+    int64_t target[3] = {0, 0, 0};
+    if constexpr (kEncode) {
+      for (int c = 0; c < 3; ++c) {
+        const double t = std::round((double((*input)[3 * size_t(v) + c]) - ref[c]) / step);
+        if (!(std::abs(t) <= double(kMaxLattice))) {
+          return InvalidArgument("refinement: a correction of " + std::to_string(t) + " steps of " +
+                                 std::to_string(step) + " is too large");
+        }
+        target[c] = int64_t(t);
+      }
+    }
+    int64_t pred[3];
+    SM_RETURN_IF_ERROR(PredictLattice(g, v, L.predictor, done, K, target, io, m.get(), pred));
+    int32_t q[3] = {0, 0, 0};
+    if constexpr (kEncode) {
+      for (int c = 0; c < 3; ++c) {
+        const int64_t r = target[c] - pred[c];
+        if (!(std::abs(r) < (int64_t(1) << (kMaxLength - 1)))) {
+          return InvalidArgument("refinement: a residual of " + std::to_string(r) + " steps is too large");
+        }
+        q[c] = int32_t(r);
+      }
+    }
+    SM_RETURN_IF_ERROR(CodeResidual(io, m.get(), nc, q, &len[3 * size_t(v)]));
+    for (int c = 0; c < 3; ++c) {
+      const int64_t k = pred[c] + q[c];
+      if (!(std::abs(k) <= kMaxLattice)) return Corrupt("refine: a lattice coordinate out of range");
+      K[3 * size_t(v) + c] = k;
+      x[3 * size_t(v) + c] = ref[c] + double(k) * step;
+      s->origin[3 * size_t(v) + c] = ref[c];
+      s->cell[3 * size_t(v) + c] = k;
+    }
+    done[v] = 1;
+    if ((++count & 1023) == 0 && io.failed()) return Truncated("refine: layer data ends early");
+  }
+  s->step_n = s->step_t = step;
+  s->dn = s->dt = 0;
+  s->world = true;
+  s->y = std::move(x);
+  return Status::Ok();
+}
+
+// A stream 1.3 sparse layer: corrections in steps of `step` in world axes,
+// none predicted, for the vertices farther than `threshold` (encoder).
+template <bool kEncode>
+Status RunWorldSparse(const RefineGeometry& g, const RefineLayer& L, const std::vector<float>* input,
+                      double threshold, Io<kEncode>& io, State* s) {
+  auto m = std::make_unique<Models>();
+  const uint32_t W = g.num_welded;
+  std::vector<uint8_t> done(W, 0), len(size_t(W) * 3, 0);
+  const double step = L.step_n;
+  uint32_t count = 0;
+  for (uint32_t v : g.order) {
+    double* y = &s->y[3 * size_t(v)];
+    const NeighbourContext nc = Neighbours(g, v, done, len);
+    int32_t q[3] = {0, 0, 0};
+    if constexpr (kEncode) {
+      double r[3], r2 = 0;
+      for (int c = 0; c < 3; ++c) {
+        r[c] = double((*input)[3 * size_t(v) + c]) - y[c];
+        r2 += r[c] * r[c];
+      }
+      if (r2 > threshold * threshold) {
+        for (int c = 0; c < 3; ++c) {
+          const double t = std::round(r[c] / step);
+          if (!(std::abs(t) < double(1 << (kMaxLength - 1)))) {
+            return InvalidArgument("refinement: a correction of " + std::to_string(std::sqrt(r2)) +
+                                   " is too large for a step of " + std::to_string(step));
+          }
+          q[c] = int32_t(t);
+        }
+      }
+    }
+    SM_RETURN_IF_ERROR(CodeResidual(io, m.get(), nc, q, &len[3 * size_t(v)]));
+    for (int c = 0; c < 3; ++c) y[c] += double(q[c]) * step;
+    done[v] = 1;
+    if ((++count & 1023) == 0 && io.failed()) return Truncated("refine: layer data ends early");
+  }
+  return Status::Ok();
+}
+
 // One layer, both directions. `input` only when encoding; `threshold`: the
 // sparse layer's significance distance (encoder).
 template <bool kEncode>
-Status RunLayer(const RefineGeometry& g, const RefineLayer& L, const std::vector<float>* input, double threshold,
-                Io<kEncode>& io, State* s) {
+Status RunLayer(const RefineGeometry& g, const RefineLayer& L, bool exact, const std::vector<float>* input,
+                double threshold, Io<kEncode>& io, State* s) {
+  if (exact && L.kind == RefineKind::kSparse) return RunWorldSparse(g, L, input, threshold, io, s);
+  if (exact && L.kind == RefineKind::kCells) return RunLatticeCells(g, L, input, io, s);
   auto m = std::make_unique<Models>();
   const uint32_t W = g.num_welded;
   std::vector<uint8_t> done(W, 0), len(size_t(W) * 3, 0);
@@ -343,21 +561,7 @@ Status RunLayer(const RefineGeometry& g, const RefineLayer& L, const std::vector
           }
         }
       }
-      const int zero = io.Bit(&m->zero[nc.zero], (q[0] | q[1] | q[2]) == 0);
-      if (!zero) {
-        int own = 0;  // this vertex's lengths so far, in half bits, weighted as the neighbours
-        for (int k = 0; k < 3; ++k) {
-          const int type = k == 0 ? 0 : 1;
-          const int ctx = std::min(kContexts - 1, (2 * nc.activity[type] + own) / (2 + k));
-          if (!CodeSigned(io, m.get(), k, ctx, &q[k])) {
-            return Corrupt("refine: impossible residual length");
-          }
-          len[3 * size_t(v) + k] = uint8_t(BitLength(uint32_t(std::abs(q[k]))));
-          own += 4 * len[3 * size_t(v) + k];
-        }
-      } else {
-        q[0] = q[1] = q[2] = 0;
-      }
+      SM_RETURN_IF_ERROR(CodeResidual(io, m.get(), nc, q, &len[3 * size_t(v)]));
       double* out = &x[3 * size_t(v)];
       for (int c = 0; c < 3; ++c) out[c] = pred[c];
       for (int k = 0; k < 3; ++k) {
@@ -403,10 +607,17 @@ Status RunLayer(const RefineGeometry& g, const RefineLayer& L, const std::vector
         const int bits = k == 0 ? L.bits_n : L.bits_t;
         const int d0 = k == 0 ? s->dn : s->dt;
         const double step = k == 0 ? s->step_n : s->step_t;
-        const double* e = &s->cell_frame[9 * size_t(v) + 3 * size_t(k)];
-        const double t_pred = Dot(rp, e) / step + 0.5;
-        double t_true = 0;
-        if constexpr (kEncode) t_true = Dot(rt, e) / step + 0.5;
+        // The prediction and (encoder) the input in cell units: along axis
+        // k (1.3) or the cell frame's axis k.
+        double t_pred, t_true = 0;
+        if (s->world) {
+          t_pred = rp[k] / step + 0.5;
+          if constexpr (kEncode) t_true = rt[k] / step + 0.5;
+        } else {
+          const double* e = &s->cell_frame[9 * size_t(v) + 3 * size_t(k)];
+          t_pred = Dot(rp, e) / step + 0.5;
+          if constexpr (kEncode) t_true = Dot(rt, e) / step + 0.5;
+        }
         int64_t a = s->cell[3 * size_t(v) + k];
         const int nctx = ndone == 0 ? 0 : nmiss[type] == 0 ? 1 : 2 * nmiss[type] <= ndone * (type ? 2 : 1) ? 2 : 3;
         for (int j = 0; j < bits; ++j) {
@@ -440,18 +651,20 @@ Status RunLayer(const RefineGeometry& g, const RefineLayer& L, const std::vector
   return Status::Ok();
 }
 
+// The stream 1.3 layer header (the encoder writes no other).
 void WriteLayerHeader(const RefineLayer& L, ByteWriter* w) {
   w->PutU8(uint8_t(L.kind));
   switch (L.kind) {
     case RefineKind::kSparse:
       w->PutF32(L.step_n);
-      w->PutF32(L.step_t);
       break;
     case RefineKind::kCells:
       w->PutU8(L.predictor);
-      w->PutU8(L.frame);
+      w->PutU8(L.reference);
       w->PutF32(L.step_n);
-      w->PutF32(L.step_t);
+      if (L.reference == kReferenceOrigin) {
+        for (float o : L.origin) w->PutF32(o);
+      }
       break;
     case RefineKind::kSplit:
       w->PutU8(L.predictor);
@@ -558,7 +771,6 @@ Status EncodeRefinement(const RefineGeometry& g, const std::vector<float>& input
                         const RefinePlan& plan, RefineEncoding* out) {
   *out = RefineEncoding();
   if (!(plan.step >= 0) || !std::isfinite(plan.step)) return InvalidArgument("refinement step must be 0 or positive");
-  if (plan.tangent_shift < 0 || plan.tangent_shift > 4) return InvalidArgument("tangent shift must be in 0..4");
   if (plan.splits < 0 || plan.splits > 8) return InvalidArgument("refinement splits must be in 0..8");
   if (!(plan.sparse_threshold >= 0) || !std::isfinite(plan.sparse_threshold)) {
     return InvalidArgument("sparse threshold must be 0 or positive");
@@ -575,9 +787,20 @@ Status EncodeRefinement(const RefineGeometry& g, const std::vector<float>& input
   if (plan.step > 0) {
     RefineLayer cells;
     cells.kind = RefineKind::kCells;
-    cells.step_n = float(std::ldexp(plan.step, plan.splits));
-    cells.step_t = float(std::ldexp(double(cells.step_n), plan.tangent_shift));
-    if (!(cells.step_n > 0) || !std::isfinite(cells.step_t)) return InvalidArgument("refinement step out of range");
+    cells.step_n = cells.step_t = float(std::ldexp(plan.step, plan.splits));
+    if (!(cells.step_n > 0) || !std::isfinite(cells.step_n)) return InvalidArgument("refinement step out of range");
+    // The origin of the lattice of kReferenceOrigin: the input's lowest
+    // corner (any point both sides know would do).
+    for (int c = 0; c < 3; ++c) {
+      float lo = 0;
+      bool first = true;
+      for (uint32_t v : g.order) {
+        const float x = input[3 * size_t(v) + c];
+        if (first || x < lo) lo = x;
+        first = false;
+      }
+      cells.origin[c] = lo;
+    }
     layers.push_back(cells);
     for (int i = 0; i < plan.splits; ++i) {
       RefineLayer sp;
@@ -594,36 +817,26 @@ Status EncodeRefinement(const RefineGeometry& g, const std::vector<float>& input
   for (RefineLayer& L : layers) {
     std::vector<uint8_t> best;
     State best_state;
-    // Cells and split layers: every predictor (cells: in both frames), the
-    // smallest kept. Coarser tangents only in the local frame: the base
-    // normal can be far from the surface's, and the tangential error then
-    // shows (bench refine).
-    std::vector<std::pair<uint8_t, uint8_t>> choices;  // (predictor, frame)
-    const bool coarse_tangents = L.kind == RefineKind::kCells && L.step_t > L.step_n;
+    // Cells and split layers: every predictor (cells: on both references),
+    // the smallest kept.
+    std::vector<std::pair<uint8_t, uint8_t>> choices;  // (predictor, reference)
     if (L.kind == RefineKind::kSparse) {
       choices.emplace_back(0, 0);
+    } else if (L.kind == RefineKind::kCells) {
+      for (uint8_t p = 0; p < kNumLatticePredictors; ++p) choices.emplace_back(p, kReferencePrevious);
+      for (uint8_t p : {kLatticeParallelogram, kLatticeSubset}) choices.emplace_back(p, kReferenceOrigin);
     } else {
-      if (!coarse_tangents) {
-        for (uint8_t p = 0; p < kNumPredictors; ++p) {
-          if (p != kPredictParallelogramSubset || L.kind == RefineKind::kCells) choices.emplace_back(p, 0);
-        }
-      }
-      if (L.kind == RefineKind::kCells) {
-        for (uint8_t p : {kPredictParallelogramBase, kPredictParallelogram, kPredictParallelogramHalfBase,
-                          kPredictParallelogramSubset}) {
-          choices.emplace_back(p, kFrameLocal);
-        }
-      }
+      for (uint8_t p = 0; p < kPredictParallelogramSubset; ++p) choices.emplace_back(p, 0);
     }
     std::pair<uint8_t, uint8_t> chosen{0, 0};
     for (size_t i = 0; i < choices.size(); ++i) {
       L.predictor = choices[i].first;
-      L.frame = choices[i].second;
+      L.reference = choices[i].second;
       State t = s;
       RangeEncoder enc;
       Io<true> io;
       io.e = &enc;
-      SM_RETURN_IF_ERROR(RunLayer(g, L, &input, plan.sparse_threshold, io, &t));
+      SM_RETURN_IF_ERROR(RunLayer(g, L, true, &input, plan.sparse_threshold, io, &t));
       std::vector<uint8_t> bytes = enc.Finish();
       if (i == 0 || bytes.size() < best.size()) {
         best = std::move(bytes);
@@ -632,7 +845,7 @@ Status EncodeRefinement(const RefineGeometry& g, const std::vector<float>& input
       }
     }
     L.predictor = chosen.first;
-    L.frame = chosen.second;
+    L.reference = chosen.second;
     s = std::move(best_state);
     payloads.push_back(std::move(best));
     out->decoded.push_back(ToFloat(s.y, base, g));
@@ -652,7 +865,8 @@ Status EncodeRefinement(const RefineGeometry& g, const std::vector<float>& input
   return Status::Ok();
 }
 
-Status ReadRefineHeader(ByteReader* r, RefineHeader* h) {
+Status ReadRefineHeader(ByteReader* r, int minor, RefineHeader* h) {
+  h->exact = minor >= 3;
   uint8_t flags;
   SM_RETURN_IF_ERROR(r->GetU8(&flags));
   if (flags != 0) return Corrupt("refine: unknown flags " + std::to_string(flags));
@@ -673,9 +887,31 @@ Status ReadRefineHeader(ByteReader* r, RefineHeader* h) {
     if (L.kind == RefineKind::kSparse) {
       if (cells) return Corrupt("refine: a sparse layer after the cells layer");
       SM_RETURN_IF_ERROR(r->GetF32(&L.step_n));
-      SM_RETURN_IF_ERROR(r->GetF32(&L.step_t));
+      if (h->exact) {
+        L.step_t = L.step_n;
+      } else {
+        SM_RETURN_IF_ERROR(r->GetF32(&L.step_t));
+      }
       if (!(L.step_n > 0) || !std::isfinite(L.step_n) || !(L.step_t > 0) || !std::isfinite(L.step_t)) {
         return Corrupt("refine: bad sparse steps");
+      }
+    } else if (L.kind == RefineKind::kCells && h->exact) {
+      if (cells) return Corrupt("refine: a second cells layer");
+      cells = true;
+      SM_RETURN_IF_ERROR(r->GetU8(&L.predictor));
+      SM_RETURN_IF_ERROR(r->GetU8(&L.reference));
+      SM_RETURN_IF_ERROR(r->GetF32(&L.step_n));
+      if (L.predictor >= kNumLatticePredictors) {
+        return Corrupt("refine: unknown predictor " + std::to_string(L.predictor));
+      }
+      if (L.reference > kReferenceOrigin) return Corrupt("refine: unknown reference " + std::to_string(L.reference));
+      if (!(L.step_n > 0) || !std::isfinite(L.step_n)) return Corrupt("refine: bad cell step");
+      L.step_t = L.step_n;
+      if (L.reference == kReferenceOrigin) {
+        for (float& o : L.origin) {
+          SM_RETURN_IF_ERROR(r->GetF32(&o));
+          if (!std::isfinite(o)) return Corrupt("refine: bad lattice origin");
+        }
       }
     } else if (L.kind == RefineKind::kCells) {
       if (cells) return Corrupt("refine: a second cells layer");
@@ -717,10 +953,10 @@ Status ReadRefineHeader(ByteReader* r, RefineHeader* h) {
   return Status::Ok();
 }
 
-Status DecodeRefinement(const RefineGeometry& g, ByteReader* r, bool truncated, int layers,
+Status DecodeRefinement(const RefineGeometry& g, ByteReader* r, int minor, bool truncated, int layers,
                         std::vector<float>* positions) {
   RefineHeader h;
-  const Status header = ReadRefineHeader(r, &h);
+  const Status header = ReadRefineHeader(r, minor, &h);
   // A prefix that ends inside the header holds the control layers only.
   if (truncated && header.code() == StatusCode::kTruncated) return Status::Ok();
   SM_RETURN_IF_ERROR(header);
@@ -743,7 +979,7 @@ Status DecodeRefinement(const RefineGeometry& g, ByteReader* r, bool truncated, 
     RangeDecoder dec(bytes, size);
     Io<false> io;
     io.d = &dec;
-    SM_RETURN_IF_ERROR(RunLayer(g, h.layers[size_t(i)], nullptr, 0, io, &s));
+    SM_RETURN_IF_ERROR(RunLayer(g, h.layers[size_t(i)], h.exact, nullptr, 0, io, &s));
     SM_RETURN_IF_ERROR(DecoderStatus(dec, "refine", true));
   }
   for (uint32_t v : g.order) {

@@ -1,22 +1,27 @@
 // Copyright 2026 The splinemesh Authors. Licensed under the Apache License 2.0.
 //
-// Refinement layers (mode bspline, stream 1.2): after the control layers,
-// per-vertex corrections that take the positions the surfaces give towards
-// the input, as far as the encoder chose. Each vertex's corrections are
-// expressed in a frame both sides know: the unit normal of the base mesh (the
-// positions after every control layer) and two tangents. Three kinds of layer:
+// Refinement layers (mode bspline, streams 1.2 and 1.3): after the control
+// layers, per-vertex corrections that take the positions the surfaces give
+// towards the input, as far as the encoder chose. Three kinds of layer:
 //
 //   sparse  a significance bit per vertex, and for the significant ones a
 //           correction in steps of `step` (the encoder flags the vertices
 //           farther from the input than a threshold: the worst first);
-//   cells   every vertex: a residual against a prediction (the current
-//           position, plus the mean correction of the neighbours already
-//           decoded in this layer with predictor 1), quantized with step_n
-//           along the normal and step_t along the tangents; the vertex is then
-//           known to lie in the cell (a box in its frame) around the
-//           reconstruction;
+//   cells   every vertex: a residual against a prediction, in steps of the
+//           cell side; the vertex is then known to lie in the cell (a box)
+//           around the reconstruction;
 //   split   every vertex's cell is split into 2^bits_n by 2^bits_t by 2^bits_t
 //           (bit planes) and the part holding the vertex is coded.
+//
+// Stream 1.3 (what the encoder writes) corrects in world axes: sparse
+// corrections are integer multiples of the step, and the cells layer codes
+// integer lattice coordinates K (position = reference + K * step, the
+// reference being the position before the layer or an origin for the whole
+// mesh) predicted from the K of neighbours, so that every integer of the
+// section is independent of how a decoder rounds; only split decisions use
+// positions, and they stay inside the cell. Stream 1.2 layers (still
+// decoded) correct in each vertex's normal / tangent frame with predictions
+// from positions.
 //
 // Any number of sparse layers, then at most one cells layer followed by split
 // layers; 16 layers at most. After the cells layer the error of every vertex
@@ -55,17 +60,32 @@ enum RefinePredictor : uint8_t {
   kNumPredictors = 8,
 };
 
-// The axes of a cells layer's corrections: the base frame, or the normal
+// Stream 1.3 cells layers: the prediction of a vertex's lattice
+// coordinates K from the vertices already decoded in the layer (integers).
+enum LatticePredictor : uint8_t {
+  kLatticeZero = 0,           // 0
+  kLatticeMean = 1,           // the mean K of the decoded neighbours
+  kLatticeParallelogram = 2,  // the mean K(a) + K(b) - K(o) over the decoded parallelograms
+  kLatticeSubset = 3,         // the same over a coded subset of the first 4
+  kNumLatticePredictors = 4,
+};
+// What K counts steps from: the vertex's position before the layer, or the
+// layer's origin (a lattice of the whole mesh, as mode tg's).
+constexpr uint8_t kReferencePrevious = 0, kReferenceOrigin = 1;
+
+// Stream 1.2 cells layers: the axes of a cells layer's corrections: the base frame, or the normal
 // of the faces across the vertex's parallelograms decoded in the layer
 // (the base frame when there is none).
 constexpr uint8_t kFrameBase = 0, kFrameLocal = 1;
 
 struct RefineLayer {
   RefineKind kind = RefineKind::kCells;
-  uint8_t predictor = 0;            // cells, split: a RefinePredictor
-  uint8_t frame = kFrameBase;       // cells
-  float step_n = 0, step_t = 0;     // sparse (step_n only), cells
-  uint8_t bits_n = 0, bits_t = 0;   // split
+  uint8_t predictor = 0;            // cells: a LatticePredictor (1.3) or RefinePredictor (1.2); split: a RefinePredictor
+  uint8_t frame = kFrameBase;       // cells, 1.2
+  uint8_t reference = kReferencePrevious;  // cells, 1.3
+  float origin[3] = {0, 0, 0};      // cells, 1.3, kReferenceOrigin
+  float step_n = 0, step_t = 0;     // sparse, cells (1.3: equal)
+  uint8_t bits_n = 0, bits_t = 0;   // split (1.3: first axis x, then y and z)
 };
 
 // What both sides derive from the connectivity and the base positions.
@@ -86,7 +106,6 @@ RefineGeometry BuildRefineGeometry(const Surface& surface, const std::vector<flo
 // The encoder's plan, turned into layers by PlanRefinement.
 struct RefinePlan {
   double step = 0;            // final step along the normal (input units); 0: no refinement
-  int tangent_shift = 0;      // tangent steps are the normal's times 2^tangent_shift (0..4)
   int splits = 2;             // split layers after the cells layer, one bit each (0..8)
   double sparse_threshold = 0;  // > 0: first a sparse layer correcting the vertices farther than this
 };
@@ -104,16 +123,18 @@ Status EncodeRefinement(const RefineGeometry& g, const std::vector<float>& input
 
 // The section's header: its layers and where each ends in the payload.
 struct RefineHeader {
+  bool exact = false;              // stream 1.3: world axes, integer cells
   std::vector<RefineLayer> layers;
   std::vector<size_t> layer_end;   // bytes from the start of the section payload
 };
-Status ReadRefineHeader(ByteReader* r, RefineHeader* h);
+// `minor`: the stream's minor version (1.2: frames; 1.3: exact layers).
+Status ReadRefineHeader(ByteReader* r, int minor, RefineHeader* h);
 
 // Decodes the first `layers` refinement layers (0: all) onto `positions`
 // (welded, the base on entry). `truncated`: the section was cut short;
 // decode the complete layers it holds (none when the cut is inside its
 // header or first layer). Safe on untrusted input.
-Status DecodeRefinement(const RefineGeometry& g, ByteReader* r, bool truncated, int layers,
+Status DecodeRefinement(const RefineGeometry& g, ByteReader* r, int minor, bool truncated, int layers,
                         std::vector<float>* positions);
 
 }  // namespace splinemesh
