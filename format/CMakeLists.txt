@@ -25,6 +25,7 @@ set(SPLINEMESH_FORMAT_DECODER
   src/bspline/patches_section.cc
   src/bspline/control_section.cc
   src/refine/refine.cc
+  src/attributes/attributes.cc
 )
 set(SPLINEMESH_FORMAT_ENCODER
   src/encoder.cc

@@ -4,6 +4,7 @@
 #include <memory>
 #include <string>
 
+#include "attributes/attributes.h"
 #include "bspline/geometry_bspline.h"
 #include "connectivity/tg_coder.h"
 #include "connectivity/topology.h"
@@ -59,6 +60,10 @@ Result<Mesh> Decode(const uint8_t* data, size_t size, const DecodeOptions& optio
   Mesh mesh;
   mesh.positions = OutputPositions(layout, welded_positions, header.num_vertices);
   mesh.indices = std::move(layout.output_faces);
+  if (const Section* as = FindSection(sections, kSectionAttributes); as != nullptr) {
+    ByteReader ar(as->data, as->size, "attributes");
+    SM_RETURN_IF_ERROR(DecodeAttributes(&ar, mesh.indices, header.num_vertices, &mesh.attributes));
+  }
   return mesh;
 }
 

@@ -9,6 +9,7 @@
 #include <string>
 #include <unordered_map>
 
+#include "attributes/attributes.h"
 #include "bspline/geometry_bspline.h"
 #include "connectivity/manifold.h"
 #include "connectivity/tg_coder.h"
@@ -88,6 +89,7 @@ struct EncoderSession::State {
 EncoderSession::EncoderSession() : state_(std::make_unique<State>()) {}
 EncoderSession::~EncoderSession() = default;
 const EncodeOptions& EncoderSession::options() const { return state_->options; }
+const std::vector<uint32_t>& EncoderSession::decoded_indices() const { return state_->layout.output_faces; }
 
 Result<std::unique_ptr<EncoderSession>> EncoderSession::Create(const Mesh& mesh, const EncodeOptions& options) {
   if (mesh.positions.size() % 3 != 0) return InvalidArgument("positions size is not a multiple of 3");
@@ -288,9 +290,62 @@ Result<EncodedMesh> EncoderSession::Encode(const EncodeOptions& rate) const {
   return result;
 }
 
+Status AttachAttributes(const std::vector<uint32_t>& decoded_indices, const std::vector<MeshAttribute>& attributes,
+                        EncodedMesh* encoded) {
+  if (attributes.empty()) return Status::Ok();
+  const uint32_t nv = uint32_t(encoded->vertex_map.size());
+  for (uint32_t i : decoded_indices) {
+    if (i >= nv) return InvalidArgument("attributes: a decoded index out of range");
+  }
+  std::vector<uint8_t> payload;
+  std::vector<AttributeStats> stats;
+  SM_RETURN_IF_ERROR(EncodeAttributes(decoded_indices, nv, attributes, &payload, &stats));
+  // Find the end of the topology section and put the attributes there.
+  std::vector<Section> sections;
+  SM_RETURN_IF_ERROR(ReadSections(encoded->bytes.data(), encoded->bytes.size(), &sections));
+  const Section* ts = FindSection(sections, kSectionTopology);
+  if (FindSection(sections, kSectionAttributes) != nullptr) return InvalidArgument("the stream has attributes already");
+  const size_t at = ts->offset + ts->size;
+  ByteWriter section;
+  WriteSection(&section, kSectionAttributes, payload);
+  std::vector<uint8_t>& b = encoded->bytes;
+  b.insert(b.begin() + std::ptrdiff_t(at), section.bytes().begin(), section.bytes().end());
+  b[5] = std::max<uint8_t>(b[5], 3);  // attributes are version 1.3
+  const size_t added = section.size();
+  for (size_t& p : encoded->layer_prefix) p += added;
+  StreamStats& st = encoded->stats;
+  for (size_t& p : st.bspline.layer_prefix) p += added;
+  st.attributes = std::move(stats);
+  for (size_t i = 0; i < st.sections.size(); ++i) {
+    if (st.sections[i].name == "topology") {
+      st.sections.insert(st.sections.begin() + std::ptrdiff_t(i) + 1, SectionSize{"attributes", added});
+      break;
+    }
+  }
+  return Status::Ok();
+}
+
 Result<EncodedMesh> Encode(const Mesh& mesh, const EncodeOptions& options) {
   SM_ASSIGN_OR_RETURN(std::unique_ptr<EncoderSession> session, EncoderSession::Create(mesh, options));
-  return session->Encode(options);
+  SM_ASSIGN_OR_RETURN(EncodedMesh encoded, session->Encode(options));
+  if (!mesh.attributes.empty()) {
+    // Into decoded order, over the decoded faces.
+    std::vector<MeshAttribute> decoded_order = mesh.attributes;
+    for (size_t k = 0; k < mesh.attributes.size(); ++k) {
+      const MeshAttribute& a = mesh.attributes[k];
+      const size_t c = size_t(a.components);
+      if (c < 1 || c > 4 || a.values.size() != size_t(mesh.num_vertices()) * c) {
+        return InvalidArgument("attribute " + std::to_string(k) + ": not one value per vertex");
+      }
+      std::vector<double>& out = decoded_order[k].values;
+      out.resize(encoded.vertex_map.size() * c);
+      for (size_t i = 0; i < encoded.vertex_map.size(); ++i) {
+        std::copy(&a.values[encoded.vertex_map[i] * c], &a.values[encoded.vertex_map[i] * c] + c, &out[i * c]);
+      }
+    }
+    SM_RETURN_IF_ERROR(AttachAttributes(session->decoded_indices(), decoded_order, &encoded));
+  }
+  return encoded;
 }
 
 }  // namespace splinemesh

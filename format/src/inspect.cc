@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <string>
 
+#include "attributes/attributes.h"
 #include "bspline/control_section.h"
 #include "bspline/patch_disc.h"
 #include "bspline/patches_section.h"
@@ -116,6 +117,20 @@ Result<StreamStats> Inspect(const uint8_t* data, size_t size, InspectDepth depth
   }
   if (const Section* gs = FindSection(sections, kSectionGeometryTg); gs != nullptr && gs->size > 0) {
     stats.position_bits = gs->data[0];
+  }
+  if (const Section* as = FindSection(sections, kSectionAttributes); as != nullptr) {
+    ByteReader ar(as->data, as->size, "attributes");
+    AttributesHeader ah;
+    SM_RETURN_IF_ERROR(ah.Read(&ar));
+    for (const AttributeHeader& h : ah.attributes) {
+      AttributeStats a;
+      a.kind = h.kind;
+      a.components = h.components;
+      a.bits = h.bits;
+      a.predictor = AttributePredictorName(h.predictor);
+      a.bytes = size_t(h.size);
+      stats.attributes.push_back(a);
+    }
   }
   return stats;
 }

@@ -34,9 +34,42 @@ namespace splinemesh {
 constexpr int kStreamVersionMajor = 1;
 constexpr int kStreamVersionMinor = 3;  // 1.1 adds geometry mode bspline, 1.2 its refinement layers, 1.3 exact ones
 
+// Vertex attributes other than the position (stream 1.3, the attributes
+// section). The kind chooses the coding: normals (VEC3) and tangents (VEC4,
+// w the handedness) of float type on an octahedral grid, everything else
+// component by component.
+enum class AttributeKind : uint8_t {
+  kGeneric = 0,   // custom attributes (_NAME), morph-free data
+  kNormal = 1,
+  kTangent = 2,
+  kTexcoord = 3,
+  kColor = 4,
+  kJoints = 5,
+  kWeights = 6,
+};
+const char* AttributeKindName(AttributeKind kind);
+
+// glTF's accessor component types (5126, 5120, 5121, 5122, 5123, 5125).
+enum class ComponentType : uint8_t { kFloat = 0, kInt8 = 1, kUint8 = 2, kInt16 = 3, kUint16 = 4, kUint32 = 5 };
+
+struct MeshAttribute {
+  AttributeKind kind = AttributeKind::kGeneric;
+  ComponentType type = ComponentType::kFloat;
+  bool normalized = false;  // integer types: glTF's flag, kept (the integers are coded exactly)
+  int components = 1;       // 1..4
+  // Float attributes: 0 keeps every value bit for bit; otherwise bits of
+  // uniform quantization on the attribute's box (1..24), or for normals and
+  // tangents of each octahedral coordinate (2..16). Integer attributes are
+  // always exact (bits 0). After decoding: what the stream holds.
+  int bits = 0;
+  std::vector<double> values;  // #V by components, each exactly a value of `type`
+};
+
 struct Mesh {
   std::vector<float> positions;   // #V by 3, x y z
   std::vector<uint32_t> indices;  // #F by 3, counter-clockwise, each < #V
+  // One value per vertex each (decoded: in decoded vertex order).
+  std::vector<MeshAttribute> attributes;
 
   uint32_t num_vertices() const { return uint32_t(positions.size() / 3); }
   uint32_t num_faces() const { return uint32_t(indices.size() / 3); }
@@ -113,6 +146,15 @@ struct SectionSize {
   size_t bytes = 0;
 };
 
+// One attribute of the attributes section.
+struct AttributeStats {
+  AttributeKind kind = AttributeKind::kGeneric;
+  int components = 0;
+  int bits = 0;
+  std::string predictor;  // the prediction the encoder chose (the smallest)
+  size_t bytes = 0;       // its header entry and payload
+};
+
 struct StreamStats {
   uint32_t num_vertices = 0;         // decoded vertex count (= input count)
   uint32_t num_faces = 0;            // decoded face count (= input count)
@@ -129,6 +171,7 @@ struct StreamStats {
   int position_bits = 0;
   std::vector<SectionSize> sections;  // in stream order; header bytes included in "header"
   BsplineStats bspline;               // mode bspline only
+  std::vector<AttributeStats> attributes;  // the attributes section's, in order
 };
 
 struct EncodedMesh {
@@ -188,12 +231,24 @@ class EncoderSession {
   // Everything else is Create's.
   Result<EncodedMesh> Encode(const EncodeOptions& rate) const;
   const EncodeOptions& options() const;
+  // The faces every stream of the session decodes to (decoded vertex ids,
+  // decoded face order), for AttachAttributes.
+  const std::vector<uint32_t>& decoded_indices() const;
 
  private:
   EncoderSession();
   struct State;
   std::unique_ptr<State> state_;
 };
+
+// Adds `attributes` (one value per decoded vertex, in decoded order) to a
+// stream `encoded` that has none: the attributes section goes after the
+// topology section, the layer prefixes move by its size and the stream
+// becomes version 1.3. `decoded_indices`: the stream's decoded faces.
+// Encode(mesh, options) does this with mesh.attributes; a caller that
+// chose the geometry by several encodes (rate control) adds them once.
+Status AttachAttributes(const std::vector<uint32_t>& decoded_indices, const std::vector<MeshAttribute>& attributes,
+                        EncodedMesh* encoded);
 
 // Decodes a whole stream. Safe on untrusted input: every failure is a Status
 // (kTruncated, kCorrupt, kLimitExceeded, kUnsupportedVersion, kTrailingData),

@@ -16,9 +16,17 @@ const char* SectionName(uint8_t id) {
     case kSectionPatches: return "patches";
     case kSectionControl: return "control";
     case kSectionRefine: return "refine";
+    case kSectionAttributes: return "attributes";
     default: return "unknown";
   }
 }
+
+int SectionRank(uint8_t id) {
+  if (id == kSectionAttributes) return 4;
+  return id <= kSectionTopology ? id : id + 1;
+}
+
+uint8_t StreamMinor(GeometryMode mode, bool refined) { return mode == GeometryMode::kTg ? 0 : refined ? 3 : 1; }
 
 const char* GeometryModeName(GeometryMode mode) {
   switch (mode) {
@@ -31,7 +39,7 @@ const char* GeometryModeName(GeometryMode mode) {
 void WriteStreamStart(ByteWriter* out, GeometryMode mode, bool refined) {
   out->PutBytes(kMagic, 4);
   out->PutU8(kStreamVersionMajor);
-  out->PutU8(mode == GeometryMode::kTg ? 0 : refined ? 3 : 1);
+  out->PutU8(StreamMinor(mode, refined));
 }
 
 void WriteSection(ByteWriter* out, uint8_t id, const std::vector<uint8_t>& payload) {
@@ -110,9 +118,13 @@ Status ReadSections(const uint8_t* data, size_t size, std::vector<Section>* sect
     const uint8_t* payload;
     SM_RETURN_IF_ERROR(r.GetBytes(size_t(length), &payload));
     if (id & kSectionOptionalFlag) continue;
-    if (id <= last_id) return Corrupt("stream: sections out of order or repeated");
-    if (id > kSectionRefine) return Corrupt("stream: unknown required section id " + std::to_string(id));
-    if (id != kSectionHeader && (final_id == kSectionRefine ? id == kSectionGeometryTg : id > kSectionGeometryTg)) {
+    if (id > kSectionAttributes) return Corrupt("stream: unknown required section id " + std::to_string(id));
+    if (SectionRank(id) <= SectionRank(last_id)) return Corrupt("stream: sections out of order or repeated");
+    if (id == kSectionAttributes && minor < 3) {
+      return Corrupt("stream: attributes in a version 1." + std::to_string(minor) + " stream");
+    }
+    if (id != kSectionHeader && id != kSectionAttributes &&
+        (final_id == kSectionRefine ? id == kSectionGeometryTg : id > kSectionGeometryTg)) {
       return Corrupt(std::string("stream: section ") + SectionName(id) + " does not belong to mode " +
                      (final_id == kSectionRefine ? "bspline" : "tg"));
     }

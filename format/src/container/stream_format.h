@@ -6,7 +6,7 @@
 //   stream  := magic "SPLM" | u8 major | u8 minor | section*
 //   section := u8 id | varint length | payload[length]
 //
-// Sections appear once each, in id order. An id with bit 0x80 set marks an
+// Sections appear once each, in the order of SectionRank. An id with bit 0x80 set marks an
 // optional section a decoder may skip; any other unknown id is an error.
 #ifndef SPLINEMESH_CONTAINER_STREAM_FORMAT_H_
 #define SPLINEMESH_CONTAINER_STREAM_FORMAT_H_
@@ -35,8 +35,12 @@ enum SectionId : uint8_t {
   kSectionPatches = 5,      // mode bspline (version 1.1)
   kSectionControl = 6,      // mode bspline (version 1.1)
   kSectionRefine = 7,       // mode bspline, optional: refinement layers (version 1.2; exact layers 1.3)
+  kSectionAttributes = 8,   // both modes, optional: vertex attributes (version 1.3), right after topology
   kSectionOptionalFlag = 0x80,
 };
+// Sections come in this order (attributes before the geometry, so that
+// every prefix of a bspline stream that holds a control layer has them).
+int SectionRank(uint8_t id);
 const char* SectionName(uint8_t id);
 
 struct StreamHeader {
@@ -63,6 +67,8 @@ struct Section {
 // 1.3 for bspline with refinement layers (1.2 streams, with layers in
 // normal frames, still decode).
 void WriteStreamStart(ByteWriter* out, GeometryMode mode, bool refined = false);
+// The minor version WriteStreamStart writes.
+uint8_t StreamMinor(GeometryMode mode, bool refined);
 void WriteSection(ByteWriter* out, uint8_t id, const std::vector<uint8_t>& payload);
 void WriteHeader(const StreamHeader& h, ByteWriter* out);
 

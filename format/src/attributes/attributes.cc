@@ -1,0 +1,610 @@
+// Copyright 2026 The splinemesh Authors. Licensed under the Apache License 2.0.
+#include "attributes/attributes.h"
+
+#include <algorithm>
+#include <cfloat>
+#include <cmath>
+#include <cstring>
+#include <memory>
+#include <string>
+
+#include "entropy/coder_io.h"
+#include "entropy/range_coder.h"
+
+namespace splinemesh {
+
+const char* AttributeKindName(AttributeKind kind) {
+  switch (kind) {
+    case AttributeKind::kGeneric: return "generic";
+    case AttributeKind::kNormal: return "normal";
+    case AttributeKind::kTangent: return "tangent";
+    case AttributeKind::kTexcoord: return "texcoord";
+    case AttributeKind::kColor: return "color";
+    case AttributeKind::kJoints: return "joints";
+    case AttributeKind::kWeights: return "weights";
+  }
+  return "unknown";
+}
+
+const char* AttributePredictorName(uint8_t p) {
+  switch (AttributePredictor(p)) {
+    case AttributePredictor::kDelta: return "delta";
+    case AttributePredictor::kParallelogram: return "parallelogram";
+    default: return "unknown";
+  }
+}
+
+bool AttributeHeader::octahedral() const {
+  return type == ComponentType::kFloat && bits > 0 &&
+         ((kind == AttributeKind::kNormal && components == 3) || (kind == AttributeKind::kTangent && components == 4));
+}
+
+int AttributeHeader::symbols() const {
+  if (!octahedral()) return components;
+  return kind == AttributeKind::kNormal ? 2 : 3;
+}
+
+namespace {
+
+constexpr uint8_t kMaxKind = uint8_t(AttributeKind::kWeights);
+constexpr uint8_t kMaxType = uint8_t(ComponentType::kUint32);
+constexpr int kMaxQuantBits = 24;
+constexpr int kMinOctBits = 2, kMaxOctBits = 16;
+constexpr int kMaxLength = 40;  // |residual| < 2^40
+constexpr int kLengthContexts = 9;
+constexpr int kMaxParallelograms = 8;
+
+bool IsInteger(ComponentType t) { return t != ComponentType::kFloat; }
+
+// The range of an integer component type.
+void TypeRange(ComponentType t, int64_t* lo, int64_t* hi) {
+  switch (t) {
+    case ComponentType::kInt8: *lo = -128; *hi = 127; return;
+    case ComponentType::kUint8: *lo = 0; *hi = 255; return;
+    case ComponentType::kInt16: *lo = -32768; *hi = 32767; return;
+    case ComponentType::kUint16: *lo = 0; *hi = 65535; return;
+    case ComponentType::kUint32: *lo = 0; *hi = 4294967295ll; return;
+    case ComponentType::kFloat: *lo = -(int64_t(1) << 31); *hi = (int64_t(1) << 31) - 1; return;  // ordered bits
+  }
+}
+
+// Binary32 bit patterns as integers in the order of the values (-0 just
+// below +0), so that near values are near integers.
+int64_t OrderedFromFloat(float f) {
+  uint32_t b;
+  std::memcpy(&b, &f, 4);
+  return (b >> 31) ? -int64_t(b & 0x7FFFFFFFu) - 1 : int64_t(b);
+}
+float FloatFromOrdered(int64_t s) {
+  const uint32_t b = s >= 0 ? uint32_t(s) : 0x80000000u | uint32_t(-(s + 1));
+  float f;
+  std::memcpy(&f, &b, 4);
+  return f;
+}
+
+// The octahedral grid: coordinates 0..M per axis, M = 2^bits - 2 (even, so
+// that the centre, the poles and the equator are on the grid).
+int64_t OctMax(int bits) { return (int64_t(1) << bits) - 2; }
+
+double Sign(double v) { return v < 0 ? -1.0 : 1.0; }
+
+// Grid point -> unit vector (the spec's order of operations).
+void OctDecode(int64_t s0, int64_t s1, int bits, double out[3]) {
+  const double m = double(OctMax(bits));
+  double x = double(2 * s0 - OctMax(bits)) / m;
+  double y = double(2 * s1 - OctMax(bits)) / m;
+  const double z = (1.0 - std::abs(x)) - std::abs(y);
+  if (z < 0) {
+    const double fx = (1.0 - std::abs(y)) * Sign(x);
+    const double fy = (1.0 - std::abs(x)) * Sign(y);
+    x = fx;
+    y = fy;
+  }
+  const double len = std::sqrt((x * x + y * y) + z * z);
+  out[0] = x / len;
+  out[1] = y / len;
+  out[2] = z / len;
+}
+
+// Unit vector -> the grid point whose decoding is closest in angle.
+void OctEncode(const double n_in[3], int bits, int64_t* s0, int64_t* s1) {
+  double n[3] = {n_in[0], n_in[1], n_in[2]};
+  double l1 = std::abs(n[0]) + std::abs(n[1]) + std::abs(n[2]);
+  if (!(l1 > 0) || !std::isfinite(l1)) {
+    n[0] = n[1] = 0;
+    n[2] = 1;
+    l1 = 1;
+  }
+  double x = n[0] / l1, y = n[1] / l1;
+  if (n[2] < 0) {
+    const double fx = (1.0 - std::abs(y)) * Sign(x);
+    const double fy = (1.0 - std::abs(x)) * Sign(y);
+    x = fx;
+    y = fy;
+  }
+  const int64_t m = OctMax(bits);
+  const int64_t u = std::clamp<int64_t>(int64_t(std::lround((x + 1) * 0.5 * double(m))), 0, m);
+  const int64_t v = std::clamp<int64_t>(int64_t(std::lround((y + 1) * 0.5 * double(m))), 0, m);
+  const double len = std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
+  double best = -2;
+  for (int64_t du = -1; du <= 1; ++du) {
+    for (int64_t dv = -1; dv <= 1; ++dv) {
+      const int64_t a = u + du, b = v + dv;
+      if (a < 0 || a > m || b < 0 || b > m) continue;
+      double d[3];
+      OctDecode(a, b, bits, d);
+      const double c = (d[0] * n[0] + d[1] * n[1] + d[2] * n[2]) / len;
+      if (c > best) {
+        best = c;
+        *s0 = a;
+        *s1 = b;
+      }
+    }
+  }
+}
+
+// Symbols of one attribute: domain size (0: unbounded, residuals plain)
+// and the values.
+struct Symbols {
+  int m = 0;                          // symbols per vertex
+  int64_t domain[4] = {0, 0, 0, 0};   // per symbol; > 0: residuals wrap modulo this
+  int64_t lo = 0, hi = 0;             // exact symbols: the values of the type
+  std::vector<int64_t> s;
+};
+
+// Connectivity the predictions walk: faces around each vertex and the
+// half-edges, for the vertex across an edge.
+struct Adjacency {
+  std::vector<uint32_t> start, faces;          // vertex -> incident faces (CSR, increasing face)
+  std::vector<std::pair<uint64_t, uint32_t>> half_edges;  // (a << 32 | b, face), sorted
+
+  // The third vertex of a face other than `f` with edge (a, b), or -1.
+  int64_t Across(const std::vector<uint32_t>& idx, uint32_t f, uint32_t a, uint32_t b) const {
+    for (uint64_t key : {uint64_t(b) << 32 | a, uint64_t(a) << 32 | b}) {
+      auto it = std::lower_bound(half_edges.begin(), half_edges.end(), std::make_pair(key, uint32_t(0)));
+      for (; it != half_edges.end() && it->first == key; ++it) {
+        if (it->second == f) continue;
+        const uint32_t* t = &idx[3 * size_t(it->second)];
+        for (int k = 0; k < 3; ++k) {
+          if (t[k] != a && t[k] != b) return t[k];
+        }
+      }
+    }
+    return -1;
+  }
+};
+
+Adjacency BuildAdjacency(const std::vector<uint32_t>& idx, uint32_t nv) {
+  Adjacency a;
+  const uint32_t nf = uint32_t(idx.size() / 3);
+  a.start.assign(size_t(nv) + 1, 0);
+  for (uint32_t i : idx) ++a.start[i + 1];
+  for (uint32_t v = 0; v < nv; ++v) a.start[v + 1] += a.start[v];
+  a.faces.resize(idx.size());
+  std::vector<uint32_t> fill(a.start.begin(), a.start.end() - 1);
+  for (uint32_t f = 0; f < nf; ++f) {
+    for (int k = 0; k < 3; ++k) {
+      const uint32_t v = idx[3 * size_t(f) + k];
+      // A face listed once per vertex, even when it repeats the vertex.
+      if (fill[v] > a.start[v] && a.faces[fill[v] - 1] == f) continue;
+      a.faces[fill[v]++] = f;
+    }
+  }
+  // Close the gaps left by repeated vertices.
+  std::vector<uint32_t> start(size_t(nv) + 1, 0);
+  size_t out = 0;
+  for (uint32_t v = 0; v < nv; ++v) {
+    start[v] = uint32_t(out);
+    for (uint32_t i = a.start[v]; i < fill[v]; ++i) a.faces[out++] = a.faces[i];
+  }
+  start[nv] = uint32_t(out);
+  a.faces.resize(out);
+  a.start = std::move(start);
+  a.half_edges.reserve(idx.size());
+  for (uint32_t f = 0; f < nf; ++f) {
+    for (int k = 0; k < 3; ++k) {
+      const uint32_t p = idx[3 * size_t(f) + k], q = idx[3 * size_t(f) + (k + 1) % 3];
+      a.half_edges.emplace_back(uint64_t(p) << 32 | q, f);
+    }
+  }
+  std::sort(a.half_edges.begin(), a.half_edges.end());
+  return a;
+}
+
+// The mean of n integers summing to `sum`, rounded half up.
+int64_t RoundedMean(int64_t sum, int64_t n) {
+  const int64_t a = 2 * sum + n, b = 2 * n;
+  return a >= 0 ? a / b : -((-a + b - 1) / b);
+}
+
+int64_t Wrap(int64_t v, int64_t domain) {
+  int64_t r = v % domain;
+  return r < 0 ? r + domain : r;
+}
+
+// The prediction of vertex v's symbols from vertices 0..v-1.
+void Predict(const Adjacency& adj, const std::vector<uint32_t>& idx, const Symbols& sy, uint8_t predictor, uint32_t v,
+             int64_t* out) {
+  const int m = sy.m;
+  int64_t latest = -1;
+  int64_t sum[4] = {0, 0, 0, 0};
+  int n = 0;
+  for (uint32_t i = adj.start[v]; i < adj.start[v + 1]; ++i) {
+    const uint32_t f = adj.faces[i];
+    const uint32_t* t = &idx[3 * size_t(f)];
+    for (int k = 0; k < 3; ++k) {
+      if (t[k] < v) latest = std::max<int64_t>(latest, t[k]);
+    }
+    if (predictor != uint8_t(AttributePredictor::kParallelogram) || n == kMaxParallelograms) continue;
+    int c = 0;
+    while (c < 3 && t[c] != v) ++c;
+    const uint32_t a = t[(c + 1) % 3], b = t[(c + 2) % 3];
+    if (a >= v || b >= v || a == b) continue;
+    const int64_t o = adj.Across(idx, f, a, b);
+    if (o < 0 || o >= int64_t(v)) continue;
+    for (int j = 0; j < m; ++j) {
+      sum[j] += (sy.s[size_t(a) * m + j] + sy.s[size_t(b) * m + j]) - sy.s[size_t(o) * m + j];
+    }
+    ++n;
+  }
+  if (n > 0) {
+    for (int j = 0; j < m; ++j) {
+      out[j] = RoundedMean(sum[j], n);
+      if (sy.domain[j] > 0) out[j] = Wrap(out[j], sy.domain[j]);
+    }
+    return;
+  }
+  if (latest < 0 && v > 0) latest = v - 1;
+  for (int j = 0; j < m; ++j) out[j] = latest >= 0 ? sy.s[size_t(latest) * m + j] : 0;
+}
+
+struct Models {
+  BitTreeModel<6> length[4][kLengthContexts];
+  BitModel sign[4];
+  BitModel mantissa[4][kMaxLength + 1][4];
+};
+
+template <bool kEncode>
+bool CodeResidual(Io<kEncode>& io, Models* md, int j, int ctx, int64_t* r) {
+  const uint64_t mag = kEncode ? uint64_t(*r < 0 ? -*r : *r) : 0;
+  int bl = 0;
+  if constexpr (kEncode) {
+    while (bl < 64 && (mag >> bl) != 0) ++bl;
+  }
+  const int len = int(io.Tree(&md->length[j][ctx], uint32_t(bl)));
+  if (len == 0) {
+    *r = 0;
+    return true;
+  }
+  if (len > kMaxLength) return false;
+  const int neg = io.Bit(&md->sign[j], *r < 0);
+  uint64_t out = 1;
+  int i = len - 2;
+  uint32_t node = 1;
+  for (int k = 0; k < 2 && i >= 0; ++k, --i) {
+    const int bit = io.Bit(&md->mantissa[j][len][node], int((mag >> i) & 1));
+    out = (out << 1) | uint64_t(bit);
+    node = (node << 1) | uint32_t(bit);
+  }
+  // The rest equiprobable, at most 32 bits at a time.
+  while (i >= 0) {
+    const int n = std::min(i + 1, 32);
+    const uint32_t chunk = uint32_t((mag >> (i + 1 - n)) & ((uint64_t(1) << n) - 1));
+    out = (out << n) | io.Direct(chunk, n);
+    i -= n;
+  }
+  *r = neg ? -int64_t(out) : int64_t(out);
+  return true;
+}
+
+// One attribute's symbols, both directions: `sy->s` holds the symbols when
+// encoding and receives them when decoding.
+template <bool kEncode>
+Status CodeSymbols(Io<kEncode>& io, const Adjacency& adj, const std::vector<uint32_t>& idx, uint32_t nv,
+                   uint8_t predictor, Symbols* sy) {
+  auto md = std::make_unique<Models>();
+  const int m = sy->m;
+  if constexpr (!kEncode) sy->s.assign(size_t(nv) * m, 0);
+  int prev_len[4] = {0, 0, 0, 0};
+  for (uint32_t v = 0; v < nv; ++v) {
+    int64_t p[4];
+    Predict(adj, idx, *sy, predictor, v, p);
+    for (int j = 0; j < m; ++j) {
+      int64_t& s = sy->s[size_t(v) * m + j];
+      int64_t r = 0;
+      if constexpr (kEncode) {
+        r = s - p[j];
+        const int64_t d = sy->domain[j];
+        if (d > 0) {
+          r = Wrap(r, d);
+          if (r >= (d + 1) / 2) r -= d;  // the nearest residual in the modulus
+        }
+      }
+      if (!CodeResidual(io, md.get(), j, std::min(prev_len[j], kLengthContexts - 1), &r)) {
+        return Corrupt("attributes: impossible residual length");
+      }
+      int bl = 0;
+      for (uint64_t a = uint64_t(r < 0 ? -r : r); a != 0; a >>= 1) ++bl;
+      prev_len[j] = bl;
+      if constexpr (!kEncode) {
+        s = sy->domain[j] > 0 ? Wrap(p[j] + r, sy->domain[j]) : p[j] + r;
+        if (sy->domain[j] == 0 && (s < sy->lo || s > sy->hi)) {
+          return Corrupt("attributes: a value outside its component type");
+        }
+      }
+    }
+    if ((v & 1023) == 1023 && io.failed()) return Truncated("attributes: data ends early");
+  }
+  return Status::Ok();
+}
+
+// The box of a quantized attribute: binary32 minimum per component, one
+// range, widened so that every value is inside.
+void BoxOf(const MeshAttribute& a, uint32_t nv, AttributeHeader* h) {
+  const int c = a.components;
+  double lo[4], hi[4];
+  for (int j = 0; j < c; ++j) lo[j] = hi[j] = nv > 0 ? a.values[j] : 0.0;
+  for (uint32_t v = 0; v < nv; ++v) {
+    for (int j = 0; j < c; ++j) {
+      lo[j] = std::min(lo[j], a.values[size_t(v) * c + j]);
+      hi[j] = std::max(hi[j], a.values[size_t(v) * c + j]);
+    }
+  }
+  double range = 0;
+  for (int j = 0; j < c; ++j) {
+    h->min[j] = float(lo[j]);
+    if (double(h->min[j]) > lo[j]) h->min[j] = std::nextafter(h->min[j], -FLT_MAX);
+    range = std::max(range, hi[j] - double(h->min[j]));
+  }
+  h->range = float(range);
+  if (double(h->range) < range) h->range = std::nextafter(h->range, FLT_MAX);
+}
+
+double Dequantize(const AttributeHeader& h, int j, int64_t s) {
+  const double step = h.range > 0 ? double(h.range) / double((int64_t(1) << h.bits) - 1) : 0.0;
+  return double(float(double(h.min[j]) + double(s) * step));
+}
+
+// Symbols -> values (what the decoder writes).
+void ToValues(const AttributeHeader& h, const Symbols& sy, uint32_t nv, MeshAttribute* a) {
+  a->kind = h.kind;
+  a->type = h.type;
+  a->normalized = h.normalized;
+  a->components = h.components;
+  a->bits = h.bits;
+  const int c = h.components, m = sy.m;
+  a->values.resize(size_t(nv) * c);
+  for (uint32_t v = 0; v < nv; ++v) {
+    const int64_t* s = &sy.s[size_t(v) * m];
+    double* out = &a->values[size_t(v) * c];
+    if (h.octahedral()) {
+      double n[3];
+      OctDecode(s[0], s[1], h.bits, n);
+      for (int j = 0; j < 3; ++j) out[j] = double(float(n[j]));
+      if (c == 4) out[3] = s[2] ? -1.0 : 1.0;
+    } else if (h.quantized()) {
+      for (int j = 0; j < c; ++j) out[j] = Dequantize(h, j, s[j]);
+    } else if (h.type == ComponentType::kFloat) {
+      for (int j = 0; j < c; ++j) out[j] = double(FloatFromOrdered(s[j]));
+    } else {
+      for (int j = 0; j < c; ++j) out[j] = double(s[j]);
+    }
+  }
+}
+
+// The moduli of an attribute's symbols: the octahedral grid's M + 1 and a
+// tangent's sign 2, a quantized component 2^bits; exact values none.
+void SetDomains(const AttributeHeader& h, Symbols* sy) {
+  sy->m = h.symbols();
+  TypeRange(h.type, &sy->lo, &sy->hi);
+  for (int j = 0; j < sy->m; ++j) {
+    sy->domain[j] = h.octahedral() ? (j < 2 ? OctMax(h.bits) + 1 : 2) : h.quantized() ? int64_t(1) << h.bits : 0;
+  }
+}
+
+// Values -> symbols (encoder); checks them.
+Status ToSymbols(const MeshAttribute& a, uint32_t nv, AttributeHeader* h, Symbols* sy) {
+  const int c = a.components;
+  sy->m = h->symbols();
+  sy->s.assign(size_t(nv) * sy->m, 0);
+  SetDomains(*h, sy);
+  if (h->octahedral()) {
+    for (uint32_t v = 0; v < nv; ++v) {
+      const double* in = &a.values[size_t(v) * c];
+      int64_t* s = &sy->s[size_t(v) * sy->m];
+      OctEncode(in, h->bits, &s[0], &s[1]);
+      if (c == 4) s[2] = in[3] < 0 ? 1 : 0;
+    }
+    return Status::Ok();
+  }
+  if (h->quantized()) {
+    BoxOf(a, nv, h);
+    const double scale = h->range > 0 ? double((int64_t(1) << h->bits) - 1) / double(h->range) : 0.0;
+    for (size_t i = 0; i < a.values.size(); ++i) {
+      const int j = int(i % size_t(c));
+      const double t = std::floor((a.values[i] - double(h->min[j])) * scale + 0.5);
+      sy->s[i] = int64_t(std::clamp(t, 0.0, double(sy->domain[j] - 1)));
+    }
+    return Status::Ok();
+  }
+  if (h->type == ComponentType::kFloat) {
+    for (size_t i = 0; i < a.values.size(); ++i) sy->s[i] = OrderedFromFloat(float(a.values[i]));
+    return Status::Ok();
+  }
+  for (size_t i = 0; i < a.values.size(); ++i) {
+    const double x = a.values[i];
+    if (!(x >= double(sy->lo) && x <= double(sy->hi)) || x != std::floor(x)) {
+      return InvalidArgument("attribute " + std::string(AttributeKindName(a.kind)) + ": value " + std::to_string(x) +
+                             " is not an integer of its component type");
+    }
+    sy->s[i] = int64_t(x);
+  }
+  return Status::Ok();
+}
+
+}  // namespace
+
+void AttributesHeader::Write(ByteWriter* w) const {
+  w->PutU8(0);  // flags
+  w->PutVarint(attributes.size());
+  for (const AttributeHeader& h : attributes) {
+    w->PutU8(uint8_t(h.kind));
+    w->PutU8(uint8_t(h.type));
+    w->PutU8(h.normalized ? 1 : 0);
+    w->PutU8(uint8_t(h.components));
+    w->PutU8(uint8_t(h.bits));
+    w->PutU8(h.predictor);
+    if (h.quantized()) {
+      for (int j = 0; j < h.components; ++j) w->PutF32(h.min[j]);
+      w->PutF32(h.range);
+    }
+    w->PutVarint(h.size);
+  }
+}
+
+Status AttributesHeader::Read(ByteReader* r) {
+  attributes.clear();
+  uint8_t flags;
+  SM_RETURN_IF_ERROR(r->GetU8(&flags));
+  if (flags != 0) return Corrupt("attributes: unknown flags " + std::to_string(flags));
+  uint64_t n;
+  SM_RETURN_IF_ERROR(r->GetCount(kMaxAttributes, &n, "attribute count"));
+  if (n == 0) return Corrupt("attributes: no attribute");
+  for (uint64_t i = 0; i < n; ++i) {
+    AttributeHeader h;
+    uint8_t kind, type, norm, comps, bits;
+    SM_RETURN_IF_ERROR(r->GetU8(&kind));
+    SM_RETURN_IF_ERROR(r->GetU8(&type));
+    SM_RETURN_IF_ERROR(r->GetU8(&norm));
+    SM_RETURN_IF_ERROR(r->GetU8(&comps));
+    SM_RETURN_IF_ERROR(r->GetU8(&bits));
+    SM_RETURN_IF_ERROR(r->GetU8(&h.predictor));
+    if (kind > kMaxKind) return Corrupt("attributes: unknown kind " + std::to_string(kind));
+    if (type > kMaxType) return Corrupt("attributes: unknown component type " + std::to_string(type));
+    if (norm > 1 || (norm && type == uint8_t(ComponentType::kFloat))) return Corrupt("attributes: bad normalized flag");
+    if (comps < 1 || comps > 4) return Corrupt("attributes: " + std::to_string(comps) + " components");
+    h.kind = AttributeKind(kind);
+    h.type = ComponentType(type);
+    h.normalized = norm != 0;
+    h.components = comps;
+    h.bits = bits;
+    if (IsInteger(h.type) && bits != 0) return Corrupt("attributes: quantization bits on an integer attribute");
+    if (h.octahedral() ? (bits < kMinOctBits || bits > kMaxOctBits) : bits > kMaxQuantBits) {
+      return Corrupt("attributes: bad quantization bits " + std::to_string(bits));
+    }
+    if (h.predictor >= uint8_t(AttributePredictor::kNumPredictors)) {
+      return Corrupt("attributes: unknown predictor " + std::to_string(h.predictor));
+    }
+    if (h.quantized()) {
+      for (int j = 0; j < comps; ++j) {
+        SM_RETURN_IF_ERROR(r->GetF32(&h.min[j]));
+        if (!std::isfinite(h.min[j])) return Corrupt("attributes: bad box");
+      }
+      SM_RETURN_IF_ERROR(r->GetF32(&h.range));
+      if (!std::isfinite(h.range) || h.range < 0) return Corrupt("attributes: bad box");
+    }
+    SM_RETURN_IF_ERROR(r->GetVarint(&h.size));
+    if (h.size > (uint64_t(1) << 40)) return Corrupt("attributes: bad payload size");
+    attributes.push_back(h);
+  }
+  return Status::Ok();
+}
+
+Status EncodeAttributes(const std::vector<uint32_t>& indices, uint32_t num_vertices,
+                        const std::vector<MeshAttribute>& attributes, std::vector<uint8_t>* payload,
+                        std::vector<AttributeStats>* stats) {
+  if (attributes.empty()) return InvalidArgument("no attributes to code");
+  if (attributes.size() > kMaxAttributes) {
+    return InvalidArgument("at most " + std::to_string(kMaxAttributes) + " attributes per stream");
+  }
+  const Adjacency adj = BuildAdjacency(indices, num_vertices);
+  AttributesHeader header;
+  std::vector<std::vector<uint8_t>> payloads;
+  stats->clear();
+  for (const MeshAttribute& a : attributes) {
+    const std::string name = AttributeKindName(a.kind);
+    if (a.components < 1 || a.components > 4) return InvalidArgument("attribute " + name + ": 1 to 4 components");
+    if (a.values.size() != size_t(num_vertices) * size_t(a.components)) {
+      return InvalidArgument("attribute " + name + ": not one value per vertex");
+    }
+    if (a.normalized && a.type == ComponentType::kFloat) return InvalidArgument("attribute " + name + ": normalized float");
+    AttributeHeader h;
+    h.kind = a.kind;
+    h.type = a.type;
+    h.normalized = a.normalized;
+    h.components = a.components;
+    h.bits = IsInteger(a.type) ? 0 : a.bits;
+    if (h.octahedral() ? (h.bits < kMinOctBits || h.bits > kMaxOctBits) : (h.bits < 0 || h.bits > kMaxQuantBits)) {
+      return InvalidArgument("attribute " + name + ": quantization bits " + std::to_string(h.bits) + " out of range");
+    }
+    if (a.type == ComponentType::kFloat) {
+      for (double x : a.values) {
+        if (!std::isfinite(x)) return InvalidArgument("attribute " + name + ": a value is not finite");
+      }
+    }
+    Symbols sy;
+    SM_RETURN_IF_ERROR(ToSymbols(a, num_vertices, &h, &sy));
+    // Every predictor; the smallest payload kept.
+    std::vector<uint8_t> best;
+    for (uint8_t p = 0; p < uint8_t(AttributePredictor::kNumPredictors); ++p) {
+      RangeEncoder enc;
+      Io<true> io;
+      io.e = &enc;
+      SM_RETURN_IF_ERROR(CodeSymbols(io, adj, indices, num_vertices, p, &sy));
+      std::vector<uint8_t> bytes = enc.Finish();
+      if (p == 0 || bytes.size() < best.size()) {
+        best = std::move(bytes);
+        h.predictor = p;
+      }
+    }
+    h.size = best.size();
+    ByteWriter entry;
+    AttributesHeader one;
+    one.attributes = {h};
+    one.Write(&entry);
+    AttributeStats st;
+    st.kind = a.kind;
+    st.components = a.components;
+    st.bits = h.bits;
+    st.predictor = AttributePredictorName(h.predictor);
+    st.bytes = entry.size() - 2 + best.size();  // its entry (without the section's flags and count) and payload
+    stats->push_back(st);
+    header.attributes.push_back(h);
+    payloads.push_back(std::move(best));
+  }
+  ByteWriter w;
+  header.Write(&w);
+  for (const auto& p : payloads) w.PutBytes(p);
+  *payload = w.Take();
+  return Status::Ok();
+}
+
+Status DecodeAttributes(ByteReader* r, const std::vector<uint32_t>& indices, uint32_t num_vertices,
+                        std::vector<MeshAttribute>* attributes) {
+  AttributesHeader header;
+  SM_RETURN_IF_ERROR(header.Read(r));
+  uint64_t total = 0;
+  for (const AttributeHeader& h : header.attributes) total += h.size;
+  if (total != r->remaining()) return Corrupt("attributes: payload sizes differ from the section length");
+  // Memory is proportional to the vertex and face counts, which the
+  // connectivity already bounds by the stream size.
+  const Adjacency adj = BuildAdjacency(indices, num_vertices);
+  attributes->clear();
+  for (const AttributeHeader& h : header.attributes) {
+    const uint8_t* bytes;
+    SM_RETURN_IF_ERROR(r->GetBytes(size_t(h.size), &bytes));
+    Symbols sy;
+    SetDomains(h, &sy);
+    RangeDecoder dec(bytes, size_t(h.size));
+    Io<false> io;
+    io.d = &dec;
+    SM_RETURN_IF_ERROR(CodeSymbols(io, adj, indices, num_vertices, h.predictor, &sy));
+    SM_RETURN_IF_ERROR(DecoderStatus(dec, "attributes", true));
+    MeshAttribute a;
+    ToValues(h, sy, num_vertices, &a);
+    attributes->push_back(std::move(a));
+  }
+  return Status::Ok();
+}
+
+}  // namespace splinemesh

@@ -1,0 +1,71 @@
+// Copyright 2026 The splinemesh Authors. Licensed under the Apache License 2.0.
+//
+// The attributes section (stream 1.3, section id 8): every vertex attribute
+// other than the position, one value per decoded vertex, in decoded order.
+// Each attribute becomes integer symbols (integers as they are, floats
+// quantized on their box or kept as their bit patterns, normals and
+// tangents on an octahedral grid), predicted from the vertices decoded
+// before it over the decoded faces and range coded. The predictions depend
+// on the connectivity only, so an attribute decodes the same in every mode
+// and in every prefix of a bspline stream that holds a control layer (the
+// section comes before the geometry sections).
+#ifndef SPLINEMESH_ATTRIBUTES_ATTRIBUTES_H_
+#define SPLINEMESH_ATTRIBUTES_ATTRIBUTES_H_
+
+#include <cstdint>
+#include <vector>
+
+#include "container/byte_io.h"
+#include "splinemesh/splinemesh.h"
+
+namespace splinemesh {
+
+constexpr uint32_t kMaxAttributes = 64;
+
+// How a vertex's symbols are predicted from the vertices before it.
+enum class AttributePredictor : uint8_t {
+  kDelta = 0,          // the latest decoded neighbour (or the previous vertex)
+  kParallelogram = 1,  // the mean over the decoded parallelograms; else kDelta
+  kNumPredictors = 2,
+};
+const char* AttributePredictorName(uint8_t p);
+
+// One attribute's entry in the section header.
+struct AttributeHeader {
+  AttributeKind kind = AttributeKind::kGeneric;
+  ComponentType type = ComponentType::kFloat;
+  bool normalized = false;
+  int components = 1;
+  int bits = 0;                  // float: 0 exact, else quantization / octahedral bits
+  uint8_t predictor = 0;
+  float min[4] = {0, 0, 0, 0};   // quantized floats (not octahedral): the box
+  float range = 0;
+  uint64_t size = 0;             // payload bytes
+
+  // Symbol components: octahedral normals 2, tangents 3 (octahedral + sign),
+  // else `components`.
+  int symbols() const;
+  bool octahedral() const;
+  bool quantized() const { return type == ComponentType::kFloat && bits > 0 && !octahedral(); }
+};
+
+struct AttributesHeader {
+  std::vector<AttributeHeader> attributes;
+  void Write(ByteWriter* w) const;
+  Status Read(ByteReader* r);
+};
+
+// Codes `attributes` (one value per vertex of the decoded mesh, in decoded
+// order; checked) over the decoded faces `indices`. Fills `stats` (one per
+// attribute). kInvalidArgument on a bad attribute.
+Status EncodeAttributes(const std::vector<uint32_t>& indices, uint32_t num_vertices,
+                        const std::vector<MeshAttribute>& attributes, std::vector<uint8_t>* payload,
+                        std::vector<AttributeStats>* stats);
+
+// Decodes the section onto `attributes`. Safe on untrusted input.
+Status DecodeAttributes(ByteReader* r, const std::vector<uint32_t>& indices, uint32_t num_vertices,
+                        std::vector<MeshAttribute>* attributes);
+
+}  // namespace splinemesh
+
+#endif  // SPLINEMESH_ATTRIBUTES_ATTRIBUTES_H_
