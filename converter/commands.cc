@@ -125,6 +125,8 @@ Status RunEncode(const EncodeJob& job, std::ostream& log) {
   ModelEncodeOptions mo;
   mo.codec = job.options;
   mo.keep_unused = job.keep_unused;
+  mo.attribute_bits = job.attribute_bits;
+  mo.raw_attributes = job.raw_attributes;
   mo.goal = job.goal;
   mo.goal.measure |= !job.report.empty();
   SM_ASSIGN_OR_RETURN(tinygltf::Model out, EncodeModel(in.model, mo, &report));
@@ -152,6 +154,18 @@ Status RunEncode(const EncodeJob& job, std::ostream& log) {
       j["connectivity_bits_per_vertex"] =
           (SectionBits(p.stats, "connectivity") + SectionBits(p.stats, "topology")) / nv;
       j["geometry_bits_per_vertex"] = SectionBits(p.stats, "geometry") / nv;
+      j["attributes_bits_per_vertex"] = SectionBits(p.stats, "attributes") / nv;
+      json atts = json::array();
+      for (const auto& [semantic, a] : p.attributes) {
+        atts.push_back({{"semantic", semantic},
+                        {"kind", AttributeKindName(a.kind)},
+                        {"components", a.components},
+                        {"bits", a.bits},
+                        {"predictor", a.predictor},
+                        {"bytes", a.bytes},
+                        {"bits_per_vertex", 8.0 * double(a.bytes) / nv}});
+      }
+      if (!atts.empty()) j["attributes"] = atts;
       j["mode"] = GeometryModeName(p.mode);
       if (p.mode == GeometryMode::kTg) j["qp"] = p.position_bits;
       if (!p.choice.empty()) j["choice"] = p.choice;
@@ -211,8 +225,15 @@ Status RunEncode(const EncodeJob& job, std::ostream& log) {
         log << ", " << p.stream_bytes << " bytes ("
             << Fixed(8.0 * double(p.stream_bytes) / nv, 2) << " bits/vertex: connectivity "
             << Fixed((SectionBits(p.stats, "connectivity") + SectionBits(p.stats, "topology")) / nv, 2)
-            << ", geometry " << Fixed(SectionBits(p.stats, "geometry") / nv, 2) << ")";
+            << ", geometry " << Fixed(SectionBits(p.stats, "geometry") / nv, 2);
+        if (!p.attributes.empty()) log << ", attributes " << Fixed(SectionBits(p.stats, "attributes") / nv, 2);
+        log << ")";
         if (!p.note.empty()) log << "; " << p.note;
+        for (const auto& [semantic, a] : p.attributes) {
+          log << "\n    " << semantic << ": " << a.bytes << " bytes (" << Fixed(8.0 * double(a.bytes) / nv, 2)
+              << " bits/vertex; " << (a.bits > 0 ? std::to_string(a.bits) + " bits" : std::string("exact")) << ", "
+              << a.predictor << ")";
+        }
         if (!p.distortion.empty() && p.distortion.size() != p.layer_prefix.size()) {
           log << "\n    surface error: Hausdorff " << Fixed(100 * p.distortion.back().hausdorff, 4) << "% rms "
               << Fixed(100 * p.distortion.back().rms, 5) << "% of the diagonal";

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "geometry_choice.h"
+#include "gltf_transcode.h"
 #include "splinemesh/splinemesh.h"
 
 namespace splinemesh {
@@ -21,6 +22,8 @@ struct EncodeJob {
   std::string report;  // optional JSON report path
   EncodeOptions options;
   GeometryGoal goal;  // auto mode, --max-error
+  AttributeBits attribute_bits;  // --qn, --qtg, --qt, --qc, --qw, --qg
+  bool raw_attributes = false;   // --raw-attributes
   bool keep_unused = false;
   bool quiet = false;
 };

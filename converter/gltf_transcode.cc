@@ -95,6 +95,133 @@ void SetPositionAccessor(tinygltf::Accessor* a, const std::vector<float>& positi
   ComputeMinMax(positions, 3, &a->minValues, &a->maxValues);
 }
 
+// ------------------------------------------------------------- attributes
+
+// glTF component type <-> the stream's.
+bool StreamComponentType(int gltf, ComponentType* out) {
+  switch (gltf) {
+    case TINYGLTF_COMPONENT_TYPE_FLOAT: *out = ComponentType::kFloat; return true;
+    case TINYGLTF_COMPONENT_TYPE_BYTE: *out = ComponentType::kInt8; return true;
+    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE: *out = ComponentType::kUint8; return true;
+    case TINYGLTF_COMPONENT_TYPE_SHORT: *out = ComponentType::kInt16; return true;
+    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: *out = ComponentType::kUint16; return true;
+    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT: *out = ComponentType::kUint32; return true;
+    default: return false;
+  }
+}
+
+int GltfComponentType(ComponentType t) {
+  switch (t) {
+    case ComponentType::kFloat: return TINYGLTF_COMPONENT_TYPE_FLOAT;
+    case ComponentType::kInt8: return TINYGLTF_COMPONENT_TYPE_BYTE;
+    case ComponentType::kUint8: return TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE;
+    case ComponentType::kInt16: return TINYGLTF_COMPONENT_TYPE_SHORT;
+    case ComponentType::kUint16: return TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT;
+    case ComponentType::kUint32: return TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT;
+  }
+  return 0;
+}
+
+AttributeKind KindOf(const std::string& semantic) {
+  auto starts = [&](const char* p) { return semantic.rfind(p, 0) == 0; };
+  if (semantic == "NORMAL") return AttributeKind::kNormal;
+  if (semantic == "TANGENT") return AttributeKind::kTangent;
+  if (starts("TEXCOORD_")) return AttributeKind::kTexcoord;
+  if (starts("COLOR_")) return AttributeKind::kColor;
+  if (starts("JOINTS_")) return AttributeKind::kJoints;
+  if (starts("WEIGHTS_")) return AttributeKind::kWeights;
+  return AttributeKind::kGeneric;
+}
+
+int BitsOf(AttributeKind kind, const AttributeBits& b) {
+  switch (kind) {
+    case AttributeKind::kNormal: return b.normal;
+    case AttributeKind::kTangent: return b.tangent;
+    case AttributeKind::kTexcoord: return b.texcoord;
+    case AttributeKind::kColor: return b.color;
+    case AttributeKind::kWeights: return b.weights;
+    default: return b.generic;
+  }
+}
+
+// Dense accessor bytes -> exact values.
+std::vector<double> BytesToValues(const std::vector<uint8_t>& bytes, ComponentType t) {
+  const size_t size = size_t(ComponentSize(GltfComponentType(t)));
+  std::vector<double> out(bytes.size() / size);
+  for (size_t i = 0; i < out.size(); ++i) {
+    const uint8_t* p = &bytes[i * size];
+    switch (t) {
+      case ComponentType::kFloat: { float f; std::memcpy(&f, p, 4); out[i] = f; break; }
+      case ComponentType::kInt8: out[i] = double(int8_t(p[0])); break;
+      case ComponentType::kUint8: out[i] = double(p[0]); break;
+      case ComponentType::kInt16: { int16_t v; std::memcpy(&v, p, 2); out[i] = v; break; }
+      case ComponentType::kUint16: { uint16_t v; std::memcpy(&v, p, 2); out[i] = v; break; }
+      case ComponentType::kUint32: { uint32_t v; std::memcpy(&v, p, 4); out[i] = v; break; }
+    }
+  }
+  return out;
+}
+
+std::vector<uint8_t> ValuesToBytes(const std::vector<double>& values, ComponentType t) {
+  const size_t size = size_t(ComponentSize(GltfComponentType(t)));
+  std::vector<uint8_t> out(values.size() * size);
+  for (size_t i = 0; i < values.size(); ++i) {
+    uint8_t* p = &out[i * size];
+    const double x = values[i];
+    switch (t) {
+      case ComponentType::kFloat: { const float f = float(x); std::memcpy(p, &f, 4); break; }
+      case ComponentType::kInt8: p[0] = uint8_t(int8_t(x)); break;
+      case ComponentType::kUint8: p[0] = uint8_t(x); break;
+      case ComponentType::kInt16: { const int16_t v = int16_t(x); std::memcpy(p, &v, 2); break; }
+      case ComponentType::kUint16: { const uint16_t v = uint16_t(x); std::memcpy(p, &v, 2); break; }
+      case ComponentType::kUint32: { const uint32_t v = uint32_t(x); std::memcpy(p, &v, 4); break; }
+    }
+  }
+  return out;
+}
+
+// An attribute accessor as a stream attribute in decoded order (`order`:
+// decoded vertex -> accessor element); false (with `why`) if the stream
+// cannot carry it.
+bool ToStreamAttribute(const tinygltf::Model& in, int acc, const std::string& semantic, const AttributeBits& bits,
+                       const std::vector<uint32_t>& order, MeshAttribute* out, std::string* why) {
+  const tinygltf::Accessor& a = in.accessors[acc];
+  const int n = ComponentCount(a.type);
+  if (a.type != TINYGLTF_TYPE_SCALAR && a.type != TINYGLTF_TYPE_VEC2 && a.type != TINYGLTF_TYPE_VEC3 &&
+      a.type != TINYGLTF_TYPE_VEC4) {
+    *why = semantic + " is a matrix accessor";
+    return false;
+  }
+  if (!StreamComponentType(a.componentType, &out->type)) {
+    *why = semantic + " has component type " + std::to_string(a.componentType);
+    return false;
+  }
+  Result<std::vector<uint8_t>> bytes = ReadAccessorBytes(in, acc);
+  if (!bytes.ok()) {
+    *why = semantic + ": " + bytes.status().message();
+    return false;
+  }
+  const std::vector<double> values = BytesToValues(*bytes, out->type);
+  out->kind = KindOf(semantic);
+  out->normalized = a.normalized && out->type != ComponentType::kFloat;
+  out->components = n;
+  out->bits = out->type == ComponentType::kFloat ? BitsOf(out->kind, bits) : 0;
+  // Normals and tangents are octahedral from 2 bits; other floats 1..24.
+  out->values.resize(order.size() * size_t(n));
+  for (size_t i = 0; i < order.size(); ++i) {
+    for (int j = 0; j < n; ++j) out->values[i * n + j] = values[size_t(order[i]) * n + j];
+  }
+  if (out->type == ComponentType::kFloat) {
+    for (double x : out->values) {
+      if (!std::isfinite(x)) {
+        *why = semantic + " has a value that is not finite";
+        return false;
+      }
+    }
+  }
+  return true;
+}
+
 // ------------------------------------------------------------------ decoding
 
 // Writes decoded positions and indices into the primitive's accessors.
@@ -149,11 +276,45 @@ Status DecodeOurPrimitive(const tinygltf::Model& in, tinygltf::Model* out, int m
     return InvalidArgument(name + ": the extension needs an indices accessor");
   }
   if (size_t(prim.attributes.at("POSITION")) >= out->accessors.size()) return InvalidArgument(name + ": bad POSITION accessor");
+  // The attributes the stream carries (ids 1..), then the accessors.
+  std::map<std::string, int> stream_ids;
+  const tinygltf::Value& ext = prim.extensions.at(kExtensionName);
+  if (ext.Has("attributes") && ext.Get("attributes").IsObject()) {
+    const tinygltf::Value& atts = ext.Get("attributes");
+    for (const std::string& key : atts.Keys()) {
+      const tinygltf::Value& id = atts.Get(key);
+      if (key == "POSITION") continue;
+      if (!id.IsInt() || id.Get<int>() < 1 || size_t(id.Get<int>()) > mesh->attributes.size()) {
+        return InvalidArgument(name + ": attribute " + key + " has no attribute in the stream");
+      }
+      if (!prim.attributes.count(key)) {
+        return InvalidArgument(name + ": the stream's attribute " + key + " is not an attribute of the primitive");
+      }
+      stream_ids[key] = id.Get<int>();
+    }
+  }
   for (const auto& [semantic, acc] : prim.attributes) {
     if (semantic == "POSITION") continue;
-    if (acc < 0 || size_t(acc) >= out->accessors.size() || out->accessors[acc].count != mesh->num_vertices()) {
-      return InvalidArgument(name + ": attribute " + semantic + " does not have one value per decoded vertex");
+    if (acc < 0 || size_t(acc) >= out->accessors.size()) return InvalidArgument(name + ": bad " + semantic + " accessor");
+    tinygltf::Accessor& a = out->accessors[acc];
+    auto it = stream_ids.find(semantic);
+    if (it == stream_ids.end()) {
+      if (a.count != mesh->num_vertices()) {
+        return InvalidArgument(name + ": attribute " + semantic + " does not have one value per decoded vertex");
+      }
+      continue;
     }
+    const MeshAttribute& d = mesh->attributes[size_t(it->second - 1)];
+    ComponentType t;
+    if (!StreamComponentType(a.componentType, &t) || t != d.type || ComponentCount(a.type) != d.components ||
+        a.normalized != d.normalized) {
+      return InvalidArgument(name + ": the " + semantic + " accessor does not describe the stream's attribute");
+    }
+    a.bufferView = -1;
+    a.byteOffset = 0;
+    a.sparse.isSparse = false;
+    a.count = mesh->num_vertices();
+    pending->accessors[acc] = {ValuesToBytes(d.values, d.type), TINYGLTF_TARGET_ARRAY_BUFFER};
   }
   StoreDecoded(out, &prim, mesh->positions, mesh->indices, pending);
   prim.extensions.erase(kExtensionName);
@@ -468,7 +629,7 @@ Status EncodePrimitive(const tinygltf::Model& in, tinygltf::Model* out, int mi, 
     rep->note = "left uncompressed: " + chosen.status().ToString();
     return Status::Ok();
   }
-  const EncodedMesh* enc = &chosen->encoded;
+  EncodedMesh* enc = &chosen->encoded;
   const Mesh* dec = &chosen->decoded;
   // Self-check: the decoded triangles are the input's, face by face.
   if (dec->num_faces() != mesh.num_faces() || dec->num_vertices() != mesh.num_vertices()) {
@@ -487,11 +648,57 @@ Status EncodePrimitive(const tinygltf::Model& in, tinygltf::Model* out, int mi, 
   std::vector<uint32_t> order(enc->vertex_map.size());
   for (size_t i = 0; i < order.size(); ++i) order[i] = vertex_set[enc->vertex_map[i]];
 
+  // Every attribute the stream can carry goes into its attributes section;
+  // the rest stay accessors in decoded order.
   int dense = 0;
+  std::vector<MeshAttribute> stream_attributes;
+  std::vector<std::string> stream_semantics;
+  std::vector<std::string> raw_reasons;
   for (auto& [semantic, acc] : prim.attributes) {
     if (semantic == "POSITION") continue;
+    MeshAttribute a;
+    std::string why = "--raw-attributes";
+    if (!model_options.raw_attributes &&
+        ToStreamAttribute(in, acc, semantic, model_options.attribute_bits, order, &a, &why)) {
+      stream_attributes.push_back(std::move(a));
+      stream_semantics.push_back(semantic);
+      continue;
+    }
+    if (!model_options.raw_attributes) raw_reasons.push_back(why);
     dense += in.accessors[acc].sparse.isSparse;
     SM_ASSIGN_OR_RETURN(acc, RewriteAttribute(in, out, acc, shared, order, pending));
+  }
+  std::vector<MeshAttribute> decoded_attributes;
+  if (!stream_attributes.empty()) {
+    const Status st = AttachAttributes(dec->indices, stream_attributes, enc, &decoded_attributes);
+    if (!st.ok()) return Status(st.code(), PrimName(mi, pi) + ": " + st.message());
+    for (size_t k = 0; k < stream_semantics.size(); ++k) {
+      int& acc = prim.attributes[stream_semantics[k]];
+      const tinygltf::Accessor src = in.accessors[acc];
+      if (shared) {
+        acc = int(out->accessors.size());
+        out->accessors.push_back(src);
+      }
+      tinygltf::Accessor& a = out->accessors[acc];
+      a.bufferView = -1;
+      a.byteOffset = 0;
+      a.sparse.isSparse = false;
+      a.count = order.size();
+      if (!a.minValues.empty() || !a.maxValues.empty()) {
+        ComputeMinMaxBytes(ValuesToBytes(decoded_attributes[k].values, decoded_attributes[k].type), a.componentType,
+                           ComponentCount(a.type), a.normalized, &a.minValues, &a.maxValues);
+      }
+      rep->attributes.emplace_back(stream_semantics[k], enc->stats.attributes[k]);
+    }
+  }
+  if (!prim.targets.empty()) {
+    raw_reasons.push_back(std::to_string(prim.targets.size()) + " morph target" + (prim.targets.size() > 1 ? "s" : "") +
+                          " (not yet in the stream)");
+  }
+  if (!raw_reasons.empty()) {
+    std::string list;
+    for (const std::string& r : raw_reasons) list += (list.empty() ? "" : ", ") + r;
+    conversion += std::string(conversion.empty() ? "" : "; ") + "kept as accessors: " + list;
   }
   for (auto& target : prim.targets) {
     for (auto& [semantic, acc] : target) {
@@ -533,6 +740,7 @@ Status EncodePrimitive(const tinygltf::Model& in, tinygltf::Model* out, int mi, 
   tinygltf::Value::Object ext;
   tinygltf::Value::Object atts;
   atts["POSITION"] = tinygltf::Value(0);
+  for (size_t k = 0; k < stream_semantics.size(); ++k) atts[stream_semantics[k]] = tinygltf::Value(int(k + 1));
   ext["attributes"] = tinygltf::Value(atts);
   const GeometryMode mode_used = chosen->options.mode;
   ext["mode"] = tinygltf::Value(std::string(GeometryModeName(mode_used)));
@@ -561,6 +769,9 @@ Status EncodePrimitive(const tinygltf::Model& in, tinygltf::Model* out, int mi, 
   rep->faces = dec->num_faces();
   rep->stream_bytes = enc->bytes.size();
   rep->raw_bytes = size_t(dec->num_vertices()) * 12 + size_t(dec->num_faces()) * 12;
+  for (const MeshAttribute& a : stream_attributes) {
+    rep->raw_bytes += a.values.size() * size_t(ComponentSize(GltfComponentType(a.type)));
+  }
   rep->encode_ms = chosen->encode_ms;
   rep->decode_ms = chosen->decode_ms;
   rep->choose_ms = Ms(t0, t1);

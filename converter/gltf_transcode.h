@@ -2,9 +2,11 @@
 //
 // glTF models in and out of EXT_bspline_mesh_compression.
 //
-// Encoding compresses the positions and triangles of every triangle
-// primitive into a stream; the other attributes (and morph targets) stay
-// ordinary accessors, rewritten in decoded vertex order. Primitives that are
+// Encoding compresses the positions, the triangles and every other vertex
+// attribute of each triangle primitive into a stream (stream 1.3's
+// attributes section; matrices, and with --raw-attributes everything, stay
+// ordinary accessors rewritten in decoded vertex order, as do morph
+// targets). Primitives that are
 // not triangles (points, lines) or have no POSITION are left as they were,
 // with a note. Strips and fans become triangle lists, primitives without
 // indices get them. KHR_draco_mesh_compression input is decoded (libdraco)
@@ -39,6 +41,8 @@ struct PrimitiveReport {
   double encode_ms = 0, decode_ms = 0;  // of the stream written
   double choose_ms = 0;                 // all the encodes and measurements that chose it
   StreamStats stats;
+  // The stream's attributes: semantic and coding, in stream order (id k + 1).
+  std::vector<std::pair<std::string, AttributeStats>> attributes;
   // Mode bspline: stream prefix bytes holding layers 1..K, and per layer the
   // largest and RMS distance of a decoded vertex from its input position,
   // relative to the diagonal of the input's bounding box.
@@ -62,8 +66,17 @@ struct TranscodeReport {
   std::vector<std::string> notes;  // model-level notes for the user
 };
 
+// Quantization bits of float attributes by kind, Draco's option names
+// (--qn, --qtg, --qt, --qc, --qw, --qg); 0 keeps them bit-exact. The
+// defaults are gltf-transform's Draco defaults (tangents as normals).
+struct AttributeBits {
+  int normal = 10, tangent = 10, texcoord = 12, color = 8, weights = 12, generic = 12;
+};
+
 struct ModelEncodeOptions {
   EncodeOptions codec;
+  AttributeBits attribute_bits;
+  bool raw_attributes = false;  // keep every attribute but POSITION an ordinary accessor
   // Keep vertices that no triangle of their primitive uses (by default they
   // are removed, and the report says how many).
   bool keep_unused = false;

@@ -108,6 +108,22 @@ int main(int argc, char** argv) {
   encode->add_option("--report", enc.report, "Write a JSON report of sizes and times");
   encode->add_flag("-q,--quiet", enc.quiet, "Print nothing on success");
   encode->add_flag("--keep-unused", enc.keep_unused, "Keep vertices that no triangle uses");
+  // Attribute quantization, Draco's names; 0 keeps float values bit for bit.
+  const auto bits_check = CLI::Range(0, 24);
+  encode->add_option("--qn", enc.attribute_bits.normal, "Normal bits per octahedral coordinate (2..16; 0: exact)")
+      ->check(bits_check)->capture_default_str();
+  encode->add_option("--qtg", enc.attribute_bits.tangent, "Tangent bits per octahedral coordinate (2..16; 0: exact)")
+      ->check(bits_check)->capture_default_str();
+  encode->add_option("--qt", enc.attribute_bits.texcoord, "Texture coordinate bits, over their own range (0: exact)")
+      ->check(bits_check)->capture_default_str();
+  encode->add_option("--qc", enc.attribute_bits.color, "Float colour bits (integer colours are exact; 0: exact)")
+      ->check(bits_check)->capture_default_str();
+  encode->add_option("--qw", enc.attribute_bits.weights, "Float skin weight bits (0: exact)")
+      ->check(bits_check)->capture_default_str();
+  encode->add_option("--qg", enc.attribute_bits.generic, "Other float attribute bits (0: exact)")
+      ->check(bits_check)->capture_default_str();
+  encode->add_flag("--raw-attributes", enc.raw_attributes,
+                   "Keep every attribute but POSITION an ordinary accessor (as before stream 1.3)");
 
   splinemesh::DecodeJob dec;
   CLI::App* decode = app.add_subcommand("decode", "Decode EXT_bspline_mesh_compression to plain glTF, OBJ or PLY");

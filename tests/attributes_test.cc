@@ -108,9 +108,18 @@ void ExpectWithinBounds(const std::vector<MeshAttribute>& in, const Mesh& dec, c
     if (a.kind == AttributeKind::kNormal || a.kind == AttributeKind::kTangent) {
       EXPECT_LE(worst, 0.2) << "degrees at 10 octahedral bits";
     } else if (a.bits > 0) {
-      // Half a quantization step of the attribute's own range, plus binary32 rounding.
-      const double half = 0.5 * (hi - lo) / double((1 << a.bits) - 1);
+      // Half a quantization step of the attribute's own range, plus binary32
+      // rounding; weights that sum to 1 keep doing so, their largest
+      // component taking the others' errors.
+      const double half = 0.5 * (hi - lo) / double((1 << a.bits) - 1) * (a.kind == AttributeKind::kWeights ? c : 1);
       EXPECT_LE(worst, half * 1.001 + 4e-7 * std::max(std::abs(lo), std::abs(hi)));
+      if (a.kind == AttributeKind::kWeights) {
+        for (size_t i = 0; i < map.size(); ++i) {
+          double sum = 0;
+          for (size_t j = 0; j < c; ++j) sum += d.values[i * c + j];
+          ASSERT_NEAR(sum, 1.0, 1e-6) << "vertex " << i;
+        }
+      }
     }
   }
 }
@@ -227,8 +236,13 @@ TEST(Attributes, AttachEqualsEncodeWithAttributes) {
       for (size_t j = 0; j < c; ++j) ordered[k].values[i * c + j] = attrs[k].values[b->vertex_map[i] * c + j];
     }
   }
-  ASSERT_TRUE(AttachAttributes((*session)->decoded_indices(), ordered, &*b).ok());
+  std::vector<MeshAttribute> predicted;
+  ASSERT_TRUE(AttachAttributes((*session)->decoded_indices(), ordered, &*b, &predicted).ok());
   EXPECT_EQ(a->bytes, b->bytes);
+  auto dec = Decode(b->bytes.data(), b->bytes.size());
+  ASSERT_TRUE(dec.ok());
+  ASSERT_EQ(predicted.size(), dec->attributes.size());
+  for (size_t k = 0; k < predicted.size(); ++k) EXPECT_EQ(predicted[k].values, dec->attributes[k].values) << k;
 }
 
 TEST(Attributes, BadAttributesAreErrors) {

@@ -79,6 +79,52 @@ void ComparePrimitive(const tinygltf::Model& ref, const tinygltf::Primitive& rp,
       ASSERT_EQ(a.componentType, b.componentType);
       ASSERT_EQ(a.type, b.type);
       const size_t e = ElementSize(a);
+      // Attributes of the stream: within their quantization bound (exact
+      // when quantized with 0 bits, and integers always).
+      const AttributeStats* coded = nullptr;
+      for (const auto& [semantic, st] : rep.attributes) {
+        if (semantic == name && &ra == &rp.attributes) coded = &st;
+      }
+      if (coded != nullptr && coded->bits > 0) {
+        auto fr = ReadAccessorFloats(ref, acc);
+        auto fg = ReadAccessorFloats(got, ga.at(name));
+        ASSERT_TRUE(fr.ok() && fg.ok());
+        const size_t c = size_t(ComponentCount(a.type));
+        std::vector<double> lo(c, 1e300), hi(c, -1e300);
+        for (size_t i = 0; i < fr->size(); ++i) {
+          lo[i % c] = std::min(lo[i % c], double((*fr)[i]));
+          hi[i % c] = std::max(hi[i % c], double((*fr)[i]));
+        }
+        double range = 0;
+        for (size_t j = 0; j < c; ++j) range = std::max(range, hi[j] - lo[j]);
+        for (size_t i = 0; i < order.size(); ++i) {
+          const float* x = &(*fr)[order[i] * c];
+          const float* y = &(*fg)[i * c];
+          if (coded->kind == AttributeKind::kNormal || coded->kind == AttributeKind::kTangent) {
+            double dot = 0, lx = 0, ly = 0;
+            for (int j = 0; j < 3; ++j) {
+              dot += double(x[j]) * y[j];
+              lx += double(x[j]) * x[j];
+              ly += double(y[j]) * y[j];
+            }
+            if (lx > 0) {
+              const double angle = std::acos(std::min(1.0, dot / std::sqrt(lx * ly))) * 180 / 3.14159265358979;
+              ASSERT_LE(angle, 0.2 * std::ldexp(1.0, 10 - coded->bits)) << name << " vertex " << i;
+            }
+            if (c == 4) {
+              ASSERT_EQ(x[3] < 0, y[3] < 0) << name << " vertex " << i;
+            }
+          } else {
+            const double half = 0.5 * range / double((1 << coded->bits) - 1) *
+                                (coded->kind == AttributeKind::kWeights ? double(c) : 1.0);
+            for (size_t j = 0; j < c; ++j) {
+              ASSERT_LE(std::abs(double(x[j]) - double(y[j])), half * 1.001 + 1e-6 * std::abs(double(x[j])) + 1e-7)
+                  << name << " vertex " << i;
+            }
+          }
+        }
+        continue;
+      }
       for (size_t i = 0; i < order.size(); ++i) {
         ASSERT_EQ(std::memcmp(&(*bg)[i * e], &(*br)[order[i] * e], e), 0) << name << " vertex " << i;
       }
@@ -239,6 +285,19 @@ TEST(Converter, SharedGltfAssetsRoundTrip) {
     TranscodeReport report;
     auto encoded = EncodeModel(loaded->model, ModelEncodeOptions(), &report);
     ASSERT_TRUE(encoded.ok()) << encoded.status().ToString();
+    // With every float attribute kept exact, the decoded attributes are the
+    // input's bit for bit.
+    {
+      ModelEncodeOptions exact;
+      exact.attribute_bits = {0, 0, 0, 0, 0, 0};
+      TranscodeReport exact_report;
+      auto e = EncodeModel(loaded->model, exact, &exact_report);
+      ASSERT_TRUE(e.ok()) << e.status().ToString();
+      TranscodeReport r;
+      auto d = DecodeModel(*e, &r);
+      ASSERT_TRUE(d.ok()) << d.status().ToString();
+      CompareModels(*reference, *d, exact_report);
+    }
     const std::string stem = dir + "/" + fs::path(path).stem().string();
     std::vector<std::string> notes;
     ASSERT_TRUE(SaveGltf(*encoded, stem + ".glb", loaded->base_dir, &notes).ok());

@@ -6,6 +6,7 @@
 // vertex accessor has the decoded count; and the data-source rules that
 // depend on extensionsRequired (rule 10 of the spec's JSON validity rules).
 #include <cfloat>
+#include <algorithm>
 #include <cmath>
 #include <utility>
 #include <vector>
@@ -18,17 +19,20 @@ namespace {
 
 constexpr uint64_t kUnsignedByte = 5121, kUnsignedShort = 5123, kUnsignedInt = 5125, kFloat = 5126;
 
-std::string ComponentTypeName(const AccessorFacts& a) {
-  if (!a.has_component_type) return "?";
-  switch (a.component_type) {
+std::string ComponentTypeText(uint64_t component_type) {
+  switch (component_type) {
     case 5120: return "BYTE";
     case kUnsignedByte: return "UNSIGNED_BYTE";
     case 5122: return "SHORT";
     case kUnsignedShort: return "UNSIGNED_SHORT";
     case kUnsignedInt: return "UNSIGNED_INT";
     case kFloat: return "FLOAT";
-    default: return std::to_string(a.component_type);
+    default: return std::to_string(component_type);
   }
+}
+
+std::string ComponentTypeName(const AccessorFacts& a) {
+  return a.has_component_type ? ComponentTypeText(a.component_type) : "?";
 }
 
 std::string Format(const AccessorFacts& a) {
@@ -176,6 +180,53 @@ void CheckVertexCountAccessor(RuleContext* ctx, const AccessorFacts& a, const st
   if (stream == nullptr || !a.has_count || a.count == stream->vertices) return;
   ctx->sink->Add(IssueCode::kExtAttributeCountMismatch, ref_pointer,
                  {{"count", std::to_string(a.count)}, {"expected", std::to_string(stream->vertices)}});
+}
+
+void CheckStreamAttributeAccessor(RuleContext* ctx, const AccessorFacts& a, const std::string& ref_pointer,
+                                  const std::string& semantic, uint64_t id, const DecodedStream* stream) {
+  CheckDataSource(ctx, a, semantic.c_str());
+  if (stream == nullptr || id == 0 || id > stream->mesh.attributes.size()) return;
+  CheckVertexCountAccessor(ctx, a, ref_pointer, stream);
+  const MeshAttribute& d = stream->mesh.attributes[size_t(id - 1)];
+  static const char* kTypes[] = {"", "SCALAR", "VEC2", "VEC3", "VEC4"};
+  static const uint64_t kComponentTypes[] = {kFloat, 5120, kUnsignedByte, 5122, kUnsignedShort, kUnsignedInt};
+  const std::string stream_format = std::string(kTypes[d.components]) + "/" +
+                                    ComponentTypeText(kComponentTypes[int(d.type)]) + (d.normalized ? " normalized" : "");
+  if (!a.has_type || !a.has_component_type || a.type != kTypes[d.components] ||
+      a.component_type != kComponentTypes[int(d.type)] || a.normalized != d.normalized) {
+    ctx->sink->Add(IssueCode::kExtAttributeAccessorMismatch, ref_pointer,
+                   {{"semantic", semantic}, {"format", Format(a)}, {"value", std::to_string(id)},
+                    {"stream_format", stream_format}});
+    return;
+  }
+  // Declared bounds against the decoded values.
+  const int c = d.components;
+  const uint32_t n = uint32_t(d.values.size() / size_t(c));
+  if (n == 0) return;
+  std::vector<double> lo(d.values.begin(), d.values.begin() + c), hi = lo;
+  for (uint32_t v = 0; v < n; ++v) {
+    for (int j = 0; j < c; ++j) {
+      lo[size_t(j)] = std::min(lo[size_t(j)], d.values[size_t(v) * c + j]);
+      hi[size_t(j)] = std::max(hi[size_t(j)], d.values[size_t(v) * c + j]);
+    }
+  }
+  for (const char* property : {"min", "max"}) {
+    const Json* declared = Member(*a.obj, property);
+    if (declared == nullptr || !declared->is_array() || declared->size() != size_t(c)) continue;
+    const std::vector<double>& decoded = property[1] == 'i' ? lo : hi;
+    for (int j = 0; j < c; ++j) {
+      const Json& e = (*declared)[size_t(j)];
+      if (!e.is_number()) continue;
+      const double value = e.get<double>();
+      const double extent = hi[size_t(j)] - lo[size_t(j)];
+      const double tolerance = 1e-6 * extent + double(FLT_EPSILON) * std::fabs(decoded[size_t(j)]);
+      if (!(std::fabs(value - decoded[size_t(j)]) <= tolerance)) {
+        ctx->sink->Add(IssueCode::kExtAttributeBoundsMismatch, PointerAppend(PointerAppend(a.pointer, property), j),
+                       {{"property", property}, {"component", std::to_string(j)}, {"semantic", semantic},
+                        {"declared", FormatDouble(value)}, {"decoded", FormatDouble(decoded[size_t(j)])}});
+      }
+    }
+  }
 }
 
 void FindIndexOutOfRange(const Mesh& mesh, DecodedStream* out) {

@@ -124,8 +124,16 @@ std::vector<IssueType> BuildCatalog() {
        "Attribute '{semantic}' has stream attribute id {value}; expected {expected}.",
        "POSITION has stream attribute id 0; ids are non-negative integers."},
       {C::kExtAttributeNotInStream, "EXT_BSPLINE_ATTRIBUTE_NOT_IN_STREAM", E, P,
-       "Attribute '{semantic}' is not in the stream: version 1 streams carry only POSITION.",
-       "The extension's attributes list only attributes the stream carries (POSITION, in version 1)."},
+       "Attribute '{semantic}' has stream attribute id {value}, but the stream carries {count} attributes besides "
+       "POSITION.",
+       "The extension's attributes name only attributes the stream carries: ids 1 to the number of entries of its "
+       "attributes section (none before version 1.3)."},
+      {C::kExtDuplicateAttributeId, "EXT_BSPLINE_DUPLICATE_ATTRIBUTE_ID", E, P,
+       "Attribute '{semantic}' has stream attribute id {value}, which '{other}' has already.",
+       "No two semantics name the same stream attribute."},
+      {C::kExtAttributeUnreferenced, "EXT_BSPLINE_ATTRIBUTE_UNREFERENCED", W, P,
+       "Stream attribute {value} ({kind}) is not named by the extension's attributes; loaders ignore it.",
+       "Every attribute the stream carries is named by a semantic."},
       {C::kExtInvalidMode, "EXT_BSPLINE_INVALID_MODE", E, P, "mode must be a string; found {value}.",
        "The extension's mode, if present, is a string."},
       {C::kExtUnknownMode, "EXT_BSPLINE_UNKNOWN_MODE", I, P,
@@ -196,11 +204,20 @@ std::vector<IssueType> BuildCatalog() {
       {C::kExtAttributeCountMismatch, "EXT_BSPLINE_ATTRIBUTE_COUNT_MISMATCH", E, P,
        "Accessor count ({count}) does not match the decoded vertex count ({expected}).",
        "Every other attribute and morph target accessor of a compressed primitive has the decoded vertex count."},
+      {C::kExtAttributeAccessorMismatch, "EXT_BSPLINE_ATTRIBUTE_ACCESSOR_MISMATCH", E, P,
+       "The {semantic} accessor ({format}) does not describe stream attribute {value} ({stream_format}).",
+       "The accessor of a stream attribute has the stream's type (component count), component type and normalized "
+       "flag."},
+      {C::kExtAttributeBoundsMismatch, "EXT_BSPLINE_ATTRIBUTE_BOUNDS_MISMATCH", E, P,
+       "Declared {property} value for component {component} of {semantic} ({declared}) does not match the decoded "
+       "{property} ({decoded}).",
+       "The min and max of a stream attribute's accessor, where declared, are the decoded values' (to 1e-6 of the "
+       "extent)."},
       {C::kExtRequiredAccessorHasData, "EXT_BSPLINE_REQUIRED_ACCESSOR_HAS_DATA", E, P,
        "The {role} accessor of a compressed primitive must not define {property} when "
        "'EXT_bspline_mesh_compression' is required.",
-       "When the extension is required, the POSITION and indices accessors define neither bufferView nor sparse, "
-       "and omit byteOffset."},
+       "When the extension is required, the POSITION, indices and stream attribute accessors define neither "
+       "bufferView nor sparse, and omit byteOffset."},
       {C::kExtFallbackMismatch, "EXT_BSPLINE_FALLBACK_MISMATCH", E, P,
        "The uncompressed fallback of the {role} accessor differs from the decoded stream at element {element}: "
        "{fallback} instead of {decoded}.",

@@ -77,6 +77,8 @@ enum class IssueCode : int {
   kExtMissingPosition,
   kExtInvalidAttributeId,
   kExtAttributeNotInStream,
+  kExtDuplicateAttributeId,
+  kExtAttributeUnreferenced,
   kExtInvalidMode,
   kExtUnknownMode,
   kExtModeMismatch,
@@ -101,6 +103,8 @@ enum class IssueCode : int {
   kExtIndicesCountMismatch,
   kExtIndicesComponentTypeTooSmall,
   kExtAttributeCountMismatch,
+  kExtAttributeAccessorMismatch,
+  kExtAttributeBoundsMismatch,
   kExtRequiredAccessorHasData,
   kExtFallbackMismatch,
 

@@ -15,18 +15,25 @@ namespace {
 
 constexpr uint64_t kTriangles = 4;
 
-// Checks extension.attributes: an object with POSITION = 0 and nothing else.
-void CheckExtensionAttributes(RuleContext* ctx, const Json& ext, const std::string& ext_pointer) {
+// Checks extension.attributes: an object with POSITION = 0 and, for each
+// other semantic, the id (1..) of an attribute of the stream's attributes
+// section; `stream` is null when the stream could not be inspected. Returns
+// the other semantics with their ids.
+std::map<std::string, uint64_t> CheckExtensionAttributes(RuleContext* ctx, const Json& ext,
+                                                         const std::string& ext_pointer, const DecodedStream* stream) {
+  std::map<std::string, uint64_t> ids;
   const Json* attributes = Member(ext, "attributes");
   if (attributes == nullptr) {
     ctx->sink->Add(IssueCode::kExtMissingAttributes, ext_pointer);
-    return;
+    return ids;
   }
   const std::string pointer = PointerAppend(ext_pointer, "attributes");
   if (!attributes->is_object()) {
     ctx->sink->Add(IssueCode::kExtInvalidAttributes, pointer, {{"value", ValueForMessage(*attributes)}});
-    return;
+    return ids;
   }
+  const size_t carried = stream != nullptr ? stream->stats.attributes.size() : 0;
+  std::map<uint64_t, std::string> named;
   if (Member(*attributes, "POSITION") == nullptr) ctx->sink->Add(IssueCode::kExtMissingPosition, pointer);
   for (auto it = attributes->begin(); it != attributes->end(); ++it) {
     const std::string semantic = it.key();
@@ -41,10 +48,24 @@ void CheckExtensionAttributes(RuleContext* ctx, const Json& ext, const std::stri
     } else if (!is_id) {
       ctx->sink->Add(IssueCode::kExtInvalidAttributeId, at,
                      {{"semantic", semantic}, {"value", ValueForMessage(it.value())}, {"expected", "a non-negative integer"}});
-    } else {
-      ctx->sink->Add(IssueCode::kExtAttributeNotInStream, at, {{"semantic", semantic}});
+    } else if (stream != nullptr && (id == 0 || id > carried)) {
+      ctx->sink->Add(IssueCode::kExtAttributeNotInStream, at,
+                     {{"semantic", semantic}, {"value", std::to_string(id)}, {"count", std::to_string(carried)}});
+    } else if (named.count(id)) {
+      ctx->sink->Add(IssueCode::kExtDuplicateAttributeId, at,
+                     {{"semantic", semantic}, {"value", std::to_string(id)}, {"other", named[id]}});
+    } else if (stream != nullptr) {
+      named[id] = semantic;
+      ids[semantic] = id;
     }
   }
+  for (size_t k = 0; k < carried; ++k) {
+    if (!named.count(k + 1)) {
+      ctx->sink->Add(IssueCode::kExtAttributeUnreferenced, pointer,
+                     {{"value", std::to_string(k + 1)}, {"kind", AttributeKindName(stream->stats.attributes[k].kind)}});
+    }
+  }
+  return ids;
 }
 
 // The extension's bufferView, resolved and checked; false if unusable.
@@ -183,7 +204,7 @@ void CheckLayers(RuleContext* ctx, const Json& ext, const std::string& ext_point
 // is null when the stream did not decode. Returns whether both the POSITION
 // and the indices accessor have a bufferView (an uncompressed fallback).
 bool CheckPrimitiveAccessors(RuleContext* ctx, const Json& prim, const std::string& base,
-                             const DecodedStream* stream) {
+                             const DecodedStream* stream, const std::map<std::string, uint64_t>& stream_ids) {
   IssueSink* sink = ctx->sink;
   bool position_view = false, indices_view = false;
   const Json* attributes = Member(prim, "attributes");
@@ -204,6 +225,8 @@ bool CheckPrimitiveAccessors(RuleContext* ctx, const Json& prim, const std::stri
       if (it.key() == "POSITION") {
         CheckPositionAccessor(ctx, a, ref, stream);
         position_view = a.has_buffer_view;
+      } else if (auto id = stream_ids.find(it.key()); id != stream_ids.end()) {
+        CheckStreamAttributeAccessor(ctx, a, ref, it.key(), id->second, stream);
       } else {
         CheckVertexCountAccessor(ctx, a, ref, stream);
       }
@@ -311,7 +334,6 @@ void CheckCompressedPrimitive(RuleContext* ctx, uint64_t mesh, uint64_t primitiv
   if (mode != nullptr && !mode->is_string()) {
     sink->Add(IssueCode::kExtInvalidMode, PointerAppend(ext_pointer, "mode"), {{"value", ValueForMessage(*mode)}});
   }
-  CheckExtensionAttributes(ctx, ext, ext_pointer);
 
   // The primitive's mode.
   if (const Json* prim_mode = Member(prim, "mode")) {
@@ -350,9 +372,11 @@ void CheckCompressedPrimitive(RuleContext* ctx, uint64_t mesh, uint64_t primitiv
     }
   }
   CheckLayers(ctx, ext, ext_pointer, read);
+  const std::map<std::string, uint64_t> stream_ids =
+      CheckExtensionAttributes(ctx, ext, ext_pointer, read != nullptr && read->inspected ? read : nullptr);
 
   const DecodedStream* decoded = read != nullptr && read->decoded ? read : nullptr;
-  const bool has_fallback = CheckPrimitiveAccessors(ctx, prim, base, decoded);
+  const bool has_fallback = CheckPrimitiveAccessors(ctx, prim, base, decoded, stream_ids);
   infos.back().has_fallback = has_fallback;
 }
 

@@ -103,6 +103,10 @@ void CheckIndicesAccessor(RuleContext* ctx, const AccessorFacts& a, const std::s
                           const DecodedStream* stream);
 void CheckVertexCountAccessor(RuleContext* ctx, const AccessorFacts& a, const std::string& ref_pointer,
                               const DecodedStream* stream);
+// The accessor of stream attribute `id` (1..): the stream's format, the
+// decoded count and bounds, no data when the extension is required.
+void CheckStreamAttributeAccessor(RuleContext* ctx, const AccessorFacts& a, const std::string& ref_pointer,
+                                  const std::string& semantic, uint64_t id, const DecodedStream* stream);
 
 // Compares the uncompressed fallback data of a POSITION (role "POSITION") or
 // indices (role "indices") accessor that has a bufferView with the decoded

@@ -291,7 +291,7 @@ Result<EncodedMesh> EncoderSession::Encode(const EncodeOptions& rate) const {
 }
 
 Status AttachAttributes(const std::vector<uint32_t>& decoded_indices, const std::vector<MeshAttribute>& attributes,
-                        EncodedMesh* encoded) {
+                        EncodedMesh* encoded, std::vector<MeshAttribute>* decoded) {
   if (attributes.empty()) return Status::Ok();
   const uint32_t nv = uint32_t(encoded->vertex_map.size());
   for (uint32_t i : decoded_indices) {
@@ -299,7 +299,7 @@ Status AttachAttributes(const std::vector<uint32_t>& decoded_indices, const std:
   }
   std::vector<uint8_t> payload;
   std::vector<AttributeStats> stats;
-  SM_RETURN_IF_ERROR(EncodeAttributes(decoded_indices, nv, attributes, &payload, &stats));
+  SM_RETURN_IF_ERROR(EncodeAttributes(decoded_indices, nv, attributes, &payload, &stats, decoded));
   // Find the end of the topology section and put the attributes there.
   std::vector<Section> sections;
   SM_RETURN_IF_ERROR(ReadSections(encoded->bytes.data(), encoded->bytes.size(), &sections));

@@ -247,8 +247,9 @@ class EncoderSession {
 // becomes version 1.3. `decoded_indices`: the stream's decoded faces.
 // Encode(mesh, options) does this with mesh.attributes; a caller that
 // chose the geometry by several encodes (rate control) adds them once.
+// `decoded` (optional): the attributes a decoder of the stream gets.
 Status AttachAttributes(const std::vector<uint32_t>& decoded_indices, const std::vector<MeshAttribute>& attributes,
-                        EncodedMesh* encoded);
+                        EncodedMesh* encoded, std::vector<MeshAttribute>* decoded = nullptr);
 
 // Decodes a whole stream. Safe on untrusted input: every failure is a Status
 // (kTruncated, kCorrupt, kLimitExceeded, kUnsupportedVersion, kTrailingData),

@@ -333,7 +333,7 @@ Status CodeSymbols(Io<kEncode>& io, const Adjacency& adj, const std::vector<uint
         }
       }
     }
-    if ((v & 1023) == 1023 && io.failed()) return Truncated("attributes: data ends early");
+    if ((v & 1023) == 1023) SM_RETURN_IF_ERROR(io.Check("attributes", false));
   }
   return Status::Ok();
 }
@@ -384,6 +384,18 @@ void ToValues(const AttributeHeader& h, const Symbols& sy, uint32_t nv, MeshAttr
       if (c == 4) out[3] = s[2] ? -1.0 : 1.0;
     } else if (h.quantized()) {
       for (int j = 0; j < c; ++j) out[j] = Dequantize(h, j, s[j]);
+      if (h.unit_sum) {
+        // The largest component (the first of equals) is 1 minus the others.
+        int k = 0;
+        for (int j = 1; j < c; ++j) {
+          if (out[j] > out[k]) k = j;
+        }
+        double rest = 0;
+        for (int j = 0; j < c; ++j) {
+          if (j != k) rest += out[j];
+        }
+        out[k] = double(float(1.0 - rest));
+      }
     } else if (h.type == ComponentType::kFloat) {
       for (int j = 0; j < c; ++j) out[j] = double(FloatFromOrdered(s[j]));
     } else {
@@ -450,7 +462,7 @@ void AttributesHeader::Write(ByteWriter* w) const {
   for (const AttributeHeader& h : attributes) {
     w->PutU8(uint8_t(h.kind));
     w->PutU8(uint8_t(h.type));
-    w->PutU8(h.normalized ? 1 : 0);
+    w->PutU8(uint8_t((h.normalized ? 1 : 0) | (h.unit_sum ? 2 : 0)));
     w->PutU8(uint8_t(h.components));
     w->PutU8(uint8_t(h.bits));
     w->PutU8(h.predictor);
@@ -481,13 +493,17 @@ Status AttributesHeader::Read(ByteReader* r) {
     SM_RETURN_IF_ERROR(r->GetU8(&h.predictor));
     if (kind > kMaxKind) return Corrupt("attributes: unknown kind " + std::to_string(kind));
     if (type > kMaxType) return Corrupt("attributes: unknown component type " + std::to_string(type));
-    if (norm > 1 || (norm && type == uint8_t(ComponentType::kFloat))) return Corrupt("attributes: bad normalized flag");
+    if (norm > 3 || ((norm & 1) && type == uint8_t(ComponentType::kFloat))) return Corrupt("attributes: bad flags");
     if (comps < 1 || comps > 4) return Corrupt("attributes: " + std::to_string(comps) + " components");
     h.kind = AttributeKind(kind);
     h.type = ComponentType(type);
-    h.normalized = norm != 0;
+    h.normalized = (norm & 1) != 0;
+    h.unit_sum = (norm & 2) != 0;
     h.components = comps;
     h.bits = bits;
+    if (h.unit_sum && !(h.kind == AttributeKind::kWeights && h.quantized())) {
+      return Corrupt("attributes: a unit sum on other than quantized weights");
+    }
     if (IsInteger(h.type) && bits != 0) return Corrupt("attributes: quantization bits on an integer attribute");
     if (h.octahedral() ? (bits < kMinOctBits || bits > kMaxOctBits) : bits > kMaxQuantBits) {
       return Corrupt("attributes: bad quantization bits " + std::to_string(bits));
@@ -512,7 +528,7 @@ Status AttributesHeader::Read(ByteReader* r) {
 
 Status EncodeAttributes(const std::vector<uint32_t>& indices, uint32_t num_vertices,
                         const std::vector<MeshAttribute>& attributes, std::vector<uint8_t>* payload,
-                        std::vector<AttributeStats>* stats) {
+                        std::vector<AttributeStats>* stats, std::vector<MeshAttribute>* decoded) {
   if (attributes.empty()) return InvalidArgument("no attributes to code");
   if (attributes.size() > kMaxAttributes) {
     return InvalidArgument("at most " + std::to_string(kMaxAttributes) + " attributes per stream");
@@ -521,6 +537,7 @@ Status EncodeAttributes(const std::vector<uint32_t>& indices, uint32_t num_verti
   AttributesHeader header;
   std::vector<std::vector<uint8_t>> payloads;
   stats->clear();
+  if (decoded) decoded->clear();
   for (const MeshAttribute& a : attributes) {
     const std::string name = AttributeKindName(a.kind);
     if (a.components < 1 || a.components > 4) return InvalidArgument("attribute " + name + ": 1 to 4 components");
@@ -544,6 +561,15 @@ Status EncodeAttributes(const std::vector<uint32_t>& indices, uint32_t num_verti
     }
     Symbols sy;
     SM_RETURN_IF_ERROR(ToSymbols(a, num_vertices, &h, &sy));
+    if (h.kind == AttributeKind::kWeights && h.quantized() && h.components > 1) {
+      // Weights that sum to 1 keep summing to 1.
+      h.unit_sum = true;
+      for (uint32_t v = 0; v < num_vertices && h.unit_sum; ++v) {
+        double sum = 0;
+        for (int j = 0; j < h.components; ++j) sum += a.values[size_t(v) * h.components + j];
+        h.unit_sum = std::abs(sum - 1.0) <= 1e-3;
+      }
+    }
     // Every predictor; the smallest payload kept.
     std::vector<uint8_t> best;
     for (uint8_t p = 0; p < uint8_t(AttributePredictor::kNumPredictors); ++p) {
@@ -571,6 +597,10 @@ Status EncodeAttributes(const std::vector<uint32_t>& indices, uint32_t num_verti
     stats->push_back(st);
     header.attributes.push_back(h);
     payloads.push_back(std::move(best));
+    if (decoded) {
+      decoded->emplace_back();
+      ToValues(h, sy, num_vertices, &decoded->back());
+    }
   }
   ByteWriter w;
   header.Write(&w);

@@ -35,6 +35,7 @@ struct AttributeHeader {
   AttributeKind kind = AttributeKind::kGeneric;
   ComponentType type = ComponentType::kFloat;
   bool normalized = false;
+  bool unit_sum = false;         // quantized weights: the largest component is 1 minus the others
   int components = 1;
   int bits = 0;                  // float: 0 exact, else quantization / octahedral bits
   uint8_t predictor = 0;
@@ -58,9 +59,10 @@ struct AttributesHeader {
 // Codes `attributes` (one value per vertex of the decoded mesh, in decoded
 // order; checked) over the decoded faces `indices`. Fills `stats` (one per
 // attribute). kInvalidArgument on a bad attribute.
+// `decoded` (optional): what the decoder will make of them.
 Status EncodeAttributes(const std::vector<uint32_t>& indices, uint32_t num_vertices,
                         const std::vector<MeshAttribute>& attributes, std::vector<uint8_t>* payload,
-                        std::vector<AttributeStats>* stats);
+                        std::vector<AttributeStats>* stats, std::vector<MeshAttribute>* decoded = nullptr);
 
 // Decodes the section onto `attributes`. Safe on untrusted input.
 Status DecodeAttributes(ByteReader* r, const std::vector<uint32_t>& indices, uint32_t num_vertices,
