@@ -144,7 +144,8 @@ Status RunEncode(const EncodeJob& job, std::ostream& log) {
     if (!p.note.empty()) j["note"] = p.note;
     if (p.compressed) {
       ++compressed;
-      stream_bytes += p.stream_bytes;
+      j["shares_stream"] = p.shares_stream;
+      if (!p.shares_stream) stream_bytes += p.stream_bytes;
       const double nv = std::max<double>(1, p.vertices);
       j["vertices"] = p.vertices;
       j["faces"] = p.faces;
@@ -211,7 +212,9 @@ Status RunEncode(const EncodeJob& job, std::ostream& log) {
     log << ")\n";
     for (const PrimitiveReport& p : report.primitives) {
       log << "  mesh " << p.mesh << " primitive " << p.primitive << ": ";
-      if (p.compressed) {
+      if (p.compressed && p.shares_stream) {
+        log << p.note;
+      } else if (p.compressed) {
         const double nv = std::max<double>(1, p.vertices);
         log << p.vertices << " vertices, " << p.faces << " faces -> mode " << GeometryModeName(p.mode);
         if (p.mode == GeometryMode::kTg) log << " qp " << p.position_bits;

@@ -485,10 +485,14 @@ Status Finalize(const tinygltf::Model& in, tinygltf::Model* out, PendingData pen
   for (tinygltf::Image& img : out->images) SM_RETURN_IF_ERROR(keep(img.bufferView, &img.bufferView));
   for (PendingData::Stream& s : pending.streams) {
     const int view = add(std::move(s.bytes), 0, 0);
-    tinygltf::Primitive& prim = out->meshes[s.mesh].primitives[s.primitive];
-    tinygltf::Value::Object obj = prim.extensions[s.extension].Get<tinygltf::Value::Object>();
-    obj["bufferView"] = tinygltf::Value(view);
-    prim.extensions[s.extension] = tinygltf::Value(obj);
+    std::vector<std::pair<int, int>> users = {{s.mesh, s.primitive}};
+    users.insert(users.end(), s.also.begin(), s.also.end());
+    for (const auto& [mesh, primitive] : users) {
+      tinygltf::Primitive& prim = out->meshes[mesh].primitives[primitive];
+      tinygltf::Value::Object obj = prim.extensions[s.extension].Get<tinygltf::Value::Object>();
+      obj["bufferView"] = tinygltf::Value(view);
+      prim.extensions[s.extension] = tinygltf::Value(obj);
+    }
   }
 
   // One buffer, 4-byte aligned pieces.

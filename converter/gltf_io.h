@@ -69,6 +69,8 @@ struct PendingData {
     int mesh, primitive;
     std::string extension;
     std::vector<uint8_t> bytes;
+    // Other primitives that refer to the same stream (the same geometry).
+    std::vector<std::pair<int, int>> also;
   };
   std::vector<Stream> streams;
 };

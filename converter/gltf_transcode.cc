@@ -652,9 +652,8 @@ Status EncodePrimitive(const tinygltf::Model& in, tinygltf::Model* out, int mi, 
   // the rest stay accessors in decoded order.
   int dense = 0;
   std::vector<MeshAttribute> stream_attributes;
-  std::vector<std::string> stream_semantics;
-  std::vector<std::string> raw_reasons;
-  for (auto& [semantic, acc] : prim.attributes) {
+  std::vector<std::string> stream_semantics, raw_semantics, raw_reasons;
+  for (const auto& [semantic, acc] : prim.attributes) {
     if (semantic == "POSITION") continue;
     MeshAttribute a;
     std::string why = "--raw-attributes";
@@ -665,31 +664,51 @@ Status EncodePrimitive(const tinygltf::Model& in, tinygltf::Model* out, int mi, 
       continue;
     }
     if (!model_options.raw_attributes) raw_reasons.push_back(why);
-    dense += in.accessors[acc].sparse.isSparse;
-    SM_ASSIGN_OR_RETURN(acc, RewriteAttribute(in, out, acc, shared, order, pending));
+    raw_semantics.push_back(semantic);
   }
   std::vector<MeshAttribute> decoded_attributes;
   if (!stream_attributes.empty()) {
     const Status st = AttachAttributes(dec->indices, stream_attributes, enc, &decoded_attributes);
     if (!st.ok()) return Status(st.code(), PrimName(mi, pi) + ": " + st.message());
-    for (size_t k = 0; k < stream_semantics.size(); ++k) {
-      int& acc = prim.attributes[stream_semantics[k]];
-      const tinygltf::Accessor src = in.accessors[acc];
-      if (shared) {
-        acc = int(out->accessors.size());
-        out->accessors.push_back(src);
-      }
-      tinygltf::Accessor& a = out->accessors[acc];
-      a.bufferView = -1;
-      a.byteOffset = 0;
-      a.sparse.isSparse = false;
-      a.count = order.size();
-      if (!a.minValues.empty() || !a.maxValues.empty()) {
-        ComputeMinMaxBytes(ValuesToBytes(decoded_attributes[k].values, decoded_attributes[k].type), a.componentType,
-                           ComponentCount(a.type), a.normalized, &a.minValues, &a.maxValues);
-      }
-      rep->attributes.emplace_back(stream_semantics[k], enc->stats.attributes[k]);
+  }
+  // Never larger than what it replaces: the input's POSITION, indices and
+  // the accessors of the attributes the stream carries.
+  size_t replaced = size_t(in.accessors[pos_acc].count) * 12;
+  if (prim.indices >= 0) {
+    const tinygltf::Accessor& ia = in.accessors[prim.indices];
+    replaced += size_t(ia.count) * size_t(std::max(1, ComponentSize(ia.componentType)));
+  }
+  for (const std::string& semantic : stream_semantics) {
+    const tinygltf::Accessor& a = in.accessors[prim.attributes.at(semantic)];
+    replaced += size_t(a.count) * size_t(ComponentSize(a.componentType) * ComponentCount(a.type));
+  }
+  if (enc->bytes.size() >= replaced) {
+    rep->note = "left uncompressed: its stream (" + std::to_string(enc->bytes.size()) +
+                " bytes) is not smaller than the accessors it would replace (" + std::to_string(replaced) + " bytes)";
+    return Status::Ok();
+  }
+  for (const std::string& semantic : raw_semantics) {
+    int& acc = prim.attributes[semantic];
+    dense += in.accessors[acc].sparse.isSparse;
+    SM_ASSIGN_OR_RETURN(acc, RewriteAttribute(in, out, acc, shared, order, pending));
+  }
+  for (size_t k = 0; k < stream_semantics.size(); ++k) {
+    int& acc = prim.attributes[stream_semantics[k]];
+    const tinygltf::Accessor src = in.accessors[acc];
+    if (shared) {
+      acc = int(out->accessors.size());
+      out->accessors.push_back(src);
     }
+    tinygltf::Accessor& a = out->accessors[acc];
+    a.bufferView = -1;
+    a.byteOffset = 0;
+    a.sparse.isSparse = false;
+    a.count = order.size();
+    if (!a.minValues.empty() || !a.maxValues.empty()) {
+      ComputeMinMaxBytes(ValuesToBytes(decoded_attributes[k].values, decoded_attributes[k].type), a.componentType,
+                         ComponentCount(a.type), a.normalized, &a.minValues, &a.maxValues);
+    }
+    rep->attributes.emplace_back(stream_semantics[k], enc->stats.attributes[k]);
   }
   if (!prim.targets.empty()) {
     raw_reasons.push_back(std::to_string(prim.targets.size()) + " morph target" + (prim.targets.size() > 1 ? "s" : "") +
@@ -760,7 +779,7 @@ Status EncodePrimitive(const tinygltf::Model& in, tinygltf::Model* out, int mi, 
     }
   }
   prim.extensions[kExtensionName] = tinygltf::Value(ext);
-  pending->streams.push_back({mi, pi, kExtensionName, enc->bytes});
+  pending->streams.push_back({mi, pi, kExtensionName, enc->bytes, {}});
 
   rep->compressed = true;
   rep->note = conversion;
@@ -885,10 +904,44 @@ Result<tinygltf::Model> EncodeModel(const tinygltf::Model& original, const Model
   tinygltf::Model out = in;
   PendingData pending;
   const std::vector<int> uses = AccessorUses(in);
+  // Primitives with the same accessors (a geometry several meshes share)
+  // are coded once: the later ones refer to the first one's stream and
+  // accessors.
+  std::map<std::string, std::pair<size_t, size_t>> coded;  // key -> (report index, stream index)
   for (size_t mi = 0; mi < in.meshes.size(); ++mi) {
     for (size_t pi = 0; pi < in.meshes[mi].primitives.size(); ++pi) {
+      const tinygltf::Primitive& ip = in.meshes[mi].primitives[pi];
+      std::string key = std::to_string(ip.mode) + "|" + std::to_string(ip.indices);
+      for (const auto& [semantic, acc] : ip.attributes) key += "|" + semantic + "=" + std::to_string(acc);
+      for (const auto& target : ip.targets) {
+        key += "|target";
+        for (const auto& [semantic, acc] : target) key += "|" + semantic + "=" + std::to_string(acc);
+      }
+      if (auto it = coded.find(key); it != coded.end()) {
+        PrimitiveReport rep = report->primitives[it->second.first];
+        PendingData::Stream& stream = pending.streams[it->second.second];
+        const tinygltf::Primitive& first = out.meshes[stream.mesh].primitives[stream.primitive];
+        tinygltf::Primitive& prim = out.meshes[mi].primitives[pi];
+        prim.attributes = first.attributes;
+        prim.indices = first.indices;
+        prim.mode = first.mode;
+        prim.targets = first.targets;
+        prim.extensions[kExtensionName] = first.extensions.at(kExtensionName);
+        stream.also.emplace_back(int(mi), int(pi));
+        rep.mesh = int(mi);
+        rep.primitive = int(pi);
+        rep.shares_stream = true;
+        rep.note = "the same accessors as mesh " + std::to_string(stream.mesh) + " primitive " +
+                   std::to_string(stream.primitive) + ": refers to its stream";
+        report->primitives.push_back(rep);
+        continue;
+      }
       PrimitiveReport rep;
+      const size_t streams_before = pending.streams.size();
       SM_RETURN_IF_ERROR(EncodePrimitive(in, &out, int(mi), int(pi), options, uses, &pending, &rep));
+      if (rep.compressed && pending.streams.size() == streams_before + 1) {
+        coded[key] = {report->primitives.size(), streams_before};
+      }
       report->primitives.push_back(rep);
     }
   }

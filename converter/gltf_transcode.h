@@ -34,6 +34,7 @@ constexpr const char* kDracoExtensionName = "KHR_draco_mesh_compression";
 struct PrimitiveReport {
   int mesh = 0, primitive = 0;
   bool compressed = false;
+  bool shares_stream = false;   // refers to the stream of an earlier primitive with the same accessors
   std::string note;             // why it was left alone, if it was
   uint32_t vertices = 0, faces = 0;
   size_t stream_bytes = 0;      // compressed stream

@@ -10,6 +10,7 @@
 #include <cmath>
 #include <cstring>
 #include <filesystem>
+#include <set>
 
 #include "commands.h"
 #include "gltf_io.h"
@@ -435,6 +436,133 @@ tinygltf::Model EverythingModel() {
   m.scenes.push_back(scene);
   m.defaultScene = 0;
   return m;
+}
+
+// Bytes of every bufferView that no image uses (what the tables
+// count: "non-image bytes").
+size_t NonImageBytes(const tinygltf::Model& m) {
+  std::set<int> image_views;
+  for (const tinygltf::Image& img : m.images) {
+    if (img.bufferView >= 0) image_views.insert(img.bufferView);
+  }
+  size_t total = 0;
+  for (size_t v = 0; v < m.bufferViews.size(); ++v) {
+    if (!image_views.count(int(v))) total += m.bufferViews[v].byteLength;
+  }
+  return total;
+}
+
+// Four meshes whose primitives use the same accessors (one geometry,
+// instanced under several names) are coded once: one stream, which every
+// primitive refers to, and the output is smaller than the input.
+TEST(Converter, SharedGeometryIsCodedOnce) {
+  tinygltf::Model m;
+  m.asset.version = "2.0";
+  m.buffers.emplace_back();
+  const int n = 30;
+  std::vector<float> pos, nrm, uv;
+  for (int y = 0; y <= n; ++y) {
+    for (int x = 0; x <= n; ++x) {
+      const float fx = float(x) / n, fy = float(y) / n, z = 0.2f * std::sin(6 * fx) * std::cos(5 * fy);
+      pos.insert(pos.end(), {fx, fy, z});
+      nrm.insert(nrm.end(), {0.0f, 0.0f, 1.0f});
+      uv.insert(uv.end(), {fx, fy});
+    }
+  }
+  const size_t nv = pos.size() / 3;
+  std::vector<uint16_t> idx;
+  for (int y = 0; y < n; ++y) {
+    for (int x = 0; x < n; ++x) {
+      const uint16_t a = uint16_t(y * (n + 1) + x), b = uint16_t(a + 1), c = uint16_t(a + n + 2), d = uint16_t(a + n + 1);
+      idx.insert(idx.end(), {a, b, c, a, c, d});
+    }
+  }
+  const int p = AddAccessor(&m, pos, TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_VEC3, nv);
+  m.accessors[p].minValues = {0, 0, -0.2};
+  m.accessors[p].maxValues = {1, 1, 0.2};
+  const int no = AddAccessor(&m, nrm, TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_VEC3, nv);
+  const int t = AddAccessor(&m, uv, TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_VEC2, nv);
+  const int ia = AddAccessor(&m, idx, TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT, TINYGLTF_TYPE_SCALAR, idx.size());
+  tinygltf::Scene scene;
+  for (int i = 0; i < 4; ++i) {
+    tinygltf::Mesh mesh;
+    tinygltf::Primitive prim;
+    prim.mode = TINYGLTF_MODE_TRIANGLES;
+    prim.attributes = {{"POSITION", p}, {"NORMAL", no}, {"TEXCOORD_0", t}};
+    prim.indices = ia;
+    prim.material = -1;
+    mesh.primitives = {prim};
+    mesh.name = "copy " + std::to_string(i);
+    m.meshes.push_back(mesh);
+    tinygltf::Node node;
+    node.mesh = i;
+    node.translation = {double(2 * i), 0, 0};
+    m.nodes.push_back(node);
+    scene.nodes.push_back(i);
+  }
+  m.scenes.push_back(scene);
+  m.defaultScene = 0;
+  // Through a file, as a user has it.
+  const std::string dir = TempDir("instanced");
+  std::vector<std::string> notes;
+  ASSERT_TRUE(SaveGltf(m, dir + "/in.glb", dir, &notes).ok());
+  auto loaded = LoadGltf(dir + "/in.glb");
+  ASSERT_TRUE(loaded.ok());
+  TranscodeReport ref_report;
+  auto reference = DecodeModel(loaded->model, &ref_report);
+  ASSERT_TRUE(reference.ok());
+  TranscodeReport report;
+  auto encoded = EncodeModel(loaded->model, ModelEncodeOptions(), &report);
+  ASSERT_TRUE(encoded.ok()) << encoded.status().ToString();
+  ASSERT_EQ(report.primitives.size(), 4u);
+  std::set<int> views;
+  for (size_t i = 0; i < 4; ++i) {
+    SCOPED_TRACE("mesh " + std::to_string(i));
+    EXPECT_TRUE(report.primitives[i].compressed);
+    EXPECT_EQ(report.primitives[i].shares_stream, i > 0);
+    const tinygltf::Primitive& prim = encoded->meshes[i].primitives[0];
+    views.insert(prim.extensions.at(kExtensionName).Get("bufferView").Get<int>());
+    EXPECT_EQ(prim.attributes, encoded->meshes[0].primitives[0].attributes) << "the same accessors";
+  }
+  EXPECT_EQ(views.size(), 1u) << "one stream";
+  EXPECT_LT(NonImageBytes(*encoded), NonImageBytes(loaded->model));
+  ASSERT_TRUE(SaveGltf(*encoded, dir + "/out.glb", dir, &notes).ok());
+  auto back = LoadGltf(dir + "/out.glb");
+  ASSERT_TRUE(back.ok());
+  TranscodeReport dec_report;
+  auto decoded = DecodeModel(back->model, &dec_report);
+  ASSERT_TRUE(decoded.ok()) << decoded.status().ToString();
+  CompareModels(*reference, *decoded, report);
+  ASSERT_TRUE(SaveGltf(*decoded, dir + "/decoded.glb", dir, &notes).ok());
+  ExpectOwnValidatorClean({dir + "/out.glb"});
+  ExpectKhronosClean(dir + "/in.glb", {dir + "/out.glb", dir + "/decoded.glb"});
+}
+
+// At the default settings no asset of ../shared/gltf gets more non-image
+// bytes: a primitive whose stream would not be smaller than the accessors
+// it replaces stays as it was, and says so.
+TEST(Converter, NoSharedAssetGrows) {
+  const std::vector<std::string> assets = test::FilesWithExtensions(test::SharedDir() + "/gltf", {".gltf", ".glb"});
+  if (assets.empty()) GTEST_SKIP() << "no glTF assets in " << test::SharedDir() << "/gltf";
+  int checked = 0;
+  for (const std::string& path : assets) {
+    SCOPED_TRACE(path);
+    auto loaded = LoadGltf(path);
+    if (!loaded.ok()) continue;
+    TranscodeReport report;
+    auto encoded = EncodeModel(loaded->model, ModelEncodeOptions(), &report);
+    ASSERT_TRUE(encoded.ok()) << encoded.status().ToString();
+    std::printf("%-70s %8zu -> %8zu non-image bytes\n", path.c_str(), NonImageBytes(loaded->model),
+                NonImageBytes(*encoded));
+    EXPECT_LE(NonImageBytes(*encoded), NonImageBytes(loaded->model));
+    for (const PrimitiveReport& p : report.primitives) {
+      if (!p.compressed) {
+        EXPECT_FALSE(p.note.empty()) << "mesh " << p.mesh << " primitive " << p.primitive;
+      }
+    }
+    ++checked;
+  }
+  EXPECT_GE(checked, 8);
 }
 
 TEST(Converter, UnusedVerticesAreRemovedAndSaid) {
