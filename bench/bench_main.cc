@@ -10,6 +10,7 @@
 //   splinemesh_bench nearlossless [--meshes DIR] [--names ...] [--qp 8,10,12]
 //   splinemesh_bench subdivide IN OUT [--split K]
 //   splinemesh_bench compare [--meshes DIR] [--out DIR] [--jobs N]
+//   splinemesh_bench assets [--gltf DIR] [--tools DIR]   (assets.cc)
 //
 // The bspline bench encodes each mesh at every total rate (--bpv), decodes
 // it, and measures the symmetric Hausdorff and RMS surface distance to the
@@ -34,6 +35,7 @@
 #include <string>
 #include <vector>
 
+#include "assets.h"
 #include "baselines.h"
 #include "compare.h"
 #include "distortion.h"
@@ -730,6 +732,7 @@ int main(int argc, char** argv) {
   if (argc >= 2 && std::strcmp(argv[1], "refine") == 0) return splinemesh::RunRefine(argc - 2, argv + 2);
   if (argc >= 2 && std::strcmp(argv[1], "subdivide") == 0) return splinemesh::RunSubdivide(argc - 2, argv + 2);
   if (argc >= 2 && std::strcmp(argv[1], "compare") == 0) return splinemesh::RunCompareBench(argc - 2, argv + 2);
+  if (argc >= 2 && std::strcmp(argv[1], "assets") == 0) return splinemesh::RunAssets(argc - 2, argv + 2);
   std::fprintf(stderr,
                "usage: splinemesh_bench tg [--meshes DIR] [--qp 8,10,12,14] [--repeat N] [--json FILE]\n"
                "       splinemesh_bench bspline [--meshes DIR] [--names a,b] [--bpv 2,3,4] [--patches N] [--grid N]"
@@ -738,6 +741,7 @@ int main(int argc, char** argv) {
                " [--sparse T] [--patches N] [--grid N]\n"
                "       splinemesh_bench nearlossless [--names a,b] [--qp 8,10,12]\n"
                "       splinemesh_bench subdivide IN OUT [--split K]\n"
-               "       splinemesh_bench compare [--meshes DIR] [--out DIR] [--jobs N]\n");
+               "       splinemesh_bench compare [--meshes DIR] [--out DIR] [--jobs N]\n"
+               "       splinemesh_bench assets [--gltf DIR] [--tools DIR]\n");
   return 2;
 }

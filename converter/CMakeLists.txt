@@ -12,6 +12,10 @@ target_link_libraries(splinemesh_io PUBLIC splinemesh_format)
 # input), the mode and rate choice (measured with metrics/), and the encode,
 # decode and info commands. The evaluation code (compare, baselines, renders)
 # is in evaluation/.
+# libdraco.so exports its own (other) version of tinygltf: an executable must
+# load libtinygltf before libdraco (TinyGLTF::TinyGLTF listed before
+# draco::draco where an executable links both directly), or tinygltf calls
+# resolve to draco's copy.
 add_library(splinemesh_converter gltf_io.cc gltf_transcode.cc geometry_choice.cc mesh_convert.cc commands.cc)
 target_include_directories(splinemesh_converter PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(splinemesh_converter

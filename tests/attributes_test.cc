@@ -237,7 +237,9 @@ TEST(Attributes, AttachEqualsEncodeWithAttributes) {
     }
   }
   std::vector<MeshAttribute> predicted;
-  ASSERT_TRUE(AttachAttributes((*session)->decoded_indices(), ordered, &*b, &predicted).ok());
+  auto plain = Decode(b->bytes.data(), b->bytes.size());
+  ASSERT_TRUE(plain.ok());
+  ASSERT_TRUE(AttachAttributes(*plain, ordered, &*b, &predicted).ok());
   EXPECT_EQ(a->bytes, b->bytes);
   auto dec = Decode(b->bytes.data(), b->bytes.size());
   ASSERT_TRUE(dec.ok());

@@ -290,20 +290,39 @@ Result<EncodedMesh> EncoderSession::Encode(const EncodeOptions& rate) const {
   return result;
 }
 
-Status AttachAttributes(const std::vector<uint32_t>& decoded_indices, const std::vector<MeshAttribute>& attributes,
-                        EncodedMesh* encoded, std::vector<MeshAttribute>* decoded) {
+Status AttachAttributes(const Mesh& decoded_mesh, const std::vector<MeshAttribute>& attributes, EncodedMesh* encoded,
+                        std::vector<MeshAttribute>* decoded) {
   if (attributes.empty()) return Status::Ok();
   const uint32_t nv = uint32_t(encoded->vertex_map.size());
-  for (uint32_t i : decoded_indices) {
+  for (uint32_t i : decoded_mesh.indices) {
     if (i >= nv) return InvalidArgument("attributes: a decoded index out of range");
   }
-  std::vector<uint8_t> payload;
-  std::vector<AttributeStats> stats;
-  SM_RETURN_IF_ERROR(EncodeAttributes(decoded_indices, nv, attributes, &payload, &stats, decoded));
-  // Find the end of the topology section and put the attributes there.
+  // Positions only where every decoder has them exactly.
+  const bool exact = encoded->stats.mode == GeometryMode::kTg;
+  if (exact && decoded_mesh.positions.size() != size_t(nv) * 3) {
+    return InvalidArgument("attributes: the decoded positions of a mode tg stream are needed");
+  }
+  // The copies of each position, from the stream's connectivity and
+  // topology.
   std::vector<Section> sections;
   SM_RETURN_IF_ERROR(ReadSections(encoded->bytes.data(), encoded->bytes.size(), &sections));
+  StreamHeader header;
+  SM_RETURN_IF_ERROR(ReadHeader(*FindSection(sections, kSectionHeader), &header));
+  const Section* cs = FindSection(sections, kSectionConnectivity);
   const Section* ts = FindSection(sections, kSectionTopology);
+  ByteReader cr(cs->data, cs->size, "connectivity");
+  TgConnectivity tg;
+  SM_RETURN_IF_ERROR(DecodeTgConnectivity(&cr, &tg));
+  ByteReader tr(ts->data, ts->size, "topology");
+  Layout layout;
+  SM_RETURN_IF_ERROR(DecodeTopology(&tr, tg, header.num_vertices, header.num_faces, header.num_welded, &layout));
+  if (layout.num_output_vertices() != nv) return InvalidArgument("attributes: the stream's vertex count differs");
+  std::vector<uint8_t> payload;
+  std::vector<AttributeStats> stats;
+  SM_RETURN_IF_ERROR(EncodeAttributes(decoded_mesh.indices, LaterCopies(layout),
+                                      exact ? &decoded_mesh.positions : nullptr, attributes, &payload, &stats,
+                                      decoded));
+  // Put the attributes after the topology section.
   if (FindSection(sections, kSectionAttributes) != nullptr) return InvalidArgument("the stream has attributes already");
   const size_t at = ts->offset + ts->size;
   ByteWriter section;
@@ -343,7 +362,13 @@ Result<EncodedMesh> Encode(const Mesh& mesh, const EncodeOptions& options) {
         std::copy(&a.values[encoded.vertex_map[i] * c], &a.values[encoded.vertex_map[i] * c] + c, &out[i * c]);
       }
     }
-    SM_RETURN_IF_ERROR(AttachAttributes(session->decoded_indices(), decoded_order, &encoded));
+    Mesh decoded_mesh;
+    if (options.mode == GeometryMode::kTg) {
+      SM_ASSIGN_OR_RETURN(decoded_mesh, Decode(encoded.bytes.data(), encoded.bytes.size()));
+    } else {
+      decoded_mesh.indices = session->decoded_indices();
+    }
+    SM_RETURN_IF_ERROR(AttachAttributes(decoded_mesh, decoded_order, &encoded));
   }
   return encoded;
 }

@@ -244,12 +244,13 @@ class EncoderSession {
 // Adds `attributes` (one value per decoded vertex, in decoded order) to a
 // stream `encoded` that has none: the attributes section goes after the
 // topology section, the layer prefixes move by its size and the stream
-// becomes version 1.3. `decoded_indices`: the stream's decoded faces.
+// becomes version 1.3. `decoded_mesh`: what the stream decodes to (its
+// faces; in mode tg also its positions, from which normals are predicted).
 // Encode(mesh, options) does this with mesh.attributes; a caller that
 // chose the geometry by several encodes (rate control) adds them once.
 // `decoded` (optional): the attributes a decoder of the stream gets.
-Status AttachAttributes(const std::vector<uint32_t>& decoded_indices, const std::vector<MeshAttribute>& attributes,
-                        EncodedMesh* encoded, std::vector<MeshAttribute>* decoded = nullptr);
+Status AttachAttributes(const Mesh& decoded_mesh, const std::vector<MeshAttribute>& attributes, EncodedMesh* encoded,
+                        std::vector<MeshAttribute>* decoded = nullptr);
 
 // Decodes a whole stream. Safe on untrusted input: every failure is a Status
 // (kTruncated, kCorrupt, kLimitExceeded, kUnsupportedVersion, kTrailingData),

@@ -27,9 +27,18 @@ const char* AttributeKindName(AttributeKind kind) {
 }
 
 const char* AttributePredictorName(uint8_t p) {
+  if (p & kPredictCopiesFlag) {
+    switch (AttributePredictor(p & ~kPredictCopiesFlag)) {
+      case AttributePredictor::kDelta: return "copies, delta";
+      case AttributePredictor::kParallelogram: return "copies, parallelogram";
+      case AttributePredictor::kGeometric: return "copies, geometric";
+      default: return "unknown";
+    }
+  }
   switch (AttributePredictor(p)) {
     case AttributePredictor::kDelta: return "delta";
     case AttributePredictor::kParallelogram: return "parallelogram";
+    case AttributePredictor::kGeometric: return "geometric";
     default: return "unknown";
   }
 }
@@ -150,6 +159,9 @@ struct Symbols {
   int64_t domain[4] = {0, 0, 0, 0};   // per symbol; > 0: residuals wrap modulo this
   int64_t lo = 0, hi = 0;             // exact symbols: the values of the type
   std::vector<int64_t> s;
+  const std::vector<float>* positions = nullptr;  // kGeometric: the decoded positions
+  const std::vector<uint8_t>* later_copy = nullptr;
+  int bits = 0;                                   // kGeometric: the grid's
 };
 
 // Connectivity the predictions walk: faces around each vertex and the
@@ -223,9 +235,58 @@ int64_t Wrap(int64_t v, int64_t domain) {
 }
 
 // The prediction of vertex v's symbols from vertices 0..v-1.
+// The grid point nearest to a direction, by plain rounding (predictions;
+// the encoder's OctEncode also searches the neighbours for the best angle).
+void OctRound(const double n[3], int bits, int64_t* s0, int64_t* s1) {
+  const double l1 = (std::abs(n[0]) + std::abs(n[1])) + std::abs(n[2]);
+  double x = n[0] / l1, y = n[1] / l1;
+  if (n[2] < 0) {
+    const double fx = (1.0 - std::abs(y)) * Sign(x);
+    const double fy = (1.0 - std::abs(x)) * Sign(y);
+    x = fx;
+    y = fy;
+  }
+  const int64_t m = OctMax(bits);
+  const double hm = double(m) * 0.5;
+  *s0 = std::clamp<int64_t>(int64_t(std::floor((x + 1.0) * hm + 0.5)), 0, m);
+  *s1 = std::clamp<int64_t>(int64_t(std::floor((y + 1.0) * hm + 0.5)), 0, m);
+}
+
+// kGeometric: the normal of the decoded faces around v (the sum of their
+// cross products, so weighted by area), on the grid; false when it has no
+// direction.
+bool PredictGeometric(const Adjacency& adj, const std::vector<uint32_t>& idx, const std::vector<float>& pos, int bits,
+                      uint32_t v, int64_t* out) {
+  double n[3] = {0, 0, 0};
+  for (uint32_t i = adj.start[v]; i < adj.start[v + 1]; ++i) {
+    const uint32_t* t = &idx[3 * size_t(adj.faces[i])];
+    double e1[3], e2[3];
+    for (int k = 0; k < 3; ++k) {
+      const double p0 = pos[3 * size_t(t[0]) + k];
+      e1[k] = double(pos[3 * size_t(t[1]) + k]) - p0;
+      e2[k] = double(pos[3 * size_t(t[2]) + k]) - p0;
+    }
+    n[0] += e1[1] * e2[2] - e1[2] * e2[1];
+    n[1] += e1[2] * e2[0] - e1[0] * e2[2];
+    n[2] += e1[0] * e2[1] - e1[1] * e2[0];
+  }
+  const double l1 = (std::abs(n[0]) + std::abs(n[1])) + std::abs(n[2]);
+  if (!(l1 > 0) || !std::isfinite(l1)) return false;
+  OctRound(n, bits, &out[0], &out[1]);
+  return true;
+}
+
 void Predict(const Adjacency& adj, const std::vector<uint32_t>& idx, const Symbols& sy, uint8_t predictor, uint32_t v,
              int64_t* out) {
   const int m = sy.m;
+  if ((predictor & kPredictCopiesFlag) && (*sy.later_copy)[v]) {
+    for (int j = 0; j < m; ++j) out[j] = sy.s[size_t(v - 1) * m + j];
+    return;
+  }
+  predictor &= uint8_t(~kPredictCopiesFlag);
+  if (predictor == uint8_t(AttributePredictor::kGeometric) && PredictGeometric(adj, idx, *sy.positions, sy.bits, v, out)) {
+    return;
+  }
   int64_t latest = -1;
   int64_t sum[4] = {0, 0, 0, 0};
   int n = 0;
@@ -408,6 +469,7 @@ void ToValues(const AttributeHeader& h, const Symbols& sy, uint32_t nv, MeshAttr
 // tangent's sign 2, a quantized component 2^bits; exact values none.
 void SetDomains(const AttributeHeader& h, Symbols* sy) {
   sy->m = h.symbols();
+  sy->bits = h.bits;
   TypeRange(h.type, &sy->lo, &sy->hi);
   for (int j = 0; j < sy->m; ++j) {
     sy->domain[j] = h.octahedral() ? (j < 2 ? OctMax(h.bits) + 1 : 2) : h.quantized() ? int64_t(1) << h.bits : 0;
@@ -508,7 +570,7 @@ Status AttributesHeader::Read(ByteReader* r) {
     if (h.octahedral() ? (bits < kMinOctBits || bits > kMaxOctBits) : bits > kMaxQuantBits) {
       return Corrupt("attributes: bad quantization bits " + std::to_string(bits));
     }
-    if (h.predictor >= uint8_t(AttributePredictor::kNumPredictors)) {
+    if ((h.predictor & ~kPredictCopiesFlag) >= uint8_t(AttributePredictor::kNumPredictors)) {
       return Corrupt("attributes: unknown predictor " + std::to_string(h.predictor));
     }
     if (h.quantized()) {
@@ -526,9 +588,15 @@ Status AttributesHeader::Read(ByteReader* r) {
   return Status::Ok();
 }
 
-Status EncodeAttributes(const std::vector<uint32_t>& indices, uint32_t num_vertices,
-                        const std::vector<MeshAttribute>& attributes, std::vector<uint8_t>* payload,
-                        std::vector<AttributeStats>* stats, std::vector<MeshAttribute>* decoded) {
+Status EncodeAttributes(const std::vector<uint32_t>& indices, const std::vector<uint8_t>& later_copy,
+                        const std::vector<float>* positions, const std::vector<MeshAttribute>& attributes,
+                        std::vector<uint8_t>* payload, std::vector<AttributeStats>* stats,
+                        std::vector<MeshAttribute>* decoded) {
+  const uint32_t num_vertices = uint32_t(later_copy.size());
+  if (!later_copy.empty() && later_copy[0]) return InvalidArgument("attributes: vertex 0 cannot be a later copy");
+  if (positions != nullptr && positions->size() != size_t(num_vertices) * 3) {
+    return InvalidArgument("attributes: not one position per vertex");
+  }
   if (attributes.empty()) return InvalidArgument("no attributes to code");
   if (attributes.size() > kMaxAttributes) {
     return InvalidArgument("at most " + std::to_string(kMaxAttributes) + " attributes per stream");
@@ -561,6 +629,8 @@ Status EncodeAttributes(const std::vector<uint32_t>& indices, uint32_t num_verti
     }
     Symbols sy;
     SM_RETURN_IF_ERROR(ToSymbols(a, num_vertices, &h, &sy));
+    sy.positions = positions;
+    sy.later_copy = &later_copy;
     if (h.kind == AttributeKind::kWeights && h.quantized() && h.components > 1) {
       // Weights that sum to 1 keep summing to 1.
       h.unit_sum = true;
@@ -572,13 +642,20 @@ Status EncodeAttributes(const std::vector<uint32_t>& indices, uint32_t num_verti
     }
     // Every predictor; the smallest payload kept.
     std::vector<uint8_t> best;
-    for (uint8_t p = 0; p < uint8_t(AttributePredictor::kNumPredictors); ++p) {
+    const bool copies = std::find(later_copy.begin(), later_copy.end(), uint8_t(1)) != later_copy.end();
+    bool first = true;
+    for (int q = 0; q < 2 * int(AttributePredictor::kNumPredictors); ++q) {
+      const uint8_t p = uint8_t(q % int(AttributePredictor::kNumPredictors)) | (q >= 3 ? kPredictCopiesFlag : 0);
+      if ((p & kPredictCopiesFlag) && !copies) continue;
+      const bool geometric = (p & ~kPredictCopiesFlag) == uint8_t(AttributePredictor::kGeometric);
+      if (geometric && !(positions != nullptr && h.octahedral() && h.kind == AttributeKind::kNormal)) continue;
       RangeEncoder enc;
       Io<true> io;
       io.e = &enc;
       SM_RETURN_IF_ERROR(CodeSymbols(io, adj, indices, num_vertices, p, &sy));
       std::vector<uint8_t> bytes = enc.Finish();
-      if (p == 0 || bytes.size() < best.size()) {
+      if (first || bytes.size() < best.size()) {
+        first = false;
         best = std::move(bytes);
         h.predictor = p;
       }
@@ -609,8 +686,9 @@ Status EncodeAttributes(const std::vector<uint32_t>& indices, uint32_t num_verti
   return Status::Ok();
 }
 
-Status DecodeAttributes(ByteReader* r, const std::vector<uint32_t>& indices, uint32_t num_vertices,
-                        std::vector<MeshAttribute>* attributes) {
+Status DecodeAttributes(ByteReader* r, const std::vector<uint32_t>& indices, const std::vector<uint8_t>& later_copy,
+                        const std::vector<float>* positions, std::vector<MeshAttribute>* attributes) {
+  const uint32_t num_vertices = uint32_t(later_copy.size());
   AttributesHeader header;
   SM_RETURN_IF_ERROR(header.Read(r));
   uint64_t total = 0;
@@ -625,6 +703,13 @@ Status DecodeAttributes(ByteReader* r, const std::vector<uint32_t>& indices, uin
     SM_RETURN_IF_ERROR(r->GetBytes(size_t(h.size), &bytes));
     Symbols sy;
     SetDomains(h, &sy);
+    sy.later_copy = &later_copy;
+    if ((h.predictor & ~kPredictCopiesFlag) == uint8_t(AttributePredictor::kGeometric)) {
+      if (positions == nullptr || !(h.octahedral() && h.kind == AttributeKind::kNormal)) {
+        return Corrupt("attributes: a geometric prediction only octahedral normals of mode tg have");
+      }
+      sy.positions = positions;
+    }
     RangeDecoder dec(bytes, size_t(h.size));
     Io<false> io;
     io.d = &dec;

@@ -26,8 +26,13 @@ constexpr uint32_t kMaxAttributes = 64;
 enum class AttributePredictor : uint8_t {
   kDelta = 0,          // the latest decoded neighbour (or the previous vertex)
   kParallelogram = 1,  // the mean over the decoded parallelograms; else kDelta
-  kNumPredictors = 2,
+  kGeometric = 2,      // octahedral normals of mode tg: the decoded faces' normal; else kDelta
+  kNumPredictors = 3,
 };
+// With this bit set on top of a predictor, a vertex that is not the first
+// decoded copy of its position (a seam or soup copy) is predicted as the
+// copy before it.
+constexpr uint8_t kPredictCopiesFlag = 0x80;
 const char* AttributePredictorName(uint8_t p);
 
 // One attribute's entry in the section header.
@@ -60,13 +65,19 @@ struct AttributesHeader {
 // order; checked) over the decoded faces `indices`. Fills `stats` (one per
 // attribute). kInvalidArgument on a bad attribute.
 // `decoded` (optional): what the decoder will make of them.
-Status EncodeAttributes(const std::vector<uint32_t>& indices, uint32_t num_vertices,
+// `later_copy[v]`: decoded vertex v is not the first decoded copy of its
+// welded vertex. `positions`: the decoded positions when they are exact
+// (mode tg), for kGeometric; null otherwise.
+Status EncodeAttributes(const std::vector<uint32_t>& indices, const std::vector<uint8_t>& later_copy,
+                        const std::vector<float>* positions,
                         const std::vector<MeshAttribute>& attributes, std::vector<uint8_t>* payload,
                         std::vector<AttributeStats>* stats, std::vector<MeshAttribute>* decoded = nullptr);
 
 // Decodes the section onto `attributes`. Safe on untrusted input.
-Status DecodeAttributes(ByteReader* r, const std::vector<uint32_t>& indices, uint32_t num_vertices,
-                        std::vector<MeshAttribute>* attributes);
+// `positions`: the decoded positions in mode tg (kGeometric is corrupt
+// without them).
+Status DecodeAttributes(ByteReader* r, const std::vector<uint32_t>& indices, const std::vector<uint8_t>& later_copy,
+                        const std::vector<float>* positions, std::vector<MeshAttribute>* attributes);
 
 }  // namespace splinemesh
 

@@ -234,6 +234,14 @@ std::vector<float> OutputPositions(const Layout& layout, const std::vector<float
   return out;
 }
 
+std::vector<uint8_t> LaterCopies(const Layout& layout) {
+  std::vector<uint8_t> later(layout.num_output_vertices(), 0);
+  for (WeldedVertex w(0); w < WeldedVertex(layout.num_welded); ++w) {
+    for (OutputVertex v = layout.first_copy(w) + 1; v < layout.end_copy(w); ++v) later[v.value()] = 1;
+  }
+  return later;
+}
+
 void TopologyHeader::Write(ByteWriter* w) const {
   w->PutVarint(num_glued);
   w->PutVarint(num_loose);

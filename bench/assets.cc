@@ -1,0 +1,221 @@
+// Copyright 2026 The splinemesh Authors. Licensed under the Apache License 2.0.
+//
+// splinemesh_bench assets: whole glTF assets next to the tools users compare
+// with. For every .gltf / .glb under --gltf DIR: the non-image bytes (every
+// bufferView no image uses) of the input, of splinemesh at its defaults and
+// at Draco's position precision (--qp 14; the attribute defaults already are
+// gltf-transform's), of `gltf-transform draco` (npm @gltf-transform/cli,
+// its defaults), of Debian's `draco_transcoder` (its defaults) and of
+// `gltfpack -cc` (npm gltfpack), and the symmetric Hausdorff distance of
+// each output's triangles (all primitives of the default scene, node
+// transforms applied) to the input's, relative to the diagonal (metrics/).
+// gltfpack's output uses EXT_meshopt_compression, which splinemesh cannot
+// decode yet: its error column is empty.
+//
+// The npm tools are pinned in tools/baselines (npm ci --prefix
+// tools/baselines); a tool that is missing or fails leaves its columns
+// empty.
+#include "assets.h"
+
+#include <algorithm>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "distortion.h"
+#include "gltf_io.h"
+#include "gltf_transcode.h"
+#include "mesh_convert.h"
+
+namespace splinemesh {
+
+namespace {
+
+namespace fs = std::filesystem;
+
+// The bytes a file stores that are not images: every buffer's bytes, less
+// the bufferViews images use. Buffers marked as EXT_meshopt_compression
+// fallbacks hold nothing (their views are decompressed from other buffers)
+// and count 0. Read from the JSON, since tinygltf does not load fallback
+// buffers. 0 when the file cannot be read.
+size_t NonImageBytes(const std::string& path) {
+  std::ifstream f(path, std::ios::binary);
+  std::string bytes((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
+  std::string text = bytes;
+  if (bytes.size() >= 20 && bytes.compare(0, 4, "glTF") == 0) {
+    uint32_t len = 0;
+    std::memcpy(&len, bytes.data() + 12, 4);
+    if (20 + size_t(len) > bytes.size()) return 0;
+    text = bytes.substr(20, len);
+  }
+  const nlohmann::json j = nlohmann::json::parse(text, nullptr, false);
+  if (j.is_discarded() || !j.is_object()) return 0;
+  std::vector<bool> counted;
+  size_t total = 0;
+  for (const auto& b : j.value("buffers", nlohmann::json::array())) {
+    const bool fallback = b.contains("extensions") && b["extensions"].contains("EXT_meshopt_compression") &&
+                          b["extensions"]["EXT_meshopt_compression"].value("fallback", false);
+    counted.push_back(!fallback);
+    if (!fallback) total += b.value("byteLength", size_t(0));
+  }
+  const auto views = j.value("bufferViews", nlohmann::json::array());
+  for (const auto& img : j.value("images", nlohmann::json::array())) {
+    if (!img.contains("bufferView")) continue;
+    const size_t v = img["bufferView"].get<size_t>();
+    if (v >= views.size()) continue;
+    const size_t buffer = views[v].value("buffer", size_t(0));
+    if (buffer < counted.size() && counted[buffer]) total -= std::min(total, views[v].value("byteLength", size_t(0)));
+  }
+  return total;
+}
+
+// The triangles of a model, decoded (Draco and our extension), flattened.
+Result<Mesh> Triangles(const tinygltf::Model& model) {
+  TranscodeReport report;
+  SM_ASSIGN_OR_RETURN(tinygltf::Model plain, DecodeModel(model, &report));
+  std::vector<std::string> notes;
+  SM_ASSIGN_OR_RETURN(MeshData data, ModelToMesh(plain, &notes));
+  Mesh m;
+  m.positions = std::move(data.positions);
+  m.indices = std::move(data.indices);
+  return m;
+}
+
+struct Column {
+  bool ok = false;
+  size_t bytes = 0;
+  double hausdorff = -1;  // relative to the diagonal; -1: not measured
+};
+
+// Size and error of the file at `path` against `reference`.
+Column Measure(const std::string& path, const Mesh& reference, bool decodable) {
+  Column c;
+  if (!fs::exists(path)) return c;
+  c.ok = true;
+  c.bytes = NonImageBytes(path);
+  if (!decodable || reference.num_faces() == 0) return c;
+  auto loaded = LoadGltf(path);
+  if (!loaded.ok()) return c;
+  auto tri = Triangles(loaded->model);
+  if (!tri.ok() || tri->num_faces() == 0) return c;
+  auto d = MeasureDistortion(reference, *tri);
+  if (d.ok()) c.hausdorff = d->hausdorff;
+  return c;
+}
+
+bool RunTool(const std::string& command) {
+  const std::string quiet = command + " > /dev/null 2>&1";
+  return std::system(quiet.c_str()) == 0;
+}
+
+std::string Quote(const std::string& s) { return "'" + s + "'"; }
+
+std::string Cell(const Column& c) {
+  if (!c.ok) return "| — | — ";
+  char buf[64];
+  if (c.hausdorff >= 0) {
+    std::snprintf(buf, sizeof(buf), "| %zu | %.4f ", c.bytes, 100 * c.hausdorff);
+  } else {
+    std::snprintf(buf, sizeof(buf), "| %zu | — ", c.bytes);
+  }
+  return buf;
+}
+
+}  // namespace
+
+int RunAssets(int argc, char** argv) {
+  std::string dir = "../shared/gltf", tools = "tools/baselines/node_modules/.bin";
+  for (int i = 0; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (a == "--gltf" && i + 1 < argc) dir = argv[++i];
+    else if (a == "--tools" && i + 1 < argc) tools = argv[++i];
+    else {
+      std::fprintf(stderr, "unknown argument %s\n", a.c_str());
+      return 2;
+    }
+  }
+  std::vector<std::string> files;
+  if (fs::is_directory(dir)) {
+    for (const auto& e : fs::recursive_directory_iterator(dir)) {
+      const std::string ext = e.path().extension().string();
+      if (e.is_regular_file() && (ext == ".gltf" || ext == ".glb")) files.push_back(e.path().string());
+    }
+  }
+  std::sort(files.begin(), files.end());
+  if (files.empty()) {
+    std::fprintf(stderr, "no .gltf or .glb under %s\n", dir.c_str());
+    return 1;
+  }
+  const fs::path tmp = fs::temp_directory_path() / "splinemesh_bench_assets";
+  fs::create_directories(tmp);
+  const std::string gt = tools + "/gltf-transform", gp = tools + "/gltfpack";
+  std::printf("Non-image bytes, and the symmetric Hausdorff distance of the triangles to the input's (%% of the "
+              "diagonal).\n\n");
+  std::printf("| asset | vertices | input | splinemesh | H %% | splinemesh --qp 14 | H %% | gltf-transform draco | H %% "
+              "| draco_transcoder | H %% | gltfpack -cc | H %% | splinemesh / draco |\n");
+  std::printf("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
+  Column sum[5];
+  size_t sum_input = 0;
+  int counted = 0;
+  for (const std::string& path : files) {
+    auto loaded = LoadGltf(path);
+    if (!loaded.ok()) {
+      std::fprintf(stderr, "%s: %s (skipped)\n", path.c_str(), loaded.status().ToString().c_str());
+      continue;
+    }
+    auto reference = Triangles(loaded->model);
+    if (!reference.ok()) {
+      std::fprintf(stderr, "%s: %s (skipped)\n", path.c_str(), reference.status().ToString().c_str());
+      continue;
+    }
+    const std::string stem = (tmp / fs::path(path).stem()).string();
+    Column col[5];
+    for (int q = 0; q < 2; ++q) {
+      ModelEncodeOptions o;
+      if (q == 1) o.codec.position_bits = 14;
+      TranscodeReport report;
+      auto enc = EncodeModel(loaded->model, o, &report);
+      std::vector<std::string> notes;
+      const std::string out = stem + (q == 0 ? "_sm.glb" : "_sm14.glb");
+      if (enc.ok() && SaveGltf(*enc, out, loaded->base_dir, &notes).ok()) col[q] = Measure(out, *reference, true);
+    }
+    if (RunTool(Quote(gt) + " draco " + Quote(path) + " " + Quote(stem + "_gt.glb"))) {
+      col[2] = Measure(stem + "_gt.glb", *reference, true);
+    }
+    if (RunTool("draco_transcoder -i " + Quote(path) + " -o " + Quote(stem + "_dt.glb"))) {
+      col[3] = Measure(stem + "_dt.glb", *reference, true);
+    }
+    if (RunTool(Quote(gp) + " -i " + Quote(path) + " -o " + Quote(stem + "_gp.glb") + " -cc")) {
+      col[4] = Measure(stem + "_gp.glb", *reference, false);
+    }
+    const size_t input = NonImageBytes(path);
+    std::printf("| %s | %u | %zu ", fs::relative(path, dir).string().c_str(), reference->num_vertices(), input);
+    for (const Column& c : col) std::printf("%s", Cell(c).c_str());
+    if (col[0].ok && col[2].ok && col[2].bytes > 0) {
+      std::printf("| %.2f |\n", double(col[0].bytes) / double(col[2].bytes));
+    } else {
+      std::printf("| — |\n");
+    }
+    // The sum over the assets every tool converted.
+    bool all = true;
+    for (const Column& c : col) all &= c.ok;
+    if (all) {
+      ++counted;
+      sum_input += input;
+      for (int k = 0; k < 5; ++k) sum[k].bytes += col[k].bytes;
+    }
+    std::fflush(stdout);
+  }
+  std::printf("| **sum of the %d assets every tool converted** | | %zu ", counted, sum_input);
+  for (const Column& c : sum) std::printf("| %zu | ", c.bytes);
+  std::printf("| %.2f |\n", sum[2].bytes > 0 ? double(sum[0].bytes) / double(sum[2].bytes) : 0.0);
+  return 0;
+}
+
+}  // namespace splinemesh
