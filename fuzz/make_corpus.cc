@@ -97,8 +97,33 @@ int main(int argc, char** argv) {
       o.refine_sparse = 0.2;
       variants.push_back({"refined", o});
     }
+    // Every attribute kind and coding: octahedral normals and tangents,
+    // quantized texture coordinates and unit-sum weights, exact integers
+    // and floats.
+    Mesh with = mesh;
+    const uint32_t n = mesh.num_vertices();
+    MeshAttribute normal{AttributeKind::kNormal, ComponentType::kFloat, false, 3, 6, {}};
+    MeshAttribute tangent{AttributeKind::kTangent, ComponentType::kFloat, false, 4, 5, {}};
+    MeshAttribute uv{AttributeKind::kTexcoord, ComponentType::kFloat, false, 2, 8, {}};
+    MeshAttribute weights{AttributeKind::kWeights, ComponentType::kFloat, false, 2, 6, {}};
+    MeshAttribute joints{AttributeKind::kJoints, ComponentType::kUint8, false, 2, 0, {}};
+    MeshAttribute exact{AttributeKind::kGeneric, ComponentType::kFloat, false, 1, 0, {}};
+    for (uint32_t i = 0; i < n; ++i) {
+      const float* p = &mesh.positions[3 * size_t(i)];
+      normal.values.insert(normal.values.end(), {0.6, 0.0, i % 2 ? 0.8 : -0.8});
+      tangent.values.insert(tangent.values.end(), {0.0, 1.0, 0.0, i % 3 ? 1.0 : -1.0});
+      uv.values.insert(uv.values.end(), {double(p[0]), double(p[1])});
+      weights.values.insert(weights.values.end(), {0.25, 0.75});
+      joints.values.insert(joints.values.end(), {double(i % 7), double(i % 3)});
+      exact.values.push_back(double(p[2]));
+    }
+    with.attributes = {normal, tangent, uv, weights, joints, exact};
+    for (size_t k = 0, count = variants.size(); k < count; ++k) {
+      if (k == 0 || k == 2) variants.push_back({variants[k].name + "_attributes", variants[k].o});
+    }
     for (const Variant& v : variants) {
-      auto enc = Encode(mesh, v.o);
+      const bool attributes = v.name.find("_attributes") != std::string::npos;
+      auto enc = Encode(attributes ? with : mesh, v.o);
       if (!enc.ok()) continue;  // some layouts do not fit some meshes
       Write(out / "streams" / (name + "_" + v.name + ".splm"), enc->bytes);
       ++written;

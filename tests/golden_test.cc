@@ -7,6 +7,8 @@
 // digest changes, the stream version must change too.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <cstdlib>
 #include <cstring>
 #include <fstream>
@@ -27,11 +29,42 @@ struct Golden {
   int bits;
 };
 
+// Every attribute kind and coding of stream 1.3 on a mesh with seams and
+// several components (mode tg: the attributes decode bit for bit).
+Mesh WithAttributes() {
+  Mesh m = test::Concat({test::Icosphere(2), test::SplitSeams()});
+  const uint32_t n = m.num_vertices();
+  MeshAttribute normal{AttributeKind::kNormal, ComponentType::kFloat, false, 3, 10, {}};
+  MeshAttribute tangent{AttributeKind::kTangent, ComponentType::kFloat, false, 4, 8, {}};
+  MeshAttribute uv{AttributeKind::kTexcoord, ComponentType::kFloat, false, 2, 12, {}};
+  MeshAttribute color{AttributeKind::kColor, ComponentType::kUint8, true, 4, 0, {}};
+  MeshAttribute joints{AttributeKind::kJoints, ComponentType::kUint16, false, 4, 0, {}};
+  MeshAttribute weights{AttributeKind::kWeights, ComponentType::kFloat, false, 4, 12, {}};
+  MeshAttribute exact{AttributeKind::kGeneric, ComponentType::kFloat, false, 1, 0, {}};
+  MeshAttribute shorts{AttributeKind::kGeneric, ComponentType::kInt16, true, 2, 0, {}};
+  for (uint32_t v = 0; v < n; ++v) {
+    const float* p = &m.positions[3 * size_t(v)];
+    const double len = std::max(1e-6, std::sqrt(double(p[0]) * p[0] + double(p[1]) * p[1] + double(p[2]) * p[2]));
+    for (int k = 0; k < 3; ++k) normal.values.push_back(double(float(p[k] / len)));
+    tangent.values.insert(tangent.values.end(), {0.0, 0.0, 1.0, v % 5 ? 1.0 : -1.0});
+    uv.values.insert(uv.values.end(), {double(float(0.5f * p[0] + 0.5f)), double(float(2.0f * p[1] + float(v % 3)))});
+    for (int k = 0; k < 4; ++k) color.values.push_back(double((v * 7 + 40 * k) % 256));
+    for (int k = 0; k < 4; ++k) joints.values.push_back(double((v / 4 + k) % 20));
+    const double w = 0.5 + 0.25 * double(v % 3);
+    weights.values.insert(weights.values.end(), {w, (1 - w) * 0.5, (1 - w) * 0.25, (1 - w) * 0.25});
+    exact.values.push_back(double(p[2] * 3.0f));
+    shorts.values.insert(shorts.values.end(), {double(int(v) - 200), double(int(v) * 3 % 32767)});
+  }
+  m.attributes = {normal, tangent, uv, color, joints, weights, exact, shorts};
+  return m;
+}
+
 std::vector<Golden> Goldens() {
   return {{"icosphere2_q12", test::Icosphere(2), 12},
           {"seams_q10", test::SplitSeams(), 10},
           {"genus2_q14", test::HolePlate(2, 3), 14},
-          {"nonmanifold_q8", test::Concat({test::Bowtie(), test::FinEdge(4), test::WithDegenerateFaces()}), 8}};
+          {"nonmanifold_q8", test::Concat({test::Bowtie(), test::FinEdge(4), test::WithDegenerateFaces()}), 8},
+          {"attributes_q11", WithAttributes(), 11}};
 }
 
 using test::Digest;
@@ -40,6 +73,8 @@ std::string Path(const std::string& name, const char* ext) {
   return test::SourceDir() + "/tests/golden/" + name + ext;
 }
 
+// Version 1.0 streams, and (attributes_q11) a version 1.3 stream of mode tg
+// with an attributes section.
 TEST(Golden, StreamsOfVersion1_0) {
   const bool update = std::getenv("SPLINEMESH_UPDATE_GOLDEN") != nullptr;
   for (const Golden& g : Goldens()) {

@@ -32,6 +32,7 @@ const char* AttributePredictorName(uint8_t p) {
       case AttributePredictor::kDelta: return "copies, delta";
       case AttributePredictor::kParallelogram: return "copies, parallelogram";
       case AttributePredictor::kGeometric: return "copies, geometric";
+      case AttributePredictor::kTexcoord: return "copies, texcoord";
       default: return "unknown";
     }
   }
@@ -39,6 +40,7 @@ const char* AttributePredictorName(uint8_t p) {
     case AttributePredictor::kDelta: return "delta";
     case AttributePredictor::kParallelogram: return "parallelogram";
     case AttributePredictor::kGeometric: return "geometric";
+    case AttributePredictor::kTexcoord: return "texcoord";
     default: return "unknown";
   }
 }
@@ -323,7 +325,57 @@ struct Models {
   BitTreeModel<6> length[4][kLengthContexts];
   BitModel sign[4];
   BitModel mantissa[4][kMaxLength + 1][4];
+  BitModel orientation;  // kTexcoord: which side of the edge
 };
+
+// kTexcoord (mode tg, 2-component texture coordinates): the mapping of the
+// first decoded triangle (v, a, b) around v, carried from positions to
+// texture space. The foot of v on the edge (a, b) maps to the same ratio
+// between the texture coordinates of a and b, and the distance from it to
+// the perpendicular, scaled by the ratio of the edge lengths, on one side
+// or the other (`cand[0]`, `cand[1]`). False when there is no such
+// triangle or its edge has no length in positions.
+bool PredictTexcoord(const Adjacency& adj, const std::vector<uint32_t>& idx, const Symbols& sy, uint32_t v,
+                     int64_t cand[2][2]) {
+  const std::vector<float>& pos = *sy.positions;
+  for (uint32_t i = adj.start[v]; i < adj.start[v + 1]; ++i) {
+    const uint32_t* t = &idx[3 * size_t(adj.faces[i])];
+    int c = 0;
+    while (c < 3 && t[c] != v) ++c;
+    const uint32_t a = t[(c + 1) % 3], b = t[(c + 2) % 3];
+    if (a >= v || b >= v || a == b) continue;
+    double ab[3], av[3];
+    for (int k = 0; k < 3; ++k) {
+      const double pa = pos[3 * size_t(a) + k];
+      ab[k] = double(pos[3 * size_t(b) + k]) - pa;
+      av[k] = double(pos[3 * size_t(v) + k]) - pa;
+    }
+    const double ab2 = (ab[0] * ab[0] + ab[1] * ab[1]) + ab[2] * ab[2];
+    if (!(ab2 > 0)) return false;
+    const double dot = (ab[0] * av[0] + ab[1] * av[1]) + ab[2] * av[2];
+    const double ratio = dot / ab2;
+    double foot2 = 0;  // squared distance of v from the edge's line
+    for (int k = 0; k < 3; ++k) {
+      const double d = av[k] - ratio * ab[k];
+      foot2 += d * d;
+    }
+    const double h = std::sqrt(foot2 / ab2);  // distance over edge length
+    const double ua = double(sy.s[size_t(a) * 2]), va = double(sy.s[size_t(a) * 2 + 1]);
+    const double du = double(sy.s[size_t(b) * 2]) - ua, dv = double(sy.s[size_t(b) * 2 + 1]) - va;
+    const double xu = ua + ratio * du, xv = va + ratio * dv;
+    for (int o = 0; o < 2; ++o) {
+      const double sign = o == 0 ? 1.0 : -1.0;
+      const double pu = xu - sign * h * dv, pv = xv + sign * h * du;
+      cand[o][0] = int64_t(std::floor(pu + 0.5));
+      cand[o][1] = int64_t(std::floor(pv + 0.5));
+      for (int j = 0; j < 2; ++j) {
+        if (sy.domain[j] > 0) cand[o][j] = std::clamp<int64_t>(cand[o][j], 0, sy.domain[j] - 1);
+      }
+    }
+    return true;
+  }
+  return false;
+}
 
 template <bool kEncode>
 bool CodeResidual(Io<kEncode>& io, Models* md, int j, int ctx, int64_t* r) {
@@ -367,9 +419,38 @@ Status CodeSymbols(Io<kEncode>& io, const Adjacency& adj, const std::vector<uint
   const int m = sy->m;
   if constexpr (!kEncode) sy->s.assign(size_t(nv) * m, 0);
   int prev_len[4] = {0, 0, 0, 0};
+  const bool texcoord = (predictor & ~kPredictCopiesFlag) == uint8_t(AttributePredictor::kTexcoord);
   for (uint32_t v = 0; v < nv; ++v) {
     int64_t p[4];
-    Predict(adj, idx, *sy, predictor, v, p);
+    int64_t cand[2][2];
+    const bool copy = (predictor & kPredictCopiesFlag) && (*sy->later_copy)[v];
+    if (texcoord && !copy && PredictTexcoord(adj, idx, *sy, v, cand)) {
+      int o = 0;
+      if constexpr (kEncode) {
+        // The side whose residual is smaller.
+        int64_t cost[2] = {0, 0};
+        for (int k = 0; k < 2; ++k) {
+          for (int j = 0; j < 2; ++j) {
+            int64_t r = sy->s[size_t(v) * 2 + j] - cand[k][j];
+            const int64_t d = sy->domain[j];
+            if (d > 0) {
+              r = Wrap(r, d);
+              if (r >= (d + 1) / 2) r -= d;
+            }
+            cost[k] += r < 0 ? -r : r;
+          }
+        }
+        o = cost[1] < cost[0] ? 1 : 0;
+      }
+      o = io.Bit(&md->orientation, o);
+      p[0] = cand[o][0];
+      p[1] = cand[o][1];
+    } else {
+      Predict(adj, idx, *sy, texcoord ? uint8_t((predictor & kPredictCopiesFlag) |
+                                                uint8_t(AttributePredictor::kParallelogram))
+                                      : predictor,
+              v, p);
+    }
     for (int j = 0; j < m; ++j) {
       int64_t& s = sy->s[size_t(v) * m + j];
       int64_t r = 0;
@@ -473,6 +554,19 @@ void SetDomains(const AttributeHeader& h, Symbols* sy) {
   TypeRange(h.type, &sy->lo, &sy->hi);
   for (int j = 0; j < sy->m; ++j) {
     sy->domain[j] = h.octahedral() ? (j < 2 ? OctMax(h.bits) + 1 : 2) : h.quantized() ? int64_t(1) << h.bits : 0;
+  }
+}
+
+// Whether predictor `p` (without the copies flag) may code attribute `h`:
+// the geometric one only octahedral normals, the texture one only
+// quantized 2-component texture coordinates, both only with exact
+// positions (mode tg).
+bool PredictorApplies(const AttributeHeader& h, bool positions, uint8_t p) {
+  switch (AttributePredictor(p)) {
+    case AttributePredictor::kGeometric: return positions && h.octahedral() && h.kind == AttributeKind::kNormal;
+    case AttributePredictor::kTexcoord:
+      return positions && h.quantized() && h.kind == AttributeKind::kTexcoord && h.components == 2;
+    default: return true;
   }
 }
 
@@ -645,10 +739,10 @@ Status EncodeAttributes(const std::vector<uint32_t>& indices, const std::vector<
     const bool copies = std::find(later_copy.begin(), later_copy.end(), uint8_t(1)) != later_copy.end();
     bool first = true;
     for (int q = 0; q < 2 * int(AttributePredictor::kNumPredictors); ++q) {
-      const uint8_t p = uint8_t(q % int(AttributePredictor::kNumPredictors)) | (q >= 3 ? kPredictCopiesFlag : 0);
+      const int num = int(AttributePredictor::kNumPredictors);
+      const uint8_t p = uint8_t(q % num) | (q >= num ? kPredictCopiesFlag : 0);
       if ((p & kPredictCopiesFlag) && !copies) continue;
-      const bool geometric = (p & ~kPredictCopiesFlag) == uint8_t(AttributePredictor::kGeometric);
-      if (geometric && !(positions != nullptr && h.octahedral() && h.kind == AttributeKind::kNormal)) continue;
+      if (!PredictorApplies(h, positions != nullptr, uint8_t(p & ~kPredictCopiesFlag))) continue;
       RangeEncoder enc;
       Io<true> io;
       io.e = &enc;
@@ -704,12 +798,11 @@ Status DecodeAttributes(ByteReader* r, const std::vector<uint32_t>& indices, con
     Symbols sy;
     SetDomains(h, &sy);
     sy.later_copy = &later_copy;
-    if ((h.predictor & ~kPredictCopiesFlag) == uint8_t(AttributePredictor::kGeometric)) {
-      if (positions == nullptr || !(h.octahedral() && h.kind == AttributeKind::kNormal)) {
-        return Corrupt("attributes: a geometric prediction only octahedral normals of mode tg have");
-      }
-      sy.positions = positions;
+    if (!PredictorApplies(h, positions != nullptr, uint8_t(h.predictor & ~kPredictCopiesFlag))) {
+      return Corrupt(std::string("attributes: a ") + AttributePredictorName(h.predictor) + " prediction of a " +
+                     AttributeKindName(h.kind) + " attribute" + (positions ? "" : " in mode bspline"));
     }
+    sy.positions = positions;
     RangeDecoder dec(bytes, size_t(h.size));
     Io<false> io;
     io.d = &dec;

@@ -27,7 +27,8 @@ enum class AttributePredictor : uint8_t {
   kDelta = 0,          // the latest decoded neighbour (or the previous vertex)
   kParallelogram = 1,  // the mean over the decoded parallelograms; else kDelta
   kGeometric = 2,      // octahedral normals of mode tg: the decoded faces' normal; else kDelta
-  kNumPredictors = 3,
+  kTexcoord = 3,       // texture coordinates of mode tg: a decoded triangle's map; else kParallelogram
+  kNumPredictors = 4,
 };
 // With this bit set on top of a predictor, a vertex that is not the first
 // decoded copy of its position (a seam or soup copy) is predicted as the
