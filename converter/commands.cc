@@ -361,6 +361,28 @@ Status RunInfo(const std::string& input, bool as_json, std::ostream& out) {
         secs.push_back({{"name", s.name}, {"bytes", s.bytes}, {"bits_per_vertex", 8.0 * double(s.bytes) / nv}});
       }
       j["sections"] = secs;
+      // The stream's attributes, by the semantic the extension gives them.
+      std::map<int, std::string> semantic_of;
+      if (ext.Has("attributes") && ext.Get("attributes").IsObject()) {
+        for (const std::string& key : ext.Get("attributes").Keys()) {
+          const tinygltf::Value& id = ext.Get("attributes").Get(key);
+          if (id.IsInt()) semantic_of[id.Get<int>()] = key;
+        }
+      }
+      json atts = json::array();
+      for (size_t k = 0; k < st->attributes.size(); ++k) {
+        const AttributeStats& a = st->attributes[k];
+        const auto name = semantic_of.find(int(k + 1));
+        atts.push_back({{"id", k + 1},
+                        {"semantic", name != semantic_of.end() ? name->second : ""},
+                        {"kind", AttributeKindName(a.kind)},
+                        {"components", a.components},
+                        {"bits", a.bits},
+                        {"predictor", a.predictor},
+                        {"bytes", a.bytes},
+                        {"bits_per_vertex", 8.0 * double(a.bytes) / nv}});
+      }
+      if (!atts.empty()) j["attributes"] = atts;
       j["stream"] = StatsJson(*st, false);
       prims.push_back(j);
     }
@@ -389,6 +411,17 @@ Status RunInfo(const std::string& input, bool as_json, std::ostream& out) {
       std::snprintf(line, sizeof(line), "    %-14s %10zu bytes %8.3f bits/vertex\n", s["name"].get<std::string>().c_str(),
                     s["bytes"].get<size_t>(), s["bits_per_vertex"].get<double>());
       out << line;
+    }
+    if (j.contains("attributes")) {
+      for (const json& a : j["attributes"]) {
+        char line[200];
+        const int bits = a["bits"].get<int>();
+        std::snprintf(line, sizeof(line), "      %-12s %10zu bytes %8.3f bits/vertex (%s, %s, %s)\n",
+                      a["semantic"].get<std::string>().c_str(), a["bytes"].get<size_t>(),
+                      a["bits_per_vertex"].get<double>(), a["kind"].get<std::string>().c_str(),
+                      bits > 0 ? (std::to_string(bits) + " bits").c_str() : "exact", a["predictor"].get<std::string>().c_str());
+        out << line;
+      }
     }
   }
   return Status::Ok();

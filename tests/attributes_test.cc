@@ -169,8 +169,18 @@ TEST(Attributes, EveryKindRoundTripsInBothModes) {
       auto info = Inspect(enc->bytes.data(), enc->bytes.size());
       ASSERT_TRUE(info.ok());
       ASSERT_EQ(info->attributes.size(), m.attributes.size());
+      size_t sum = 0;
+      for (const AttributeStats& a : info->attributes) sum += a.bytes;
+      const size_t payload = sum + 2;  // the section's flags and count
+      const size_t framing = 1 + (payload < 128 ? 1 : payload < 16384 ? 2 : 3);
+      for (const SectionSize& sec : info->sections) {
+        if (sec.name == "attributes") {
+          EXPECT_EQ(sec.bytes, payload + framing);
+        }
+      }
       for (size_t k = 0; k < m.attributes.size(); ++k) {
         EXPECT_EQ(info->attributes[k].predictor, enc->stats.attributes[k].predictor);
+        EXPECT_EQ(info->attributes[k].bytes, enc->stats.attributes[k].bytes);
       }
     }
   }

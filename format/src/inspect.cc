@@ -128,7 +128,7 @@ Result<StreamStats> Inspect(const uint8_t* data, size_t size, InspectDepth depth
       a.components = h.components;
       a.bits = h.bits;
       a.predictor = AttributePredictorName(h.predictor);
-      a.bytes = size_t(h.size);
+      a.bytes = h.EntryBytes() + size_t(h.size);
       stats.attributes.push_back(a);
     }
   }

@@ -755,16 +755,12 @@ Status EncodeAttributes(const std::vector<uint32_t>& indices, const std::vector<
       }
     }
     h.size = best.size();
-    ByteWriter entry;
-    AttributesHeader one;
-    one.attributes = {h};
-    one.Write(&entry);
     AttributeStats st;
     st.kind = a.kind;
     st.components = a.components;
     st.bits = h.bits;
     st.predictor = AttributePredictorName(h.predictor);
-    st.bytes = entry.size() - 2 + best.size();  // its entry (without the section's flags and count) and payload
+    st.bytes = h.EntryBytes() + best.size();  // its header entry and payload
     stats->push_back(st);
     header.attributes.push_back(h);
     payloads.push_back(std::move(best));

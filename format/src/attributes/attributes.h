@@ -54,6 +54,8 @@ struct AttributeHeader {
   int symbols() const;
   bool octahedral() const;
   bool quantized() const { return type == ComponentType::kFloat && bits > 0 && !octahedral(); }
+  // Its entry in the section header.
+  size_t EntryBytes() const { return 6 + (quantized() ? 4 * size_t(components) + 4 : 0) + VarintSize(size); }
 };
 
 struct AttributesHeader {
