@@ -369,6 +369,16 @@ Status RunInfo(const std::string& input, bool as_json, std::ostream& out) {
           if (id.IsInt()) semantic_of[id.Get<int>()] = key;
         }
       }
+      if (ext.Has("targets") && ext.Get("targets").IsArray()) {
+        const tinygltf::Value& list = ext.Get("targets");
+        for (size_t t = 0; t < list.ArrayLen(); ++t) {
+          if (!list.Get(int(t)).IsObject()) continue;
+          for (const std::string& key : list.Get(int(t)).Keys()) {
+            const tinygltf::Value& id = list.Get(int(t)).Get(key);
+            if (id.IsInt()) semantic_of[id.Get<int>()] = "targets/" + std::to_string(t) + "/" + key;
+          }
+        }
+      }
       json atts = json::array();
       for (size_t k = 0; k < st->attributes.size(); ++k) {
         const AttributeStats& a = st->attributes[k];

@@ -293,18 +293,38 @@ Status DecodeOurPrimitive(const tinygltf::Model& in, tinygltf::Model* out, int m
       stream_ids[key] = id.Get<int>();
     }
   }
-  for (const auto& [semantic, acc] : prim.attributes) {
-    if (semantic == "POSITION") continue;
+  // Morph targets' stream ids, per target.
+  std::vector<std::map<std::string, int>> target_ids(prim.targets.size());
+  if (ext.Has("targets") && ext.Get("targets").IsArray()) {
+    const tinygltf::Value& list = ext.Get("targets");
+    if (list.ArrayLen() != prim.targets.size()) {
+      return InvalidArgument(name + ": the extension's targets do not match the primitive's morph targets");
+    }
+    for (size_t t = 0; t < list.ArrayLen(); ++t) {
+      const tinygltf::Value& obj = list.Get(int(t));
+      if (!obj.IsObject()) return InvalidArgument(name + ": a target of the extension is not an object");
+      for (const std::string& key : obj.Keys()) {
+        const tinygltf::Value& id = obj.Get(key);
+        if (!id.IsInt() || id.Get<int>() < 1 || size_t(id.Get<int>()) > mesh->attributes.size() ||
+            !prim.targets[t].count(key)) {
+          return InvalidArgument(name + ": target " + std::to_string(t) + " attribute " + key +
+                                 " has no attribute in the stream");
+        }
+        target_ids[t][key] = id.Get<int>();
+      }
+    }
+  }
+  // One accessor: from the stream (id > 0) or as stored.
+  auto load = [&](const std::string& semantic, int acc, int id) -> Status {
     if (acc < 0 || size_t(acc) >= out->accessors.size()) return InvalidArgument(name + ": bad " + semantic + " accessor");
     tinygltf::Accessor& a = out->accessors[acc];
-    auto it = stream_ids.find(semantic);
-    if (it == stream_ids.end()) {
+    if (id <= 0) {
       if (a.count != mesh->num_vertices()) {
         return InvalidArgument(name + ": attribute " + semantic + " does not have one value per decoded vertex");
       }
-      continue;
+      return Status::Ok();
     }
-    const MeshAttribute& d = mesh->attributes[size_t(it->second - 1)];
+    const MeshAttribute& d = mesh->attributes[size_t(id - 1)];
     ComponentType t;
     if (!StreamComponentType(a.componentType, &t) || t != d.type || ComponentCount(a.type) != d.components ||
         a.normalized != d.normalized) {
@@ -315,6 +335,19 @@ Status DecodeOurPrimitive(const tinygltf::Model& in, tinygltf::Model* out, int m
     a.sparse.isSparse = false;
     a.count = mesh->num_vertices();
     pending->accessors[acc] = {ValuesToBytes(d.values, d.type), TINYGLTF_TARGET_ARRAY_BUFFER};
+    return Status::Ok();
+  };
+  for (const auto& [semantic, acc] : prim.attributes) {
+    if (semantic == "POSITION") continue;
+    auto it = stream_ids.find(semantic);
+    SM_RETURN_IF_ERROR(load(semantic, acc, it == stream_ids.end() ? 0 : it->second));
+  }
+  for (size_t t = 0; t < prim.targets.size(); ++t) {
+    for (const auto& [semantic, acc] : prim.targets[t]) {
+      auto it = target_ids[t].find(semantic);
+      SM_RETURN_IF_ERROR(load("target " + std::to_string(t) + " " + semantic, acc,
+                              it == target_ids[t].end() ? 0 : it->second));
+    }
   }
   StoreDecoded(out, &prim, mesh->positions, mesh->indices, pending);
   prim.extensions.erase(kExtensionName);
@@ -666,6 +699,28 @@ Status EncodePrimitive(const tinygltf::Model& in, tinygltf::Model* out, int mi, 
     if (!model_options.raw_attributes) raw_reasons.push_back(why);
     raw_semantics.push_back(semantic);
   }
+  // Morph targets: their deltas are generic attributes of the stream too.
+  struct TargetAttribute {
+    size_t target;
+    std::string semantic;
+  };
+  std::vector<TargetAttribute> stream_targets;  // after the primitive's attributes, in stream order
+  std::vector<std::pair<size_t, std::string>> raw_targets;
+  for (size_t t = 0; t < prim.targets.size(); ++t) {
+    for (const auto& [semantic, acc] : prim.targets[t]) {
+      MeshAttribute a;
+      std::string why = "--raw-attributes";
+      if (!model_options.raw_attributes &&
+          ToStreamAttribute(in, acc, "_TARGET", model_options.attribute_bits, order, &a, &why)) {
+        a.kind = AttributeKind::kGeneric;
+        stream_attributes.push_back(std::move(a));
+        stream_targets.push_back({t, semantic});
+        continue;
+      }
+      if (!model_options.raw_attributes) raw_reasons.push_back("target " + std::to_string(t) + " " + why);
+      raw_targets.emplace_back(t, semantic);
+    }
+  }
   std::vector<MeshAttribute> decoded_attributes;
   if (!stream_attributes.empty()) {
     const Status st = AttachAttributes(*dec, stream_attributes, enc, &decoded_attributes);
@@ -682,6 +737,10 @@ Status EncodePrimitive(const tinygltf::Model& in, tinygltf::Model* out, int mi, 
     const tinygltf::Accessor& a = in.accessors[prim.attributes.at(semantic)];
     replaced += size_t(a.count) * size_t(ComponentSize(a.componentType) * ComponentCount(a.type));
   }
+  for (const TargetAttribute& ta : stream_targets) {
+    const tinygltf::Accessor& a = in.accessors[prim.targets[ta.target].at(ta.semantic)];
+    replaced += size_t(a.count) * size_t(ComponentSize(a.componentType) * ComponentCount(a.type));
+  }
   if (enc->bytes.size() >= replaced) {
     rep->note = "left uncompressed: its stream (" + std::to_string(enc->bytes.size()) +
                 " bytes) is not smaller than the accessors it would replace (" + std::to_string(replaced) + " bytes)";
@@ -692,8 +751,13 @@ Status EncodePrimitive(const tinygltf::Model& in, tinygltf::Model* out, int mi, 
     dense += in.accessors[acc].sparse.isSparse;
     SM_ASSIGN_OR_RETURN(acc, RewriteAttribute(in, out, acc, shared, order, pending));
   }
-  for (size_t k = 0; k < stream_semantics.size(); ++k) {
-    int& acc = prim.attributes[stream_semantics[k]];
+  // The accessors of stream attributes: no data, the decoded count and
+  // bounds. Stream attribute k is a primitive attribute for k below the
+  // number of semantics, then a target's.
+  for (size_t k = 0; k < stream_attributes.size(); ++k) {
+    const bool of_target = k >= stream_semantics.size();
+    const TargetAttribute* ta = of_target ? &stream_targets[k - stream_semantics.size()] : nullptr;
+    int& acc = of_target ? prim.targets[ta->target][ta->semantic] : prim.attributes[stream_semantics[k]];
     const tinygltf::Accessor src = in.accessors[acc];
     if (shared) {
       acc = int(out->accessors.size());
@@ -708,22 +772,19 @@ Status EncodePrimitive(const tinygltf::Model& in, tinygltf::Model* out, int mi, 
       ComputeMinMaxBytes(ValuesToBytes(decoded_attributes[k].values, decoded_attributes[k].type), a.componentType,
                          ComponentCount(a.type), a.normalized, &a.minValues, &a.maxValues);
     }
-    rep->attributes.emplace_back(stream_semantics[k], enc->stats.attributes[k]);
-  }
-  if (!prim.targets.empty()) {
-    raw_reasons.push_back(std::to_string(prim.targets.size()) + " morph target" + (prim.targets.size() > 1 ? "s" : "") +
-                          " (not yet in the stream)");
+    rep->attributes.emplace_back(of_target ? "targets/" + std::to_string(ta->target) + "/" + ta->semantic
+                                           : stream_semantics[k],
+                                 enc->stats.attributes[k]);
   }
   if (!raw_reasons.empty()) {
     std::string list;
     for (const std::string& r : raw_reasons) list += (list.empty() ? "" : ", ") + r;
     conversion += std::string(conversion.empty() ? "" : "; ") + "kept as accessors: " + list;
   }
-  for (auto& target : prim.targets) {
-    for (auto& [semantic, acc] : target) {
-      dense += in.accessors[acc].sparse.isSparse;
-      SM_ASSIGN_OR_RETURN(acc, RewriteAttribute(in, out, acc, shared, order, pending));
-    }
+  for (const auto& [t, semantic] : raw_targets) {
+    int& acc = prim.targets[t][semantic];
+    dense += in.accessors[acc].sparse.isSparse;
+    SM_ASSIGN_OR_RETURN(acc, RewriteAttribute(in, out, acc, shared, order, pending));
   }
   if (dense > 0) {
     conversion += std::string(conversion.empty() ? "" : "; ") + std::to_string(dense) +
@@ -760,6 +821,17 @@ Status EncodePrimitive(const tinygltf::Model& in, tinygltf::Model* out, int mi, 
   tinygltf::Value::Object atts;
   atts["POSITION"] = tinygltf::Value(0);
   for (size_t k = 0; k < stream_semantics.size(); ++k) atts[stream_semantics[k]] = tinygltf::Value(int(k + 1));
+  if (!stream_targets.empty()) {
+    // "targets": for each morph target, its semantics' stream ids.
+    std::vector<tinygltf::Value::Object> targets(prim.targets.size());
+    for (size_t k = 0; k < stream_targets.size(); ++k) {
+      targets[stream_targets[k].target][stream_targets[k].semantic] =
+          tinygltf::Value(int(stream_semantics.size() + k + 1));
+    }
+    tinygltf::Value::Array list;
+    for (auto& t : targets) list.push_back(tinygltf::Value(t));
+    ext["targets"] = tinygltf::Value(list);
+  }
   ext["attributes"] = tinygltf::Value(atts);
   const GeometryMode mode_used = chosen->options.mode;
   ext["mode"] = tinygltf::Value(std::string(GeometryModeName(mode_used)));

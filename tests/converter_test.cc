@@ -56,7 +56,8 @@ void ComparePrimitive(const tinygltf::Model& ref, const tinygltf::Primitive& rp,
   }
   const std::vector<uint32_t>& order = rep.vertex_order;
   // Every attribute, per vertex, exactly (POSITION within the quantization step).
-  auto check_attributes = [&](const std::map<std::string, int>& ra, const std::map<std::string, int>& ga) {
+  auto check_attributes = [&](const std::map<std::string, int>& ra, const std::map<std::string, int>& ga,
+                              const std::string& prefix) {
     for (const auto& [name, acc] : ra) {
       ASSERT_TRUE(ga.count(name)) << name;
       const tinygltf::Accessor& a = ref.accessors[acc];
@@ -84,7 +85,7 @@ void ComparePrimitive(const tinygltf::Model& ref, const tinygltf::Primitive& rp,
       // when quantized with 0 bits, and integers always).
       const AttributeStats* coded = nullptr;
       for (const auto& [semantic, st] : rep.attributes) {
-        if (semantic == name && &ra == &rp.attributes) coded = &st;
+        if (semantic == prefix + name) coded = &st;
       }
       if (coded != nullptr && coded->bits > 0) {
         auto fr = ReadAccessorFloats(ref, acc);
@@ -131,8 +132,10 @@ void ComparePrimitive(const tinygltf::Model& ref, const tinygltf::Primitive& rp,
       }
     }
   };
-  check_attributes(rp.attributes, gp.attributes);
-  for (size_t t = 0; t < rp.targets.size(); ++t) check_attributes(rp.targets[t], gp.targets[t]);
+  check_attributes(rp.attributes, gp.attributes, "");
+  for (size_t t = 0; t < rp.targets.size(); ++t) {
+    check_attributes(rp.targets[t], gp.targets[t], "targets/" + std::to_string(t) + "/");
+  }
   // Triangles, exactly.
   std::vector<uint32_t> ri;
   if (rp.indices >= 0) {

@@ -131,6 +131,11 @@ std::vector<IssueType> BuildCatalog() {
       {C::kExtDuplicateAttributeId, "EXT_BSPLINE_DUPLICATE_ATTRIBUTE_ID", E, P,
        "Attribute '{semantic}' has stream attribute id {value}, which '{other}' has already.",
        "No two semantics name the same stream attribute."},
+      {C::kExtInvalidTargets, "EXT_BSPLINE_INVALID_TARGETS", E, P,
+       "targets must be an array of {count} objects (one per morph target of the primitive) from semantics to "
+       "stream attribute ids; found {value}.",
+       "The extension's targets, if present, has one object per morph target, naming only semantics the target "
+       "has."},
       {C::kExtAttributeUnreferenced, "EXT_BSPLINE_ATTRIBUTE_UNREFERENCED", W, P,
        "Stream attribute {value} ({kind}) is not named by the extension's attributes; loaders ignore it.",
        "Every attribute the stream carries is named by a semantic."},

@@ -78,6 +78,7 @@ enum class IssueCode : int {
   kExtInvalidAttributeId,
   kExtAttributeNotInStream,
   kExtDuplicateAttributeId,
+  kExtInvalidTargets,
   kExtAttributeUnreferenced,
   kExtInvalidMode,
   kExtUnknownMode,

@@ -19,7 +19,7 @@ constexpr uint64_t kTriangles = 4;
 // other semantic, the id (1..) of an attribute of the stream's attributes
 // section; `stream` is null when the stream could not be inspected. Returns
 // the other semantics with their ids.
-std::map<std::string, uint64_t> CheckExtensionAttributes(RuleContext* ctx, const Json& ext,
+std::map<std::string, uint64_t> CheckExtensionAttributes(RuleContext* ctx, const Json& prim, const Json& ext,
                                                          const std::string& ext_pointer, const DecodedStream* stream) {
   std::map<std::string, uint64_t> ids;
   const Json* attributes = Member(ext, "attributes");
@@ -34,6 +34,23 @@ std::map<std::string, uint64_t> CheckExtensionAttributes(RuleContext* ctx, const
   }
   const size_t carried = stream != nullptr ? stream->stats.attributes.size() : 0;
   std::map<uint64_t, std::string> named;
+  // One semantic's id (other than POSITION's): a stream attribute, once.
+  auto name = [&](const std::string& semantic, const Json& value, const std::string& at, const std::string& key) {
+    uint64_t id = 0;
+    if (!AsUint(value, &id)) {
+      ctx->sink->Add(IssueCode::kExtInvalidAttributeId, at,
+                     {{"semantic", semantic}, {"value", ValueForMessage(value)}, {"expected", "a non-negative integer"}});
+    } else if (stream != nullptr && (id == 0 || id > carried)) {
+      ctx->sink->Add(IssueCode::kExtAttributeNotInStream, at,
+                     {{"semantic", semantic}, {"value", std::to_string(id)}, {"count", std::to_string(carried)}});
+    } else if (named.count(id)) {
+      ctx->sink->Add(IssueCode::kExtDuplicateAttributeId, at,
+                     {{"semantic", semantic}, {"value", std::to_string(id)}, {"other", named[id]}});
+    } else if (stream != nullptr) {
+      named[id] = semantic;
+      ids[key] = id;
+    }
+  };
   if (Member(*attributes, "POSITION") == nullptr) ctx->sink->Add(IssueCode::kExtMissingPosition, pointer);
   for (auto it = attributes->begin(); it != attributes->end(); ++it) {
     const std::string semantic = it.key();
@@ -45,18 +62,33 @@ std::map<std::string, uint64_t> CheckExtensionAttributes(RuleContext* ctx, const
         ctx->sink->Add(IssueCode::kExtInvalidAttributeId, at,
                        {{"semantic", semantic}, {"value", ValueForMessage(it.value())}, {"expected", "0"}});
       }
-    } else if (!is_id) {
-      ctx->sink->Add(IssueCode::kExtInvalidAttributeId, at,
-                     {{"semantic", semantic}, {"value", ValueForMessage(it.value())}, {"expected", "a non-negative integer"}});
-    } else if (stream != nullptr && (id == 0 || id > carried)) {
-      ctx->sink->Add(IssueCode::kExtAttributeNotInStream, at,
-                     {{"semantic", semantic}, {"value", std::to_string(id)}, {"count", std::to_string(carried)}});
-    } else if (named.count(id)) {
-      ctx->sink->Add(IssueCode::kExtDuplicateAttributeId, at,
-                     {{"semantic", semantic}, {"value", std::to_string(id)}, {"other", named[id]}});
-    } else if (stream != nullptr) {
-      named[id] = semantic;
-      ids[semantic] = id;
+    } else {
+      name(semantic, it.value(), at, semantic);
+    }
+  }
+  // Morph targets: "targets", one object per target of the primitive.
+  if (const Json* targets = Member(ext, "targets")) {
+    const Json* prim_targets = Member(prim, "targets");
+    const size_t count = prim_targets != nullptr && prim_targets->is_array() ? prim_targets->size() : 0;
+    const std::string tp = PointerAppend(ext_pointer, "targets");
+    bool ok = targets->is_array() && targets->size() == count;
+    for (size_t t = 0; ok && t < count; ++t) {
+      const Json& obj = (*targets)[t];
+      const Json& have = (*prim_targets)[t];
+      ok = obj.is_object() && have.is_object();
+      for (auto it = obj.begin(); ok && it != obj.end(); ++it) ok = Member(have, it.key().c_str()) != nullptr;
+    }
+    if (!ok) {
+      ctx->sink->Add(IssueCode::kExtInvalidTargets, tp,
+                     {{"count", std::to_string(count)}, {"value", ValueForMessage(*targets)}});
+    } else {
+      for (size_t t = 0; t < count; ++t) {
+        const Json& obj = (*targets)[t];
+        for (auto it = obj.begin(); it != obj.end(); ++it) {
+          const std::string key = "targets/" + std::to_string(t) + "/" + it.key();
+          name(key, it.value(), PointerAppend(PointerAppend(tp, t), it.key()), key);
+        }
+      }
     }
   }
   for (size_t k = 0; k < carried; ++k) {
@@ -257,7 +289,13 @@ bool CheckPrimitiveAccessors(RuleContext* ctx, const Json& prim, const std::stri
       for (auto it = target.begin(); it != target.end(); ++it) {
         const std::string ref = PointerAppend(target_pointer, it.key());
         AccessorFacts a = ReadAccessor(ctx, it.value(), ref);
-        if (a.ok) CheckVertexCountAccessor(ctx, a, ref, stream);
+        if (!a.ok) continue;
+        const auto id = stream_ids.find("targets/" + std::to_string(t) + "/" + it.key());
+        if (id != stream_ids.end()) {
+          CheckStreamAttributeAccessor(ctx, a, ref, id->first, id->second, stream);
+        } else {
+          CheckVertexCountAccessor(ctx, a, ref, stream);
+        }
       }
     }
   }
@@ -373,7 +411,7 @@ void CheckCompressedPrimitive(RuleContext* ctx, uint64_t mesh, uint64_t primitiv
   }
   CheckLayers(ctx, ext, ext_pointer, read);
   const std::map<std::string, uint64_t> stream_ids =
-      CheckExtensionAttributes(ctx, ext, ext_pointer, read != nullptr && read->inspected ? read : nullptr);
+      CheckExtensionAttributes(ctx, prim, ext, ext_pointer, read != nullptr && read->inspected ? read : nullptr);
 
   const DecodedStream* decoded = read != nullptr && read->decoded ? read : nullptr;
   const bool has_fallback = CheckPrimitiveAccessors(ctx, prim, base, decoded, stream_ids);

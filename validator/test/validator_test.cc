@@ -4,6 +4,8 @@
 // thing and expects exactly the issue(s) of that rule at the expected location.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -227,6 +229,67 @@ TEST(ExtensionObject, OtherAttributesAreNotInVersion1Streams) {
   Ext(&a)["attributes"]["a/b"] = 2;  // pointer escaping
   EXPECT_EQ(Issues(ValidateGltf(a)), (Codes{"EXT_BSPLINE_ATTRIBUTE_NOT_IN_STREAM@" + kExt + "/attributes/NORMAL",
                                             "EXT_BSPLINE_ATTRIBUTE_NOT_IN_STREAM@" + kExt + "/attributes/a~1b"}));
+}
+
+// A stream with an attributes section (stream 1.3): a normal and texture
+// coordinates; the NORMAL accessor (2) becomes the stream's.
+Asset AttributeAsset() {
+  Mesh m = Tetrahedron();
+  MeshAttribute normal{AttributeKind::kNormal, ComponentType::kFloat, false, 3, 10, {}};
+  MeshAttribute uv{AttributeKind::kTexcoord, ComponentType::kFloat, false, 2, 12, {}};
+  for (uint32_t v = 0; v < m.num_vertices(); ++v) {
+    normal.values.insert(normal.values.end(), {0.0, 0.0, 1.0});
+    uv.values.insert(uv.values.end(), {0.25 * v, 0.5});
+  }
+  m.attributes = {normal, uv};
+  Asset a = MakeAsset(m);
+  Ext(&a)["attributes"]["NORMAL"] = 1;
+  a.gltf["accessors"][2].erase("bufferView");
+  return a;
+}
+
+TEST(StreamAttributes, NamedAttributesAreChecked) {
+  Asset a = AttributeAsset();
+  // The texture coordinates are in the stream but not named: a warning only.
+  EXPECT_EQ(Issues(ValidateGltf(a)), Codes{"EXT_BSPLINE_ATTRIBUTE_UNREFERENCED@" + kExt + "/attributes"});
+  // An id the stream does not have, and one named twice.
+  Asset b = AttributeAsset();
+  Ext(&b)["attributes"]["TEXCOORD_0"] = 3;
+  Ext(&b)["attributes"]["_OTHER"] = 1;
+  const Codes issues = Issues(ValidateGltf(b));
+  EXPECT_NE(std::find(issues.begin(), issues.end(), "EXT_BSPLINE_ATTRIBUTE_NOT_IN_STREAM@" + kExt + "/attributes/TEXCOORD_0"),
+            issues.end());
+  EXPECT_NE(std::find(issues.begin(), issues.end(), "EXT_BSPLINE_DUPLICATE_ATTRIBUTE_ID@" + kExt + "/attributes/_OTHER"),
+            issues.end());
+}
+
+TEST(StreamAttributes, AccessorMustDescribeTheStreamAttribute) {
+  Asset a = AttributeAsset();
+  a.gltf["accessors"][2]["type"] = "VEC2";
+  const Codes issues = Issues(ValidateGltf(a));
+  EXPECT_NE(std::find(issues.begin(), issues.end(),
+                      "EXT_BSPLINE_ATTRIBUTE_ACCESSOR_MISMATCH@/meshes/0/primitives/0/attributes/NORMAL"),
+            issues.end());
+  // Declared bounds must be the decoded ones.
+  Asset b = AttributeAsset();
+  b.gltf["accessors"][2]["min"] = Json::array({0.0, 0.0, 0.5});
+  b.gltf["accessors"][2]["max"] = Json::array({0.0, 0.0, 1.0});
+  const Codes bounds = Issues(ValidateGltf(b));
+  EXPECT_NE(std::find(bounds.begin(), bounds.end(), "EXT_BSPLINE_ATTRIBUTE_BOUNDS_MISMATCH@/accessors/2/min/2"),
+            bounds.end());
+  // With the extension required, the stream's attribute accessors have no data.
+  Asset c = AttributeAsset();
+  c.gltf["accessors"][2]["bufferView"] = 1;
+  const Codes data = Issues(ValidateGltf(c));
+  EXPECT_NE(std::find(data.begin(), data.end(), "EXT_BSPLINE_REQUIRED_ACCESSOR_HAS_DATA@/accessors/2/bufferView"),
+            data.end());
+}
+
+TEST(StreamAttributes, TargetsMustMatchThePrimitive) {
+  Asset a = AttributeAsset();
+  Ext(&a)["targets"] = Json::array({Json::object({{"POSITION", 2}})});  // the primitive has no targets
+  const Codes issues = Issues(ValidateGltf(a));
+  EXPECT_NE(std::find(issues.begin(), issues.end(), "EXT_BSPLINE_INVALID_TARGETS@" + kExt + "/targets"), issues.end());
 }
 
 TEST(ExtensionObject, ModeMustBeAString) {
