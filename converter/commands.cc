@@ -157,8 +157,15 @@ Status RunEncode(const EncodeJob& job, std::ostream& log) {
       j["geometry_bits_per_vertex"] = SectionBits(p.stats, "geometry") / nv;
       j["attributes_bits_per_vertex"] = SectionBits(p.stats, "attributes") / nv;
       json atts = json::array();
-      for (const auto& [semantic, a] : p.attributes) {
+      for (size_t k = 0; k < p.attributes.size(); ++k) {
+        const auto& [semantic, a] = p.attributes[k];
+        json err = json::object();
+        if (k < p.attribute_errors.size()) {
+          const auto& e = p.attribute_errors[k];
+          err = {{e.angle ? "max_degrees" : "max", e.max}, {e.angle ? "mean_degrees" : "mean", e.mean}};
+        }
         atts.push_back({{"semantic", semantic},
+                        {"error", err},
                         {"kind", AttributeKindName(a.kind)},
                         {"components", a.components},
                         {"bits", a.bits},
@@ -232,10 +239,20 @@ Status RunEncode(const EncodeJob& job, std::ostream& log) {
         if (!p.attributes.empty()) log << ", attributes " << Fixed(SectionBits(p.stats, "attributes") / nv, 2);
         log << ")";
         if (!p.note.empty()) log << "; " << p.note;
-        for (const auto& [semantic, a] : p.attributes) {
+        for (size_t k = 0; k < p.attributes.size(); ++k) {
+          const auto& [semantic, a] = p.attributes[k];
           log << "\n    " << semantic << ": " << a.bytes << " bytes (" << Fixed(8.0 * double(a.bytes) / nv, 2)
               << " bits/vertex; " << (a.bits > 0 ? std::to_string(a.bits) + " bits" : std::string("exact")) << ", "
               << a.predictor << ")";
+          if (k < p.attribute_errors.size() && p.attribute_errors[k].max > 0) {
+            const auto& e = p.attribute_errors[k];
+            if (e.angle) {
+              log << ", error max " << Fixed(e.max, 3) << "° mean " << Fixed(e.mean, 3) << "°";
+            } else {
+              log << ", error max " << Fixed(e.max, 6) << " mean " << Fixed(e.mean, 6)
+                  << (a.kind == AttributeKind::kTexcoord ? " of the range" : "");
+            }
+          }
         }
         if (!p.distortion.empty() && p.distortion.size() != p.layer_prefix.size()) {
           log << "\n    surface error: Hausdorff " << Fixed(100 * p.distortion.back().hausdorff, 4) << "% rms "

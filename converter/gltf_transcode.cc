@@ -532,6 +532,49 @@ Result<std::vector<uint32_t>> TriangleList(const tinygltf::Model& m, const tinyg
   return idx;
 }
 
+// How far decoded values are from the input's (PrimitiveReport::AttributeError).
+PrimitiveReport::AttributeError AttributeErrorOf(const MeshAttribute& in, const MeshAttribute& out) {
+  PrimitiveReport::AttributeError e;
+  const size_t c = size_t(in.components);
+  const size_t n = c > 0 ? in.values.size() / c : 0;
+  if (n == 0 || out.values.size() != in.values.size()) return e;
+  e.angle = (in.kind == AttributeKind::kNormal || in.kind == AttributeKind::kTangent) && c >= 3;
+  double scale = 1;
+  if (in.kind == AttributeKind::kTexcoord) {
+    double range = 0;
+    for (size_t j = 0; j < c; ++j) {
+      double lo = in.values[j], hi = lo;
+      for (size_t v = 0; v < n; ++v) {
+        lo = std::min(lo, in.values[v * c + j]);
+        hi = std::max(hi, in.values[v * c + j]);
+      }
+      range = std::max(range, hi - lo);
+    }
+    if (range > 0) scale = 1 / range;
+  }
+  double sum = 0;
+  for (size_t v = 0; v < n; ++v) {
+    const double* a = &in.values[v * c];
+    const double* b = &out.values[v * c];
+    double d = 0;
+    if (e.angle) {
+      double dot = 0, la = 0, lb = 0;
+      for (int j = 0; j < 3; ++j) {
+        dot += a[j] * b[j];
+        la += a[j] * a[j];
+        lb += b[j] * b[j];
+      }
+      if (la > 0 && lb > 0) d = std::acos(std::clamp(dot / std::sqrt(la * lb), -1.0, 1.0)) * 180 / 3.14159265358979323846;
+    } else {
+      for (size_t j = 0; j < c; ++j) d = std::max(d, std::abs(a[j] - b[j]) * scale);
+    }
+    e.max = std::max(e.max, d);
+    sum += d;
+  }
+  e.mean = sum / double(n);
+  return e;
+}
+
 // Dense element bytes reordered: element i of the result is element order[i].
 std::vector<uint8_t> Permute(const std::vector<uint8_t>& bytes, size_t elem, const std::vector<uint32_t>& order) {
   std::vector<uint8_t> out(order.size() * elem);
@@ -775,6 +818,7 @@ Status EncodePrimitive(const tinygltf::Model& in, tinygltf::Model* out, int mi, 
     rep->attributes.emplace_back(of_target ? "targets/" + std::to_string(ta->target) + "/" + ta->semantic
                                            : stream_semantics[k],
                                  enc->stats.attributes[k]);
+    rep->attribute_errors.push_back(AttributeErrorOf(stream_attributes[k], decoded_attributes[k]));
   }
   if (!raw_reasons.empty()) {
     std::string list;

@@ -44,6 +44,15 @@ struct PrimitiveReport {
   StreamStats stats;
   // The stream's attributes: semantic and coding, in stream order (id k + 1).
   std::vector<std::pair<std::string, AttributeStats>> attributes;
+  // Per stream attribute, the decoded values against the input's: normals
+  // and tangents the angle in degrees, other kinds the difference per
+  // component (texture coordinates in units of their range's largest
+  // side); max and mean over the vertices.
+  struct AttributeError {
+    double max = 0, mean = 0;
+    bool angle = false;
+  };
+  std::vector<AttributeError> attribute_errors;
   // Mode bspline: stream prefix bytes holding layers 1..K, and per layer the
   // largest and RMS distance of a decoded vertex from its input position,
   // relative to the diagonal of the input's bounding box.
