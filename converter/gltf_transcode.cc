@@ -729,8 +729,13 @@ Status EncodePrimitive(const tinygltf::Model& in, tinygltf::Model* out, int mi, 
   int dense = 0;
   std::vector<MeshAttribute> stream_attributes;
   std::vector<std::string> stream_semantics, raw_semantics, raw_reasons;
+  // TANGENT last: its prediction uses the texture coordinates before it.
+  std::vector<std::pair<std::string, int>> semantics;
   for (const auto& [semantic, acc] : prim.attributes) {
-    if (semantic == "POSITION") continue;
+    if (semantic != "POSITION" && semantic != "TANGENT") semantics.emplace_back(semantic, acc);
+  }
+  if (prim.attributes.count("TANGENT")) semantics.emplace_back("TANGENT", prim.attributes.at("TANGENT"));
+  for (const auto& [semantic, acc] : semantics) {
     MeshAttribute a;
     std::string why = "--raw-attributes";
     if (!model_options.raw_attributes &&

@@ -33,6 +33,7 @@ const char* AttributePredictorName(uint8_t p) {
       case AttributePredictor::kParallelogram: return "copies, parallelogram";
       case AttributePredictor::kGeometric: return "copies, geometric";
       case AttributePredictor::kTexcoord: return "copies, texcoord";
+      case AttributePredictor::kTangent: return "copies, tangent";
       default: return "unknown";
     }
   }
@@ -41,6 +42,7 @@ const char* AttributePredictorName(uint8_t p) {
     case AttributePredictor::kParallelogram: return "parallelogram";
     case AttributePredictor::kGeometric: return "geometric";
     case AttributePredictor::kTexcoord: return "texcoord";
+    case AttributePredictor::kTangent: return "tangent";
     default: return "unknown";
   }
 }
@@ -164,6 +166,7 @@ struct Symbols {
   const std::vector<float>* positions = nullptr;  // kGeometric: the decoded positions
   const std::vector<uint8_t>* later_copy = nullptr;
   int bits = 0;                                   // kGeometric: the grid's
+  const std::vector<double>* texcoords = nullptr;  // kTangent: the decoded texture coordinates (2 per vertex)
 };
 
 // Connectivity the predictions walk: faces around each vertex and the
@@ -278,6 +281,55 @@ bool PredictGeometric(const Adjacency& adj, const std::vector<uint32_t>& idx, co
   return true;
 }
 
+// kTangent: the direction of increasing u over the faces around v (from
+// positions and texture coordinates, each face weighted by the sign of its
+// texture area), made orthogonal to the faces' normal, on the grid; the
+// handedness from the direction of increasing v. False without a direction.
+bool PredictTangent(const Adjacency& adj, const std::vector<uint32_t>& idx, const Symbols& sy, uint32_t v,
+                    int64_t* out) {
+  const std::vector<float>& pos = *sy.positions;
+  const std::vector<double>& uv = *sy.texcoords;
+  double t[3] = {0, 0, 0}, b[3] = {0, 0, 0}, n[3] = {0, 0, 0};
+  for (uint32_t i = adj.start[v]; i < adj.start[v + 1]; ++i) {
+    const uint32_t* f = &idx[3 * size_t(adj.faces[i])];
+    int c = 0;
+    while (c < 3 && f[c] != v) ++c;
+    const uint32_t pa = f[(c + 1) % 3], pb = f[(c + 2) % 3];
+    double e1[3], e2[3];
+    for (int k = 0; k < 3; ++k) {
+      const double p0 = pos[3 * size_t(v) + k];
+      e1[k] = double(pos[3 * size_t(pa) + k]) - p0;
+      e2[k] = double(pos[3 * size_t(pb) + k]) - p0;
+    }
+    const double du1 = uv[2 * size_t(pa)] - uv[2 * size_t(v)], dv1 = uv[2 * size_t(pa) + 1] - uv[2 * size_t(v) + 1];
+    const double du2 = uv[2 * size_t(pb)] - uv[2 * size_t(v)], dv2 = uv[2 * size_t(pb) + 1] - uv[2 * size_t(v) + 1];
+    const double r = du1 * dv2 - du2 * dv1;
+    if (r != 0) {
+      const double sign = r < 0 ? -1.0 : 1.0;
+      for (int k = 0; k < 3; ++k) {
+        t[k] += (e1[k] * dv2 - e2[k] * dv1) * sign;
+        b[k] += (e2[k] * du1 - e1[k] * du2) * sign;
+      }
+    }
+    n[0] += e1[1] * e2[2] - e1[2] * e2[1];
+    n[1] += e1[2] * e2[0] - e1[0] * e2[2];
+    n[2] += e1[0] * e2[1] - e1[1] * e2[0];
+  }
+  const double nl = std::sqrt((n[0] * n[0] + n[1] * n[1]) + n[2] * n[2]);
+  if (nl > 0 && std::isfinite(nl)) {
+    for (double& x : n) x /= nl;
+    const double d = (t[0] * n[0] + t[1] * n[1]) + t[2] * n[2];
+    for (int k = 0; k < 3; ++k) t[k] -= d * n[k];
+  }
+  const double l1 = (std::abs(t[0]) + std::abs(t[1])) + std::abs(t[2]);
+  if (!(l1 > 0) || !std::isfinite(l1)) return false;
+  OctRound(t, sy.bits, &out[0], &out[1]);
+  // Handedness: w < 0 when (n x t) points against the v direction.
+  const double c[3] = {n[1] * t[2] - n[2] * t[1], n[2] * t[0] - n[0] * t[2], n[0] * t[1] - n[1] * t[0]};
+  out[2] = ((c[0] * b[0] + c[1] * b[1]) + c[2] * b[2]) < 0 ? 1 : 0;
+  return true;
+}
+
 void Predict(const Adjacency& adj, const std::vector<uint32_t>& idx, const Symbols& sy, uint8_t predictor, uint32_t v,
              int64_t* out) {
   const int m = sy.m;
@@ -289,6 +341,7 @@ void Predict(const Adjacency& adj, const std::vector<uint32_t>& idx, const Symbo
   if (predictor == uint8_t(AttributePredictor::kGeometric) && PredictGeometric(adj, idx, *sy.positions, sy.bits, v, out)) {
     return;
   }
+  if (predictor == uint8_t(AttributePredictor::kTangent) && PredictTangent(adj, idx, sy, v, out)) return;
   int64_t latest = -1;
   int64_t sum[4] = {0, 0, 0, 0};
   int n = 0;
@@ -566,6 +619,7 @@ bool PredictorApplies(const AttributeHeader& h, bool positions, uint8_t p) {
     case AttributePredictor::kGeometric: return positions && h.octahedral() && h.kind == AttributeKind::kNormal;
     case AttributePredictor::kTexcoord:
       return positions && h.quantized() && h.kind == AttributeKind::kTexcoord && h.components == 2;
+    case AttributePredictor::kTangent: return positions && h.octahedral() && h.kind == AttributeKind::kTangent;
     default: return true;
   }
 }
@@ -622,6 +676,7 @@ void AttributesHeader::Write(ByteWriter* w) const {
     w->PutU8(uint8_t(h.components));
     w->PutU8(uint8_t(h.bits));
     w->PutU8(h.predictor);
+    if ((h.predictor & ~kPredictCopiesFlag) == uint8_t(AttributePredictor::kTangent)) w->PutU8(h.ref);
     if (h.quantized()) {
       for (int j = 0; j < h.components; ++j) w->PutF32(h.min[j]);
       w->PutF32(h.range);
@@ -667,6 +722,14 @@ Status AttributesHeader::Read(ByteReader* r) {
     if ((h.predictor & ~kPredictCopiesFlag) >= uint8_t(AttributePredictor::kNumPredictors)) {
       return Corrupt("attributes: unknown predictor " + std::to_string(h.predictor));
     }
+    if ((h.predictor & ~kPredictCopiesFlag) == uint8_t(AttributePredictor::kTangent)) {
+      SM_RETURN_IF_ERROR(r->GetU8(&h.ref));
+      // An earlier 2-component texture coordinate attribute.
+      if (h.ref >= attributes.size() || attributes[h.ref].kind != AttributeKind::kTexcoord ||
+          attributes[h.ref].components != 2) {
+        return Corrupt("attributes: a tangent prediction without its texture coordinates");
+      }
+    }
     if (h.quantized()) {
       for (int j = 0; j < comps; ++j) {
         SM_RETURN_IF_ERROR(r->GetF32(&h.min[j]));
@@ -699,7 +762,7 @@ Status EncodeAttributes(const std::vector<uint32_t>& indices, const std::vector<
   AttributesHeader header;
   std::vector<std::vector<uint8_t>> payloads;
   stats->clear();
-  if (decoded) decoded->clear();
+  std::vector<MeshAttribute> values;  // what the decoder gets, attribute by attribute
   for (const MeshAttribute& a : attributes) {
     const std::string name = AttributeKindName(a.kind);
     if (a.components < 1 || a.components > 4) return InvalidArgument("attribute " + name + ": 1 to 4 components");
@@ -737,12 +800,21 @@ Status EncodeAttributes(const std::vector<uint32_t>& indices, const std::vector<
     // Every predictor; the smallest payload kept.
     std::vector<uint8_t> best;
     const bool copies = std::find(later_copy.begin(), later_copy.end(), uint8_t(1)) != later_copy.end();
+    // kTangent uses the first earlier 2-component texture coordinates.
+    int tangent_ref = -1;
+    for (size_t k = 0; k < values.size() && tangent_ref < 0; ++k) {
+      if (values[k].kind == AttributeKind::kTexcoord && values[k].components == 2) tangent_ref = int(k);
+    }
     bool first = true;
     for (int q = 0; q < 2 * int(AttributePredictor::kNumPredictors); ++q) {
       const int num = int(AttributePredictor::kNumPredictors);
       const uint8_t p = uint8_t(q % num) | (q >= num ? kPredictCopiesFlag : 0);
       if ((p & kPredictCopiesFlag) && !copies) continue;
       if (!PredictorApplies(h, positions != nullptr, uint8_t(p & ~kPredictCopiesFlag))) continue;
+      if ((p & ~kPredictCopiesFlag) == uint8_t(AttributePredictor::kTangent)) {
+        if (tangent_ref < 0) continue;
+        sy.texcoords = &values[size_t(tangent_ref)].values;
+      }
       RangeEncoder enc;
       Io<true> io;
       io.e = &enc;
@@ -752,6 +824,7 @@ Status EncodeAttributes(const std::vector<uint32_t>& indices, const std::vector<
         first = false;
         best = std::move(bytes);
         h.predictor = p;
+        h.ref = (p & ~kPredictCopiesFlag) == uint8_t(AttributePredictor::kTangent) ? uint8_t(tangent_ref) : 0;
       }
     }
     h.size = best.size();
@@ -764,15 +837,14 @@ Status EncodeAttributes(const std::vector<uint32_t>& indices, const std::vector<
     stats->push_back(st);
     header.attributes.push_back(h);
     payloads.push_back(std::move(best));
-    if (decoded) {
-      decoded->emplace_back();
-      ToValues(h, sy, num_vertices, &decoded->back());
-    }
+    values.emplace_back();
+    ToValues(h, sy, num_vertices, &values.back());
   }
   ByteWriter w;
   header.Write(&w);
   for (const auto& p : payloads) w.PutBytes(p);
   *payload = w.Take();
+  if (decoded) *decoded = std::move(values);
   return Status::Ok();
 }
 
@@ -799,6 +871,9 @@ Status DecodeAttributes(ByteReader* r, const std::vector<uint32_t>& indices, con
                      AttributeKindName(h.kind) + " attribute" + (positions ? "" : " in mode bspline"));
     }
     sy.positions = positions;
+    if ((h.predictor & ~kPredictCopiesFlag) == uint8_t(AttributePredictor::kTangent)) {
+      sy.texcoords = &(*attributes)[h.ref].values;  // decoded before this one
+    }
     RangeDecoder dec(bytes, size_t(h.size));
     Io<false> io;
     io.d = &dec;

@@ -28,7 +28,8 @@ enum class AttributePredictor : uint8_t {
   kParallelogram = 1,  // the mean over the decoded parallelograms; else kDelta
   kGeometric = 2,      // octahedral normals of mode tg: the decoded faces' normal; else kDelta
   kTexcoord = 3,       // texture coordinates of mode tg: a decoded triangle's map; else kParallelogram
-  kNumPredictors = 4,
+  kTangent = 4,        // tangents of mode tg: from positions and an earlier texture coordinate; else kDelta
+  kNumPredictors = 5,
 };
 // With this bit set on top of a predictor, a vertex that is not the first
 // decoded copy of its position (a seam or soup copy) is predicted as the
@@ -45,6 +46,7 @@ struct AttributeHeader {
   int components = 1;
   int bits = 0;                  // float: 0 exact, else quantization / octahedral bits
   uint8_t predictor = 0;
+  uint8_t ref = 0;               // kTangent: the texture coordinate attribute (an earlier one) it uses
   float min[4] = {0, 0, 0, 0};   // quantized floats (not octahedral): the box
   float range = 0;
   uint64_t size = 0;             // payload bytes
@@ -55,7 +57,9 @@ struct AttributeHeader {
   bool octahedral() const;
   bool quantized() const { return type == ComponentType::kFloat && bits > 0 && !octahedral(); }
   // Its entry in the section header.
-  size_t EntryBytes() const { return 6 + (quantized() ? 4 * size_t(components) + 4 : 0) + VarintSize(size); }
+  size_t EntryBytes() const {
+    return 6 + ((predictor & 0x7F) == 4 ? 1 : 0) + (quantized() ? 4 * size_t(components) + 4 : 0) + VarintSize(size);
+  }
 };
 
 struct AttributesHeader {
