@@ -117,7 +117,7 @@ int main(int argc, char** argv) {
       joints.values.insert(joints.values.end(), {double(i % 7), double(i % 3)});
       exact.values.push_back(double(p[2]));
     }
-    with.attributes = {normal, tangent, uv, weights, joints, exact};
+    with.attributes = {normal, uv, tangent, weights, joints, exact};  // tangent after uv: its prediction uses them
     for (size_t k = 0, count = variants.size(); k < count; ++k) {
       if (k == 0 || k == 2) variants.push_back({variants[k].name + "_attributes", variants[k].o});
     }

@@ -24,9 +24,14 @@ export ASAN_OPTIONS=detect_leaks=0
 cp "$TMP"/streams/*.splm "$OUT/decode/"
 cp "$TMP"/streams/*.splm "$OUT/inspect/"
 # The golden streams, the refined one of version 1.2 among them (the 1.2
-# reading of refine sections, which the encoder no longer writes).
-cp "$ROOT"/tests/golden/*.splm "$OUT/decode/"
+# reading of refine sections, which the encoder no longer writes). fuzz_decode
+# does without that one: it decodes about four times slower than the other
+# seeds and would take most of the target's time; fuzz_inspect reads it, and
+# Golden.DamagedRefinedStreamOfVersion1_2 damages it under ASan in CI.
 cp "$ROOT"/tests/golden/*.splm "$OUT/inspect/"
+for g in "$ROOT"/tests/golden/*.splm; do
+  [ "$(basename "$g")" = refined_v1_2.splm ] || cp "$g" "$OUT/decode/"
+done
 cp "$TMP"/meshes/* "$OUT/mesh_readers/"
 for obj in "$TMP"/meshes/*.obj; do
   name=$(basename "$obj" .obj)

@@ -145,11 +145,18 @@ TEST(Golden, RefinedStreamOfVersion1_2) {
   auto dec = Decode(golden.data(), golden.size());
   ASSERT_TRUE(dec.ok()) << dec.status().ToString();
   EXPECT_EQ(Digest(*dec), digest) << "the decoder reads a version 1.2 refined stream differently";
+}
+
+// Damaged 1.2 refine sections (the 1.2 reading, which the encoder no longer
+// exercises) fail cleanly or decode to valid meshes (CI runs this under
+// ASan and UBSan).
+TEST(Golden, DamagedRefinedStreamOfVersion1_2) {
+  std::ifstream f(Path("refined_v1_2", ".splm"), std::ios::binary);
+  ASSERT_TRUE(f);
+  std::vector<uint8_t> golden((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
   auto info = Inspect(golden.data(), golden.size());
   ASSERT_TRUE(info.ok());
   EXPECT_GE(info->bspline.refine_layers, 3u);
-  // Damaged 1.2 refine sections (the 1.2 reading, which the encoder no
-  // longer exercises) fail cleanly or decode to valid meshes.
   const size_t refine_start = info->bspline.layer_prefix[info->bspline.layer_bytes.size() - 1];
   std::mt19937 rng(12);
   for (int trial = 0; trial < 200; ++trial) {
