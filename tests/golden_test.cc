@@ -9,6 +9,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <fstream>
@@ -133,6 +134,8 @@ TEST(Golden, RefinedStreamOfVersion1_2) {
     std::ofstream(Path(name, ".splm"), std::ios::binary)
         .write(reinterpret_cast<const char*>(enc->bytes.data()), std::streamsize(enc->bytes.size()));
     std::ofstream(Path(name, ".digest")) << std::hex << Digest(*dec) << "\n";
+    std::ofstream(Path(name, ".positions"), std::ios::binary)
+        .write(reinterpret_cast<const char*>(dec->positions.data()), std::streamsize(dec->positions.size() * 4));
     return;
   }
   std::ifstream f(Path(name, ".splm"), std::ios::binary);
@@ -144,7 +147,29 @@ TEST(Golden, RefinedStreamOfVersion1_2) {
   std::ifstream(Path(name, ".digest")) >> std::hex >> digest;
   auto dec = Decode(golden.data(), golden.size());
   ASSERT_TRUE(dec.ok()) << dec.status().ToString();
-  EXPECT_EQ(Digest(*dec), digest) << "the decoder reads a version 1.2 refined stream differently";
+  if (std::getenv("SPLINEMESH_UPDATE_GOLDEN_1_2_POSITIONS") != nullptr) {
+    ASSERT_EQ(Digest(*dec), digest) << "only from a decode that matches the digest";
+    std::ofstream(Path(name, ".positions"), std::ios::binary)
+        .write(reinterpret_cast<const char*>(dec->positions.data()), std::streamsize(dec->positions.size() * 4));
+    return;
+  }
+  // The reference decoder's positions: exactly on the reference toolchain
+  // (the digest), and within 1e-4 of the diagonal elsewhere (mode bspline
+  // is not bit-exact across implementations, and 1.2 refinement amplifies
+  // differences of the base).
+  std::ifstream pf(Path(name, ".positions"), std::ios::binary);
+  std::vector<float> reference(dec->positions.size());
+  pf.read(reinterpret_cast<char*>(reference.data()), std::streamsize(reference.size() * 4));
+  ASSERT_TRUE(pf) << "missing or short " << Path(name, ".positions");
+  Mesh ref_mesh;
+  ref_mesh.positions = reference;
+  double worst = 0;
+  for (size_t i = 0; i < reference.size(); ++i) worst = std::max(worst, double(std::abs(reference[i] - dec->positions[i])));
+  EXPECT_LE(worst, 1e-4 * test::Diagonal(ref_mesh)) << "the decoder reads a version 1.2 refined stream differently";
+  Mesh same = *dec;
+  same.positions = reference;
+  EXPECT_EQ(Digest(same), digest) << "the connectivity and attributes of the 1.2 stream changed";
+  if (Digest(*dec) != digest) std::printf("1.2 positions differ from the reference toolchain's by %.3g\n", worst);
 }
 
 // Damaged 1.2 refine sections (the 1.2 reading, which the encoder no longer
