@@ -59,6 +59,13 @@ double SectionBits(const StreamStats& s, const std::string& name) {
 
 // `from_encoder`: with what only the encoder knows (fit errors, times);
 // without, what Inspect reads off a stream.
+// One attribute of a stream's attributes section, for reports.
+json AttributeJson(const AttributeStats& a, double num_vertices) {
+  return {{"kind", AttributeKindName(a.kind)}, {"components", a.components},
+          {"bits", a.bits},                    {"predictor", a.predictor},
+          {"bytes", a.bytes},                  {"bits_per_vertex", 8.0 * double(a.bytes) / num_vertices}};
+}
+
 json StatsJson(const StreamStats& s, bool from_encoder) {
   json sections = json::object();
   for (const auto& sec : s.sections) sections[sec.name] = sec.bytes;
@@ -164,14 +171,10 @@ Status RunEncode(const EncodeJob& job, std::ostream& log) {
           const auto& e = p.attribute_errors[k];
           err = {{e.angle ? "max_degrees" : "max", e.max}, {e.angle ? "mean_degrees" : "mean", e.mean}};
         }
-        atts.push_back({{"semantic", semantic},
-                        {"error", err},
-                        {"kind", AttributeKindName(a.kind)},
-                        {"components", a.components},
-                        {"bits", a.bits},
-                        {"predictor", a.predictor},
-                        {"bytes", a.bytes},
-                        {"bits_per_vertex", 8.0 * double(a.bytes) / nv}});
+        json aj = AttributeJson(a, nv);
+        aj["semantic"] = semantic;
+        aj["error"] = err;
+        atts.push_back(aj);
       }
       if (!atts.empty()) j["attributes"] = atts;
       j["mode"] = GeometryModeName(p.mode);
@@ -400,14 +403,10 @@ Status RunInfo(const std::string& input, bool as_json, std::ostream& out) {
       for (size_t k = 0; k < st->attributes.size(); ++k) {
         const AttributeStats& a = st->attributes[k];
         const auto name = semantic_of.find(int(k + 1));
-        atts.push_back({{"id", k + 1},
-                        {"semantic", name != semantic_of.end() ? name->second : ""},
-                        {"kind", AttributeKindName(a.kind)},
-                        {"components", a.components},
-                        {"bits", a.bits},
-                        {"predictor", a.predictor},
-                        {"bytes", a.bytes},
-                        {"bits_per_vertex", 8.0 * double(a.bytes) / nv}});
+        json aj = AttributeJson(a, nv);
+        aj["id"] = k + 1;
+        aj["semantic"] = name != semantic_of.end() ? name->second : "";
+        atts.push_back(aj);
       }
       if (!atts.empty()) j["attributes"] = atts;
       j["stream"] = StatsJson(*st, false);

@@ -8,6 +8,7 @@
 #include <memory>
 #include <string>
 
+#include "core/int_math.h"
 #include "entropy/coder_io.h"
 #include "entropy/range_coder.h"
 
@@ -101,43 +102,52 @@ int64_t OctMax(int bits) { return (int64_t(1) << bits) - 2; }
 
 double Sign(double v) { return v < 0 ? -1.0 : 1.0; }
 
+// The octahedron's fold of the lower half onto the square's corners (its
+// own inverse): (x, y) -> ((1 - |y|) sgn x, (1 - |x|) sgn y).
+void OctFold(double* x, double* y) {
+  const double fx = (1.0 - std::abs(*y)) * Sign(*x);
+  const double fy = (1.0 - std::abs(*x)) * Sign(*y);
+  *x = fx;
+  *y = fy;
+}
+
 // Grid point -> unit vector (the spec's order of operations).
 void OctDecode(int64_t s0, int64_t s1, int bits, double out[3]) {
   const double m = double(OctMax(bits));
   double x = double(2 * s0 - OctMax(bits)) / m;
   double y = double(2 * s1 - OctMax(bits)) / m;
   const double z = (1.0 - std::abs(x)) - std::abs(y);
-  if (z < 0) {
-    const double fx = (1.0 - std::abs(y)) * Sign(x);
-    const double fy = (1.0 - std::abs(x)) * Sign(y);
-    x = fx;
-    y = fy;
-  }
+  if (z < 0) OctFold(&x, &y);
   const double len = std::sqrt((x * x + y * y) + z * z);
   out[0] = x / len;
   out[1] = y / len;
   out[2] = z / len;
 }
 
-// Unit vector -> the grid point whose decoding is closest in angle.
+// The grid point nearest to a direction, by plain rounding (predictions;
+// the encoder's OctEncode also searches the neighbours for the best angle).
+void OctRound(const double n[3], int bits, int64_t* s0, int64_t* s1) {
+  const double l1 = (std::abs(n[0]) + std::abs(n[1])) + std::abs(n[2]);
+  double x = n[0] / l1, y = n[1] / l1;
+  if (n[2] < 0) OctFold(&x, &y);
+  const int64_t m = OctMax(bits);
+  const double hm = double(m) * 0.5;
+  *s0 = std::clamp<int64_t>(int64_t(std::floor((x + 1.0) * hm + 0.5)), 0, m);
+  *s1 = std::clamp<int64_t>(int64_t(std::floor((y + 1.0) * hm + 0.5)), 0, m);
+}
+
+// Unit vector -> the grid point whose decoding is closest in angle: the
+// rounded one (OctRound) or one of its neighbours.
 void OctEncode(const double n_in[3], int bits, int64_t* s0, int64_t* s1) {
   double n[3] = {n_in[0], n_in[1], n_in[2]};
-  double l1 = std::abs(n[0]) + std::abs(n[1]) + std::abs(n[2]);
+  const double l1 = std::abs(n[0]) + std::abs(n[1]) + std::abs(n[2]);
   if (!(l1 > 0) || !std::isfinite(l1)) {
     n[0] = n[1] = 0;
     n[2] = 1;
-    l1 = 1;
-  }
-  double x = n[0] / l1, y = n[1] / l1;
-  if (n[2] < 0) {
-    const double fx = (1.0 - std::abs(y)) * Sign(x);
-    const double fy = (1.0 - std::abs(x)) * Sign(y);
-    x = fx;
-    y = fy;
   }
   const int64_t m = OctMax(bits);
-  const int64_t u = std::clamp<int64_t>(int64_t(std::lround((x + 1) * 0.5 * double(m))), 0, m);
-  const int64_t v = std::clamp<int64_t>(int64_t(std::lround((y + 1) * 0.5 * double(m))), 0, m);
+  int64_t u, v;
+  OctRound(n, bits, &u, &v);
   const double len = std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
   double best = -2;
   for (int64_t du = -1; du <= 1; ++du) {
@@ -228,33 +238,9 @@ Adjacency BuildAdjacency(const std::vector<uint32_t>& idx, uint32_t nv) {
   return a;
 }
 
-// The mean of n integers summing to `sum`, rounded half up.
-int64_t RoundedMean(int64_t sum, int64_t n) {
-  const int64_t a = 2 * sum + n, b = 2 * n;
-  return a >= 0 ? a / b : -((-a + b - 1) / b);
-}
-
 int64_t Wrap(int64_t v, int64_t domain) {
   int64_t r = v % domain;
   return r < 0 ? r + domain : r;
-}
-
-// The prediction of vertex v's symbols from vertices 0..v-1.
-// The grid point nearest to a direction, by plain rounding (predictions;
-// the encoder's OctEncode also searches the neighbours for the best angle).
-void OctRound(const double n[3], int bits, int64_t* s0, int64_t* s1) {
-  const double l1 = (std::abs(n[0]) + std::abs(n[1])) + std::abs(n[2]);
-  double x = n[0] / l1, y = n[1] / l1;
-  if (n[2] < 0) {
-    const double fx = (1.0 - std::abs(y)) * Sign(x);
-    const double fy = (1.0 - std::abs(x)) * Sign(y);
-    x = fx;
-    y = fy;
-  }
-  const int64_t m = OctMax(bits);
-  const double hm = double(m) * 0.5;
-  *s0 = std::clamp<int64_t>(int64_t(std::floor((x + 1.0) * hm + 0.5)), 0, m);
-  *s1 = std::clamp<int64_t>(int64_t(std::floor((y + 1.0) * hm + 0.5)), 0, m);
 }
 
 // kGeometric: the normal of the decoded faces around v (the sum of their
@@ -330,6 +316,7 @@ bool PredictTangent(const Adjacency& adj, const std::vector<uint32_t>& idx, cons
   return true;
 }
 
+// The prediction of vertex v's symbols from vertices 0..v-1.
 void Predict(const Adjacency& adj, const std::vector<uint32_t>& idx, const Symbols& sy, uint8_t predictor, uint32_t v,
              int64_t* out) {
   const int m = sy.m;
@@ -763,6 +750,7 @@ Status EncodeAttributes(const std::vector<uint32_t>& indices, const std::vector<
   std::vector<std::vector<uint8_t>> payloads;
   stats->clear();
   std::vector<MeshAttribute> values;  // what the decoder gets, attribute by attribute
+  const bool copies = std::find(later_copy.begin(), later_copy.end(), uint8_t(1)) != later_copy.end();
   for (const MeshAttribute& a : attributes) {
     const std::string name = AttributeKindName(a.kind);
     if (a.components < 1 || a.components > 4) return InvalidArgument("attribute " + name + ": 1 to 4 components");
@@ -799,7 +787,6 @@ Status EncodeAttributes(const std::vector<uint32_t>& indices, const std::vector<
     }
     // Every predictor; the smallest payload kept.
     std::vector<uint8_t> best;
-    const bool copies = std::find(later_copy.begin(), later_copy.end(), uint8_t(1)) != later_copy.end();
     // kTangent uses the first earlier 2-component texture coordinates.
     int tangent_ref = -1;
     for (size_t k = 0; k < values.size() && tangent_ref < 0; ++k) {

@@ -6,6 +6,7 @@
 #include <memory>
 #include <string>
 
+#include "core/int_math.h"
 #include "entropy/coder_io.h"
 #include "entropy/range_coder.h"
 
@@ -264,6 +265,27 @@ void LocalFrame(const RefineGeometry& g, uint32_t v, const std::vector<uint8_t>&
   FrameFromNormal(n, out);
 }
 
+// The subset of `n` candidate parallelograms (mask bits) a subset predictor
+// uses, both directions: a bit for "all of them" (from 2 on), else the mask
+// bit by bit in a tree of models. `mask` holds the encoder's choice.
+template <bool kEncode>
+Status CodeSubsetMask(Io<kEncode>& io, Models* m, int n, uint32_t* mask) {
+  const uint32_t all = (1u << n) - 1;
+  if (n < 2 || io.Bit(&m->use_all[n], *mask == all)) {
+    *mask = all;
+    return Status::Ok();
+  }
+  uint32_t node = 1, got = 0;
+  for (int i = 0; i < n; ++i) {
+    const int bit = io.Bit(&m->subset[n][node], int(*mask >> i & 1));
+    got |= uint32_t(bit) << i;
+    node = (node << 1) | uint32_t(bit);
+  }
+  if (got == 0) return Corrupt("refine: empty parallelogram selection");
+  *mask = got;
+  return Status::Ok();
+}
+
 // Predictor kPredictParallelogramSubset: the mean of a subset of the first
 // kMaxSubset decoded parallelograms, chosen by the encoder (the cheapest
 // residual in the cell axes `frame`) and coded, as mode tg's selection; the
@@ -309,16 +331,7 @@ Status PredictSubset(const RefineGeometry& g, uint32_t v, const std::vector<uint
       }
     }
   }
-  if (n >= 2 && !io.Bit(&m->use_all[n], mask == all)) {
-    uint32_t node = 1, got = 0;
-    for (int i = 0; i < n; ++i) {
-      const int bit = io.Bit(&m->subset[n][node], int(mask >> i & 1));
-      got |= uint32_t(bit) << i;
-      node = (node << 1) | uint32_t(bit);
-    }
-    if (got == 0) return Corrupt("refine: empty parallelogram selection");
-    mask = got;
-  }
+  SM_RETURN_IF_ERROR(CodeSubsetMask(io, m, n, &mask));
   subset_mean(mask, pred);
   return Status::Ok();
 }
@@ -327,12 +340,6 @@ Status PredictSubset(const RefineGeometry& g, uint32_t v, const std::vector<uint
 // of integers decoded before it, so two decoders whose base positions differ
 // by rounding decode the same integers, and their positions differ only as
 // much as their bases do.
-
-// The mean of `n` integers summing to `sum`, rounded half up.
-int64_t RoundedMean(int64_t sum, int64_t n) {
-  const int64_t a = 2 * sum + n, b = 2 * n;
-  return a >= 0 ? a / b : -((-a + b - 1) / b);
-}
 
 // The prediction of a 1.3 cells layer's lattice coordinates K of vertex v
 // (a LatticePredictor) from the vertices already decoded in the layer;
@@ -377,16 +384,7 @@ Status PredictLattice(const RefineGeometry& g, uint32_t v, int mode, const std::
             }
           }
         }
-        if (n >= 2 && !io.Bit(&m->use_all[n], mask == all)) {
-          uint32_t node = 1, got = 0;
-          for (int i = 0; i < n; ++i) {
-            const int bit = io.Bit(&m->subset[n][node], int(mask >> i & 1));
-            got |= uint32_t(bit) << i;
-            node = (node << 1) | uint32_t(bit);
-          }
-          if (got == 0) return Corrupt("refine: empty parallelogram selection");
-          mask = got;
-        }
+        SM_RETURN_IF_ERROR(CodeSubsetMask(io, m, n, &mask));
       }
       subset_mean(mask, out);
       return Status::Ok();
