@@ -16,11 +16,15 @@ target_link_libraries(splinemesh_io PUBLIC splinemesh_format)
 # load libtinygltf before libdraco (TinyGLTF::TinyGLTF listed before
 # draco::draco where an executable links both directly), or tinygltf calls
 # resolve to draco's copy.
-add_library(splinemesh_converter gltf_io.cc gltf_transcode.cc geometry_choice.cc mesh_convert.cc commands.cc)
+find_library(MESHOPTIMIZER_LIBRARY meshoptimizer REQUIRED)
+find_path(MESHOPTIMIZER_INCLUDE_DIR meshoptimizer.h REQUIRED)
+add_library(splinemesh_converter gltf_io.cc gltf_transcode.cc geometry_choice.cc mesh_convert.cc commands.cc
+  meshopt_views.cc)
 target_include_directories(splinemesh_converter PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(splinemesh_converter
   PUBLIC splinemesh_io splinemesh_format splinemesh_metrics TinyGLTF::TinyGLTF
-  PRIVATE nlohmann_json::nlohmann_json draco::draco)
+  PRIVATE nlohmann_json::nlohmann_json draco::draco ${MESHOPTIMIZER_LIBRARY})
+target_include_directories(splinemesh_converter PRIVATE ${MESHOPTIMIZER_INCLUDE_DIR})
 
 add_executable(splinemesh main.cc)
 target_link_libraries(splinemesh PRIVATE splinemesh_converter splinemesh_validator splinemesh_evaluation CLI11::CLI11)

@@ -134,12 +134,15 @@ Status RunEncode(const EncodeJob& job, std::ostream& log) {
   mo.keep_unused = job.keep_unused;
   mo.attribute_bits = job.attribute_bits;
   mo.raw_attributes = job.raw_attributes;
+  mo.compress_animation = job.compress_animation;
+  mo.animation_bits = job.animation_bits;
   mo.goal = job.goal;
   mo.goal.measure |= !job.report.empty();
   SM_ASSIGN_OR_RETURN(tinygltf::Model out, EncodeModel(in.model, mo, &report));
   const auto t2 = Clock::now();
   std::vector<std::string> notes = in.notes;
   notes.insert(notes.end(), report.notes.begin(), report.notes.end());
+  notes.insert(notes.end(), report.animation.notes.begin(), report.animation.notes.end());
   SM_RETURN_IF_ERROR(SaveGltf(std::move(out), job.output, in.base_dir, &notes));
   const auto t3 = Clock::now();
 
@@ -278,6 +281,11 @@ Status RunEncode(const EncodeJob& job, std::ostream& log) {
       }
       log << "\n";
     }
+    if (job.compress_animation) {
+      const AnimationCompressionReport& a = report.animation;
+      log << "  animation and skins: " << a.accessors << " accessors, " << a.raw_bytes << " -> " << a.compressed_bytes
+          << " bytes (" << kMeshoptExtensionName << ")\n";
+    }
     log << "  " << compressed << " of " << report.primitives.size() << " primitives compressed; file " << in_bytes
         << " -> " << out_bytes << " bytes\n";
     PrintNotes(notes, log);
@@ -304,6 +312,11 @@ Status RunEncode(const EncodeJob& job, std::ostream& log) {
                {{"read", std::chrono::duration<double, std::milli>(t1 - t0).count()},
                 {"encode", std::chrono::duration<double, std::milli>(t2 - t1).count()},
                 {"write", std::chrono::duration<double, std::milli>(t3 - t2).count()}}}};
+    if (job.compress_animation) {
+      r["animation"] = {{"accessors", report.animation.accessors},
+                        {"raw_bytes", report.animation.raw_bytes},
+                        {"compressed_bytes", report.animation.compressed_bytes}};
+    }
     std::ofstream f(job.report);
     f << r.dump(2) << "\n";
     if (!f) return IoError("cannot write report " + job.report);

@@ -24,6 +24,8 @@ struct EncodeJob {
   GeometryGoal goal;  // auto mode, --max-error
   AttributeBits attribute_bits;  // --qn, --qtg, --qt, --qc, --qw, --qg
   bool raw_attributes = false;   // --raw-attributes
+  bool compress_animation = false;  // --compress-animation
+  AnimationBits animation_bits;     // --qar, --qat, --qas
   bool keep_unused = false;
   bool quiet = false;
 };

@@ -9,6 +9,7 @@
 #include <iterator>
 #include <nlohmann/json.hpp>
 #include <set>
+#include <sstream>
 
 namespace splinemesh {
 
@@ -40,6 +41,51 @@ std::string MimeForPath(const std::string& uri) {
 }
 
 bool IsDataUri(const std::string& uri) { return uri.compare(0, 5, "data:") == 0; }
+
+nlohmann::json ValueToJson(const tinygltf::Value& v) {
+  switch (v.Type()) {
+    case tinygltf::BOOL_TYPE: return v.Get<bool>();
+    case tinygltf::INT_TYPE: return v.Get<int>();
+    case tinygltf::REAL_TYPE: return v.Get<double>();
+    case tinygltf::STRING_TYPE: return v.Get<std::string>();
+    case tinygltf::ARRAY_TYPE: {
+      nlohmann::json a = nlohmann::json::array();
+      for (size_t i = 0; i < v.ArrayLen(); ++i) a.push_back(ValueToJson(v.Get(int(i))));
+      return a;
+    }
+    case tinygltf::OBJECT_TYPE: {
+      nlohmann::json o = nlohmann::json::object();
+      for (const std::string& k : v.Keys()) o[k] = ValueToJson(v.Get(k));
+      return o;
+    }
+    default: return nullptr;
+  }
+}
+
+nlohmann::json ExtensionsToJson(const tinygltf::ExtensionMap& m) {
+  nlohmann::json o = nlohmann::json::object();
+  for (const auto& [k, v] : m) o[k] = ValueToJson(v);
+  return o;
+}
+
+std::string Base64(const std::vector<unsigned char>& data) {
+  static const char* kAlphabet = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+  std::string out;
+  out.reserve((data.size() + 2) / 3 * 4);
+  for (size_t i = 0; i < data.size(); i += 3) {
+    const uint32_t n = (uint32_t(data[i]) << 16) | (i + 1 < data.size() ? uint32_t(data[i + 1]) << 8 : 0) |
+                       (i + 2 < data.size() ? uint32_t(data[i + 2]) : 0);
+    out.push_back(kAlphabet[(n >> 18) & 63]);
+    out.push_back(kAlphabet[(n >> 12) & 63]);
+    out.push_back(i + 1 < data.size() ? kAlphabet[(n >> 6) & 63] : '=');
+    out.push_back(i + 2 < data.size() ? kAlphabet[n & 63] : '=');
+  }
+  return out;
+}
+
+void PutU32(std::string* s, uint32_t v) {
+  for (int i = 0; i < 4; ++i) s->push_back(char((v >> (8 * i)) & 0xff));
+}
 
 }  // namespace
 
@@ -78,7 +124,30 @@ namespace {
 struct Placeholders {
   std::vector<int> accessors;
   bool added_buffer = false;
+  std::vector<int> fallback_buffers;
 };
+
+// tinygltf 2.7 also rejects a buffer without a URI other than a GLB's first
+// (EXT_meshopt_compression's fallback buffer, which has no data): such
+// buffers get a 4-byte data URI while parsing, and no data after it.
+bool PatchMeshoptFallbacks(nlohmann::json* j, bool glb, Placeholders* ph) {
+  if (!j->is_object() || !j->contains("buffers") || !(*j)["buffers"].is_array()) return false;
+  nlohmann::json& buffers = (*j)["buffers"];
+  for (size_t i = glb ? 1 : 0; i < buffers.size(); ++i) {
+    nlohmann::json& b = buffers[i];
+    if (!b.is_object() || b.contains("uri") || !b.contains("extensions") || !b["extensions"].is_object()) continue;
+    for (const char* name : {"EXT_meshopt_compression", "KHR_meshopt_compression"}) {
+      const nlohmann::json& e = b["extensions"];
+      if (e.contains(name) && e[name].is_object() && e[name].value("fallback", false) == true) {
+        b["uri"] = "data:application/octet-stream;base64,AAAAAA==";
+        b["byteLength"] = 4;
+        ph->fallback_buffers.push_back(int(i));
+        break;
+      }
+    }
+  }
+  return !ph->fallback_buffers.empty();
+}
 
 bool PatchIndicesWithoutView(nlohmann::json* j, Placeholders* ph) {
   if (!j->is_object() || !j->contains("meshes") || !(*j)["meshes"].is_array()) return false;
@@ -111,14 +180,14 @@ bool PatchIndicesWithoutView(nlohmann::json* j, Placeholders* ph) {
 }
 
 void RemovePlaceholders(const Placeholders& ph, tinygltf::Model* m) {
+  for (int b : ph.fallback_buffers) {
+    m->buffers[b].data.clear();
+    m->buffers[b].uri.clear();
+  }
   if (ph.accessors.empty()) return;
   for (int a : ph.accessors) m->accessors[a].bufferView = -1;
   m->bufferViews.pop_back();
   if (ph.added_buffer) m->buffers.pop_back();
-}
-
-void PutU32(std::string* s, uint32_t v) {
-  for (int i = 0; i < 4; ++i) s->push_back(char((v >> (8 * i)) & 0xff));
 }
 
 }  // namespace
@@ -155,7 +224,8 @@ Result<LoadedModel> LoadGltfFromBytes(std::string bytes, const std::string& base
   if (json_len > 0) {
     nlohmann::json j = nlohmann::json::parse(bytes.begin() + json_start, bytes.begin() + json_start + json_len,
                                              nullptr, false);
-    if (!j.is_discarded() && PatchIndicesWithoutView(&j, &ph)) {
+    const bool fallbacks = !j.is_discarded() && PatchMeshoptFallbacks(&j, glb, &ph);
+    if (!j.is_discarded() && (PatchIndicesWithoutView(&j, &ph) || fallbacks)) {
       json_text = j.dump();
       if (glb) {
         while (json_text.size() % 4) json_text.push_back(' ');
@@ -257,11 +327,78 @@ Status SaveGltf(tinygltf::Model model, const std::string& path, const std::strin
       model.buffers[0].uri = fs::path(path).stem().string() + ".bin";
     }
   }
+  // tinygltf 2.7 writes neither the extensions of bufferViews and buffers
+  // nor a buffer without data (EXT_meshopt_compression's fallback), so the
+  // buffers are written here and the views' extensions added to its JSON.
+  std::vector<tinygltf::Buffer> buffers = std::move(model.buffers);
+  model.buffers.clear();
   tinygltf::TinyGLTF writer;
   writer.SetImageWriter(NoImageWrite, nullptr);
-  if (!writer.WriteGltfSceneToFile(&model, path, false, false, true, binary)) {
-    return IoError("cannot write " + path);
+  std::ostringstream text;
+  if (!writer.WriteGltfSceneToStream(&model, text, false, false)) return IoError("cannot write " + path);
+  nlohmann::json j = nlohmann::json::parse(text.str(), nullptr, false);
+  if (j.is_discarded()) return Internal("tinygltf wrote JSON that does not parse");
+  for (size_t i = 0; i < model.bufferViews.size(); ++i) {
+    if (!model.bufferViews[i].extensions.empty()) {
+      j["bufferViews"][i]["extensions"] = ExtensionsToJson(model.bufferViews[i].extensions);
+    }
   }
+  std::string bin;
+  const std::string stem = fs::path(path).stem().string();
+  nlohmann::json jbuffers = nlohmann::json::array();
+  for (size_t i = 0; i < buffers.size(); ++i) {
+    const tinygltf::Buffer& b = buffers[i];
+    nlohmann::json o = nlohmann::json::object();
+    if (b.data.empty() && b.extensions.count("EXT_meshopt_compression")) {
+      size_t length = 0;
+      for (const tinygltf::BufferView& v : model.bufferViews) {
+        if (v.buffer == int(i)) length = std::max(length, v.byteOffset + v.byteLength);
+      }
+      o["byteLength"] = length;
+    } else if (binary && i == 0) {
+      o["byteLength"] = b.data.size();
+      bin.assign(b.data.begin(), b.data.end());
+    } else if (binary) {
+      o["byteLength"] = b.data.size();
+      o["uri"] = "data:application/octet-stream;base64," + Base64(b.data);
+    } else {
+      const std::string name = stem + (i == 0 ? std::string() : "_" + std::to_string(i)) + ".bin";
+      std::ofstream f(out_dir / name, std::ios::binary);
+      f.write(reinterpret_cast<const char*>(b.data.data()), std::streamsize(b.data.size()));
+      if (!f) return IoError("cannot write " + (out_dir / name).string());
+      o["byteLength"] = b.data.size();
+      o["uri"] = name;
+    }
+    if (!b.name.empty()) o["name"] = b.name;
+    if (!b.extensions.empty()) o["extensions"] = ExtensionsToJson(b.extensions);
+    if (b.extras.Type() != tinygltf::NULL_TYPE) o["extras"] = ValueToJson(b.extras);
+    jbuffers.push_back(std::move(o));
+  }
+  if (!jbuffers.empty()) j["buffers"] = std::move(jbuffers);
+
+  std::ofstream f(path, std::ios::binary);
+  if (!f) return IoError("cannot write " + path);
+  if (binary) {
+    std::string json_text = j.dump();
+    while (json_text.size() % 4) json_text.push_back(' ');
+    while (bin.size() % 4) bin.push_back('\0');
+    std::string glb = "glTF";
+    PutU32(&glb, 2);
+    PutU32(&glb, uint32_t(12 + 8 + json_text.size() + (bin.empty() ? 0 : 8 + bin.size())));
+    PutU32(&glb, uint32_t(json_text.size()));
+    PutU32(&glb, 0x4E4F534Au);
+    glb += json_text;
+    if (!bin.empty()) {
+      PutU32(&glb, uint32_t(bin.size()));
+      PutU32(&glb, 0x004E4942u);
+      glb += bin;
+    }
+    f.write(glb.data(), std::streamsize(glb.size()));
+  } else {
+    const std::string json_text = j.dump(2) + "\n";
+    f.write(json_text.data(), std::streamsize(json_text.size()));
+  }
+  if (!f) return IoError("cannot write " + path);
   return Status::Ok();
 }
 
@@ -420,6 +557,7 @@ Status Finalize(const tinygltf::Model& in, tinygltf::Model* out, PendingData pen
     int byte_stride = 0;
     int target = 0;
     std::string name;
+    const PendingData::MeshoptView* meshopt = nullptr;  // data = compressed bytes
   };
   std::vector<Piece> pieces;
   std::map<int, int> kept;  // old view -> new view
@@ -457,8 +595,23 @@ Status Finalize(const tinygltf::Model& in, tinygltf::Model* out, PendingData pen
     return int(pieces.size() - 1);
   };
 
+  std::map<int, std::pair<int, size_t>> meshopt_accessors;  // accessor -> (piece, offset)
+  for (const PendingData::MeshoptView& mv : pending.meshopt_views) {
+    Piece p;
+    p.data = mv.compressed.data();
+    p.size = mv.compressed.size();
+    p.meshopt = &mv;
+    pieces.push_back(std::move(p));
+    for (const auto& [a, offset] : mv.accessors) meshopt_accessors[a] = {int(pieces.size() - 1), offset};
+  }
   for (size_t i = 0; i < out->accessors.size(); ++i) {
     tinygltf::Accessor& a = out->accessors[i];
+    if (auto m = meshopt_accessors.find(int(i)); m != meshopt_accessors.end()) {
+      a.bufferView = m->second.first;
+      a.byteOffset = m->second.second;
+      a.sparse.isSparse = false;
+      continue;
+    }
     auto it = pending.accessors.find(int(i));
     if (it != pending.accessors.end()) {
       const int elem = ComponentSize(a.componentType) * ComponentCount(a.type);
@@ -501,6 +654,7 @@ Status Finalize(const tinygltf::Model& in, tinygltf::Model* out, PendingData pen
   for (const Piece& p : pieces) total = ((total + 3) & ~size_t(3)) + p.size;
   buffer.data.reserve(total);
   out->bufferViews.clear();
+  size_t fallback_bytes = 0;
   for (const Piece& p : pieces) {
     while (buffer.data.size() % 4) buffer.data.push_back(0);
     tinygltf::BufferView v;
@@ -511,11 +665,39 @@ Status Finalize(const tinygltf::Model& in, tinygltf::Model* out, PendingData pen
     v.target = p.target;
     v.name = p.name;
     const uint8_t* src = p.data != nullptr ? p.data : p.owned.data();
+    if (p.meshopt != nullptr) {
+      tinygltf::Value::Object e;
+      e["buffer"] = tinygltf::Value(0);
+      e["byteOffset"] = tinygltf::Value(int(buffer.data.size()));
+      e["byteLength"] = tinygltf::Value(int(p.size));
+      e["byteStride"] = tinygltf::Value(p.meshopt->stride);
+      e["count"] = tinygltf::Value(int(p.meshopt->count));
+      e["mode"] = tinygltf::Value(std::string("ATTRIBUTES"));
+      if (p.meshopt->filter != "NONE") e["filter"] = tinygltf::Value(p.meshopt->filter);
+      v.extensions["EXT_meshopt_compression"] = tinygltf::Value(e);
+      fallback_bytes = (fallback_bytes + 3) & ~size_t(3);
+      v.buffer = 1;
+      v.byteOffset = fallback_bytes;
+      v.byteLength = p.meshopt->bytes.size();
+      fallback_bytes += v.byteLength;
+    }
     buffer.data.insert(buffer.data.end(), src, src + p.size);
     out->bufferViews.push_back(v);
   }
   out->buffers.clear();
   if (!pieces.empty()) out->buffers.push_back(std::move(buffer));
+  if (!pending.meshopt_views.empty()) {
+    tinygltf::Buffer fallback;
+    tinygltf::Value::Object e;
+    e["fallback"] = tinygltf::Value(true);
+    fallback.extensions["EXT_meshopt_compression"] = tinygltf::Value(e);
+    out->buffers.push_back(std::move(fallback));
+    for (std::vector<std::string>* list : {&out->extensionsUsed, &out->extensionsRequired}) {
+      if (std::find(list->begin(), list->end(), "EXT_meshopt_compression") == list->end()) {
+        list->push_back("EXT_meshopt_compression");
+      }
+    }
+  }
   return Status::Ok();
 }
 

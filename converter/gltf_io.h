@@ -73,12 +73,26 @@ struct PendingData {
     std::vector<std::pair<int, int>> also;
   };
   std::vector<Stream> streams;
+  // EXT_meshopt_compression views (mode ATTRIBUTES): the accessors' dense
+  // bytes after the filter, one after another, and the codec's output.
+  // Finalize stores `compressed` in the buffer and gives the view a fallback
+  // buffer without data.
+  struct MeshoptView {
+    std::string filter = "NONE";
+    int stride = 0;
+    size_t count = 0;
+    std::vector<uint8_t> bytes, compressed;
+    std::vector<std::pair<int, size_t>> accessors;  // accessor, byte offset in the view
+  };
+  std::vector<MeshoptView> meshopt_views;
 };
 
 // Rebuilds `out`'s bufferViews and buffers: one buffer holding the pending
 // data and every bufferView of `in` that `out` still references (through
 // accessors, sparse parts and images), 4-byte aligned. Views nothing
 // references any more are dropped. `out` must have been copied from `in`.
+// With meshopt views, a second buffer without data is their fallback
+// (EXT_meshopt_compression's "fallback": true); SaveGltf writes it.
 Status Finalize(const tinygltf::Model& in, tinygltf::Model* out, PendingData pending);
 
 }  // namespace splinemesh

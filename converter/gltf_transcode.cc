@@ -442,11 +442,22 @@ Status DecodeDracoPrimitive(const tinygltf::Model& in, tinygltf::Model* out, int
 }
 
 // Decodes our extension and Draco's into plain accessors.
-Result<tinygltf::Model> DecodeAll(const tinygltf::Model& in, TranscodeReport* report, int layers,
+Result<tinygltf::Model> DecodeAll(const tinygltf::Model& original, TranscodeReport* report, int layers,
                                   size_t prefix_bytes) {
+  tinygltf::Model plain_in;
+  int meshopt_views = 0;
+  const bool meshopt = std::any_of(original.bufferViews.begin(), original.bufferViews.end(),
+                                   [](const tinygltf::BufferView& v) { return v.extensions.count(kMeshoptExtensionName); });
+  if (meshopt) {
+    plain_in = original;
+    SM_RETURN_IF_ERROR(DecodeMeshoptViews(&plain_in, &meshopt_views));
+    report->meshopt_views_decoded = meshopt_views;
+    report->notes.push_back(std::to_string(meshopt_views) + " " + kMeshoptExtensionName + " bufferViews were decoded");
+  }
+  const tinygltf::Model& in = meshopt ? plain_in : original;
   tinygltf::Model out = in;
   PendingData pending;
-  bool any = false;
+  bool any = meshopt_views > 0;
   for (size_t mi = 0; mi < out.meshes.size(); ++mi) {
     for (size_t pi = 0; pi < out.meshes[mi].primitives.size(); ++pi) {
       const tinygltf::Primitive& prim = out.meshes[mi].primitives[pi];
@@ -1007,13 +1018,7 @@ Result<tinygltf::Model> DecodeModel(const tinygltf::Model& in, TranscodeReport* 
 
 Result<tinygltf::Model> EncodeModel(const tinygltf::Model& original, const ModelEncodeOptions& options,
                                     TranscodeReport* report) {
-  for (const std::string& e : original.extensionsUsed) {
-    if (e == "EXT_meshopt_compression" || e == "KHR_meshopt_compression") {
-      return Unsupported("the input uses " + e + ", which splinemesh cannot decode; decompress it first "
-                         "(for example with gltf-transform or gltfpack)");
-    }
-  }
-  // Plain data first: decode Draco and our own extension.
+  // Plain data first: decode Draco, meshopt and our own extension.
   TranscodeReport decode_report;
   SM_ASSIGN_OR_RETURN(tinygltf::Model in, DecodeAll(original, &decode_report, 0, 0));
   report->notes.insert(report->notes.end(), decode_report.notes.begin(), decode_report.notes.end());
@@ -1071,6 +1076,9 @@ Result<tinygltf::Model> EncodeModel(const tinygltf::Model& original, const Model
     AddExtensionName(&out.extensionsRequired, kExtensionName);
   }
   PruneAccessors(&out, &pending, report);
+  if (options.compress_animation) {
+    SM_RETURN_IF_ERROR(PlanAnimationCompression(&out, options.animation_bits, &pending, &report->animation));
+  }
   SM_RETURN_IF_ERROR(Finalize(in, &out, std::move(pending)));
   RefreshBounds(&out, report);
   return out;

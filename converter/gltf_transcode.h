@@ -10,7 +10,8 @@
 // not triangles (points, lines) or have no POSITION are left as they were,
 // with a note. Strips and fans become triangle lists, primitives without
 // indices get them. KHR_draco_mesh_compression input is decoded (libdraco)
-// first, and so is EXT_bspline_mesh_compression input.
+// first, and so is EXT_bspline_mesh_compression input, and
+// EXT_meshopt_compression bufferViews (libmeshoptimizer).
 //
 // Every compressed primitive is decoded again before the model is returned
 // and its triangles compared with the input's: a mismatch is an internal
@@ -24,6 +25,7 @@
 #include <vector>
 
 #include "geometry_choice.h"
+#include "meshopt_views.h"
 #include "splinemesh/splinemesh.h"
 
 namespace splinemesh {
@@ -74,6 +76,8 @@ struct PrimitiveReport {
 struct TranscodeReport {
   std::vector<PrimitiveReport> primitives;
   std::vector<std::string> notes;  // model-level notes for the user
+  AnimationCompressionReport animation;  // encode --compress-animation
+  int meshopt_views_decoded = 0;         // EXT_meshopt_compression input
 };
 
 // Quantization bits of float attributes by kind, Draco's option names
@@ -91,13 +95,17 @@ struct ModelEncodeOptions {
   // are removed, and the report says how many).
   bool keep_unused = false;
   GeometryGoal goal;  // auto mode, --max-error, measuring for reports
+  // Store animation samplers and inverse bind matrices with
+  // EXT_meshopt_compression (see meshopt_views.h).
+  bool compress_animation = false;
+  AnimationBits animation_bits;
 };
 
 Result<tinygltf::Model> EncodeModel(const tinygltf::Model& in, const ModelEncodeOptions& options,
                                     TranscodeReport* report);
 
-// Decodes every primitive that uses the extension (and KHR_draco_mesh_compression).
-// `layers`: bspline quality layers to decode (0: all).
+// Decodes every primitive that uses the extension (and KHR_draco_mesh_compression),
+// and every EXT_meshopt_compression bufferView.
 // `layers`: bspline layers to decode (0: all); `prefix_bytes` > 0: decode
 // each bspline stream from only its first prefix_bytes bytes (prefix mode).
 Result<tinygltf::Model> DecodeModel(const tinygltf::Model& in, TranscodeReport* report, int layers = 0,

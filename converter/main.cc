@@ -124,6 +124,17 @@ int main(int argc, char** argv) {
       ->check(bits_check)->capture_default_str();
   encode->add_flag("--raw-attributes", enc.raw_attributes,
                    "Keep every attribute but POSITION an ordinary accessor (as before stream 1.3)");
+  encode->add_flag("--compress-animation", enc.compress_animation,
+                   "Store animation samplers and inverse bind matrices with EXT_meshopt_compression");
+  encode->add_option("--qar", enc.animation_bits.rotation,
+                     "--compress-animation: rotation bits, quaternion filter (4..16; 0: exact)")
+      ->check(CLI::Range(0, 16))->capture_default_str();
+  encode->add_option("--qat", enc.animation_bits.translation,
+                     "--compress-animation: translation mantissa bits, exponential filter (1..24; 0: exact)")
+      ->check(CLI::Range(0, 24))->capture_default_str();
+  encode->add_option("--qas", enc.animation_bits.scale,
+                     "--compress-animation: scale mantissa bits, exponential filter (1..24; 0: exact)")
+      ->check(CLI::Range(0, 24))->capture_default_str();
 
   splinemesh::DecodeJob dec;
   CLI::App* decode = app.add_subcommand("decode", "Decode EXT_bspline_mesh_compression to plain glTF, OBJ or PLY");

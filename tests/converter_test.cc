@@ -623,6 +623,195 @@ TEST(Converter, MorphTargetsSparseSharedStripsAndPoints) {
   }
 }
 
+// EverythingModel with a 40-joint skeleton, a skin and a 240-key
+// animation of rotations, translations, scales and morph weights.
+tinygltf::Model AnimatedModel() {
+  tinygltf::Model m = EverythingModel();
+  const int joints = 40, keys = 240;
+  std::vector<float> times, ibm, weights;
+  for (int k = 0; k < keys; ++k) times.push_back(float(k) / 30.0f);
+  tinygltf::Skin skin;
+  for (int j = 0; j < joints; ++j) {
+    tinygltf::Node node;
+    node.name = "joint" + std::to_string(j);
+    node.translation = {0, 0.5 * j, 0};
+    if (j + 1 < joints) node.children = {int(m.nodes.size()) + 1};
+    skin.joints.push_back(int(m.nodes.size()));
+    m.nodes.push_back(node);
+    for (int r = 0; r < 4; ++r) {
+      for (int c = 0; c < 4; ++c) ibm.push_back(r == c ? 1.0f : (c == 3 && r == 1 ? -0.5f * float(j) : 0.0f));
+    }
+  }
+  // Column-major: the translation is in elements 12..14.
+  for (int j = 0; j < joints; ++j) {
+    float* e = &ibm[size_t(j) * 16];
+    std::swap(e[7], e[13]);
+  }
+  m.scenes[0].nodes.push_back(skin.joints[0]);
+  skin.inverseBindMatrices = AddAccessor(&m, ibm, TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_MAT4, size_t(joints));
+  m.skins.push_back(skin);
+
+  const int time = AddAccessor(&m, times, TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_SCALAR, size_t(keys));
+  m.accessors[time].minValues = {0};
+  m.accessors[time].maxValues = {double(times.back())};
+  tinygltf::Animation anim;
+  auto channel = [&](int node, const std::string& path, const std::vector<float>& out, int type, size_t count) {
+    tinygltf::AnimationSampler s;
+    s.input = time;
+    s.output = AddAccessor(&m, out, TINYGLTF_COMPONENT_TYPE_FLOAT, type, count);
+    s.interpolation = "LINEAR";
+    anim.samplers.push_back(s);
+    tinygltf::AnimationChannel c;
+    c.sampler = int(anim.samplers.size() - 1);
+    c.target_node = node;
+    c.target_path = path;
+    anim.channels.push_back(c);
+  };
+  for (int j = 0; j < joints; ++j) {
+    std::vector<float> q, t, sc;
+    for (int k = 0; k < keys; ++k) {
+      const double a = 0.5 * std::sin(0.05 * k + 0.3 * j);
+      q.insert(q.end(), {float(std::sin(a / 2) * 0.6), 0.0f, float(std::sin(a / 2) * 0.8), float(std::cos(a / 2))});
+      t.insert(t.end(), {float(0.1 * std::sin(0.07 * k + j)), float(0.5 * j), float(0.02 * k)});
+      sc.insert(sc.end(), {1.0f, float(1 + 0.1 * std::sin(0.1 * k)), 1.0f});
+    }
+    channel(skin.joints[j], "rotation", q, TINYGLTF_TYPE_VEC4, size_t(keys));
+    if (j % 2 == 0) channel(skin.joints[j], "translation", t, TINYGLTF_TYPE_VEC3, size_t(keys));
+    if (j % 8 == 0) channel(skin.joints[j], "scale", sc, TINYGLTF_TYPE_VEC3, size_t(keys));
+  }
+  for (int k = 0; k < keys; ++k) weights.push_back(float(0.5 + 0.5 * std::sin(0.1 * k)));
+  channel(0, "weights", weights, TINYGLTF_TYPE_SCALAR, size_t(keys));
+  m.animations.push_back(anim);
+  return m;
+}
+
+// --compress-animation stores samplers and inverse bind matrices with
+// EXT_meshopt_compression: key times, matrices and weights exactly,
+// rotations within the quaternion filter's error, translations and scales
+// within the exponential filter's; the file shrinks, both validators pass,
+// and splinemesh reads it back.
+TEST(Converter, CompressAnimationWithMeshopt) {
+  const tinygltf::Model original = AnimatedModel();
+  ModelEncodeOptions options;
+  TranscodeReport plain_report;
+  auto plain = EncodeModel(original, options, &plain_report);
+  ASSERT_TRUE(plain.ok()) << plain.status().ToString();
+  options.compress_animation = true;
+  TranscodeReport report;
+  auto encoded = EncodeModel(original, options, &report);
+  ASSERT_TRUE(encoded.ok()) << encoded.status().ToString();
+  // 40 rotations, 20 translations, 5 scales, 1 weights, the times, the matrices.
+  EXPECT_EQ(report.animation.accessors, 68u);
+  EXPECT_LT(report.animation.compressed_bytes * 2, report.animation.raw_bytes);
+  auto stored = [](const tinygltf::Model& m) {
+    size_t n = 0;
+    for (const tinygltf::Buffer& b : m.buffers) n += b.data.size();
+    return n;
+  };
+  EXPECT_LT(stored(*encoded) + report.animation.raw_bytes / 2, stored(*plain));
+
+  const std::string dir = TempDir("animation");
+  std::vector<std::string> notes;
+  ASSERT_TRUE(SaveGltf(*encoded, dir + "/a.glb", dir, &notes).ok());
+  ASSERT_TRUE(SaveGltf(*encoded, dir + "/a.gltf", dir, &notes).ok());
+  for (const std::string file : {"/a.glb", "/a.gltf"}) {
+    auto back = LoadGltf(dir + file);
+    ASSERT_TRUE(back.ok()) << back.status().ToString();
+    EXPECT_EQ(back->model.buffers.size(), 2u);
+    EXPECT_TRUE(back->model.buffers[1].data.empty()) << "the fallback buffer has no data";
+    TranscodeReport dec_report;
+    auto decoded = DecodeModel(back->model, &dec_report);
+    ASSERT_TRUE(decoded.ok()) << decoded.status().ToString();
+    EXPECT_GT(dec_report.meshopt_views_decoded, 0);
+    EXPECT_TRUE(std::find(decoded->extensionsUsed.begin(), decoded->extensionsUsed.end(), "EXT_meshopt_compression") ==
+                decoded->extensionsUsed.end());
+    // Every sampler and the skin, against the original.
+    auto values = [](const tinygltf::Model& m, int a) {
+      auto v = ReadAccessorFloats(m, a);
+      EXPECT_TRUE(v.ok()) << v.status().ToString();
+      return v.ok() ? *v : std::vector<float>();
+    };
+    EXPECT_EQ(values(*decoded, decoded->skins[0].inverseBindMatrices),
+              values(original, original.skins[0].inverseBindMatrices));
+    const tinygltf::Animation& a0 = original.animations[0];
+    const tinygltf::Animation& a1 = decoded->animations[0];
+    ASSERT_EQ(a0.samplers.size(), a1.samplers.size());
+    double rotation = 0, translation = 0;
+    for (size_t s = 0; s < a0.samplers.size(); ++s) {
+      EXPECT_EQ(values(*decoded, a1.samplers[s].input), values(original, a0.samplers[s].input));
+      const std::vector<float> want = values(original, a0.samplers[s].output);
+      const std::vector<float> got = values(*decoded, a1.samplers[s].output);
+      ASSERT_EQ(want.size(), got.size());
+      const std::string& path = a0.channels[s].target_path;
+      if (path == "weights") {
+        EXPECT_EQ(got, want);
+      } else if (path == "rotation") {
+        for (size_t k = 0; k < want.size(); k += 4) {
+          double dot = 0;
+          for (int c = 0; c < 4; ++c) dot += double(want[k + c]) * got[k + c];
+          const double sign = dot < 0 ? -1 : 1;
+          for (int c = 0; c < 4; ++c) rotation = std::max(rotation, std::abs(want[k + c] - sign * got[k + c]));
+        }
+      } else {
+        // The filter shares one exponent across each vector's components.
+        for (size_t k = 0; k < want.size(); k += 3) {
+          double scale = 0, err = 0;
+          for (int c = 0; c < 3; ++c) {
+            scale = std::max(scale, std::abs(double(want[k + c])));
+            err = std::max(err, std::abs(double(want[k + c]) - got[k + c]));
+          }
+          // libmeshoptimizer 0.18 takes a zero component's exponent as 0,
+          // so vectors with a zero are quantized as if their largest were 1.
+          translation = std::max(translation, err / std::max(scale, 1.0));
+        }
+      }
+    }
+    // 12-bit quaternion components (one step is 1/(2^11 - 1) of 1/sqrt 2)
+    // and 16-bit mantissas.
+    EXPECT_GT(rotation, 0);
+    EXPECT_LT(rotation, 1.0 / 2047);
+    EXPECT_LT(translation, 1.0 / 32768);
+  }
+  ExpectOwnValidatorClean({dir + "/a.glb", dir + "/a.gltf"});
+  if (test::KhronosValidatorAvailable()) {
+    for (const auto& [file, r] : test::RunKhronosValidator({dir + "/a.glb", dir + "/a.gltf"})) {
+      EXPECT_EQ(r.num_errors, 0) << file << ": " << (r.errors.empty() ? "" : *r.errors.begin());
+    }
+  } else if (test::KhronosValidatorRequired()) {
+    FAIL() << "the Khronos glTF-Validator is required but not installed";
+  }
+}
+
+// A few samplers gain less than the JSON of a compressed view costs: they
+// stay as they were, and the report says so.
+TEST(Converter, CompressAnimationLeavesTinyDataAlone) {
+  tinygltf::Model m = EverythingModel();
+  const int time = AddAccessor(&m, std::vector<float>{0, 1}, TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_SCALAR, 2);
+  m.accessors[time].minValues = {0};
+  m.accessors[time].maxValues = {1};
+  tinygltf::Animation anim;
+  tinygltf::AnimationSampler s;
+  s.input = time;
+  s.output = AddAccessor(&m, std::vector<float>{0, 0, 0, 1, 0, 0}, TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_VEC3, 2);
+  anim.samplers.push_back(s);
+  tinygltf::AnimationChannel c;
+  c.sampler = 0;
+  c.target_node = 0;
+  c.target_path = "translation";
+  anim.channels.push_back(c);
+  m.animations.push_back(anim);
+  ModelEncodeOptions options;
+  options.compress_animation = true;
+  TranscodeReport report;
+  auto encoded = EncodeModel(m, options, &report);
+  ASSERT_TRUE(encoded.ok()) << encoded.status().ToString();
+  EXPECT_EQ(report.animation.accessors, 0u);
+  ASSERT_EQ(report.animation.notes.size(), 1u);
+  EXPECT_NE(report.animation.notes[0].find("too little data"), std::string::npos);
+  EXPECT_TRUE(std::find(encoded->extensionsUsed.begin(), encoded->extensionsUsed.end(), "EXT_meshopt_compression") ==
+              encoded->extensionsUsed.end());
+}
+
 TEST(Converter, SharedMeshesThroughTheCommandLineLibrary) {
   const std::vector<std::string> meshes = test::SharedMeshes();
   if (meshes.empty()) GTEST_SKIP() << "no meshes in ../shared/meshes";
