@@ -9,8 +9,11 @@
 // `gltfpack -cc` (npm gltfpack), and the symmetric Hausdorff distance of
 // each output's triangles (all primitives of the default scene, node
 // transforms applied) to the input's, relative to the diagonal (metrics/).
-// gltfpack's output uses EXT_meshopt_compression, which splinemesh cannot
-// decode yet: its error column is empty.
+// gltfpack's output (EXT_meshopt_compression, KHR_mesh_quantization) is
+// decoded with libmeshoptimizer for its error column. A second table gives
+// the mesh bytes: non-image bytes less the animation samplers' and skins'
+// data (what the 30% target counts), and splinemesh with
+// --compress-animation next to gltfpack, which always compresses that data.
 //
 // The npm tools are pinned in tools/baselines (npm ci --prefix
 // tools/baselines); a tool that is missing or fails leaves its columns
@@ -23,6 +26,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -75,7 +79,49 @@ size_t NonImageBytes(const std::string& path) {
   return total;
 }
 
-// The triangles of a model, decoded (Draco and our extension), flattened.
+// Stored bytes of the bufferViews that animation samplers and skins' inverse
+// bind matrices use (a compressed view counts its compressed bytes).
+size_t AnimationBytes(const std::string& path) {
+  std::ifstream f(path, std::ios::binary);
+  std::string bytes((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
+  std::string text = bytes;
+  if (bytes.size() >= 20 && bytes.compare(0, 4, "glTF") == 0) {
+    uint32_t len = 0;
+    std::memcpy(&len, bytes.data() + 12, 4);
+    if (20 + size_t(len) > bytes.size()) return 0;
+    text = bytes.substr(20, len);
+  }
+  const nlohmann::json j = nlohmann::json::parse(text, nullptr, false);
+  if (j.is_discarded() || !j.is_object()) return 0;
+  const auto accessors = j.value("accessors", nlohmann::json::array());
+  const auto views = j.value("bufferViews", nlohmann::json::array());
+  std::set<size_t> used;
+  auto use = [&](const nlohmann::json& o, const char* key) {
+    if (!o.contains(key) || !o[key].is_number_unsigned()) return;
+    const size_t a = o[key].get<size_t>();
+    if (a < accessors.size() && accessors[a].contains("bufferView")) used.insert(accessors[a]["bufferView"].get<size_t>());
+  };
+  for (const auto& s : j.value("skins", nlohmann::json::array())) use(s, "inverseBindMatrices");
+  for (const auto& an : j.value("animations", nlohmann::json::array())) {
+    for (const auto& s : an.value("samplers", nlohmann::json::array())) {
+      use(s, "input");
+      use(s, "output");
+    }
+  }
+  size_t total = 0;
+  for (size_t v : used) {
+    if (v >= views.size()) continue;
+    const auto& view = views[v];
+    if (view.contains("extensions") && view["extensions"].contains("EXT_meshopt_compression")) {
+      total += view["extensions"]["EXT_meshopt_compression"].value("byteLength", size_t(0));
+    } else {
+      total += view.value("byteLength", size_t(0));
+    }
+  }
+  return total;
+}
+
+// The triangles of a model, decoded (Draco, meshopt and our extension), flattened.
 Result<Mesh> Triangles(const tinygltf::Model& model) {
   TranscodeReport report;
   SM_ASSIGN_OR_RETURN(tinygltf::Model plain, DecodeModel(model, &report));
@@ -90,6 +136,7 @@ Result<Mesh> Triangles(const tinygltf::Model& model) {
 struct Column {
   bool ok = false;
   size_t bytes = 0;
+  size_t animation_bytes = 0;  // of `bytes`
   double hausdorff = -1;  // relative to the diagonal; -1: not measured
 };
 
@@ -99,6 +146,7 @@ Column Measure(const std::string& path, const Mesh& reference, bool decodable) {
   if (!fs::exists(path)) return c;
   c.ok = true;
   c.bytes = NonImageBytes(path);
+  c.animation_bytes = AnimationBytes(path);
   if (!decodable || reference.num_faces() == 0) return c;
   auto loaded = LoadGltf(path);
   if (!loaded.ok()) return c;
@@ -160,9 +208,11 @@ int RunAssets(int argc, char** argv) {
   std::printf("| asset | vertices | input | splinemesh | H %% | splinemesh --qp 14 | H %% | gltf-transform draco | H %% "
               "| draco_transcoder | H %% | gltfpack -cc | H %% | splinemesh / draco |\n");
   std::printf("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
-  Column sum[5];
-  size_t sum_input = 0;
+  constexpr int kColumns = 6;  // the five above, then splinemesh --compress-animation
+  Column sum[kColumns];
+  size_t sum_input = 0, sum_input_animation = 0;
   int counted = 0;
+  std::vector<std::string> mesh_rows;
   for (const std::string& path : files) {
     auto loaded = LoadGltf(path);
     if (!loaded.ok()) {
@@ -175,15 +225,16 @@ int RunAssets(int argc, char** argv) {
       continue;
     }
     const std::string stem = (tmp / fs::path(path).stem()).string();
-    Column col[5];
-    for (int q = 0; q < 2; ++q) {
+    Column col[kColumns];
+    for (int q : {0, 1, 5}) {
       ModelEncodeOptions o;
       if (q == 1) o.codec.position_bits = 14;
+      o.compress_animation = q == 5;
       TranscodeReport report;
       auto enc = EncodeModel(loaded->model, o, &report);
       std::vector<std::string> notes;
-      const std::string out = stem + (q == 0 ? "_sm.glb" : "_sm14.glb");
-      if (enc.ok() && SaveGltf(*enc, out, loaded->base_dir, &notes).ok()) col[q] = Measure(out, *reference, true);
+      const std::string out = stem + (q == 0 ? "_sm.glb" : q == 1 ? "_sm14.glb" : "_smca.glb");
+      if (enc.ok() && SaveGltf(*enc, out, loaded->base_dir, &notes).ok()) col[q] = Measure(out, *reference, q != 5);
     }
     if (RunTool(Quote(gt) + " draco " + Quote(path) + " " + Quote(stem + "_gt.glb"))) {
       col[2] = Measure(stem + "_gt.glb", *reference, true);
@@ -192,11 +243,22 @@ int RunAssets(int argc, char** argv) {
       col[3] = Measure(stem + "_dt.glb", *reference, true);
     }
     if (RunTool(Quote(gp) + " -i " + Quote(path) + " -o " + Quote(stem + "_gp.glb") + " -cc")) {
-      col[4] = Measure(stem + "_gp.glb", *reference, false);
+      col[4] = Measure(stem + "_gp.glb", *reference, true);
     }
-    const size_t input = NonImageBytes(path);
-    std::printf("| %s | %u | %zu ", fs::relative(path, dir).string().c_str(), reference->num_vertices(), input);
-    for (const Column& c : col) std::printf("%s", Cell(c).c_str());
+    const size_t input = NonImageBytes(path), input_animation = AnimationBytes(path);
+    const std::string name = fs::relative(path, dir).string();
+    std::printf("| %s | %u | %zu ", name.c_str(), reference->num_vertices(), input);
+    for (int k = 0; k < 5; ++k) std::printf("%s", Cell(col[k]).c_str());
+    {
+      char row[512];
+      auto mesh = [](const Column& c) { return c.ok ? std::to_string(c.bytes - std::min(c.bytes, c.animation_bytes)) : std::string("—"); };
+      auto anim = [](const Column& c) { return c.ok ? std::to_string(c.animation_bytes) : std::string("—"); };
+      std::snprintf(row, sizeof(row), "| %s | %zu | %zu | %s | %s | %s | %s | %s | %s | %s | %s | %s |\n", name.c_str(),
+                    input - std::min(input, input_animation), input_animation, mesh(col[0]).c_str(),
+                    mesh(col[1]).c_str(), mesh(col[2]).c_str(), mesh(col[3]).c_str(), mesh(col[4]).c_str(),
+                    anim(col[2]).c_str(), anim(col[0]).c_str(), anim(col[5]).c_str(), anim(col[4]).c_str());
+      mesh_rows.push_back(row);
+    }
     if (col[0].ok && col[2].ok && col[2].bytes > 0) {
       std::printf("| %.2f |\n", double(col[0].bytes) / double(col[2].bytes));
     } else {
@@ -208,13 +270,33 @@ int RunAssets(int argc, char** argv) {
     if (all) {
       ++counted;
       sum_input += input;
-      for (int k = 0; k < 5; ++k) sum[k].bytes += col[k].bytes;
+      sum_input_animation += input_animation;
+      for (int k = 0; k < kColumns; ++k) {
+        sum[k].bytes += col[k].bytes;
+        sum[k].animation_bytes += col[k].animation_bytes;
+      }
     }
     std::fflush(stdout);
   }
   std::printf("| **sum of the %d assets every tool converted** | | %zu ", counted, sum_input);
-  for (const Column& c : sum) std::printf("| %zu | ", c.bytes);
+  for (int k = 0; k < 5; ++k) std::printf("| %zu | ", sum[k].bytes);
   std::printf("| %.2f |\n", sum[2].bytes > 0 ? double(sum[0].bytes) / double(sum[2].bytes) : 0.0);
+
+  std::printf("\nMesh bytes (non-image bytes less animation and skin data), and the animation and skin data's bytes.\n\n");
+  std::printf("| asset | input mesh | input anim | splinemesh | splinemesh --qp 14 | gltf-transform draco | "
+              "draco_transcoder | gltfpack -cc | anim: draco | anim: splinemesh | anim: splinemesh "
+              "--compress-animation | anim: gltfpack |\n");
+  std::printf("|---|---|---|---|---|---|---|---|---|---|---|---|\n");
+  for (const std::string& r : mesh_rows) std::printf("%s", r.c_str());
+  auto mesh_sum = [&](int k) { return sum[k].bytes - std::min(sum[k].bytes, sum[k].animation_bytes); };
+  std::printf("| **sum of the %d assets every tool converted** | %zu | %zu | %zu | %zu | %zu | %zu | %zu | %zu | %zu | %zu | %zu |\n",
+              counted, sum_input - sum_input_animation, sum_input_animation, mesh_sum(0), mesh_sum(1), mesh_sum(2),
+              mesh_sum(3), mesh_sum(4), sum[2].animation_bytes, sum[0].animation_bytes, sum[5].animation_bytes,
+              sum[4].animation_bytes);
+  std::printf("\nsplinemesh mesh bytes / gltf-transform draco's: %.3f (default), %.3f (--qp 14); non-image bytes with "
+              "--compress-animation: %zu against gltfpack -cc's %zu\n",
+              mesh_sum(2) > 0 ? double(mesh_sum(0)) / double(mesh_sum(2)) : 0.0,
+              mesh_sum(2) > 0 ? double(mesh_sum(1)) / double(mesh_sum(2)) : 0.0, sum[5].bytes, sum[4].bytes);
   return 0;
 }
 

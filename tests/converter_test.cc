@@ -782,6 +782,36 @@ TEST(Converter, CompressAnimationWithMeshopt) {
   }
 }
 
+// Damaged EXT_meshopt_compression views fail with a message naming the
+// view, never a crash or an allocation the data cannot back.
+TEST(Converter, DamagedMeshoptViewsAreRefused) {
+  ModelEncodeOptions options;
+  options.compress_animation = true;
+  TranscodeReport report;
+  auto encoded = EncodeModel(AnimatedModel(), options, &report);
+  ASSERT_TRUE(encoded.ok()) << encoded.status().ToString();
+  int view = -1;
+  for (size_t i = 0; i < encoded->bufferViews.size() && view < 0; ++i) {
+    if (encoded->bufferViews[i].extensions.count("EXT_meshopt_compression")) view = int(i);
+  }
+  ASSERT_GE(view, 0);
+  auto damaged = [&](const char* key, int value) {
+    tinygltf::Model m = *encoded;
+    tinygltf::Value::Object e = m.bufferViews[view].extensions["EXT_meshopt_compression"].Get<tinygltf::Value::Object>();
+    e[key] = tinygltf::Value(value);
+    m.bufferViews[view].extensions["EXT_meshopt_compression"] = tinygltf::Value(e);
+    if (std::string(key) == "count") m.bufferViews[view].byteLength = size_t(value) * 4;
+    TranscodeReport r;
+    auto d = DecodeModel(m, &r);
+    EXPECT_FALSE(d.ok()) << key << " " << value;
+    return d.ok() ? std::string() : d.status().message();
+  };
+  EXPECT_NE(damaged("count", 500000000).find("bufferView " + std::to_string(view)), std::string::npos);
+  EXPECT_NE(damaged("byteStride", 6).find("count x byteStride"), std::string::npos);
+  EXPECT_NE(damaged("byteLength", 1 << 30).find("outside buffer"), std::string::npos);
+  EXPECT_NE(damaged("byteLength", 3).find("bufferView"), std::string::npos);
+}
+
 // A few samplers gain less than the JSON of a compressed view costs: they
 // stay as they were, and the report says so.
 TEST(Converter, CompressAnimationLeavesTinyDataAlone) {
