@@ -173,6 +173,11 @@ Status RunEncode(const EncodeJob& job, std::ostream& log) {
         if (k < p.attribute_errors.size()) {
           const auto& e = p.attribute_errors[k];
           err = {{e.angle ? "max_degrees" : "max", e.max}, {e.angle ? "mean_degrees" : "mean", e.mean}};
+          if (e.texture_width > 0) {
+            err["texture"] = {e.texture_width, e.texture_height};
+            err["max_texels"] = e.texel_max;
+            err["mean_texels"] = e.texel_mean;
+          }
         }
         json aj = AttributeJson(a, nv);
         aj["semantic"] = semantic;
@@ -257,6 +262,10 @@ Status RunEncode(const EncodeJob& job, std::ostream& log) {
             } else {
               log << ", error max " << Fixed(e.max, 6) << " mean " << Fixed(e.mean, 6)
                   << (a.kind == AttributeKind::kTexcoord ? " of the range" : "");
+              if (e.texture_width > 0) {
+                log << ", " << Fixed(e.texel_max, 3) << " texels max, " << Fixed(e.texel_mean, 3) << " mean of its "
+                    << e.texture_width << "x" << e.texture_height << " texture";
+              }
             }
           }
         }

@@ -586,6 +586,91 @@ PrimitiveReport::AttributeError AttributeErrorOf(const MeshAttribute& in, const 
   return e;
 }
 
+// Width and height from a PNG's IHDR or a JPEG's start-of-frame segment;
+// false for other formats or damaged headers.
+bool ImageSize(const unsigned char* b, size_t n, int* w, int* h) {
+  auto be16 = [&](size_t i) { return (int(b[i]) << 8) | int(b[i + 1]); };
+  auto be32 = [&](size_t i) { return (uint32_t(be16(i)) << 16) | uint32_t(be16(i + 2)); };
+  if (n >= 24 && std::memcmp(b, "\x89PNG\r\n\x1a\n", 8) == 0 && std::memcmp(b + 12, "IHDR", 4) == 0) {
+    const uint32_t pw = be32(16), ph = be32(20);
+    if (pw == 0 || ph == 0 || pw > (1u << 20) || ph > (1u << 20)) return false;
+    *w = int(pw);
+    *h = int(ph);
+    return true;
+  }
+  if (n >= 4 && b[0] == 0xFF && b[1] == 0xD8) {
+    size_t i = 2;
+    while (i + 9 < n) {
+      if (b[i] != 0xFF) return false;
+      const int marker = b[i + 1];
+      if (marker == 0xFF) {
+        ++i;
+        continue;
+      }
+      const size_t len = size_t(be16(i + 2));
+      const bool sof = marker >= 0xC0 && marker <= 0xCF && marker != 0xC4 && marker != 0xC8 && marker != 0xCC;
+      if (sof) {
+        *h = be16(i + 5);
+        *w = be16(i + 7);
+        return *w > 0 && *h > 0;
+      }
+      if (len < 2) return false;
+      i += 2 + len;
+    }
+  }
+  return false;
+}
+
+// The largest texture a primitive's material reads with TEXCOORD_`set`.
+void TextureSizeForSet(const tinygltf::Model& m, const tinygltf::Primitive& p, int set, int* w, int* h) {
+  *w = *h = 0;
+  if (p.material < 0 || size_t(p.material) >= m.materials.size()) return;
+  const tinygltf::Material& mat = m.materials[p.material];
+  const std::pair<int, int> refs[] = {{mat.pbrMetallicRoughness.baseColorTexture.index, mat.pbrMetallicRoughness.baseColorTexture.texCoord},
+                                      {mat.pbrMetallicRoughness.metallicRoughnessTexture.index, mat.pbrMetallicRoughness.metallicRoughnessTexture.texCoord},
+                                      {mat.normalTexture.index, mat.normalTexture.texCoord},
+                                      {mat.occlusionTexture.index, mat.occlusionTexture.texCoord},
+                                      {mat.emissiveTexture.index, mat.emissiveTexture.texCoord}};
+  for (const auto& [tex, coord] : refs) {
+    if (coord != set || tex < 0 || size_t(tex) >= m.textures.size()) continue;
+    const int src = m.textures[tex].source;
+    if (src < 0 || size_t(src) >= m.images.size()) continue;
+    const tinygltf::Image& img = m.images[src];
+    const unsigned char* bytes = img.image.data();
+    size_t n = img.image.size();
+    if (n == 0 && img.bufferView >= 0 && size_t(img.bufferView) < m.bufferViews.size()) {
+      const tinygltf::BufferView& v = m.bufferViews[img.bufferView];
+      if (v.buffer >= 0 && size_t(v.buffer) < m.buffers.size() && v.byteOffset <= m.buffers[v.buffer].data.size() &&
+          v.byteLength <= m.buffers[v.buffer].data.size() - v.byteOffset) {
+        bytes = m.buffers[v.buffer].data.data() + v.byteOffset;
+        n = v.byteLength;
+      }
+    }
+    int iw = 0, ih = 0;
+    if (n > 0 && ImageSize(bytes, n, &iw, &ih) && int64_t(iw) * ih > int64_t(*w) * *h) {
+      *w = iw;
+      *h = ih;
+    }
+  }
+}
+
+// UV error in texels of a w x h texture.
+void TexelError(const MeshAttribute& in, const MeshAttribute& out, int w, int h, PrimitiveReport::AttributeError* e) {
+  e->texture_width = w;
+  e->texture_height = h;
+  const size_t c = size_t(in.components);
+  if (c < 2 || w <= 0 || h <= 0 || out.values.size() != in.values.size()) return;
+  const size_t n = in.values.size() / c;
+  double sum = 0;
+  for (size_t v = 0; v < n; ++v) {
+    const double d = std::max(std::abs(in.values[v * c] - out.values[v * c]) * w,
+                              std::abs(in.values[v * c + 1] - out.values[v * c + 1]) * h);
+    e->texel_max = std::max(e->texel_max, d);
+    sum += d;
+  }
+  e->texel_mean = n > 0 ? sum / double(n) : 0;
+}
+
 // Dense element bytes reordered: element i of the result is element order[i].
 std::vector<uint8_t> Permute(const std::vector<uint8_t>& bytes, size_t elem, const std::vector<uint32_t>& order) {
   std::vector<uint8_t> out(order.size() * elem);
@@ -835,6 +920,12 @@ Status EncodePrimitive(const tinygltf::Model& in, tinygltf::Model* out, int mi, 
                                            : stream_semantics[k],
                                  enc->stats.attributes[k]);
     rep->attribute_errors.push_back(AttributeErrorOf(stream_attributes[k], decoded_attributes[k]));
+    if (!of_target && stream_attributes[k].kind == AttributeKind::kTexcoord &&
+        stream_semantics[k].rfind("TEXCOORD_", 0) == 0) {
+      int w = 0, h = 0;
+      TextureSizeForSet(in, in.meshes[mi].primitives[pi], std::atoi(stream_semantics[k].c_str() + 9), &w, &h);
+      if (w > 0) TexelError(stream_attributes[k], decoded_attributes[k], w, h, &rep->attribute_errors.back());
+    }
   }
   if (!raw_reasons.empty()) {
     std::string list;

@@ -53,6 +53,11 @@ struct PrimitiveReport {
   struct AttributeError {
     double max = 0, mean = 0;
     bool angle = false;
+    // Texture coordinates: the largest texture bound to this set (0 when
+    // none, or its image's size is not known), and the error in its texels
+    // (per vertex the larger of |du| x width and |dv| x height).
+    int texture_width = 0, texture_height = 0;
+    double texel_max = 0, texel_mean = 0;
   };
   std::vector<AttributeError> attribute_errors;
   // Mode bspline: stream prefix bytes holding layers 1..K, and per layer the

@@ -782,6 +782,43 @@ TEST(Converter, CompressAnimationWithMeshopt) {
   }
 }
 
+// Texture coordinate errors are reported in texels of the largest texture
+// the material reads with that set (its size from the PNG header).
+TEST(Converter, TexcoordErrorInTexels) {
+  tinygltf::Model m = EverythingModel();
+  // A PNG header: signature, IHDR length, "IHDR", width 64, height 32.
+  std::vector<unsigned char> png = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n', 0, 0, 0, 13, 'I', 'H', 'D', 'R',
+                                    0,    0,   0,   64,  0,    0,    0,    32,  8, 2, 0, 0,  0};
+  tinygltf::Image img;
+  img.image = png;
+  img.mimeType = "image/png";
+  m.images.push_back(img);
+  tinygltf::Texture tex;
+  tex.source = 0;
+  m.textures.push_back(tex);
+  tinygltf::Material mat;
+  mat.pbrMetallicRoughness.baseColorTexture.index = 0;
+  m.materials.push_back(mat);
+  for (auto& p : m.meshes[0].primitives) p.material = 0;
+  TranscodeReport report;
+  auto encoded = EncodeModel(m, ModelEncodeOptions(), &report);
+  ASSERT_TRUE(encoded.ok()) << encoded.status().ToString();
+  const PrimitiveReport& p = report.primitives[0];
+  bool found = false;
+  for (size_t k = 0; k < p.attributes.size(); ++k) {
+    if (p.attributes[k].first != "TEXCOORD_0") continue;
+    found = true;
+    const auto& e = p.attribute_errors[k];
+    EXPECT_EQ(e.texture_width, 64);
+    EXPECT_EQ(e.texture_height, 32);
+    // 12 bits over a range of 1: half a step is 1/8190 of the texture.
+    EXPECT_GT(e.texel_max, 0);
+    EXPECT_LE(e.texel_max, 64.0 / 8190 * 1.001);
+    EXPECT_LE(e.texel_mean, e.texel_max);
+  }
+  EXPECT_TRUE(found);
+}
+
 // Damaged EXT_meshopt_compression views fail with a message naming the
 // view, never a crash or an allocation the data cannot back.
 TEST(Converter, DamagedMeshoptViewsAreRefused) {
