@@ -48,18 +48,25 @@ namespace fs = std::filesystem;
 // fallbacks hold nothing (their views are decompressed from other buffers)
 // and count 0. Read from the JSON, since tinygltf does not load fallback
 // buffers. 0 when the file cannot be read.
-size_t NonImageBytes(const std::string& path) {
+// The JSON of a .gltf or .glb file; null when it cannot be read.
+nlohmann::json ReadJson(const std::string& path) {
   std::ifstream f(path, std::ios::binary);
   std::string bytes((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
   std::string text = bytes;
   if (bytes.size() >= 20 && bytes.compare(0, 4, "glTF") == 0) {
     uint32_t len = 0;
     std::memcpy(&len, bytes.data() + 12, 4);
-    if (20 + size_t(len) > bytes.size()) return 0;
+    if (20 + size_t(len) > bytes.size()) return nullptr;
     text = bytes.substr(20, len);
   }
-  const nlohmann::json j = nlohmann::json::parse(text, nullptr, false);
-  if (j.is_discarded() || !j.is_object()) return 0;
+  nlohmann::json j = nlohmann::json::parse(text, nullptr, false);
+  if (j.is_discarded() || !j.is_object()) return nullptr;
+  return j;
+}
+
+size_t NonImageBytes(const std::string& path) {
+  const nlohmann::json j = ReadJson(path);
+  if (j.is_null()) return 0;
   std::vector<bool> counted;
   size_t total = 0;
   for (const auto& b : j.value("buffers", nlohmann::json::array())) {
@@ -82,17 +89,8 @@ size_t NonImageBytes(const std::string& path) {
 // Stored bytes of the bufferViews that animation samplers and skins' inverse
 // bind matrices use (a compressed view counts its compressed bytes).
 size_t AnimationBytes(const std::string& path) {
-  std::ifstream f(path, std::ios::binary);
-  std::string bytes((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
-  std::string text = bytes;
-  if (bytes.size() >= 20 && bytes.compare(0, 4, "glTF") == 0) {
-    uint32_t len = 0;
-    std::memcpy(&len, bytes.data() + 12, 4);
-    if (20 + size_t(len) > bytes.size()) return 0;
-    text = bytes.substr(20, len);
-  }
-  const nlohmann::json j = nlohmann::json::parse(text, nullptr, false);
-  if (j.is_discarded() || !j.is_object()) return 0;
+  const nlohmann::json j = ReadJson(path);
+  if (j.is_null()) return 0;
   const auto accessors = j.value("accessors", nlohmann::json::array());
   const auto views = j.value("bufferViews", nlohmann::json::array());
   std::set<size_t> used;
