@@ -152,8 +152,13 @@ TEST(Attributes, EveryKindRoundTripsInBothModes) {
       }
       auto enc = Encode(m, o);
       ASSERT_TRUE(enc.ok()) << enc.status().ToString();
-      EXPECT_EQ(enc->bytes[5], 3) << "streams with attributes are version 1.3";
       ASSERT_EQ(enc->stats.attributes.size(), m.attributes.size());
+      bool tangent_from_normal = false;
+      for (const AttributeStats& a : enc->stats.attributes) {
+        tangent_from_normal |= a.predictor.find("tangent from normal") != std::string::npos;
+      }
+      EXPECT_EQ(enc->bytes[5], tangent_from_normal ? 4 : 3)
+          << "streams with attributes are version 1.3, 1.4 with the tangent-from-normal prediction";
       auto dec = Decode(enc->bytes.data(), enc->bytes.size());
       ASSERT_TRUE(dec.ok()) << dec.status().ToString();
       EXPECT_EQ(test::CompareConnectivity(m, *dec, enc->vertex_map, enc->face_map), "");

@@ -30,13 +30,15 @@ struct Golden {
   int bits;
 };
 
-// Every attribute kind and coding of stream 1.3 on a mesh with seams and
-// several components (mode tg: the attributes decode bit for bit).
+// Every attribute kind and coding of stream 1.4 on a mesh with seams and
+// several components (mode tg: the attributes decode bit for bit). The
+// tangents are dP/du in the plane of the normal, as MikkTSpace's are, so
+// that the tangent-from-normal prediction (1.4) codes them.
 Mesh WithAttributes() {
-  Mesh m = test::Concat({test::Icosphere(2), test::SplitSeams()});
+  Mesh m = test::Concat({test::Icosphere(3), test::SplitSeams()});
   const uint32_t n = m.num_vertices();
   MeshAttribute normal{AttributeKind::kNormal, ComponentType::kFloat, false, 3, 10, {}};
-  MeshAttribute tangent{AttributeKind::kTangent, ComponentType::kFloat, false, 4, 8, {}};
+  MeshAttribute tangent{AttributeKind::kTangent, ComponentType::kFloat, false, 4, 10, {}};
   MeshAttribute uv{AttributeKind::kTexcoord, ComponentType::kFloat, false, 2, 12, {}};
   MeshAttribute color{AttributeKind::kColor, ComponentType::kUint8, true, 4, 0, {}};
   MeshAttribute joints{AttributeKind::kJoints, ComponentType::kUint16, false, 4, 0, {}};
@@ -46,9 +48,29 @@ Mesh WithAttributes() {
   for (uint32_t v = 0; v < n; ++v) {
     const float* p = &m.positions[3 * size_t(v)];
     const double len = std::max(1e-6, std::sqrt(double(p[0]) * p[0] + double(p[1]) * p[1] + double(p[2]) * p[2]));
-    for (int k = 0; k < 3; ++k) normal.values.push_back(double(float(p[k] / len)));
-    tangent.values.insert(tangent.values.end(), {0.0, 0.0, 1.0, v % 5 ? 1.0 : -1.0});
-    uv.values.insert(uv.values.end(), {double(float(0.5f * p[0] + 0.5f)), double(float(2.0f * p[1] + float(v % 3)))});
+    double nn[3];
+    for (int k = 0; k < 3; ++k) {
+      nn[k] = double(float(p[k] / len));
+      normal.values.push_back(nn[k]);
+    }
+    // The tangent is dP/du for u = 0.5 x + 0.5, v = 2 y + 0.5 z: along the
+    // surface, orthogonal to the gradient of v, g = (0, 2, 0.5), so n x g,
+    // pointing where u grows.
+    double t[3] = {nn[1] * 0.5 - nn[2] * 2.0, -nn[0] * 0.5, nn[0] * 2.0};
+    if (t[0] < 0) {
+      for (double& x : t) x = -x;
+    }
+    const double tl = std::sqrt(t[0] * t[0] + t[1] * t[1] + t[2] * t[2]);
+    if (tl < 1e-3) {
+      t[0] = 0;
+      t[1] = 1;
+      t[2] = 0;
+    } else {
+      for (double& x : t) x /= tl;
+    }
+    tangent.values.insert(tangent.values.end(), {double(float(t[0])), double(float(t[1])), double(float(t[2])),
+                                                 p[2] > 0.6f ? -1.0 : 1.0});
+    uv.values.insert(uv.values.end(), {double(float(0.5f * p[0] + 0.5f)), double(float(2.0f * p[1] + 0.5f * p[2]))});
     for (int k = 0; k < 4; ++k) color.values.push_back(double((v * 7 + 40 * k) % 256));
     for (int k = 0; k < 4; ++k) joints.values.push_back(double((v / 4 + k) % 20));
     const double w = 0.5 + 0.25 * double(v % 3);
@@ -56,7 +78,7 @@ Mesh WithAttributes() {
     exact.values.push_back(double(p[2] * 3.0f));
     shorts.values.insert(shorts.values.end(), {double(int(v) - 200), double(int(v) * 3 % 32767)});
   }
-  m.attributes = {normal, tangent, uv, color, joints, weights, exact, shorts};
+  m.attributes = {normal, uv, tangent, color, joints, weights, exact, shorts};
   return m;
 }
 
@@ -74,7 +96,7 @@ std::string Path(const std::string& name, const char* ext) {
   return test::SourceDir() + "/tests/golden/" + name + ext;
 }
 
-// Version 1.0 streams, and (attributes_q11) a version 1.3 stream of mode tg
+// Version 1.0 streams, and (attributes_q11) a version 1.4 stream of mode tg
 // with an attributes section.
 TEST(Golden, StreamsOfVersion1_0) {
   const bool update = std::getenv("SPLINEMESH_UPDATE_GOLDEN") != nullptr;
@@ -104,6 +126,43 @@ TEST(Golden, StreamsOfVersion1_0) {
     // The encoder is deterministic and unchanged.
     EXPECT_EQ(enc->bytes, golden) << "the encoder output changed; regenerate on purpose";
   }
+}
+
+// The attributes golden stream as the 1.3 encoder wrote it (a normal, a
+// tangent before the texture coordinates, so without tangent prediction,
+// and every other kind): it keeps decoding to the same mesh and attributes.
+TEST(Golden, AttributesStreamOfVersion1_3) {
+  std::ifstream f(Path("attributes_v1_3", ".splm"), std::ios::binary);
+  ASSERT_TRUE(f) << "missing " << Path("attributes_v1_3", ".splm");
+  std::vector<uint8_t> golden((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
+  ASSERT_GT(golden.size(), 6u);
+  EXPECT_EQ(golden[5], 3) << "a version 1.3 stream";
+  uint64_t digest = 0;
+  std::ifstream(Path("attributes_v1_3", ".digest")) >> std::hex >> digest;
+  auto dec = Decode(golden.data(), golden.size());
+  ASSERT_TRUE(dec.ok()) << dec.status().ToString();
+  EXPECT_EQ(dec->attributes.size(), 8u);
+  EXPECT_EQ(Digest(*dec), digest) << "the decoder reads a version 1.3 attributes stream differently";
+}
+
+// The 1.4 golden stream uses the tangent-from-normal prediction; the same
+// section in a stream that says 1.3 is corrupt.
+TEST(Golden, TangentFromNormalNeedsVersion1_4) {
+  std::ifstream f(Path("attributes_q11", ".splm"), std::ios::binary);
+  ASSERT_TRUE(f);
+  std::vector<uint8_t> golden((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
+  ASSERT_GT(golden.size(), 6u);
+  EXPECT_EQ(golden[5], 4);
+  auto info = Inspect(golden.data(), golden.size());
+  ASSERT_TRUE(info.ok()) << info.status().ToString();
+  bool found = false;
+  for (const AttributeStats& a : info->attributes) found |= a.predictor.find("tangent from normal") != std::string::npos;
+  EXPECT_TRUE(found) << "the golden stream no longer covers predictor 5";
+  std::vector<uint8_t> old = golden;
+  old[5] = 3;
+  auto dec = Decode(old.data(), old.size());
+  ASSERT_FALSE(dec.ok());
+  EXPECT_EQ(dec.status().code(), StatusCode::kCorrupt) << dec.status().ToString();
 }
 
 // A refined mode bspline stream of version 1.2 (written by the encoder of

@@ -225,7 +225,7 @@ TEST(Refine, VersionsAreChecked) {
   ASSERT_FALSE(r.ok());
   EXPECT_EQ(r.status().code(), StatusCode::kCorrupt) << r.status().ToString();
   std::vector<uint8_t> newer = enc->bytes;
-  newer[5] = 4;
+  newer[5] = kStreamVersionMinor + 1;
   EXPECT_EQ(Decode(newer.data(), newer.size()).status().code(), StatusCode::kUnsupportedVersion);
   EncodeOptions plain = Refined(mesh, 10, 1, 0);
   plain.refine_step = 0;

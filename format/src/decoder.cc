@@ -62,7 +62,7 @@ Result<Mesh> Decode(const uint8_t* data, size_t size, const DecodeOptions& optio
   mesh.indices = std::move(layout.output_faces);
   if (const Section* as = FindSection(sections, kSectionAttributes); as != nullptr) {
     ByteReader ar(as->data, as->size, "attributes");
-    SM_RETURN_IF_ERROR(DecodeAttributes(&ar, mesh.indices, LaterCopies(layout),
+    SM_RETURN_IF_ERROR(DecodeAttributes(&ar, minor, mesh.indices, LaterCopies(layout),
                                         header.mode == GeometryMode::kTg ? &mesh.positions : nullptr,
                                         &mesh.attributes));
   }

@@ -329,7 +329,11 @@ Status AttachAttributes(const Mesh& decoded_mesh, const std::vector<MeshAttribut
   WriteSection(&section, kSectionAttributes, payload);
   std::vector<uint8_t>& b = encoded->bytes;
   b.insert(b.begin() + std::ptrdiff_t(at), section.bytes().begin(), section.bytes().end());
-  b[5] = std::max<uint8_t>(b[5], 3);  // attributes are version 1.3
+  // Attributes are version 1.3, the tangent-from-normal prediction 1.4.
+  AttributesHeader written;
+  ByteReader pr(payload.data(), payload.size(), "attributes");
+  SM_RETURN_IF_ERROR(written.Read(&pr, kStreamVersionMinor));
+  b[5] = std::max<uint8_t>(b[5], uint8_t(written.MinorVersion()));
   const size_t added = section.size();
   for (size_t& p : encoded->layer_prefix) p += added;
   StreamStats& st = encoded->stats;

@@ -121,7 +121,7 @@ Result<StreamStats> Inspect(const uint8_t* data, size_t size, InspectDepth depth
   if (const Section* as = FindSection(sections, kSectionAttributes); as != nullptr) {
     ByteReader ar(as->data, as->size, "attributes");
     AttributesHeader ah;
-    SM_RETURN_IF_ERROR(ah.Read(&ar));
+    SM_RETURN_IF_ERROR(ah.Read(&ar, minor));
     for (const AttributeHeader& h : ah.attributes) {
       AttributeStats a;
       a.kind = h.kind;

@@ -32,7 +32,9 @@ namespace splinemesh {
 // The stream version this library writes. It decodes every version with the
 // same major number and a minor number up to this one.
 constexpr int kStreamVersionMajor = 1;
-constexpr int kStreamVersionMinor = 3;  // 1.1 adds geometry mode bspline, 1.2 its refinement layers, 1.3 exact ones
+// 1.1 adds geometry mode bspline, 1.2 its refinement layers, 1.3 exact ones
+// and the attributes section, 1.4 its tangent-from-normal prediction.
+constexpr int kStreamVersionMinor = 4;
 
 // Vertex attributes other than the position (stream 1.3, the attributes
 // section). The kind chooses the coding: normals (VEC3) and tangents (VEC4,

@@ -35,6 +35,7 @@ const char* AttributePredictorName(uint8_t p) {
       case AttributePredictor::kGeometric: return "copies, geometric";
       case AttributePredictor::kTexcoord: return "copies, texcoord";
       case AttributePredictor::kTangent: return "copies, tangent";
+      case AttributePredictor::kTangentNormal: return "copies, tangent from normal";
       default: return "unknown";
     }
   }
@@ -44,6 +45,7 @@ const char* AttributePredictorName(uint8_t p) {
     case AttributePredictor::kGeometric: return "geometric";
     case AttributePredictor::kTexcoord: return "texcoord";
     case AttributePredictor::kTangent: return "tangent";
+    case AttributePredictor::kTangentNormal: return "tangent from normal";
     default: return "unknown";
   }
 }
@@ -176,7 +178,8 @@ struct Symbols {
   const std::vector<float>* positions = nullptr;  // kGeometric: the decoded positions
   const std::vector<uint8_t>* later_copy = nullptr;
   int bits = 0;                                   // kGeometric: the grid's
-  const std::vector<double>* texcoords = nullptr;  // kTangent: the decoded texture coordinates (2 per vertex)
+  const std::vector<double>* texcoords = nullptr;  // kTangent(Normal): the decoded texture coordinates (2 per vertex)
+  const std::vector<double>* normals = nullptr;    // kTangentNormal: the decoded normals (3 per vertex)
 };
 
 // Connectivity the predictions walk: faces around each vertex and the
@@ -271,6 +274,8 @@ bool PredictGeometric(const Adjacency& adj, const std::vector<uint32_t>& idx, co
 // positions and texture coordinates, each face weighted by the sign of its
 // texture area), made orthogonal to the faces' normal, on the grid; the
 // handedness from the direction of increasing v. False without a direction.
+// kTangentNormal (sy.normals set): orthogonal to v's decoded normal
+// instead, as MikkTSpace makes tangents (when that normal has a length).
 bool PredictTangent(const Adjacency& adj, const std::vector<uint32_t>& idx, const Symbols& sy, uint32_t v,
                     int64_t* out) {
   const std::vector<float>& pos = *sy.positions;
@@ -301,6 +306,12 @@ bool PredictTangent(const Adjacency& adj, const std::vector<uint32_t>& idx, cons
     n[1] += e1[2] * e2[0] - e1[0] * e2[2];
     n[2] += e1[0] * e2[1] - e1[1] * e2[0];
   }
+  if (sy.normals != nullptr) {
+    const double* vn = &(*sy.normals)[3 * size_t(v)];
+    if ((vn[0] * vn[0] + vn[1] * vn[1]) + vn[2] * vn[2] > 0) {
+      for (int k = 0; k < 3; ++k) n[k] = vn[k];
+    }
+  }
   const double nl = std::sqrt((n[0] * n[0] + n[1] * n[1]) + n[2] * n[2]);
   if (nl > 0 && std::isfinite(nl)) {
     for (double& x : n) x /= nl;
@@ -328,7 +339,10 @@ void Predict(const Adjacency& adj, const std::vector<uint32_t>& idx, const Symbo
   if (predictor == uint8_t(AttributePredictor::kGeometric) && PredictGeometric(adj, idx, *sy.positions, sy.bits, v, out)) {
     return;
   }
-  if (predictor == uint8_t(AttributePredictor::kTangent) && PredictTangent(adj, idx, sy, v, out)) return;
+  if ((predictor == uint8_t(AttributePredictor::kTangent) || predictor == uint8_t(AttributePredictor::kTangentNormal)) &&
+      PredictTangent(adj, idx, sy, v, out)) {
+    return;
+  }
   int64_t latest = -1;
   int64_t sum[4] = {0, 0, 0, 0};
   int n = 0;
@@ -606,7 +620,8 @@ bool PredictorApplies(const AttributeHeader& h, bool positions, uint8_t p) {
     case AttributePredictor::kGeometric: return positions && h.octahedral() && h.kind == AttributeKind::kNormal;
     case AttributePredictor::kTexcoord:
       return positions && h.quantized() && h.kind == AttributeKind::kTexcoord && h.components == 2;
-    case AttributePredictor::kTangent: return positions && h.octahedral() && h.kind == AttributeKind::kTangent;
+    case AttributePredictor::kTangent:
+    case AttributePredictor::kTangentNormal: return positions && h.octahedral() && h.kind == AttributeKind::kTangent;
     default: return true;
   }
 }
@@ -663,7 +678,12 @@ void AttributesHeader::Write(ByteWriter* w) const {
     w->PutU8(uint8_t(h.components));
     w->PutU8(uint8_t(h.bits));
     w->PutU8(h.predictor);
-    if ((h.predictor & ~kPredictCopiesFlag) == uint8_t(AttributePredictor::kTangent)) w->PutU8(h.ref);
+    const uint8_t base = h.predictor & ~kPredictCopiesFlag;
+    if (base == uint8_t(AttributePredictor::kTangent)) w->PutU8(h.ref);
+    if (base == uint8_t(AttributePredictor::kTangentNormal)) {
+      w->PutU8(h.ref);
+      w->PutU8(h.normal_ref);
+    }
     if (h.quantized()) {
       for (int j = 0; j < h.components; ++j) w->PutF32(h.min[j]);
       w->PutF32(h.range);
@@ -672,7 +692,14 @@ void AttributesHeader::Write(ByteWriter* w) const {
   }
 }
 
-Status AttributesHeader::Read(ByteReader* r) {
+int AttributesHeader::MinorVersion() const {
+  for (const AttributeHeader& h : attributes) {
+    if ((h.predictor & ~kPredictCopiesFlag) == uint8_t(AttributePredictor::kTangentNormal)) return 4;
+  }
+  return 3;
+}
+
+Status AttributesHeader::Read(ByteReader* r, int minor) {
   attributes.clear();
   uint8_t flags;
   SM_RETURN_IF_ERROR(r->GetU8(&flags));
@@ -709,12 +736,24 @@ Status AttributesHeader::Read(ByteReader* r) {
     if ((h.predictor & ~kPredictCopiesFlag) >= uint8_t(AttributePredictor::kNumPredictors)) {
       return Corrupt("attributes: unknown predictor " + std::to_string(h.predictor));
     }
-    if ((h.predictor & ~kPredictCopiesFlag) == uint8_t(AttributePredictor::kTangent)) {
+    const uint8_t base = h.predictor & ~kPredictCopiesFlag;
+    if (base == uint8_t(AttributePredictor::kTangentNormal) && minor < 4) {
+      return Corrupt("attributes: a tangent-from-normal prediction in a version 1." + std::to_string(minor) + " stream");
+    }
+    if (base == uint8_t(AttributePredictor::kTangent) || base == uint8_t(AttributePredictor::kTangentNormal)) {
       SM_RETURN_IF_ERROR(r->GetU8(&h.ref));
       // An earlier 2-component texture coordinate attribute.
       if (h.ref >= attributes.size() || attributes[h.ref].kind != AttributeKind::kTexcoord ||
           attributes[h.ref].components != 2) {
         return Corrupt("attributes: a tangent prediction without its texture coordinates");
+      }
+    }
+    if (base == uint8_t(AttributePredictor::kTangentNormal)) {
+      SM_RETURN_IF_ERROR(r->GetU8(&h.normal_ref));
+      // An earlier 3-component normal attribute.
+      if (h.normal_ref >= attributes.size() || attributes[h.normal_ref].kind != AttributeKind::kNormal ||
+          attributes[h.normal_ref].components != 3) {
+        return Corrupt("attributes: a tangent-from-normal prediction without its normals");
       }
     }
     if (h.quantized()) {
@@ -788,9 +827,13 @@ Status EncodeAttributes(const std::vector<uint32_t>& indices, const std::vector<
     // Every predictor; the smallest payload kept.
     std::vector<uint8_t> best;
     // kTangent uses the first earlier 2-component texture coordinates.
-    int tangent_ref = -1;
+    int tangent_ref = -1, normal_ref = -1;
     for (size_t k = 0; k < values.size() && tangent_ref < 0; ++k) {
       if (values[k].kind == AttributeKind::kTexcoord && values[k].components == 2) tangent_ref = int(k);
+    }
+    // kTangentNormal: the first earlier 3-component normals.
+    for (size_t k = 0; k < values.size() && normal_ref < 0; ++k) {
+      if (values[k].kind == AttributeKind::kNormal && values[k].components == 3) normal_ref = int(k);
     }
     bool first = true;
     for (int q = 0; q < 2 * int(AttributePredictor::kNumPredictors); ++q) {
@@ -798,9 +841,15 @@ Status EncodeAttributes(const std::vector<uint32_t>& indices, const std::vector<
       const uint8_t p = uint8_t(q % num) | (q >= num ? kPredictCopiesFlag : 0);
       if ((p & kPredictCopiesFlag) && !copies) continue;
       if (!PredictorApplies(h, positions != nullptr, uint8_t(p & ~kPredictCopiesFlag))) continue;
-      if ((p & ~kPredictCopiesFlag) == uint8_t(AttributePredictor::kTangent)) {
+      const uint8_t base = p & ~kPredictCopiesFlag;
+      sy.normals = nullptr;
+      if (base == uint8_t(AttributePredictor::kTangent) || base == uint8_t(AttributePredictor::kTangentNormal)) {
         if (tangent_ref < 0) continue;
         sy.texcoords = &values[size_t(tangent_ref)].values;
+      }
+      if (base == uint8_t(AttributePredictor::kTangentNormal)) {
+        if (normal_ref < 0) continue;
+        sy.normals = &values[size_t(normal_ref)].values;
       }
       RangeEncoder enc;
       Io<true> io;
@@ -811,7 +860,10 @@ Status EncodeAttributes(const std::vector<uint32_t>& indices, const std::vector<
         first = false;
         best = std::move(bytes);
         h.predictor = p;
-        h.ref = (p & ~kPredictCopiesFlag) == uint8_t(AttributePredictor::kTangent) ? uint8_t(tangent_ref) : 0;
+        h.ref = base == uint8_t(AttributePredictor::kTangent) || base == uint8_t(AttributePredictor::kTangentNormal)
+                    ? uint8_t(tangent_ref)
+                    : 0;
+        h.normal_ref = base == uint8_t(AttributePredictor::kTangentNormal) ? uint8_t(normal_ref) : 0;
       }
     }
     h.size = best.size();
@@ -835,11 +887,12 @@ Status EncodeAttributes(const std::vector<uint32_t>& indices, const std::vector<
   return Status::Ok();
 }
 
-Status DecodeAttributes(ByteReader* r, const std::vector<uint32_t>& indices, const std::vector<uint8_t>& later_copy,
-                        const std::vector<float>* positions, std::vector<MeshAttribute>* attributes) {
+Status DecodeAttributes(ByteReader* r, int minor, const std::vector<uint32_t>& indices,
+                        const std::vector<uint8_t>& later_copy, const std::vector<float>* positions,
+                        std::vector<MeshAttribute>* attributes) {
   const uint32_t num_vertices = uint32_t(later_copy.size());
   AttributesHeader header;
-  SM_RETURN_IF_ERROR(header.Read(r));
+  SM_RETURN_IF_ERROR(header.Read(r, minor));
   uint64_t total = 0;
   for (const AttributeHeader& h : header.attributes) total += h.size;
   if (total != r->remaining()) return Corrupt("attributes: payload sizes differ from the section length");
@@ -858,9 +911,11 @@ Status DecodeAttributes(ByteReader* r, const std::vector<uint32_t>& indices, con
                      AttributeKindName(h.kind) + " attribute" + (positions ? "" : " in mode bspline"));
     }
     sy.positions = positions;
-    if ((h.predictor & ~kPredictCopiesFlag) == uint8_t(AttributePredictor::kTangent)) {
+    const uint8_t base = h.predictor & ~kPredictCopiesFlag;
+    if (base == uint8_t(AttributePredictor::kTangent) || base == uint8_t(AttributePredictor::kTangentNormal)) {
       sy.texcoords = &(*attributes)[h.ref].values;  // decoded before this one
     }
+    if (base == uint8_t(AttributePredictor::kTangentNormal)) sy.normals = &(*attributes)[h.normal_ref].values;
     RangeDecoder dec(bytes, size_t(h.size));
     Io<false> io;
     io.d = &dec;

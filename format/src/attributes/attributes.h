@@ -29,7 +29,8 @@ enum class AttributePredictor : uint8_t {
   kGeometric = 2,      // octahedral normals of mode tg: the decoded faces' normal; else kDelta
   kTexcoord = 3,       // texture coordinates of mode tg: a decoded triangle's map; else kParallelogram
   kTangent = 4,        // tangents of mode tg: from positions and an earlier texture coordinate; else kDelta
-  kNumPredictors = 5,
+  kTangentNormal = 5,  // the same, orthogonal to an earlier normal attribute (stream 1.4); else kDelta
+  kNumPredictors = 6,
 };
 // With this bit set on top of a predictor, a vertex that is not the first
 // decoded copy of its position (a seam or soup copy) is predicted as the
@@ -46,7 +47,8 @@ struct AttributeHeader {
   int components = 1;
   int bits = 0;                  // float: 0 exact, else quantization / octahedral bits
   uint8_t predictor = 0;
-  uint8_t ref = 0;               // kTangent: the texture coordinate attribute (an earlier one) it uses
+  uint8_t ref = 0;               // kTangent(Normal): the texture coordinate attribute (an earlier one) it uses
+  uint8_t normal_ref = 0;        // kTangentNormal: the normal attribute (an earlier one) it uses
   float min[4] = {0, 0, 0, 0};   // quantized floats (not octahedral): the box
   float range = 0;
   uint64_t size = 0;             // payload bytes
@@ -58,14 +60,18 @@ struct AttributeHeader {
   bool quantized() const { return type == ComponentType::kFloat && bits > 0 && !octahedral(); }
   // Its entry in the section header.
   size_t EntryBytes() const {
-    return 6 + ((predictor & 0x7F) == 4 ? 1 : 0) + (quantized() ? 4 * size_t(components) + 4 : 0) + VarintSize(size);
+    return 6 + ((predictor & 0x7F) == 4 ? 1 : (predictor & 0x7F) == 5 ? 2 : 0) +
+           (quantized() ? 4 * size_t(components) + 4 : 0) + VarintSize(size);
   }
 };
 
 struct AttributesHeader {
   std::vector<AttributeHeader> attributes;
   void Write(ByteWriter* w) const;
-  Status Read(ByteReader* r);
+  // `minor`: the stream's minor version (kTangentNormal needs 4).
+  Status Read(ByteReader* r, int minor);
+  // The minor version the section needs: 4 with kTangentNormal, else 3.
+  int MinorVersion() const;
 };
 
 // Codes `attributes` (one value per vertex of the decoded mesh, in decoded
@@ -83,8 +89,9 @@ Status EncodeAttributes(const std::vector<uint32_t>& indices, const std::vector<
 // Decodes the section onto `attributes`. Safe on untrusted input.
 // `positions`: the decoded positions in mode tg (kGeometric is corrupt
 // without them).
-Status DecodeAttributes(ByteReader* r, const std::vector<uint32_t>& indices, const std::vector<uint8_t>& later_copy,
-                        const std::vector<float>* positions, std::vector<MeshAttribute>* attributes);
+Status DecodeAttributes(ByteReader* r, int minor, const std::vector<uint32_t>& indices,
+                        const std::vector<uint8_t>& later_copy, const std::vector<float>* positions,
+                        std::vector<MeshAttribute>* attributes);
 
 }  // namespace splinemesh
 
