@@ -1,8 +1,14 @@
 // Copyright 2026 The splinemesh Authors. Licensed under the Apache License 2.0.
 #include "commands.h"
 
+#include <unistd.h>
+
 #include <array>
+#include <atomic>
 #include <chrono>
+#include <condition_variable>
+#include <mutex>
+#include <thread>
 #include <map>
 #include <cstdio>
 #include <filesystem>
@@ -124,7 +130,58 @@ bool IsMeshPath(const std::string& path) {
   return e == ".obj" || e == ".ply" || e == ".stl";
 }
 
+namespace {
+
+// A one-line progress report on a terminal (standard error) for encodes
+// that run longer than two seconds: what is being encoded and the time so
+// far, redrawn four times a second, erased when done.
+class ProgressLine {
+ public:
+  explicit ProgressLine(bool enabled) : enabled_(enabled && isatty(STDERR_FILENO)), start_(Clock::now()) {
+    if (enabled_) thread_ = std::thread([this] { Run(); });
+  }
+  ~ProgressLine() { Stop(); }
+  // Erases the line; nothing is drawn after.
+  void Stop() {
+    if (!thread_.joinable()) return;
+    {
+      std::lock_guard<std::mutex> lock(mu_);
+      done_ = true;
+    }
+    cv_.notify_all();
+    thread_.join();
+    if (shown_) std::fprintf(stderr, "\r\033[K");
+  }
+  void Set(const std::string& what) {
+    std::lock_guard<std::mutex> lock(mu_);
+    what_ = what;
+  }
+
+ private:
+  void Run() {
+    std::unique_lock<std::mutex> lock(mu_);
+    while (!cv_.wait_for(lock, std::chrono::milliseconds(250), [this] { return done_; })) {
+      const double s = std::chrono::duration<double>(Clock::now() - start_).count();
+      if (s < 2.0) continue;
+      std::fprintf(stderr, "\r\033[Ksplinemesh encode: %s, %.0f s", what_.c_str(), s);
+      std::fflush(stderr);
+      shown_ = true;
+    }
+  }
+
+  const bool enabled_;
+  const Clock::time_point start_;
+  std::thread thread_;
+  std::mutex mu_;
+  std::condition_variable cv_;
+  std::string what_ = "reading";
+  bool done_ = false, shown_ = false;
+};
+
+}  // namespace
+
 Status RunEncode(const EncodeJob& job, std::ostream& log) {
+  ProgressLine progress(!job.quiet);
   const auto t0 = Clock::now();
   SM_ASSIGN_OR_RETURN(LoadedModel in, LoadAny(job.input));
   const auto t1 = Clock::now();
@@ -136,6 +193,7 @@ Status RunEncode(const EncodeJob& job, std::ostream& log) {
   mo.raw_attributes = job.raw_attributes;
   mo.compress_animation = job.compress_animation;
   mo.animation_bits = job.animation_bits;
+  mo.progress = [&progress](const std::string& what) { progress.Set(what); };
   mo.goal = job.goal;
   mo.goal.measure |= !job.report.empty();
   SM_ASSIGN_OR_RETURN(tinygltf::Model out, EncodeModel(in.model, mo, &report));
@@ -143,8 +201,10 @@ Status RunEncode(const EncodeJob& job, std::ostream& log) {
   std::vector<std::string> notes = in.notes;
   notes.insert(notes.end(), report.notes.begin(), report.notes.end());
   notes.insert(notes.end(), report.animation.notes.begin(), report.animation.notes.end());
+  progress.Set("writing " + job.output);
   SM_RETURN_IF_ERROR(SaveGltf(std::move(out), job.output, in.base_dir, &notes));
   const auto t3 = Clock::now();
+  progress.Stop();
 
   const size_t in_bytes = FileSize(job.input), out_bytes = FileSize(job.output);
   size_t stream_bytes = 0, compressed = 0;

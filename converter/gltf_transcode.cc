@@ -1155,6 +1155,14 @@ Result<tinygltf::Model> EncodeModel(const tinygltf::Model& original, const Model
       }
       PrimitiveReport rep;
       const size_t streams_before = pending.streams.size();
+      if (options.progress) {
+        const auto pos = ip.attributes.find("POSITION");
+        const size_t nv = pos != ip.attributes.end() && pos->second >= 0 && size_t(pos->second) < in.accessors.size()
+                              ? in.accessors[pos->second].count
+                              : 0;
+        options.progress("mesh " + std::to_string(mi + 1) + "/" + std::to_string(in.meshes.size()) + " primitive " +
+                         std::to_string(pi) + " (" + std::to_string(nv) + " vertices)");
+      }
       SM_RETURN_IF_ERROR(EncodePrimitive(in, &out, int(mi), int(pi), options, uses, &pending, &rep));
       if (rep.compressed && pending.streams.size() == streams_before + 1) {
         coded[key] = {report->primitives.size(), streams_before};
@@ -1167,6 +1175,7 @@ Result<tinygltf::Model> EncodeModel(const tinygltf::Model& original, const Model
     AddExtensionName(&out.extensionsRequired, kExtensionName);
   }
   PruneAccessors(&out, &pending, report);
+  if (options.progress) options.progress("finishing");
   if (options.compress_animation) {
     SM_RETURN_IF_ERROR(PlanAnimationCompression(&out, options.animation_bits, &pending, &report->animation));
   }

@@ -21,6 +21,7 @@
 
 #include <tiny_gltf.h>
 
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -104,6 +105,9 @@ struct ModelEncodeOptions {
   // EXT_meshopt_compression (see meshopt_views.h).
   bool compress_animation = false;
   AnimationBits animation_bits;
+  // Called before each primitive is encoded (what is being done, for a
+  // progress line); may be empty.
+  std::function<void(const std::string&)> progress;
 };
 
 Result<tinygltf::Model> EncodeModel(const tinygltf::Model& in, const ModelEncodeOptions& options,
