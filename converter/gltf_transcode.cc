@@ -230,6 +230,7 @@ void StoreDecoded(tinygltf::Model* out, tinygltf::Primitive* prim, const std::ve
   tinygltf::Accessor& pa = out->accessors[prim->attributes.at("POSITION")];
   SetPositionAccessor(&pa, positions);
   pending->accessors[prim->attributes.at("POSITION")] = {FloatBytes(positions), TINYGLTF_TARGET_ARRAY_BUFFER};
+  if (prim->mode == TINYGLTF_MODE_POINTS) return;  // points: the decoded vertices, no indices
   tinygltf::Accessor& ia = out->accessors[prim->indices];
   ia.bufferView = -1;
   ia.byteOffset = 0;
@@ -272,7 +273,11 @@ Status DecodeOurPrimitive(const tinygltf::Model& in, tinygltf::Model* out, int m
   const auto t1 = Clock::now();
   if (!mesh.ok()) return Status(mesh.status().code(), name + ": " + mesh.status().message());
   if (!prim.attributes.count("POSITION")) return InvalidArgument(name + ": the extension needs a POSITION attribute");
-  if (prim.indices < 0 || size_t(prim.indices) >= out->accessors.size()) {
+  if (prim.mode == TINYGLTF_MODE_POINTS) {
+    // Points: a stream without faces, and no indices.
+    if (mesh->num_faces() > 0) return InvalidArgument(name + ": a points primitive whose stream has faces");
+    if (prim.indices >= 0) return InvalidArgument(name + ": a points primitive with the extension has no indices");
+  } else if (prim.indices < 0 || size_t(prim.indices) >= out->accessors.size()) {
     return InvalidArgument(name + ": the extension needs an indices accessor");
   }
   if (size_t(prim.attributes.at("POSITION")) >= out->accessors.size()) return InvalidArgument(name + ": bad POSITION accessor");
@@ -717,7 +722,15 @@ Status EncodePrimitive(const tinygltf::Model& in, tinygltf::Model* out, int mi, 
   rep->mesh = mi;
   rep->primitive = pi;
   const int mode = prim.mode < 0 ? TINYGLTF_MODE_TRIANGLES : prim.mode;
-  if (mode != TINYGLTF_MODE_TRIANGLES && mode != TINYGLTF_MODE_TRIANGLE_STRIP && mode != TINYGLTF_MODE_TRIANGLE_FAN) {
+  // Points without indices are coded as a stream of vertices without faces
+  // (mode tg); with indices they stay as they are.
+  const bool points = mode == TINYGLTF_MODE_POINTS;
+  if (points && prim.indices >= 0) {
+    rep->note = "left uncompressed: points with indices";
+    return Status::Ok();
+  }
+  if (!points && mode != TINYGLTF_MODE_TRIANGLES && mode != TINYGLTF_MODE_TRIANGLE_STRIP &&
+      mode != TINYGLTF_MODE_TRIANGLE_FAN) {
     static const char* kModes[] = {"points", "lines", "line loop", "line strip"};
     rep->note = std::string("left uncompressed: ") + (mode >= 0 && mode < 4 ? kModes[mode] : "unknown mode") +
                 " (the extension codes triangles)";
@@ -739,7 +752,8 @@ Status EncodePrimitive(const tinygltf::Model& in, tinygltf::Model* out, int mi, 
   }
   const uint32_t num_vertices = uint32_t(in.accessors[pos_acc].count);
   std::string conversion;
-  Result<std::vector<uint32_t>> tri = TriangleList(in, prim, num_vertices, &conversion);
+  Result<std::vector<uint32_t>> tri =
+      points ? Result<std::vector<uint32_t>>(std::vector<uint32_t>()) : TriangleList(in, prim, num_vertices, &conversion);
   if (!tri.ok()) {
     rep->note = "left uncompressed: " + tri.status().message();
     return Status::Ok();
@@ -756,8 +770,8 @@ Status EncodePrimitive(const tinygltf::Model& in, tinygltf::Model* out, int mi, 
   const bool indices_shared = prim.indices >= 0 && uses[prim.indices] > 1;
   std::vector<uint32_t> vertex_set;  // codec vertex -> accessor vertex
   Mesh mesh;
-  bool compact = shared;
-  if (!model_options.keep_unused) {
+  bool compact = shared && !points;
+  if (!model_options.keep_unused && !points) {
     std::vector<uint8_t> used(num_vertices, 0);
     for (uint32_t i : *tri) used[i] = 1;
     compact |= std::find(used.begin(), used.end(), 0) != used.end();
@@ -789,7 +803,15 @@ Status EncodePrimitive(const tinygltf::Model& in, tinygltf::Model* out, int mi, 
   }
 
   const auto t0 = Clock::now();
-  Result<ChosenGeometry> chosen = ChooseAndEncode(mesh, options, model_options.goal);
+  EncodeOptions point_options = options;
+  GeometryGoal point_goal = model_options.goal;
+  if (points) {
+    // No faces, no patches: mode tg.
+    point_options.mode = GeometryMode::kTg;
+    point_goal.auto_mode = false;
+  }
+  Result<ChosenGeometry> chosen = ChooseAndEncode(mesh, points ? point_options : options,
+                                                  points ? point_goal : model_options.goal);
   const auto t1 = Clock::now();
   if (!chosen.ok()) {
     const bool goal = TargetBytes(options, mesh.num_vertices()) > 0 || model_options.goal.max_error > 0 ||
@@ -951,22 +973,27 @@ Status EncodePrimitive(const tinygltf::Model& in, tinygltf::Model* out, int mi, 
   out->accessors[pos_out].name = in.accessors[pos_acc].name;
 
   int idx_out = prim.indices;
-  if (idx_out < 0 || indices_shared) {
+  if (points) {
+    prim.mode = TINYGLTF_MODE_POINTS;
+    idx_out = -1;
+  } else if (idx_out < 0 || indices_shared) {
     idx_out = int(out->accessors.size());
     out->accessors.emplace_back();
     prim.indices = idx_out;
   }
-  tinygltf::Accessor& ia = out->accessors[idx_out];
-  ia.bufferView = -1;
-  ia.byteOffset = 0;
-  ia.type = TINYGLTF_TYPE_SCALAR;
-  ia.componentType = IndexType(dec->num_vertices());
-  ia.normalized = false;
-  ia.count = dec->indices.size();
-  ia.sparse.isSparse = false;
-  ia.minValues.clear();
-  ia.maxValues.clear();
-  prim.mode = TINYGLTF_MODE_TRIANGLES;
+  if (!points) {
+    tinygltf::Accessor& ia = out->accessors[idx_out];
+    ia.bufferView = -1;
+    ia.byteOffset = 0;
+    ia.type = TINYGLTF_TYPE_SCALAR;
+    ia.componentType = IndexType(dec->num_vertices());
+    ia.normalized = false;
+    ia.count = dec->indices.size();
+    ia.sparse.isSparse = false;
+    ia.minValues.clear();
+    ia.maxValues.clear();
+    prim.mode = TINYGLTF_MODE_TRIANGLES;
+  }
 
   tinygltf::Value::Object ext;
   tinygltf::Value::Object atts;

@@ -6,8 +6,9 @@
 // attribute of each triangle primitive into a stream (stream 1.3's
 // attributes section; matrices, and with --raw-attributes everything, stay
 // ordinary accessors rewritten in decoded vertex order, as do morph
-// targets). Primitives that are
-// not triangles (points, lines) or have no POSITION are left as they were,
+// targets). Points without indices become a stream of vertices without
+// faces (mode tg). Primitives that are lines, indexed points or have no
+// POSITION are left as they were,
 // with a note. Strips and fans become triangle lists, primitives without
 // indices get them. KHR_draco_mesh_compression input is decoded (libdraco)
 // first, and so is EXT_bspline_mesh_compression input, and

@@ -136,6 +136,16 @@ void ComparePrimitive(const tinygltf::Model& ref, const tinygltf::Primitive& rp,
   for (size_t t = 0; t < rp.targets.size(); ++t) {
     check_attributes(rp.targets[t], gp.targets[t], "targets/" + std::to_string(t) + "/");
   }
+  if (rp.mode == TINYGLTF_MODE_POINTS) {
+    // Points: every point, in decoded order, and no indices.
+    EXPECT_EQ(gp.mode, TINYGLTF_MODE_POINTS);
+    EXPECT_LT(gp.indices, 0);
+    EXPECT_EQ(order.size(), ref.accessors[rp.attributes.at("POSITION")].count);
+    std::vector<uint32_t> sorted = order;
+    std::sort(sorted.begin(), sorted.end());
+    for (size_t i = 0; i < sorted.size(); ++i) ASSERT_EQ(sorted[i], i) << "each point once";
+    return;
+  }
   // Triangles, exactly.
   std::vector<uint32_t> ri;
   if (rp.indices >= 0) {
@@ -601,8 +611,8 @@ TEST(Converter, MorphTargetsSparseSharedStripsAndPoints) {
   EXPECT_TRUE(report.primitives[1].compressed);
   EXPECT_TRUE(report.primitives[2].compressed);
   EXPECT_NE(report.primitives[2].note.find("strip"), std::string::npos);
-  EXPECT_FALSE(report.primitives[3].compressed);
-  EXPECT_NE(report.primitives[3].note.find("points"), std::string::npos);
+  EXPECT_TRUE(report.primitives[3].compressed) << "points without indices are a stream of vertices";
+  EXPECT_EQ(report.primitives[3].faces, 0u);
   const std::string dir = TempDir("everything");
   std::vector<std::string> notes;
   ASSERT_TRUE(SaveGltf(*encoded, dir + "/e.glb", dir, &notes).ok());

@@ -89,6 +89,8 @@ enum class IssueCode : int {
   // The primitive.
   kExtPrimitiveNotTriangles,
   kExtMissingIndices,
+  kExtPointsWithIndices,
+  kExtPointsWithFaces,
   kExtMissingPositionAccessor,
   // The stream.
   kExtStreamDecodeFailed,

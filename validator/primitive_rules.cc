@@ -235,7 +235,7 @@ void CheckLayers(RuleContext* ctx, const Json& ext, const std::string& ext_point
 // The primitive's accessors: attributes, indices, morph targets. `stream`
 // is null when the stream did not decode. Returns whether both the POSITION
 // and the indices accessor have a bufferView (an uncompressed fallback).
-bool CheckPrimitiveAccessors(RuleContext* ctx, const Json& prim, const std::string& base,
+bool CheckPrimitiveAccessors(RuleContext* ctx, const Json& prim, const std::string& base, bool points,
                              const DecodedStream* stream, const std::map<std::string, uint64_t>& stream_ids) {
   IssueSink* sink = ctx->sink;
   bool position_view = false, indices_view = false;
@@ -264,7 +264,11 @@ bool CheckPrimitiveAccessors(RuleContext* ctx, const Json& prim, const std::stri
       }
     }
   }
-  if (const Json* indices = Member(prim, "indices")) {
+  if (points) {
+    // Points: no indices; the stream's vertices are the points.
+    if (Member(prim, "indices") != nullptr) sink->Add(IssueCode::kExtPointsWithIndices, PointerAppend(base, "indices"));
+    indices_view = true;
+  } else if (const Json* indices = Member(prim, "indices")) {
     const std::string ref = PointerAppend(base, "indices");
     AccessorFacts a = ReadAccessor(ctx, *indices, ref);
     if (a.ok) {
@@ -373,10 +377,12 @@ void CheckCompressedPrimitive(RuleContext* ctx, uint64_t mesh, uint64_t primitiv
     sink->Add(IssueCode::kExtInvalidMode, PointerAppend(ext_pointer, "mode"), {{"value", ValueForMessage(*mode)}});
   }
 
-  // The primitive's mode.
+  // The primitive's mode: triangles, or points (a stream without faces).
+  bool points = false;
   if (const Json* prim_mode = Member(prim, "mode")) {
     uint64_t m = 0;
-    if (!AsUint(*prim_mode, &m) || m != kTriangles) {
+    points = AsUint(*prim_mode, &m) && m == 0;
+    if (!points && m != kTriangles) {
       sink->Add(IssueCode::kExtPrimitiveNotTriangles, PointerAppend(base, "mode"),
                 {{"value", ValueForMessage(*prim_mode)}});
     }
@@ -414,7 +420,11 @@ void CheckCompressedPrimitive(RuleContext* ctx, uint64_t mesh, uint64_t primitiv
       CheckExtensionAttributes(ctx, prim, ext, ext_pointer, read != nullptr && read->inspected ? read : nullptr);
 
   const DecodedStream* decoded = read != nullptr && read->decoded ? read : nullptr;
-  const bool has_fallback = CheckPrimitiveAccessors(ctx, prim, base, decoded, stream_ids);
+  if (points && decoded != nullptr && decoded->faces > 0) {
+    sink->Add(IssueCode::kExtPointsWithFaces, PointerAppend(ext_pointer, "bufferView"),
+              {{"faces", std::to_string(decoded->faces)}});
+  }
+  const bool has_fallback = CheckPrimitiveAccessors(ctx, prim, base, points, decoded, stream_ids);
   infos.back().has_fallback = has_fallback;
 }
 

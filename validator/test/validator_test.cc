@@ -407,7 +407,7 @@ TEST(ExtensionObject, ModeIsOptional) {
 // The primitive.
 
 TEST(Primitive, ModeMustBeTriangles) {
-  for (Json bad : {Json(0), Json(5), Json("4")}) {
+  for (Json bad : {Json(1), Json(5), Json("4")}) {
     Asset a = MakeAsset(Tetrahedron());
     Prim(&a)["mode"] = bad;
     EXPECT_EQ(Issues(ValidateGltf(a)), Codes{"EXT_BSPLINE_PRIMITIVE_NOT_TRIANGLES@" + kPrim + "/mode"}) << bad;
@@ -415,6 +415,26 @@ TEST(Primitive, ModeMustBeTriangles) {
   Asset a = MakeAsset(Tetrahedron());
   Prim(&a).erase("mode");  // the default is TRIANGLES
   EXPECT_EQ(Issues(ValidateGltf(a)), Codes{});
+}
+
+// Points (mode 0): a stream without faces and a primitive without indices.
+TEST(Primitive, PointsHaveNoIndicesAndTheirStreamNoFaces) {
+  Mesh points;
+  for (int i = 0; i < 20; ++i) points.positions.insert(points.positions.end(), {float(i), float(i * i % 7), 0.5f * float(i % 3)});
+  AssetOptions no_normals;
+  no_normals.normals = false;
+  Asset a = MakeAsset(points, no_normals);
+  ASSERT_EQ(a.decoded.num_faces(), 0u);
+  Prim(&a)["mode"] = 0;
+  Prim(&a).erase("indices");
+  a.gltf["accessors"].erase(1);
+  EXPECT_EQ(Issues(ValidateGltf(a)), Codes{});
+  // With indices, or with a stream of triangles, it is wrong.
+  Asset b = MakeAsset(Tetrahedron());
+  Prim(&b)["mode"] = 0;
+  EXPECT_EQ(Issues(ValidateGltf(b)),
+            (Codes{"EXT_BSPLINE_POINTS_WITH_FACES@" + kPrim + "/extensions/EXT_bspline_mesh_compression/bufferView",
+                   "EXT_BSPLINE_POINTS_WITH_INDICES@" + kPrim + "/indices"}));
 }
 
 TEST(Primitive, MissingIndices) {
