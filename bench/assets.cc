@@ -9,6 +9,11 @@
 // `gltfpack -cc` (npm gltfpack), and the symmetric Hausdorff distance of
 // each output's triangles (all primitives of the default scene, node
 // transforms applied) to the input's, relative to the diagonal (metrics/).
+// A third table gives the normal angle and the TEXCOORD_0 error of each
+// output against the input: every output vertex matched with the input
+// vertices at its position (see MeasureAttributes; a maximum may come from
+// a vertex matched to its neighbour, when quantization moved it closer to
+// that one).
 // gltfpack's output (EXT_meshopt_compression, KHR_mesh_quantization) is
 // decoded with libmeshoptimizer for its error column. A second table gives
 // the mesh bytes: non-image bytes less the animation samplers' and skins'
@@ -26,7 +31,9 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <cmath>
 #include <set>
+#include <unordered_map>
 #include <string>
 #include <vector>
 
@@ -36,6 +43,8 @@
 #include "gltf_io.h"
 #include "gltf_transcode.h"
 #include "mesh_convert.h"
+#include "mesh_io.h"
+#include "scale.h"
 
 namespace splinemesh {
 
@@ -119,16 +128,174 @@ size_t AnimationBytes(const std::string& path) {
   return total;
 }
 
-// The triangles of a model, decoded (Draco, meshopt and our extension), flattened.
-Result<Mesh> Triangles(const tinygltf::Model& model) {
+// KHR_texture_transform (gltfpack's dequantization of texture
+// coordinates) applied to TEXCOORD_0 of each primitive whose material's
+// base colour texture (or, without one, first texture of set 0) has it:
+// uv' = offset + R(rotation) (scale * uv). Each such primitive gets its own
+// float accessor.
+void ApplyTextureTransforms(tinygltf::Model* m) {
+  for (tinygltf::Mesh& mesh : m->meshes) {
+    for (tinygltf::Primitive& p : mesh.primitives) {
+      if (p.material < 0 || size_t(p.material) >= m->materials.size() || !p.attributes.count("TEXCOORD_0")) continue;
+      const tinygltf::Material& mat = m->materials[p.material];
+      const tinygltf::ExtensionMap* ext = nullptr;
+      for (const tinygltf::ExtensionMap* e :
+           {&mat.pbrMetallicRoughness.baseColorTexture.extensions, &mat.normalTexture.extensions,
+            &mat.pbrMetallicRoughness.metallicRoughnessTexture.extensions, &mat.occlusionTexture.extensions,
+            &mat.emissiveTexture.extensions}) {
+        if (ext == nullptr && e->count("KHR_texture_transform")) ext = e;
+      }
+      if (ext == nullptr) continue;
+      const tinygltf::Value& t = ext->at("KHR_texture_transform");
+      double offset[2] = {0, 0}, scale[2] = {1, 1}, rotation = 0;
+      auto read2 = [&](const char* key, double* out) {
+        if (!t.Has(key) || !t.Get(key).IsArray() || t.Get(key).ArrayLen() != 2) return;
+        for (int k = 0; k < 2; ++k) out[k] = t.Get(key).Get(k).GetNumberAsDouble();
+      };
+      read2("offset", offset);
+      read2("scale", scale);
+      if (t.Has("rotation")) rotation = t.Get("rotation").GetNumberAsDouble();
+      auto uv = ReadAccessorFloats(*m, p.attributes.at("TEXCOORD_0"));
+      if (!uv.ok()) continue;
+      const double c = std::cos(rotation), s = std::sin(rotation);
+      std::vector<float> out(uv->size());
+      for (size_t i = 0; i + 1 < uv->size(); i += 2) {
+        const double x = scale[0] * (*uv)[i], y = scale[1] * (*uv)[i + 1];
+        out[i] = float(offset[0] + c * x + s * y);
+        out[i + 1] = float(offset[1] - s * x + c * y);
+      }
+      tinygltf::Buffer b;
+      b.data.resize(out.size() * 4);
+      std::memcpy(b.data.data(), out.data(), b.data.size());
+      m->buffers.push_back(std::move(b));
+      tinygltf::BufferView v;
+      v.buffer = int(m->buffers.size() - 1);
+      v.byteLength = out.size() * 4;
+      m->bufferViews.push_back(v);
+      tinygltf::Accessor a;
+      a.bufferView = int(m->bufferViews.size() - 1);
+      a.componentType = TINYGLTF_COMPONENT_TYPE_FLOAT;
+      a.type = TINYGLTF_TYPE_VEC2;
+      a.count = out.size() / 2;
+      m->accessors.push_back(a);
+      p.attributes["TEXCOORD_0"] = int(m->accessors.size() - 1);
+    }
+  }
+}
+
+// A model's triangles, decoded (Draco, meshopt and our extension) and
+// flattened (node transforms applied), with their normals and texture
+// coordinates when every primitive has them.
+Result<MeshData> Flatten(const tinygltf::Model& model) {
   TranscodeReport report;
   SM_ASSIGN_OR_RETURN(tinygltf::Model plain, DecodeModel(model, &report));
+  ApplyTextureTransforms(&plain);
   std::vector<std::string> notes;
-  SM_ASSIGN_OR_RETURN(MeshData data, ModelToMesh(plain, &notes));
+  return ModelToMesh(plain, &notes);
+}
+
+Mesh Triangles(const MeshData& data) {
   Mesh m;
-  m.positions = std::move(data.positions);
-  m.indices = std::move(data.indices);
+  m.positions = data.positions;
+  m.indices = data.indices;
   return m;
+}
+
+// Normal angle and texture coordinate error of `test` against `ref`: each
+// vertex of `test` is matched with the vertices of `ref` nearest to it in
+// position (within a millionth of the diagonal of the nearest; several at a
+// seam), and takes the smallest error among them. Texture coordinates in
+// units of the reference's largest UV range side. -1: not measured.
+struct AttributeErrors {
+  double normal_max = -1, normal_mean = -1, uv_max = -1, uv_mean = -1;
+};
+
+AttributeErrors MeasureAttributes(const MeshData& ref, const MeshData& test) {
+  AttributeErrors e;
+  const bool normals = !ref.normals.empty() && !test.normals.empty();
+  const bool uvs = !ref.texcoords.empty() && !test.texcoords.empty();
+  if ((!normals && !uvs) || ref.num_vertices() == 0 || test.num_vertices() == 0) return e;
+  Mesh rm;
+  rm.positions = ref.positions;
+  const double diag = ScaleOf(rm).diagonal;
+  if (!(diag > 0)) return e;
+  // A hash grid of the reference positions.
+  const double cell = diag / 256;
+  auto key = [&](double x, double y, double z) {
+    const int64_t i = int64_t(std::floor(x / cell)), j = int64_t(std::floor(y / cell)), k = int64_t(std::floor(z / cell));
+    return (uint64_t(i) * 73856093u) ^ (uint64_t(j) * 19349663u) ^ (uint64_t(k) * 83492791u);
+  };
+  std::unordered_map<uint64_t, std::vector<uint32_t>> grid;
+  for (uint32_t v = 0; v < ref.num_vertices(); ++v) {
+    const float* p = &ref.positions[3 * size_t(v)];
+    grid[key(p[0], p[1], p[2])].push_back(v);
+  }
+  double uv_range = 0;
+  if (uvs) {
+    for (int k = 0; k < 2; ++k) {
+      double lo = 1e300, hi = -1e300;
+      for (size_t v = 0; v < ref.texcoords.size() / 2; ++v) {
+        lo = std::min(lo, double(ref.texcoords[2 * v + k]));
+        hi = std::max(hi, double(ref.texcoords[2 * v + k]));
+      }
+      uv_range = std::max(uv_range, hi - lo);
+    }
+    if (!(uv_range > 0)) uv_range = 1;
+  }
+  double n_sum = 0, uv_sum = 0;
+  size_t matched = 0;
+  e.normal_max = normals ? 0 : -1;
+  e.uv_max = uvs ? 0 : -1;
+  std::vector<std::pair<double, uint32_t>> near;
+  for (uint32_t v = 0; v < test.num_vertices(); ++v) {
+    const float* p = &test.positions[3 * size_t(v)];
+    near.clear();
+    double best = 1e300;
+    for (int dx = -1; dx <= 1; ++dx) {
+      for (int dy = -1; dy <= 1; ++dy) {
+        for (int dz = -1; dz <= 1; ++dz) {
+          auto it = grid.find(key(p[0] + dx * cell, p[1] + dy * cell, p[2] + dz * cell));
+          if (it == grid.end()) continue;
+          for (uint32_t r : it->second) {
+            const float* q = &ref.positions[3 * size_t(r)];
+            const double d = std::sqrt(double(p[0] - q[0]) * (p[0] - q[0]) + double(p[1] - q[1]) * (p[1] - q[1]) +
+                                       double(p[2] - q[2]) * (p[2] - q[2]));
+            near.emplace_back(d, r);
+            best = std::min(best, d);
+          }
+        }
+      }
+    }
+    if (near.empty()) continue;
+    double n_err = 1e300, uv_err = 1e300;
+    for (const auto& [d, r] : near) {
+      if (d > best + 1e-6 * diag) continue;
+      if (normals) {
+        const float* a = &ref.normals[3 * size_t(r)];
+        const float* b = &test.normals[3 * size_t(v)];
+        const double dot = double(a[0]) * b[0] + double(a[1]) * b[1] + double(a[2]) * b[2];
+        n_err = std::min(n_err, std::acos(std::clamp(dot, -1.0, 1.0)) * 180 / 3.14159265358979323846);
+      }
+      if (uvs) {
+        const double du = std::abs(double(ref.texcoords[2 * size_t(r)]) - test.texcoords[2 * size_t(v)]);
+        const double dv = std::abs(double(ref.texcoords[2 * size_t(r) + 1]) - test.texcoords[2 * size_t(v) + 1]);
+        uv_err = std::min(uv_err, std::max(du, dv) / uv_range);
+      }
+    }
+    ++matched;
+    if (normals) {
+      e.normal_max = std::max(e.normal_max, n_err);
+      n_sum += n_err;
+    }
+    if (uvs) {
+      e.uv_max = std::max(e.uv_max, uv_err);
+      uv_sum += uv_err;
+    }
+  }
+  if (matched == 0) return AttributeErrors();
+  if (normals) e.normal_mean = n_sum / double(matched);
+  if (uvs) e.uv_mean = uv_sum / double(matched);
+  return e;
 }
 
 struct Column {
@@ -136,10 +303,11 @@ struct Column {
   size_t bytes = 0;
   size_t animation_bytes = 0;  // of `bytes`
   double hausdorff = -1;  // relative to the diagonal; -1: not measured
+  AttributeErrors attributes;
 };
 
 // Size and error of the file at `path` against `reference`.
-Column Measure(const std::string& path, const Mesh& reference, bool decodable) {
+Column Measure(const std::string& path, const MeshData& reference, bool decodable) {
   Column c;
   if (!fs::exists(path)) return c;
   c.ok = true;
@@ -148,11 +316,32 @@ Column Measure(const std::string& path, const Mesh& reference, bool decodable) {
   if (!decodable || reference.num_faces() == 0) return c;
   auto loaded = LoadGltf(path);
   if (!loaded.ok()) return c;
-  auto tri = Triangles(loaded->model);
-  if (!tri.ok() || tri->num_faces() == 0) return c;
-  auto d = MeasureDistortion(reference, *tri);
+  auto flat = Flatten(loaded->model);
+  if (!flat.ok() || flat->num_faces() == 0) return c;
+  auto d = MeasureDistortion(Triangles(reference), Triangles(*flat));
   if (d.ok()) c.hausdorff = d->hausdorff;
+  c.attributes = MeasureAttributes(reference, *flat);
   return c;
+}
+
+std::string ErrorCell(const Column& c) {
+  if (!c.ok || (c.attributes.normal_max < 0 && c.attributes.uv_max < 0)) return "| — ";
+  char buf[96];
+  std::string s = "| ";
+  if (c.attributes.normal_max >= 0) {
+    std::snprintf(buf, sizeof(buf), "%.2f° / %.3f°", c.attributes.normal_max, c.attributes.normal_mean);
+    s += buf;
+  } else {
+    s += "—";
+  }
+  s += ", ";
+  if (c.attributes.uv_max >= 0) {
+    std::snprintf(buf, sizeof(buf), "%.2g / %.2g", c.attributes.uv_max, c.attributes.uv_mean);
+    s += buf;
+  } else {
+    s += "—";
+  }
+  return s + " ";
 }
 
 bool RunTool(const std::string& command) {
@@ -210,14 +399,14 @@ int RunAssets(int argc, char** argv) {
   Column sum[kColumns];
   size_t sum_input = 0, sum_input_animation = 0;
   int counted = 0;
-  std::vector<std::string> mesh_rows;
+  std::vector<std::string> mesh_rows, error_rows;
   for (const std::string& path : files) {
     auto loaded = LoadGltf(path);
     if (!loaded.ok()) {
       std::fprintf(stderr, "%s: %s (skipped)\n", path.c_str(), loaded.status().ToString().c_str());
       continue;
     }
-    auto reference = Triangles(loaded->model);
+    auto reference = Flatten(loaded->model);
     if (!reference.ok()) {
       std::fprintf(stderr, "%s: %s (skipped)\n", path.c_str(), reference.status().ToString().c_str());
       continue;
@@ -245,7 +434,12 @@ int RunAssets(int argc, char** argv) {
     }
     const size_t input = NonImageBytes(path), input_animation = AnimationBytes(path);
     const std::string name = fs::relative(path, dir).string();
-    std::printf("| %s | %u | %zu ", name.c_str(), reference->num_vertices(), input);
+    std::printf("| %s | %u | %zu ", name.c_str(), Triangles(*reference).num_vertices(), input);
+    {
+      std::string row = "| " + name + " ";
+      for (int k = 0; k < 5; ++k) row += ErrorCell(col[k]);
+      error_rows.push_back(row + "|\n");
+    }
     for (int k = 0; k < 5; ++k) std::printf("%s", Cell(col[k]).c_str());
     {
       char row[512];
@@ -295,6 +489,13 @@ int RunAssets(int argc, char** argv) {
               "--compress-animation: %zu against gltfpack -cc's %zu\n",
               mesh_sum(2) > 0 ? double(mesh_sum(0)) / double(mesh_sum(2)) : 0.0,
               mesh_sum(2) > 0 ? double(mesh_sum(1)) / double(mesh_sum(2)) : 0.0, sum[5].bytes, sum[4].bytes);
+
+  std::printf("\nNormal angle (max / mean, degrees) and TEXCOORD_0 error (max / mean, in units of the input's UV "
+              "range; KHR_texture_transform applied), each output vertex against the input vertices at its "
+              "position.\n\n");
+  std::printf("| asset | splinemesh | splinemesh --qp 14 | gltf-transform draco | draco_transcoder | gltfpack -cc |\n");
+  std::printf("|---|---|---|---|---|---|\n");
+  for (const std::string& r : error_rows) std::printf("%s", r.c_str());
   return 0;
 }
 
