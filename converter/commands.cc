@@ -45,6 +45,7 @@ size_t FileSize(const std::string& path) {
 Result<LoadedModel> LoadAny(const std::string& path) {
   if (IsGltfPath(path)) return LoadGltf(path);
   SM_ASSIGN_OR_RETURN(MeshData mesh, ReadMeshFile(path));
+  if (mesh.num_vertices() == 0) return InvalidArgument(path + ": the file has no vertices");
   LoadedModel lm;
   lm.model = MeshToModel(mesh, fs::path(path).stem().string());
   lm.base_dir = fs::path(path).parent_path().string();

@@ -114,7 +114,10 @@ tinygltf::Model MeshToModel(const MeshData& mesh, const std::string& name) {
                                              TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_VEC4, n,
                                              TINYGLTF_TARGET_ARRAY_BUFFER);
   }
-  if (n <= 65535) {
+  if (mesh.indices.empty()) {
+    // No faces: a point cloud, every vertex a point.
+    prim.mode = TINYGLTF_MODE_POINTS;
+  } else if (n <= 65535) {
     std::vector<uint16_t> idx(mesh.indices.begin(), mesh.indices.end());
     prim.indices = AddAccessor(&m, &buf, idx.data(), idx.size() * 2, TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT,
                                TINYGLTF_TYPE_SCALAR, idx.size(), TINYGLTF_TARGET_ELEMENT_ARRAY_BUFFER);
@@ -167,7 +170,7 @@ Result<MeshData> ModelToMesh(const tinygltf::Model& model, std::vector<std::stri
     if (mi < 0 || size_t(mi) >= model.meshes.size()) return InvalidArgument("mesh " + std::to_string(mi) + " does not exist");
     for (const auto& p : model.meshes[mi].primitives) {
       const int mode = p.mode < 0 ? 4 : p.mode;
-      if (mode != 4 || !p.attributes.count("POSITION")) continue;
+      if ((mode != 4 && mode != 0) || !p.attributes.count("POSITION")) continue;
       const bool n = p.attributes.count("NORMAL"), t = p.attributes.count("TEXCOORD_0"), c = p.attributes.count("COLOR_0");
       all_n &= n;
       all_t &= t;
@@ -183,7 +186,7 @@ Result<MeshData> ModelToMesh(const tinygltf::Model& model, std::vector<std::stri
     const std::array<double, 9> nm = NormalMatrix(mat, &det);
     for (const auto& p : model.meshes[mi].primitives) {
       const int mode = p.mode < 0 ? 4 : p.mode;
-      if (mode != 4 || !p.attributes.count("POSITION")) {
+      if ((mode != 4 && mode != 0) || !p.attributes.count("POSITION")) {
         ++skipped;
         continue;
       }
@@ -220,6 +223,7 @@ Result<MeshData> ModelToMesh(const tinygltf::Model& model, std::vector<std::stri
           out.colors.push_back(nc == 4 ? col[nc * v + 3] : 1.0f);
         }
       }
+      if (mode == 0) continue;  // points: vertices only
       std::vector<uint32_t> idx;
       if (p.indices >= 0) {
         SM_ASSIGN_OR_RETURN(idx, ReadIndices(model, p.indices));
@@ -239,7 +243,7 @@ Result<MeshData> ModelToMesh(const tinygltf::Model& model, std::vector<std::stri
       }
     }
   }
-  if (skipped) notes->push_back(std::to_string(skipped) + " primitives that are not triangles were not written");
+  if (skipped) notes->push_back(std::to_string(skipped) + " primitives that are neither triangles nor points were not written");
   if (any_n && !all_n) notes->push_back("normals were dropped: not every primitive has them");
   if (any_t && !all_t) notes->push_back("texture coordinates were dropped: not every primitive has them");
   if (any_c && !all_c) notes->push_back("vertex colours were dropped: not every primitive has them");

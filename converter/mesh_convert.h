@@ -15,11 +15,13 @@
 namespace splinemesh {
 
 // One mesh, one triangle primitive with POSITION (and NORMAL, TEXCOORD_0,
-// COLOR_0 when present), one node, one scene.
+// COLOR_0 when present), one node, one scene. A mesh without faces becomes
+// a points primitive (no indices).
 tinygltf::Model MeshToModel(const MeshData& mesh, const std::string& name);
 
-// Flattens the triangle primitives of the default scene (every mesh, in
-// order, if the model has no scene) into one mesh, node transforms applied.
+// Flattens the triangle and point primitives of the default scene (every
+// mesh, in order, if the model has no scene) into one mesh, node transforms
+// applied (points become vertices without faces).
 // Attributes are kept only when every primitive has them. Appends to
 // `notes` what the mesh formats cannot hold (materials, animations, ...).
 Result<MeshData> ModelToMesh(const tinygltf::Model& model, std::vector<std::string>* notes);

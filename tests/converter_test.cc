@@ -10,6 +10,7 @@
 #include <cmath>
 #include <cstring>
 #include <filesystem>
+#include <fstream>
 #include <set>
 
 #include "commands.h"
@@ -887,6 +888,46 @@ TEST(Converter, CompressAnimationLeavesTinyDataAlone) {
   EXPECT_NE(report.animation.notes[0].find("too little data"), std::string::npos);
   EXPECT_TRUE(std::find(encoded->extensionsUsed.begin(), encoded->extensionsUsed.end(), "EXT_meshopt_compression") ==
               encoded->extensionsUsed.end());
+}
+
+// A mesh file without faces is a point cloud: a points primitive, every
+// point compressed, valid glTF, and the points written back; a file
+// without vertices is an error.
+TEST(Converter, PointCloudFilesBecomePoints) {
+  const std::string dir = TempDir("points");
+  {
+    std::ofstream f(dir + "/cloud.obj");
+    for (int i = 0; i < 300; ++i) f << "v " << std::sin(0.1 * i) << " " << std::cos(0.13 * i) << " " << 0.01 * i << "\n";
+  }
+  std::ostringstream log;
+  EncodeJob job;
+  job.input = dir + "/cloud.obj";
+  job.output = dir + "/cloud.glb";
+  ASSERT_TRUE(RunEncode(job, log).ok()) << log.str();
+  auto loaded = LoadGltf(job.output);
+  ASSERT_TRUE(loaded.ok());
+  const tinygltf::Primitive& p = loaded->model.meshes[0].primitives[0];
+  EXPECT_EQ(p.mode, TINYGLTF_MODE_POINTS);
+  EXPECT_LT(p.indices, 0);
+  EXPECT_TRUE(p.extensions.count(kExtensionName));
+  DecodeJob dj;
+  dj.input = job.output;
+  dj.output = dir + "/back.obj";
+  ASSERT_TRUE(RunDecode(dj, log).ok());
+  auto back = ReadMeshFile(dj.output);
+  ASSERT_TRUE(back.ok()) << back.status().ToString();
+  EXPECT_EQ(back->num_vertices(), 300u);
+  EXPECT_EQ(back->num_faces(), 0u);
+  ExpectKhronosClean(job.input, {job.output});
+  ExpectOwnValidatorClean({job.output});
+  {
+    std::ofstream f(dir + "/empty.obj");
+    f << "# nothing\n";
+  }
+  job.input = dir + "/empty.obj";
+  const Status st = RunEncode(job, log);
+  EXPECT_FALSE(st.ok());
+  EXPECT_NE(st.message().find("no vertices"), std::string::npos) << st.ToString();
 }
 
 TEST(Converter, SharedMeshesThroughTheCommandLineLibrary) {
