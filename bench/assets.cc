@@ -26,6 +26,7 @@
 #include "assets.h"
 
 #include <algorithm>
+#include <chrono>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -304,6 +305,7 @@ struct Column {
   size_t animation_bytes = 0;  // of `bytes`
   double hausdorff = -1;  // relative to the diagonal; -1: not measured
   AttributeErrors attributes;
+  double decode_ms = -1;  // the whole model in process (DecodeModel: ours, libdraco, libmeshoptimizer), best of 3
 };
 
 // Size and error of the file at `path` against `reference`.
@@ -316,6 +318,14 @@ Column Measure(const std::string& path, const MeshData& reference, bool decodabl
   if (!decodable || reference.num_faces() == 0) return c;
   auto loaded = LoadGltf(path);
   if (!loaded.ok()) return c;
+  for (int r = 0; r < 3; ++r) {
+    TranscodeReport report;
+    const auto t0 = std::chrono::steady_clock::now();
+    auto plain = DecodeModel(loaded->model, &report);
+    const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    if (!plain.ok()) break;
+    c.decode_ms = c.decode_ms < 0 ? ms : std::min(c.decode_ms, ms);
+  }
   auto flat = Flatten(loaded->model);
   if (!flat.ok() || flat->num_faces() == 0) return c;
   auto d = MeasureDistortion(Triangles(reference), Triangles(*flat));
@@ -399,7 +409,8 @@ int RunAssets(int argc, char** argv) {
   Column sum[kColumns];
   size_t sum_input = 0, sum_input_animation = 0;
   int counted = 0;
-  std::vector<std::string> mesh_rows, error_rows;
+  std::vector<std::string> mesh_rows, error_rows, decode_rows;
+  double decode_sum[2] = {0, 0};  // splinemesh, gltf-transform draco: over the assets both decoded
   for (const std::string& path : files) {
     auto loaded = LoadGltf(path);
     if (!loaded.ok()) {
@@ -439,6 +450,15 @@ int RunAssets(int argc, char** argv) {
       std::string row = "| " + name + " ";
       for (int k = 0; k < 5; ++k) row += ErrorCell(col[k]);
       error_rows.push_back(row + "|\n");
+      char buf[256];
+      auto ms = [](const Column& c) { return c.decode_ms >= 0 ? std::to_string(c.decode_ms).substr(0, 6) : std::string("—"); };
+      std::snprintf(buf, sizeof buf, "| %s | %s | %s | %s | %s |\n", name.c_str(), ms(col[0]).c_str(), ms(col[1]).c_str(),
+                    ms(col[2]).c_str(), ms(col[4]).c_str());
+      decode_rows.push_back(buf);
+      if (col[0].decode_ms >= 0 && col[2].decode_ms >= 0) {
+        decode_sum[0] += col[0].decode_ms;
+        decode_sum[1] += col[2].decode_ms;
+      }
     }
     for (int k = 0; k < 5; ++k) std::printf("%s", Cell(col[k]).c_str());
     {
@@ -496,6 +516,12 @@ int RunAssets(int argc, char** argv) {
   std::printf("| asset | splinemesh | splinemesh --qp 14 | gltf-transform draco | draco_transcoder | gltfpack -cc |\n");
   std::printf("|---|---|---|---|---|---|\n");
   for (const std::string& r : error_rows) std::printf("%s", r.c_str());
+
+  std::printf("\nWhole-model decode time in process (ms, best of 3: DecodeModel, which runs our decoder, libdraco "
+              "for KHR_draco_mesh_compression and libmeshoptimizer for EXT_meshopt_compression).\n\n");
+  std::printf("| asset | splinemesh | splinemesh --qp 14 | gltf-transform draco | gltfpack -cc |\n|---|---|---|---|---|\n");
+  for (const std::string& r : decode_rows) std::printf("%s", r.c_str());
+  std::printf("| **sum where both decoded** | %.1f | | %.1f | |\n", decode_sum[0], decode_sum[1]);
   return 0;
 }
 
