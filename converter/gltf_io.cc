@@ -332,6 +332,14 @@ Status SaveGltf(tinygltf::Model model, const std::string& path, const std::strin
   // buffers are written here and the views' extensions added to its JSON.
   std::vector<tinygltf::Buffer> buffers = std::move(model.buffers);
   model.buffers.clear();
+  // A trailing buffer without data that no view uses (images that were not
+  // found) is dropped: glTF requires byteLength >= 1.
+  while (!buffers.empty() && buffers.back().data.empty() && buffers.back().uri.empty() &&
+         !buffers.back().extensions.count("EXT_meshopt_compression") &&
+         std::none_of(model.bufferViews.begin(), model.bufferViews.end(),
+                      [&](const tinygltf::BufferView& v) { return v.buffer == int(buffers.size() - 1); })) {
+    buffers.pop_back();
+  }
   tinygltf::TinyGLTF writer;
   writer.SetImageWriter(NoImageWrite, nullptr);
   std::ostringstream text;

@@ -451,8 +451,15 @@ Result<tinygltf::Model> DecodeAll(const tinygltf::Model& original, TranscodeRepo
                                   size_t prefix_bytes) {
   tinygltf::Model plain_in;
   int meshopt_views = 0;
-  const bool meshopt = std::any_of(original.bufferViews.begin(), original.bufferViews.end(),
-                                   [](const tinygltf::BufferView& v) { return v.extensions.count(kMeshoptExtensionName); });
+  // EXT_meshopt_compression views are decoded; KHR_meshopt_compression
+  // ones (a later codec) are refused by DecodeMeshoptViews.
+  const auto uses = [&](const char* name) {
+    return std::find(original.extensionsUsed.begin(), original.extensionsUsed.end(), name) !=
+               original.extensionsUsed.end() ||
+           std::any_of(original.bufferViews.begin(), original.bufferViews.end(),
+                       [&](const tinygltf::BufferView& v) { return v.extensions.count(name) > 0; });
+  };
+  const bool meshopt = uses(kMeshoptExtensionName) || uses("KHR_meshopt_compression");
   if (meshopt) {
     plain_in = original;
     SM_RETURN_IF_ERROR(DecodeMeshoptViews(&plain_in, &meshopt_views));
@@ -1054,20 +1061,28 @@ Status EncodePrimitive(const tinygltf::Model& in, tinygltf::Model* out, int mi, 
   return Status::Ok();
 }
 
-// Removes accessors nothing references and renumbers the references, when
-// the model holds no extension that could reference accessors unknown to us.
-void PruneAccessors(tinygltf::Model* m, PendingData* pending, TranscodeReport* report) {
+// The first extension the model uses that might refer to accessors (one
+// splinemesh does not know to refer to none), or "".
+std::string UnknownAccessorExtension(const tinygltf::Model& m) {
   static const std::set<std::string> kSafe = {
       kExtensionName, "KHR_mesh_quantization", "KHR_texture_transform", "KHR_lights_punctual",
       "KHR_materials_emissive_strength", "KHR_materials_clearcoat", "KHR_materials_ior", "KHR_materials_sheen",
       "KHR_materials_specular", "KHR_materials_transmission", "KHR_materials_unlit", "KHR_materials_volume",
       "KHR_materials_iridescence", "KHR_materials_anisotropy", "KHR_materials_variants", "KHR_texture_basisu",
       "EXT_texture_webp", "KHR_materials_pbrSpecularGlossiness", "KHR_materials_dispersion"};
-  for (const std::string& e : m->extensionsUsed) {
-    if (!kSafe.count(e)) {
-      report->notes.push_back("unused accessors were kept because the model uses " + e);
-      return;
-    }
+  for (const std::string& e : m.extensionsUsed) {
+    if (!kSafe.count(e)) return e;
+  }
+  return "";
+}
+
+// Removes accessors nothing references and renumbers the references, when
+// the model holds no extension that could reference accessors unknown to us.
+void PruneAccessors(tinygltf::Model* m, PendingData* pending, TranscodeReport* report) {
+  const std::string unknown = UnknownAccessorExtension(*m);
+  if (!unknown.empty()) {
+    report->notes.push_back("unused accessors were kept because the model uses " + unknown);
+    return;
   }
   std::vector<int> uses = AccessorUses(*m);
   std::vector<int> remap(m->accessors.size(), -1);
@@ -1204,7 +1219,13 @@ Result<tinygltf::Model> EncodeModel(const tinygltf::Model& original, const Model
   PruneAccessors(&out, &pending, report);
   if (options.progress) options.progress("finishing");
   if (options.compress_animation) {
-    SM_RETURN_IF_ERROR(PlanAnimationCompression(&out, options.animation_bits, &pending, &report->animation));
+    const std::string unknown = UnknownAccessorExtension(out);
+    if (unknown.empty()) {
+      SM_RETURN_IF_ERROR(PlanAnimationCompression(&out, options.animation_bits, &pending, &report->animation));
+    } else {
+      report->animation.notes.push_back("--compress-animation did nothing: the model uses " + unknown +
+                                        ", which may refer to accessors splinemesh does not know of");
+    }
   }
   SM_RETURN_IF_ERROR(Finalize(in, &out, std::move(pending)));
   RefreshBounds(&out, report);

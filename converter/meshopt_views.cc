@@ -112,11 +112,13 @@ Status DecodeView(const tinygltf::Model& m, int index, std::vector<uint8_t>* out
 
 Status DecodeMeshoptViews(tinygltf::Model* m, int* decoded) {
   *decoded = 0;
-  for (const std::string& e : m->extensionsUsed) {
-    if (e == "KHR_meshopt_compression") {
-      return Unsupported("the input uses KHR_meshopt_compression, which this build's libmeshoptimizer cannot decode; "
-                         "write it with EXT_meshopt_compression (for example gltfpack -cc) or decompress it first");
-    }
+  const bool khr_view = std::any_of(m->bufferViews.begin(), m->bufferViews.end(), [](const tinygltf::BufferView& v) {
+    return v.extensions.count("KHR_meshopt_compression") > 0;
+  });
+  if (khr_view || std::find(m->extensionsUsed.begin(), m->extensionsUsed.end(), "KHR_meshopt_compression") !=
+                      m->extensionsUsed.end()) {
+    return Unsupported("the input uses KHR_meshopt_compression, which this build's libmeshoptimizer cannot decode; "
+                       "write it with EXT_meshopt_compression (for example gltfpack -cc) or decompress it first");
   }
   tinygltf::Buffer plain;
   const int plain_index = int(m->buffers.size());
@@ -252,7 +254,11 @@ Status PlanAnimationCompression(tinygltf::Model* m, const AnimationBits& bits, P
       meshopt_encodeFilterQuat(c.data.data(), a.count, 8, bits.rotation, q.data());
       c.quaternion = true;
     } else if (floats && (path == "translation" || path == "scale" || (path == "rotation" && u.cubic))) {
-      const int b = path == "scale" ? bits.scale : bits.translation;
+      // Cubic-spline rotations (their tangents are not unit quaternions):
+      // the exponential filter, 4 mantissa bits more than --qar.
+      const int b = path == "scale"      ? bits.scale
+                    : path == "rotation" ? (bits.rotation > 0 ? std::min(24, bits.rotation + 4) : 0)
+                                         : bits.translation;
       std::vector<float> f(c.data.size() / 4);
       std::memcpy(f.data(), c.data.data(), c.data.size());
       const bool finite = std::all_of(f.begin(), f.end(), [](float x) { return std::isfinite(x); });

@@ -182,22 +182,45 @@ struct Symbols {
   const std::vector<double>* normals = nullptr;    // kTangentNormal: the decoded normals (3 per vertex)
 };
 
-// Connectivity the predictions walk: the faces around each vertex.
+// Connectivity the predictions walk: the faces around each vertex, and for
+// meshes with a vertex of more than kShortList faces the sorted half-edges.
+constexpr uint32_t kShortList = 64;
+
 struct Adjacency {
   std::vector<uint32_t> start, faces;  // vertex -> incident faces (CSR, increasing face)
+  std::vector<std::pair<uint64_t, uint32_t>> half_edges;  // (a << 32 | b, face), sorted; empty if not needed
 
   // The third vertex of a face other than `f` with edge (a, b), or -1: the
   // faces with the directed edge b -> a first (a consistently oriented
   // neighbour), then those with a -> b, each in increasing face order; the
-  // first with a third vertex.
+  // first with a third vertex. From the shorter of the two vertices' face
+  // lists (both hold every such face, in the same order) when it is short,
+  // else from the half-edges, so that fans and books of faces stay fast.
   int64_t Across(const std::vector<uint32_t>& idx, uint32_t f, uint32_t a, uint32_t b) const {
-    for (int pass = 0; pass < 2; ++pass) {
-      const uint32_t from = pass == 0 ? b : a, to = pass == 0 ? a : b;
-      for (uint32_t i = start[a]; i < start[a + 1]; ++i) {
-        const uint32_t g = faces[i];
-        if (g == f) continue;
-        const uint32_t* t = &idx[3 * size_t(g)];
-        if (!((t[0] == from && t[1] == to) || (t[1] == from && t[2] == to) || (t[2] == from && t[0] == to))) continue;
+    const uint32_t na = start[a + 1] - start[a], nb = start[b + 1] - start[b];
+    const uint32_t v = na <= nb ? a : b;
+    if (std::min(na, nb) <= kShortList || half_edges.empty()) {
+      for (int pass = 0; pass < 2; ++pass) {
+        const uint32_t from = pass == 0 ? b : a, to = pass == 0 ? a : b;
+        for (uint32_t i = start[v]; i < start[v + 1]; ++i) {
+          const uint32_t g = faces[i];
+          if (g == f) continue;
+          const uint32_t* t = &idx[3 * size_t(g)];
+          if (!((t[0] == from && t[1] == to) || (t[1] == from && t[2] == to) || (t[2] == from && t[0] == to))) {
+            continue;
+          }
+          for (int k = 0; k < 3; ++k) {
+            if (t[k] != a && t[k] != b) return t[k];
+          }
+        }
+      }
+      return -1;
+    }
+    for (uint64_t key : {uint64_t(b) << 32 | a, uint64_t(a) << 32 | b}) {
+      auto it = std::lower_bound(half_edges.begin(), half_edges.end(), std::make_pair(key, uint32_t(0)));
+      for (; it != half_edges.end() && it->first == key; ++it) {
+        if (it->second == f) continue;
+        const uint32_t* t = &idx[3 * size_t(it->second)];
         for (int k = 0; k < 3; ++k) {
           if (t[k] != a && t[k] != b) return t[k];
         }
@@ -233,6 +256,18 @@ Adjacency BuildAdjacency(const std::vector<uint32_t>& idx, uint32_t nv) {
   start[nv] = uint32_t(out);
   a.faces.resize(out);
   a.start = std::move(start);
+  bool long_list = false;
+  for (uint32_t v = 0; v < nv && !long_list; ++v) long_list = a.start[v + 1] - a.start[v] > kShortList;
+  if (long_list) {
+    a.half_edges.reserve(idx.size());
+    for (uint32_t f = 0; f < nf; ++f) {
+      for (int k = 0; k < 3; ++k) {
+        const uint32_t p = idx[3 * size_t(f) + k], q = idx[3 * size_t(f) + (k + 1) % 3];
+        a.half_edges.emplace_back(uint64_t(p) << 32 | q, f);
+      }
+    }
+    std::sort(a.half_edges.begin(), a.half_edges.end());
+  }
   return a;
 }
 
