@@ -89,6 +89,14 @@ void PutU32(std::string* s, uint32_t v) {
 
 }  // namespace
 
+void AddExtensionName(std::vector<std::string>* list, const std::string& name) {
+  if (std::find(list->begin(), list->end(), name) == list->end()) list->push_back(name);
+}
+
+void RemoveExtensionName(std::vector<std::string>* list, const std::string& name) {
+  list->erase(std::remove(list->begin(), list->end(), name), list->end());
+}
+
 int ComponentSize(int component_type) {
   switch (component_type) {
     case TINYGLTF_COMPONENT_TYPE_BYTE:
@@ -700,11 +708,8 @@ Status Finalize(const tinygltf::Model& in, tinygltf::Model* out, PendingData pen
     e["fallback"] = tinygltf::Value(true);
     fallback.extensions["EXT_meshopt_compression"] = tinygltf::Value(e);
     out->buffers.push_back(std::move(fallback));
-    for (std::vector<std::string>* list : {&out->extensionsUsed, &out->extensionsRequired}) {
-      if (std::find(list->begin(), list->end(), "EXT_meshopt_compression") == list->end()) {
-        list->push_back("EXT_meshopt_compression");
-      }
-    }
+    AddExtensionName(&out->extensionsUsed, "EXT_meshopt_compression");
+    AddExtensionName(&out->extensionsRequired, "EXT_meshopt_compression");
   }
   return Status::Ok();
 }

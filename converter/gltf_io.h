@@ -87,6 +87,10 @@ struct PendingData {
   std::vector<MeshoptView> meshopt_views;
 };
 
+// extensionsUsed / extensionsRequired: add `name` once, or remove it.
+void AddExtensionName(std::vector<std::string>* list, const std::string& name);
+void RemoveExtensionName(std::vector<std::string>* list, const std::string& name);
+
 // Rebuilds `out`'s bufferViews and buffers: one buffer holding the pending
 // data and every bufferView of `in` that `out` still references (through
 // accessors, sparse parts and images), 4-byte aligned. Views nothing

@@ -26,14 +26,6 @@ double Ms(Clock::time_point a, Clock::time_point b) { return std::chrono::durati
 
 std::string PrimName(int m, int p) { return "mesh " + std::to_string(m) + " primitive " + std::to_string(p); }
 
-void RemoveExtensionName(std::vector<std::string>* list, const std::string& name) {
-  list->erase(std::remove(list->begin(), list->end(), name), list->end());
-}
-
-void AddExtensionName(std::vector<std::string>* list, const std::string& name) {
-  if (std::find(list->begin(), list->end(), name) == list->end()) list->push_back(name);
-}
-
 bool AnyPrimitiveUses(const tinygltf::Model& m, const std::string& ext) {
   for (const auto& mesh : m.meshes) {
     for (const auto& p : mesh.primitives) {

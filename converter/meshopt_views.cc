@@ -36,10 +36,6 @@ std::string GetString(const tinygltf::Value& obj, const char* key, const std::st
   return obj.Get(key).Get<std::string>();
 }
 
-void RemoveName(std::vector<std::string>* list, const std::string& name) {
-  list->erase(std::remove(list->begin(), list->end(), name), list->end());
-}
-
 // Decodes one view's compressed bytes; the checks keep every parameter
 // inside what libmeshoptimizer asserts on.
 Status DecodeView(const tinygltf::Model& m, int index, std::vector<uint8_t>* out) {
@@ -137,8 +133,8 @@ Status DecodeMeshoptViews(tinygltf::Model* m, int* decoded) {
   }
   if (*decoded == 0) return Status::Ok();
   m->buffers.push_back(std::move(plain));
-  RemoveName(&m->extensionsUsed, kMeshoptExtensionName);
-  RemoveName(&m->extensionsRequired, kMeshoptExtensionName);
+  RemoveExtensionName(&m->extensionsUsed, kMeshoptExtensionName);
+  RemoveExtensionName(&m->extensionsRequired, kMeshoptExtensionName);
   // The fallback buffers have no data; nothing refers to them any more.
   for (tinygltf::Buffer& b : m->buffers) b.extensions.erase(kMeshoptExtensionName);
   return Status::Ok();

@@ -319,9 +319,10 @@ Status AttachAttributes(const Mesh& decoded_mesh, const std::vector<MeshAttribut
   if (layout.num_output_vertices() != nv) return InvalidArgument("attributes: the stream's vertex count differs");
   std::vector<uint8_t> payload;
   std::vector<AttributeStats> stats;
+  int minor = 0;  // the section's: 1.3, or 1.4 with the tangent-from-normal prediction
   SM_RETURN_IF_ERROR(EncodeAttributes(decoded_mesh.indices, LaterCopies(layout),
                                       exact ? &decoded_mesh.positions : nullptr, attributes, &payload, &stats,
-                                      decoded));
+                                      &minor, decoded));
   // Put the attributes after the topology section.
   if (FindSection(sections, kSectionAttributes) != nullptr) return InvalidArgument("the stream has attributes already");
   const size_t at = ts->offset + ts->size;
@@ -329,11 +330,7 @@ Status AttachAttributes(const Mesh& decoded_mesh, const std::vector<MeshAttribut
   WriteSection(&section, kSectionAttributes, payload);
   std::vector<uint8_t>& b = encoded->bytes;
   b.insert(b.begin() + std::ptrdiff_t(at), section.bytes().begin(), section.bytes().end());
-  // Attributes are version 1.3, the tangent-from-normal prediction 1.4.
-  AttributesHeader written;
-  ByteReader pr(payload.data(), payload.size(), "attributes");
-  SM_RETURN_IF_ERROR(written.Read(&pr, kStreamVersionMinor));
-  b[5] = std::max<uint8_t>(b[5], uint8_t(written.MinorVersion()));
+  b[5] = std::max<uint8_t>(b[5], uint8_t(minor));
   const size_t added = section.size();
   for (size_t& p : encoded->layer_prefix) p += added;
   StreamStats& st = encoded->stats;

@@ -50,6 +50,15 @@ const char* AttributePredictorName(uint8_t p) {
   }
 }
 
+namespace {
+
+// The tangent predictions (4 and 5), which read the texture coordinates `ref`.
+bool IsTangentPredictor(uint8_t base) {
+  return base == uint8_t(AttributePredictor::kTangent) || base == uint8_t(AttributePredictor::kTangentNormal);
+}
+
+}  // namespace
+
 bool AttributeHeader::octahedral() const {
   return type == ComponentType::kFloat && bits > 0 &&
          ((kind == AttributeKind::kNormal && components == 3) || (kind == AttributeKind::kTangent && components == 4));
@@ -369,10 +378,7 @@ void Predict(const Adjacency& adj, const std::vector<uint32_t>& idx, const Symbo
   if (predictor == uint8_t(AttributePredictor::kGeometric) && PredictGeometric(adj, idx, *sy.positions, sy.bits, v, out)) {
     return;
   }
-  if ((predictor == uint8_t(AttributePredictor::kTangent) || predictor == uint8_t(AttributePredictor::kTangentNormal)) &&
-      PredictTangent(adj, idx, sy, v, out)) {
-    return;
-  }
+  if (IsTangentPredictor(predictor) && PredictTangent(adj, idx, sy, v, out)) return;
   int64_t latest = -1;
   int64_t sum[4] = {0, 0, 0, 0};
   int n = 0;
@@ -709,11 +715,8 @@ void AttributesHeader::Write(ByteWriter* w) const {
     w->PutU8(uint8_t(h.bits));
     w->PutU8(h.predictor);
     const uint8_t base = h.predictor & ~kPredictCopiesFlag;
-    if (base == uint8_t(AttributePredictor::kTangent)) w->PutU8(h.ref);
-    if (base == uint8_t(AttributePredictor::kTangentNormal)) {
-      w->PutU8(h.ref);
-      w->PutU8(h.normal_ref);
-    }
+    if (IsTangentPredictor(base)) w->PutU8(h.ref);
+    if (base == uint8_t(AttributePredictor::kTangentNormal)) w->PutU8(h.normal_ref);
     if (h.quantized()) {
       for (int j = 0; j < h.components; ++j) w->PutF32(h.min[j]);
       w->PutF32(h.range);
@@ -770,7 +773,7 @@ Status AttributesHeader::Read(ByteReader* r, int minor) {
     if (base == uint8_t(AttributePredictor::kTangentNormal) && minor < 4) {
       return Corrupt("attributes: a tangent-from-normal prediction in a version 1." + std::to_string(minor) + " stream");
     }
-    if (base == uint8_t(AttributePredictor::kTangent) || base == uint8_t(AttributePredictor::kTangentNormal)) {
+    if (IsTangentPredictor(base)) {
       SM_RETURN_IF_ERROR(r->GetU8(&h.ref));
       // An earlier 2-component texture coordinate attribute.
       if (h.ref >= attributes.size() || attributes[h.ref].kind != AttributeKind::kTexcoord ||
@@ -803,7 +806,7 @@ Status AttributesHeader::Read(ByteReader* r, int minor) {
 
 Status EncodeAttributes(const std::vector<uint32_t>& indices, const std::vector<uint8_t>& later_copy,
                         const std::vector<float>* positions, const std::vector<MeshAttribute>& attributes,
-                        std::vector<uint8_t>* payload, std::vector<AttributeStats>* stats,
+                        std::vector<uint8_t>* payload, std::vector<AttributeStats>* stats, int* minor,
                         std::vector<MeshAttribute>* decoded) {
   const uint32_t num_vertices = uint32_t(later_copy.size());
   if (!later_copy.empty() && later_copy[0]) return InvalidArgument("attributes: vertex 0 cannot be a later copy");
@@ -873,7 +876,7 @@ Status EncodeAttributes(const std::vector<uint32_t>& indices, const std::vector<
       if (!PredictorApplies(h, positions != nullptr, uint8_t(p & ~kPredictCopiesFlag))) continue;
       const uint8_t base = p & ~kPredictCopiesFlag;
       sy.normals = nullptr;
-      if (base == uint8_t(AttributePredictor::kTangent) || base == uint8_t(AttributePredictor::kTangentNormal)) {
+      if (IsTangentPredictor(base)) {
         if (tangent_ref < 0) continue;
         sy.texcoords = &values[size_t(tangent_ref)].values;
       }
@@ -890,9 +893,7 @@ Status EncodeAttributes(const std::vector<uint32_t>& indices, const std::vector<
         first = false;
         best = std::move(bytes);
         h.predictor = p;
-        h.ref = base == uint8_t(AttributePredictor::kTangent) || base == uint8_t(AttributePredictor::kTangentNormal)
-                    ? uint8_t(tangent_ref)
-                    : 0;
+        h.ref = IsTangentPredictor(base) ? uint8_t(tangent_ref) : 0;
         h.normal_ref = base == uint8_t(AttributePredictor::kTangentNormal) ? uint8_t(normal_ref) : 0;
       }
     }
@@ -913,6 +914,7 @@ Status EncodeAttributes(const std::vector<uint32_t>& indices, const std::vector<
   header.Write(&w);
   for (const auto& p : payloads) w.PutBytes(p);
   *payload = w.Take();
+  *minor = header.MinorVersion();
   if (decoded) *decoded = std::move(values);
   return Status::Ok();
 }
@@ -942,7 +944,7 @@ Status DecodeAttributes(ByteReader* r, int minor, const std::vector<uint32_t>& i
     }
     sy.positions = positions;
     const uint8_t base = h.predictor & ~kPredictCopiesFlag;
-    if (base == uint8_t(AttributePredictor::kTangent) || base == uint8_t(AttributePredictor::kTangentNormal)) {
+    if (IsTangentPredictor(base)) {
       sy.texcoords = &(*attributes)[h.ref].values;  // decoded before this one
     }
     if (base == uint8_t(AttributePredictor::kTangentNormal)) sy.normals = &(*attributes)[h.normal_ref].values;

@@ -75,8 +75,9 @@ struct AttributesHeader {
 };
 
 // Codes `attributes` (one value per vertex of the decoded mesh, in decoded
-// order; checked) over the decoded faces `indices`. Fills `stats` (one per
-// attribute). kInvalidArgument on a bad attribute.
+// order; checked) over the decoded faces `indices`. Sets `minor` to the
+// stream minor version the section needs (AttributesHeader::MinorVersion).
+// Fills `stats` (one per attribute). kInvalidArgument on a bad attribute.
 // `decoded` (optional): what the decoder will make of them.
 // `later_copy[v]`: decoded vertex v is not the first decoded copy of its
 // welded vertex. `positions`: the decoded positions when they are exact
@@ -84,7 +85,8 @@ struct AttributesHeader {
 Status EncodeAttributes(const std::vector<uint32_t>& indices, const std::vector<uint8_t>& later_copy,
                         const std::vector<float>* positions,
                         const std::vector<MeshAttribute>& attributes, std::vector<uint8_t>* payload,
-                        std::vector<AttributeStats>* stats, std::vector<MeshAttribute>* decoded = nullptr);
+                        std::vector<AttributeStats>* stats, int* minor,
+                        std::vector<MeshAttribute>* decoded = nullptr);
 
 // Decodes the section onto `attributes`. Safe on untrusted input.
 // `positions`: the decoded positions in mode tg (kGeometric is corrupt
