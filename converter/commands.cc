@@ -67,10 +67,18 @@ double SectionBits(const StreamStats& s, const std::string& name) {
 // `from_encoder`: with what only the encoder knows (fit errors, times);
 // without, what Inspect reads off a stream.
 // One attribute of a stream's attributes section, for reports.
+// From the encoder, also every prediction it tried ("tried": name -> payload
+// bytes).
 json AttributeJson(const AttributeStats& a, double num_vertices) {
-  return {{"kind", AttributeKindName(a.kind)}, {"components", a.components},
-          {"bits", a.bits},                    {"predictor", a.predictor},
-          {"bytes", a.bytes},                  {"bits_per_vertex", 8.0 * double(a.bytes) / num_vertices}};
+  json j = {{"kind", AttributeKindName(a.kind)}, {"components", a.components},
+            {"bits", a.bits},                    {"predictor", a.predictor},
+            {"bytes", a.bytes},                  {"bits_per_vertex", 8.0 * double(a.bytes) / num_vertices}};
+  if (!a.tried.empty()) {
+    json tried = json::object();
+    for (const auto& [name, bytes] : a.tried) tried[name] = bytes;
+    j["tried"] = tried;
+  }
+  return j;
 }
 
 json StatsJson(const StreamStats& s, bool from_encoder) {

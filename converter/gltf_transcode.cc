@@ -888,7 +888,7 @@ Status EncodePrimitive(const tinygltf::Model& in, tinygltf::Model* out, int mi, 
   }
   std::vector<MeshAttribute> decoded_attributes;
   if (!stream_attributes.empty()) {
-    const Status st = AttachAttributes(*dec, stream_attributes, enc, &decoded_attributes);
+    const Status st = AttachAttributes(*dec, stream_attributes, enc, &decoded_attributes, options.attribute_predictors);
     if (!st.ok()) return Status(st.code(), PrimName(mi, pi) + ": " + st.message());
   }
   // Never larger than what it replaces: the input's POSITION, indices and

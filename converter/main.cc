@@ -122,6 +122,12 @@ int main(int argc, char** argv) {
       ->check(bits_check)->capture_default_str();
   encode->add_option("--qg", enc.attribute_bits.generic, "Other float attribute bits (0: exact)")
       ->check(bits_check)->capture_default_str();
+  encode->add_option("--predictor", enc.options.attribute_predictors,
+                     "Attribute predictions to use, the spec's numbers (0 delta, 1 parallelogram, 2 geometric, 3 "
+                     "texture, 4 tangent, 5 tangent from normal, 6 surface normal, 7 texture from (u, v); +128: "
+                     "copies first): each attribute the first that applies, the others the smallest")
+      ->delimiter(',')
+      ->check(CLI::Range(0, 255));
   encode->add_flag("--raw-attributes", enc.raw_attributes,
                    "Keep every attribute but POSITION an ordinary accessor (as before stream 1.3)");
   encode->add_flag("--compress-animation", enc.compress_animation,

@@ -121,6 +121,12 @@ int main(int argc, char** argv) {
     for (size_t k = 0, count = variants.size(); k < count; ++k) {
       if (k == 0 || k == 2) variants.push_back({variants[k].name + "_attributes", variants[k].o});
     }
+    {
+      // The surface predictions of mode bspline (stream 1.5).
+      EncodeOptions o = variants[3].o;
+      o.attribute_predictors = {6, 7};
+      variants.push_back({"bspline_surface_attributes", o});
+    }
     for (const Variant& v : variants) {
       const bool attributes = v.name.find("_attributes") != std::string::npos;
       auto enc = Encode(attributes ? with : mesh, v.o);

@@ -153,12 +153,15 @@ TEST(Attributes, EveryKindRoundTripsInBothModes) {
       auto enc = Encode(m, o);
       ASSERT_TRUE(enc.ok()) << enc.status().ToString();
       ASSERT_EQ(enc->stats.attributes.size(), m.attributes.size());
-      bool tangent_from_normal = false;
+      bool tangent_from_normal = false, surface = false;
       for (const AttributeStats& a : enc->stats.attributes) {
         tangent_from_normal |= a.predictor.find("tangent from normal") != std::string::npos;
+        surface |= a.predictor.find("surface normal") != std::string::npos ||
+                   a.predictor.find("from (u, v)") != std::string::npos;
       }
-      EXPECT_EQ(enc->bytes[5], tangent_from_normal ? 4 : 3)
-          << "streams with attributes are version 1.3, 1.4 with the tangent-from-normal prediction";
+      EXPECT_EQ(enc->bytes[5], surface ? 5 : tangent_from_normal ? 4 : 3)
+          << "streams with attributes are version 1.3, 1.4 with the tangent-from-normal prediction, 1.5 with the "
+             "surface ones";
       auto dec = Decode(enc->bytes.data(), enc->bytes.size());
       ASSERT_TRUE(dec.ok()) << dec.status().ToString();
       EXPECT_EQ(test::CompareConnectivity(m, *dec, enc->vertex_map, enc->face_map), "");
@@ -231,6 +234,55 @@ TEST(Attributes, BsplinePrefixesHoldThemWhole) {
     EXPECT_EQ(part->positions, enc->layer_positions[k]) << "layer " << k + 1;
     ASSERT_EQ(part->attributes.size(), whole->attributes.size());
     for (size_t a = 0; a < whole->attributes.size(); ++a) EXPECT_EQ(part->attributes[a].values, whole->attributes[a].values);
+  }
+}
+
+// Mode bspline's predictions from the surfaces (stream 1.5), forced on the
+// attributes they apply to: every attribute still round-trips within its
+// bound and the stream says 1.5 (a 1.4 label is corrupt). Every prefix
+// decodes the same attributes as the whole stream: the predictions read
+// the patches' maps (connectivity only) and the first control layer's
+// surfaces, which every prefix holds.
+TEST(Attributes, SurfacePredictionsInModeBspline) {
+  Mesh m = test::Concat({test::Icosphere(3), test::Torus(30, 12), test::SplitSeams()});
+  m.attributes = MakeAttributes(m);
+  for (int predictor : {6, 7, 128 + 6, 128 + 7}) {
+    SCOPED_TRACE("predictor " + std::to_string(predictor));
+    const bool normals = (predictor & 127) == 6;
+    EncodeOptions o;
+    o.mode = GeometryMode::kBspline;
+    o.patches = 8;
+    o.grid = 8;
+    o.layers = 3;
+    o.control_bytes = 600;
+    o.refine_step = 1.0 / 1023;
+    o.tg_component_vertices = 0;
+    o.attribute_predictors = {predictor};
+    auto enc = Encode(m, o);
+    ASSERT_TRUE(enc.ok()) << enc.status().ToString();
+    const size_t forced = normals ? 0 : 1;  // MakeAttributes: normal, texcoord, ...
+    const std::string name = std::string(predictor & 128 ? "copies, " : "") +
+                             (normals ? "surface normal" : "texcoord from (u, v)");
+    ASSERT_EQ(enc->stats.attributes[forced].predictor, name);
+    ASSERT_EQ(enc->stats.attributes[forced].tried.size(), 1u) << "a forced prediction is the only one tried";
+    EXPECT_EQ(enc->bytes[5], 5);
+    auto whole = Decode(enc->bytes.data(), enc->bytes.size());
+    ASSERT_TRUE(whole.ok()) << whole.status().ToString();
+    ExpectWithinBounds(m.attributes, *whole, enc->vertex_map);
+    std::vector<uint8_t> old = enc->bytes;
+    old[5] = 4;
+    EXPECT_EQ(Decode(old.data(), old.size()).status().code(), StatusCode::kCorrupt);
+    DecodeOptions prefix;
+    prefix.allow_prefix = true;
+    ASSERT_GE(enc->layer_prefix.size(), 3u);
+    for (size_t k = 0; k < enc->layer_prefix.size(); ++k) {
+      auto part = Decode(enc->bytes.data(), enc->layer_prefix[k], prefix);
+      ASSERT_TRUE(part.ok()) << part.status().ToString();
+      ASSERT_EQ(part->attributes.size(), whole->attributes.size());
+      for (size_t a = 0; a < whole->attributes.size(); ++a) {
+        EXPECT_EQ(part->attributes[a].values, whole->attributes[a].values) << "layer " << k + 1 << " attribute " << a;
+      }
+    }
   }
 }
 

@@ -234,6 +234,44 @@ TEST(Bspline, BothFittersReproduceAnAffineMap) {
   EXPECT_FALSE(FitSurfaceResampled(basis, uv, xyz, tris, 5, &out).ok()) << "fewer samples than control points";
 }
 
+// The surface normal S_u x S_v (the first derivatives of the basis, Piegl
+// and Tiller A2.3) against central differences of the surface, for degrees
+// 1 to 3, inside knot spans and on knots, and the derivatives of the basis
+// sum to 0 (the basis sums to 1).
+TEST(Bspline, SurfaceNormalIsTheCrossProductOfTheDerivatives) {
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  for (int p = 1; p <= 3; ++p) {
+    const BSplineBasis b{7, p};
+    std::vector<double> ctl(size_t(b.n) * b.n * 3);
+    for (double& x : ctl) x = unit(rng);
+    for (int trial = 0; trial < 200; ++trial) {
+      double u = unit(rng) * 0.96 + 0.02, v = unit(rng) * 0.96 + 0.02;
+      if (trial % 10 == 0) u = 0.4;  // a knot: k / (n - p) for p = 1 is 0.4 at n = 7 and k = 2
+      double N[kMaxDegree + 1], dN[kMaxDegree + 1];
+      b.EvaluateWithDerivative(u, N, dN);
+      double sum = 0;
+      for (int i = 0; i <= p; ++i) sum += dN[i];
+      EXPECT_NEAR(sum, 0.0, 1e-9);
+      const double h = 1e-6;
+      double a[3], c[3], d[3], e[3], n[3];
+      EvaluateSurface(b, ctl.data(), u + h, v, a);
+      EvaluateSurface(b, ctl.data(), u - h, v, c);
+      EvaluateSurface(b, ctl.data(), u, v + h, d);
+      EvaluateSurface(b, ctl.data(), u, v - h, e);
+      double su[3], sv[3];
+      for (int k = 0; k < 3; ++k) {
+        su[k] = (a[k] - c[k]) / (2 * h);
+        sv[k] = (d[k] - e[k]) / (2 * h);
+      }
+      const double want[3] = {su[1] * sv[2] - su[2] * sv[1], su[2] * sv[0] - su[0] * sv[2], su[0] * sv[1] - su[1] * sv[0]};
+      EvaluateSurfaceNormal(b, ctl.data(), u, v, n);
+      if (p == 1 && trial % 10 == 0) continue;  // degree 1 has no derivative on a knot
+      for (int k = 0; k < 3; ++k) EXPECT_NEAR(n[k], want[k], 1e-4 * (1 + std::abs(want[k]))) << "degree " << p;
+    }
+  }
+}
+
 TEST(Bspline, ResampledFitEncodesAndDecodes) {
   const Mesh mesh = test::UvSphere(24, 48);
   EncodeOptions direct = Bspline(), resampled = Bspline();

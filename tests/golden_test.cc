@@ -165,6 +165,60 @@ TEST(Golden, TangentFromNormalNeedsVersion1_4) {
   EXPECT_EQ(dec.status().code(), StatusCode::kCorrupt) << dec.status().ToString();
 }
 
+// A mode bspline stream of version 1.5 whose normals and texture
+// coordinates are predicted from the surfaces and the patches' maps
+// (predictors 6 and 7): it decodes to the same attributes. Those
+// predictions read floating-point maps and surfaces, like the positions of
+// mode bspline, so the digest is the reference decoder's on the reference
+// toolchain (Debian's GCC, Eigen and
+// OpenJPEG, as CI builds it); the encoder must also still write the stream.
+TEST(Golden, SurfacePredictionsOfVersion1_5) {
+  const std::string name = "attributes_bspline_v1_5";
+  EncodeOptions o;
+  o.mode = GeometryMode::kBspline;
+  o.patches = 6;
+  o.grid = 8;
+  o.tg_component_vertices = 0;
+  o.layers = 2;
+  o.control_bytes = 500;
+  o.attribute_predictors = {6, 7};
+  auto enc = Encode(WithAttributes(), o);
+  ASSERT_TRUE(enc.ok()) << enc.status().ToString();
+  if (std::getenv("SPLINEMESH_UPDATE_GOLDEN") != nullptr) {
+    auto dec = Decode(enc->bytes.data(), enc->bytes.size());
+    ASSERT_TRUE(dec.ok());
+    std::ofstream(Path(name, ".splm"), std::ios::binary)
+        .write(reinterpret_cast<const char*>(enc->bytes.data()), std::streamsize(enc->bytes.size()));
+    std::ofstream(Path(name, ".digest")) << std::hex << Digest(*dec) << "\n";
+    return;
+  }
+  std::ifstream f(Path(name, ".splm"), std::ios::binary);
+  ASSERT_TRUE(f) << "missing " << Path(name, ".splm");
+  std::vector<uint8_t> golden((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
+  ASSERT_GT(golden.size(), 6u);
+  EXPECT_EQ(golden[5], 5) << "a version 1.5 stream";
+  auto info = Inspect(golden.data(), golden.size());
+  ASSERT_TRUE(info.ok()) << info.status().ToString();
+  int found = 0;
+  for (const AttributeStats& a : info->attributes) {
+    found += a.predictor.find("surface normal") != std::string::npos;
+    found += a.predictor.find("from (u, v)") != std::string::npos;
+  }
+  EXPECT_EQ(found, 2) << "the golden stream no longer covers predictors 6 and 7";
+  uint64_t digest = 0;
+  std::ifstream(Path(name, ".digest")) >> std::hex >> digest;
+  auto dec = Decode(golden.data(), golden.size());
+  ASSERT_TRUE(dec.ok()) << dec.status().ToString();
+  EXPECT_EQ(dec->attributes.size(), 8u);
+  EXPECT_EQ(Digest(*dec), digest) << "the decoder reads the 1.5 surface predictions differently";
+  EXPECT_EQ(enc->bytes, golden) << "the encoder output changed; regenerate on purpose";
+  std::vector<uint8_t> old = golden;
+  old[5] = 4;
+  auto bad = Decode(old.data(), old.size());
+  ASSERT_FALSE(bad.ok());
+  EXPECT_EQ(bad.status().code(), StatusCode::kCorrupt) << bad.status().ToString();
+}
+
 // A refined mode bspline stream of version 1.2 (written by the encoder of
 // that version, whose refinement layers were in each vertex's normal frame):
 // it keeps decoding to the same mesh. Decoding mode bspline is not bit-exact

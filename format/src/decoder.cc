@@ -36,6 +36,20 @@ Result<Mesh> Decode(const uint8_t* data, size_t size, const DecodeOptions& optio
   SM_RETURN_IF_ERROR(CheckConsumed(tr, "topology"));
 
   std::vector<float> welded_positions;
+  const Section* as = FindSection(sections, kSectionAttributes);
+  SurfaceFrames frames;  // mode bspline with attributes: what their predictions read
+  if (header.mode == GeometryMode::kBspline && as != nullptr) {
+    // The surface normals cost a decode of the first layer: only for a
+    // section that predicts from them (DecodeAttributes checks the header).
+    ByteReader peek(as->data, as->size, "attributes");
+    AttributesHeader ah;
+    frames.with_normals = false;
+    if (ah.Read(&peek, minor).ok()) {
+      for (const AttributeHeader& a : ah.attributes) {
+        frames.with_normals |= (a.predictor & ~kPredictCopiesFlag) == uint8_t(AttributePredictor::kSurfaceNormal);
+      }
+    }
+  }
   if (header.mode == GeometryMode::kBspline) {
     const Section* ps = FindSection(sections, kSectionPatches);
     const Section* ks = FindSection(sections, kSectionControl);
@@ -46,7 +60,7 @@ Result<Mesh> Decode(const uint8_t* data, size_t size, const DecodeOptions& optio
     std::unique_ptr<ByteReader> rr;
     if (rs != nullptr) rr = std::make_unique<ByteReader>(rs->data, rs->size, "refine");
     SM_RETURN_IF_ERROR(DecodeGeometryBspline(&pr, &kr, rr.get(), minor, (rs ? rs : ks)->truncated, tg, layout,
-                                             options, &welded_positions));
+                                             options, &welded_positions, nullptr, as ? &frames : nullptr));
   } else {
     const Section* gs = FindSection(sections, kSectionGeometryTg);
     if (gs == nullptr) {
@@ -60,11 +74,20 @@ Result<Mesh> Decode(const uint8_t* data, size_t size, const DecodeOptions& optio
   Mesh mesh;
   mesh.positions = OutputPositions(layout, welded_positions, header.num_vertices);
   mesh.indices = std::move(layout.output_faces);
-  if (const Section* as = FindSection(sections, kSectionAttributes); as != nullptr) {
+  if (as != nullptr) {
     ByteReader ar(as->data, as->size, "attributes");
-    SM_RETURN_IF_ERROR(DecodeAttributes(&ar, minor, mesh.indices, LaterCopies(layout),
-                                        header.mode == GeometryMode::kTg ? &mesh.positions : nullptr,
-                                        &mesh.attributes));
+    AttributeGeometry geometry;
+    std::vector<double> surface_normals;
+    if (header.mode == GeometryMode::kTg) {
+      geometry.positions = &mesh.positions;
+    } else {
+      if (frames.with_normals) {
+        surface_normals = OutputNormals(layout, frames.normals);
+        geometry.surface_normals = &surface_normals;
+      }
+      geometry.corner_uv = &frames.corner_uv;
+    }
+    SM_RETURN_IF_ERROR(DecodeAttributes(&ar, minor, mesh.indices, LaterCopies(layout), geometry, &mesh.attributes));
   }
   return mesh;
 }

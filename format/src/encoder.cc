@@ -291,7 +291,7 @@ Result<EncodedMesh> EncoderSession::Encode(const EncodeOptions& rate) const {
 }
 
 Status AttachAttributes(const Mesh& decoded_mesh, const std::vector<MeshAttribute>& attributes, EncodedMesh* encoded,
-                        std::vector<MeshAttribute>* decoded) {
+                        std::vector<MeshAttribute>* decoded, const std::vector<int>& predictors) {
   if (attributes.empty()) return Status::Ok();
   const uint32_t nv = uint32_t(encoded->vertex_map.size());
   for (uint32_t i : decoded_mesh.indices) {
@@ -305,7 +305,8 @@ Status AttachAttributes(const Mesh& decoded_mesh, const std::vector<MeshAttribut
   // The copies of each position, from the stream's connectivity and
   // topology.
   std::vector<Section> sections;
-  SM_RETURN_IF_ERROR(ReadSections(encoded->bytes.data(), encoded->bytes.size(), &sections));
+  int stream_minor = 0;
+  SM_RETURN_IF_ERROR(ReadSections(encoded->bytes.data(), encoded->bytes.size(), &sections, &stream_minor));
   StreamHeader header;
   SM_RETURN_IF_ERROR(ReadHeader(*FindSection(sections, kSectionHeader), &header));
   const Section* cs = FindSection(sections, kSectionConnectivity);
@@ -317,12 +318,32 @@ Status AttachAttributes(const Mesh& decoded_mesh, const std::vector<MeshAttribut
   Layout layout;
   SM_RETURN_IF_ERROR(DecodeTopology(&tr, tg, header.num_vertices, header.num_faces, header.num_welded, &layout));
   if (layout.num_output_vertices() != nv) return InvalidArgument("attributes: the stream's vertex count differs");
+  AttributeGeometry geometry;
+  std::vector<double> surface_normals;
+  SurfaceFrames frames;
+  if (exact) {
+    geometry.positions = &decoded_mesh.positions;
+  } else {
+    // What every decoder of the whole stream reads from its surfaces (the
+    // refinement layers do not change it).
+    const Section* ps = FindSection(sections, kSectionPatches);
+    const Section* ks = FindSection(sections, kSectionControl);
+    if (ps == nullptr || ks == nullptr) return InvalidArgument("attributes: a bspline stream without its sections");
+    ByteReader pr(ps->data, ps->size, "patches");
+    ByteReader kr(ks->data, ks->size, "control");
+    std::vector<float> welded;
+    SM_RETURN_IF_ERROR(DecodeGeometryBspline(&pr, &kr, nullptr, stream_minor, false, tg, layout, DecodeOptions(),
+                                             &welded, nullptr, &frames));
+    surface_normals = OutputNormals(layout, frames.normals);
+    geometry.surface_normals = &surface_normals;
+    geometry.corner_uv = &frames.corner_uv;
+  }
   std::vector<uint8_t> payload;
   std::vector<AttributeStats> stats;
-  int minor = 0;  // the section's: 1.3, or 1.4 with the tangent-from-normal prediction
-  SM_RETURN_IF_ERROR(EncodeAttributes(decoded_mesh.indices, LaterCopies(layout),
-                                      exact ? &decoded_mesh.positions : nullptr, attributes, &payload, &stats,
-                                      &minor, decoded));
+  int minor = 0;  // the section's: 1.3, 1.4 or 1.5, after the predictions it uses
+  SM_RETURN_IF_ERROR(
+      EncodeAttributes(decoded_mesh.indices, LaterCopies(layout), geometry, attributes, &payload, &stats, &minor, decoded,
+                       predictors));
   // Put the attributes after the topology section.
   if (FindSection(sections, kSectionAttributes) != nullptr) return InvalidArgument("the stream has attributes already");
   const size_t at = ts->offset + ts->size;
@@ -369,7 +390,7 @@ Result<EncodedMesh> Encode(const Mesh& mesh, const EncodeOptions& options) {
     } else {
       decoded_mesh.indices = session->decoded_indices();
     }
-    SM_RETURN_IF_ERROR(AttachAttributes(decoded_mesh, decoded_order, &encoded));
+    SM_RETURN_IF_ERROR(AttachAttributes(decoded_mesh, decoded_order, &encoded, nullptr, options.attribute_predictors));
   }
   return encoded;
 }

@@ -23,6 +23,7 @@
 #include <cstdint>
 #include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "splinemesh/status.h"
@@ -33,8 +34,9 @@ namespace splinemesh {
 // same major number and a minor number up to this one.
 constexpr int kStreamVersionMajor = 1;
 // 1.1 adds geometry mode bspline, 1.2 its refinement layers, 1.3 exact ones
-// and the attributes section, 1.4 its tangent-from-normal prediction.
-constexpr int kStreamVersionMinor = 4;
+// and the attributes section, 1.4 its tangent-from-normal prediction, 1.5
+// the predictions from mode bspline's surfaces.
+constexpr int kStreamVersionMinor = 5;
 
 // Vertex attributes other than the position (stream 1.3, the attributes
 // section). The kind chooses the coding: normals (VEC3) and tangents (VEC4,
@@ -122,6 +124,13 @@ struct EncodeOptions {
   // Connected components with fewer welded vertices than this are coded in
   // mode tg (at position_bits) inside the bspline stream; -1: grid * grid.
   int tg_component_vertices = -1;
+
+  // Attributes: predictions to code with, as Draco's
+  // SetAttributePredictionScheme (the spec's predictor numbers, + 128 for a
+  // copies form): each attribute gets the first that applies to it; the
+  // others, and all when empty, the smallest of every prediction (for
+  // experiments and tests).
+  std::vector<int> attribute_predictors;
 };
 
 struct BsplineStats {
@@ -155,6 +164,8 @@ struct AttributeStats {
   int bits = 0;
   std::string predictor;  // the prediction the encoder chose (the smallest)
   size_t bytes = 0;       // its header entry and payload
+  // Encoder only: every prediction it tried and the payload bytes of each.
+  std::vector<std::pair<std::string, size_t>> tried;
 };
 
 struct StreamStats {
@@ -251,8 +262,9 @@ class EncoderSession {
 // Encode(mesh, options) does this with mesh.attributes; a caller that
 // chose the geometry by several encodes (rate control) adds them once.
 // `decoded` (optional): the attributes a decoder of the stream gets.
+// `predictors`: EncodeOptions::attribute_predictors.
 Status AttachAttributes(const Mesh& decoded_mesh, const std::vector<MeshAttribute>& attributes, EncodedMesh* encoded,
-                        std::vector<MeshAttribute>* decoded = nullptr);
+                        std::vector<MeshAttribute>* decoded = nullptr, const std::vector<int>& predictors = {});
 
 // Decodes a whole stream. Safe on untrusted input: every failure is a Status
 // (kTruncated, kCorrupt, kLimitExceeded, kUnsupportedVersion, kTrailingData),

@@ -36,6 +36,8 @@ const char* AttributePredictorName(uint8_t p) {
       case AttributePredictor::kTexcoord: return "copies, texcoord";
       case AttributePredictor::kTangent: return "copies, tangent";
       case AttributePredictor::kTangentNormal: return "copies, tangent from normal";
+      case AttributePredictor::kSurfaceNormal: return "copies, surface normal";
+      case AttributePredictor::kParamTexcoord: return "copies, texcoord from (u, v)";
       default: return "unknown";
     }
   }
@@ -46,6 +48,8 @@ const char* AttributePredictorName(uint8_t p) {
     case AttributePredictor::kTexcoord: return "texcoord";
     case AttributePredictor::kTangent: return "tangent";
     case AttributePredictor::kTangentNormal: return "tangent from normal";
+    case AttributePredictor::kSurfaceNormal: return "surface normal";
+    case AttributePredictor::kParamTexcoord: return "texcoord from (u, v)";
     default: return "unknown";
   }
 }
@@ -189,6 +193,8 @@ struct Symbols {
   int bits = 0;                                   // kGeometric: the grid's
   const std::vector<double>* texcoords = nullptr;  // kTangent(Normal): the decoded texture coordinates (2 per vertex)
   const std::vector<double>* normals = nullptr;    // kTangentNormal: the decoded normals (3 per vertex)
+  const std::vector<double>* surface_normals = nullptr;  // kSurfaceNormal: AttributeGeometry's
+  const std::vector<double>* corner_uv = nullptr;        // kParamTexcoord: AttributeGeometry's
 };
 
 // Connectivity the predictions walk: the faces around each vertex, and for
@@ -205,7 +211,8 @@ struct Adjacency {
   // first with a third vertex. From the shorter of the two vertices' face
   // lists (both hold every such face, in the same order) when it is short,
   // else from the half-edges, so that fans and books of faces stay fast.
-  int64_t Across(const std::vector<uint32_t>& idx, uint32_t f, uint32_t a, uint32_t b) const {
+  int64_t Across(const std::vector<uint32_t>& idx, uint32_t f, uint32_t a, uint32_t b,
+                 uint32_t* face = nullptr) const {
     const uint32_t na = start[a + 1] - start[a], nb = start[b + 1] - start[b];
     const uint32_t v = na <= nb ? a : b;
     if (std::min(na, nb) <= kShortList || half_edges.empty()) {
@@ -219,7 +226,10 @@ struct Adjacency {
             continue;
           }
           for (int k = 0; k < 3; ++k) {
-            if (t[k] != a && t[k] != b) return t[k];
+            if (t[k] != a && t[k] != b) {
+              if (face) *face = g;
+              return t[k];
+            }
           }
         }
       }
@@ -231,7 +241,10 @@ struct Adjacency {
         if (it->second == f) continue;
         const uint32_t* t = &idx[3 * size_t(it->second)];
         for (int k = 0; k < 3; ++k) {
-          if (t[k] != a && t[k] != b) return t[k];
+          if (t[k] != a && t[k] != b) {
+            if (face) *face = it->second;
+            return t[k];
+          }
         }
       }
     }
@@ -366,6 +379,46 @@ bool PredictTangent(const Adjacency& adj, const std::vector<uint32_t>& idx, cons
   return true;
 }
 
+// A unit vector from a sum of unit normals, or false when it has no length.
+bool UnitOf(const double* n, double out[3]) {
+  const double len = std::sqrt((n[0] * n[0] + n[1] * n[1]) + n[2] * n[2]);
+  if (!(len > 0) || !std::isfinite(len)) return false;
+  for (int k = 0; k < 3; ++k) out[k] = n[k] / len;
+  return true;
+}
+
+// kSurfaceNormal: the surfaces' unit normal at v plus the mean, over the
+// decoded corners of the faces around v that have a surface normal, of
+// their decoded normal less their surface normal (how far the mesh's
+// normals lean from the surfaces' there), on the grid. False when v has no
+// surface normal.
+bool PredictSurfaceNormal(const Adjacency& adj, const std::vector<uint32_t>& idx, const Symbols& sy, uint32_t v,
+                          int64_t* out) {
+  const std::vector<double>& sn = *sy.surface_normals;
+  double n[3];
+  if (!UnitOf(&sn[3 * size_t(v)], n)) return false;
+  double sum[3] = {0, 0, 0};
+  int count = 0;
+  for (uint32_t i = adj.start[v]; i < adj.start[v + 1]; ++i) {
+    const uint32_t* t = &idx[3 * size_t(adj.faces[i])];
+    for (int k = 0; k < 3; ++k) {
+      const uint32_t u = t[k];
+      double su[3], du[3];
+      if (u >= v || !UnitOf(&sn[3 * size_t(u)], su)) continue;
+      OctDecode(sy.s[size_t(u) * sy.m], sy.s[size_t(u) * sy.m + 1], sy.bits, du);
+      for (int c = 0; c < 3; ++c) sum[c] += du[c] - su[c];
+      ++count;
+    }
+  }
+  if (count > 0) {
+    for (int c = 0; c < 3; ++c) n[c] += sum[c] / count;
+  }
+  const double l1 = (std::abs(n[0]) + std::abs(n[1])) + std::abs(n[2]);
+  if (!(l1 > 0) || !std::isfinite(l1)) return false;
+  OctRound(n, sy.bits, &out[0], &out[1]);
+  return true;
+}
+
 // The prediction of vertex v's symbols from vertices 0..v-1.
 void Predict(const Adjacency& adj, const std::vector<uint32_t>& idx, const Symbols& sy, uint8_t predictor, uint32_t v,
              int64_t* out) {
@@ -379,6 +432,7 @@ void Predict(const Adjacency& adj, const std::vector<uint32_t>& idx, const Symbo
     return;
   }
   if (IsTangentPredictor(predictor) && PredictTangent(adj, idx, sy, v, out)) return;
+  if (predictor == uint8_t(AttributePredictor::kSurfaceNormal) && PredictSurfaceNormal(adj, idx, sy, v, out)) return;
   int64_t latest = -1;
   int64_t sum[4] = {0, 0, 0, 0};
   int n = 0;
@@ -417,6 +471,51 @@ struct Models {
   BitModel mantissa[4][kMaxLength + 1][4];
   BitModel orientation;  // kTexcoord: which side of the edge
 };
+
+// kSurfaceNormal's residuals: the octahedral square [0, M]^2 extended past
+// its edges by the octahedron's own folds, (x, M + d) ~ (M - x, M - d),
+// (x, -d) ~ (M - x, d), (M + d, y) ~ (M - d, M - y), (-d, y) ~ (d, M - y),
+// so that a prediction that moves a little (a prefix's surfaces) moves the
+// decoded normal a little. Brings (x, y) back into the square.
+void OctReduce(int64_t m, int64_t* x, int64_t* y) {
+  *x = Wrap(*x, 2 * m);
+  *y = Wrap(*y, 2 * m);
+  if (*x > m) {
+    *x = 2 * m - *x;
+    *y = m - *y;
+  }
+  if (*y < 0) {
+    *x = m - *x;
+    *y = -*y;
+  } else if (*y > m) {
+    *x = m - *x;
+    *y = 2 * m - *y;
+  }
+}
+
+// The encoder's side: the point that OctReduce takes to s (or to a grid
+// point of the same direction) nearest to the prediction p, as a residual.
+// The points that reduce to s are s + L and (M - s0, -s1) + L, L the
+// lattice of (aM, bM) with a + b even.
+void OctResidual(int64_t m, const int64_t s[2], const int64_t p[2], int64_t r[2]) {
+  int64_t best = -1;
+  const int64_t bases[2][2] = {{s[0], s[1]}, {m - s[0], -s[1]}};
+  for (const auto& b : bases) {
+    const int64_t a0 = FloorDiv(p[0] - b[0], m), b0 = FloorDiv(p[1] - b[1], m);
+    for (int64_t a = a0 - 1; a <= a0 + 2; ++a) {
+      for (int64_t c = b0 - 1; c <= b0 + 2; ++c) {
+        if (((a + c) & 1) != 0) continue;
+        const int64_t q0 = b[0] + a * m, q1 = b[1] + c * m;
+        const int64_t cost = (q0 > p[0] ? q0 - p[0] : p[0] - q0) + (q1 > p[1] ? q1 - p[1] : p[1] - q1);
+        if (best < 0 || cost < best) {
+          best = cost;
+          r[0] = q0 - p[0];
+          r[1] = q1 - p[1];
+        }
+      }
+    }
+  }
+}
 
 // kTexcoord (mode tg, 2-component texture coordinates): the mapping of the
 // first decoded triangle (v, a, b) around v, carried from positions to
@@ -467,6 +566,70 @@ bool PredictTexcoord(const Adjacency& adj, const std::vector<uint32_t>& idx, con
   return false;
 }
 
+// The (u, v) of vertex x in face f, or null.
+const double* CornerUv(const std::vector<double>& cu, const std::vector<uint32_t>& idx, uint32_t f, uint32_t x) {
+  if (6 * size_t(f) + 6 > cu.size()) return nullptr;
+  for (int k = 0; k < 3; ++k) {
+    if (idx[3 * size_t(f) + k] == x) {
+      const double* q = &cu[6 * size_t(f) + 2 * k];
+      return std::isfinite(q[0]) && std::isfinite(q[1]) ? q : nullptr;
+    }
+  }
+  return nullptr;
+}
+
+// kParamTexcoord: the mean over the decoded parallelograms around v (v, a,
+// b in face f, o across the edge a-b in face g, as kParallelogram takes
+// them) of the affine map that takes the (u, v) of triangle (o, a, b) to
+// its texture coordinates, at v's (u, v); a parallelogram counts only if
+// all four corners have a (u, v) and a and b have the same one in f and g
+// (the edge is inside a patch and not cut). False when none counts.
+bool PredictParamTexcoord(const Adjacency& adj, const std::vector<uint32_t>& idx, const Symbols& sy, uint32_t v,
+                        int64_t out[2]) {
+  const std::vector<double>& cu = *sy.corner_uv;
+  double sum[2] = {0, 0};
+  int n = 0;
+  for (uint32_t i = adj.start[v]; i < adj.start[v + 1] && n < kMaxParallelograms; ++i) {
+    const uint32_t f = adj.faces[i];
+    const uint32_t* t = &idx[3 * size_t(f)];
+    int c = 0;
+    while (c < 3 && t[c] != v) ++c;
+    const uint32_t a = t[(c + 1) % 3], b = t[(c + 2) % 3];
+    if (a >= v || b >= v || a == b) continue;
+    uint32_t g = 0;
+    const int64_t o = adj.Across(idx, f, a, b, &g);
+    if (o < 0 || o >= int64_t(v)) continue;
+    const double* qv = CornerUv(cu, idx, f, v);
+    const double* qa = CornerUv(cu, idx, f, a);
+    const double* qb = CornerUv(cu, idx, f, b);
+    const double* ga = CornerUv(cu, idx, g, a);
+    const double* gb = CornerUv(cu, idx, g, b);
+    const double* qo = CornerUv(cu, idx, g, uint32_t(o));
+    if (!qv || !qa || !qb || !ga || !gb || !qo) continue;
+    if (qa[0] != ga[0] || qa[1] != ga[1] || qb[0] != gb[0] || qb[1] != gb[1]) continue;
+    // The affine map of triangle (o, a, b) from (u, v) to texture space.
+    const double e1[2] = {qa[0] - qo[0], qa[1] - qo[1]}, e2[2] = {qb[0] - qo[0], qb[1] - qo[1]};
+    const double det = e1[0] * e2[1] - e1[1] * e2[0];
+    if (!(std::abs(det) > 0) || !std::isfinite(det)) continue;
+    const double d[2] = {qv[0] - qo[0], qv[1] - qo[1]};
+    const double x = (d[0] * e2[1] - d[1] * e2[0]) / det, y = (e1[0] * d[1] - e1[1] * d[0]) / det;
+    for (int j = 0; j < 2; ++j) {
+      const double to = double(sy.s[size_t(o) * 2 + j]);
+      const double ta = double(sy.s[size_t(a) * 2 + j]) - to, tb = double(sy.s[size_t(b) * 2 + j]) - to;
+      sum[j] += to + x * ta + y * tb;
+    }
+    ++n;
+  }
+  if (n == 0) return false;
+  for (int j = 0; j < 2; ++j) {
+    const double pred = sum[j] / n;
+    if (!std::isfinite(pred)) return false;
+    const double hi = sy.domain[j] > 0 ? double(sy.domain[j] - 1) : 0.0;
+    out[j] = int64_t(std::clamp(std::floor(pred + 0.5), 0.0, hi));
+  }
+  return true;
+}
+
 template <bool kEncode>
 bool CodeResidual(Io<kEncode>& io, Models* md, int j, int ctx, int64_t* r) {
   const uint64_t mag = kEncode ? uint64_t(*r < 0 ? -*r : *r) : 0;
@@ -509,12 +672,18 @@ Status CodeSymbols(Io<kEncode>& io, const Adjacency& adj, const std::vector<uint
   const int m = sy->m;
   if constexpr (!kEncode) sy->s.assign(size_t(nv) * m, 0);
   int prev_len[4] = {0, 0, 0, 0};
-  const bool texcoord = (predictor & ~kPredictCopiesFlag) == uint8_t(AttributePredictor::kTexcoord);
+  const uint8_t base = predictor & ~kPredictCopiesFlag;
+  const bool param = base == uint8_t(AttributePredictor::kParamTexcoord);
+  const bool texcoord = base == uint8_t(AttributePredictor::kTexcoord) || param;
+  const bool folded = base == uint8_t(AttributePredictor::kSurfaceNormal);  // OctReduce on the first two
+  const int64_t oct_max = folded ? OctMax(sy->bits) : 0;
   for (uint32_t v = 0; v < nv; ++v) {
     int64_t p[4];
     int64_t cand[2][2];
     const bool copy = (predictor & kPredictCopiesFlag) && (*sy->later_copy)[v];
-    if (texcoord && !copy && PredictTexcoord(adj, idx, *sy, v, cand)) {
+    if (param && !copy && PredictParamTexcoord(adj, idx, *sy, v, p)) {
+      // p set, no side to code.
+    } else if (texcoord && !param && !copy && PredictTexcoord(adj, idx, *sy, v, cand)) {
       int o = 0;
       if constexpr (kEncode) {
         // The side whose residual is smaller.
@@ -541,10 +710,16 @@ Status CodeSymbols(Io<kEncode>& io, const Adjacency& adj, const std::vector<uint
                                       : predictor,
               v, p);
     }
+    int64_t folded_r[2] = {0, 0};
+    if constexpr (kEncode) {
+      if (folded) OctResidual(oct_max, &sy->s[size_t(v) * m], p, folded_r);
+    }
     for (int j = 0; j < m; ++j) {
       int64_t& s = sy->s[size_t(v) * m + j];
       int64_t r = 0;
-      if constexpr (kEncode) {
+      if (folded && j < 2) {
+        r = folded_r[j];
+      } else if constexpr (kEncode) {
         r = s - p[j];
         const int64_t d = sy->domain[j];
         if (d > 0) {
@@ -558,6 +733,18 @@ Status CodeSymbols(Io<kEncode>& io, const Adjacency& adj, const std::vector<uint
       int bl = 0;
       for (uint64_t a = uint64_t(r < 0 ? -r : r); a != 0; a >>= 1) ++bl;
       prev_len[j] = bl;
+      if (folded && j < 2) {
+        folded_r[j] = r;
+        if (j == 1) {
+          // Both directions: the encoder's symbols become the reduced ones
+          // (the same direction; a point on the square's edge has two).
+          int64_t* sv = &sy->s[size_t(v) * m];
+          sv[0] = p[0] + folded_r[0];
+          sv[1] = p[1] + folded_r[1];
+          OctReduce(oct_max, &sv[0], &sv[1]);
+        }
+        continue;
+      }
       if constexpr (!kEncode) {
         s = sy->domain[j] > 0 ? Wrap(p[j] + r, sy->domain[j]) : p[j] + r;
         if (sy->domain[j] == 0 && (s < sy->lo || s > sy->hi)) {
@@ -648,16 +835,22 @@ void SetDomains(const AttributeHeader& h, Symbols* sy) {
 }
 
 // Whether predictor `p` (without the copies flag) may code attribute `h`:
-// the geometric one only octahedral normals, the texture one only
-// quantized 2-component texture coordinates, both only with exact
-// positions (mode tg).
-bool PredictorApplies(const AttributeHeader& h, bool positions, uint8_t p) {
+// the geometric ones only octahedral normals, the texture ones only
+// quantized 2-component texture coordinates, the tangent ones only
+// octahedral tangents, each only with the geometry it reads (exact
+// positions in mode tg; the surfaces in mode bspline).
+bool PredictorApplies(const AttributeHeader& h, const AttributeGeometry& g, uint8_t p) {
+  const bool positions = g.positions != nullptr;
   switch (AttributePredictor(p)) {
     case AttributePredictor::kGeometric: return positions && h.octahedral() && h.kind == AttributeKind::kNormal;
     case AttributePredictor::kTexcoord:
       return positions && h.quantized() && h.kind == AttributeKind::kTexcoord && h.components == 2;
     case AttributePredictor::kTangent:
     case AttributePredictor::kTangentNormal: return positions && h.octahedral() && h.kind == AttributeKind::kTangent;
+    case AttributePredictor::kSurfaceNormal:
+      return g.surface_normals != nullptr && h.octahedral() && h.kind == AttributeKind::kNormal;
+    case AttributePredictor::kParamTexcoord:
+      return g.corner_uv != nullptr && h.quantized() && h.kind == AttributeKind::kTexcoord && h.components == 2;
     default: return true;
   }
 }
@@ -725,11 +918,24 @@ void AttributesHeader::Write(ByteWriter* w) const {
   }
 }
 
-int AttributesHeader::MinorVersion() const {
-  for (const AttributeHeader& h : attributes) {
-    if ((h.predictor & ~kPredictCopiesFlag) == uint8_t(AttributePredictor::kTangentNormal)) return 4;
+namespace {
+
+// The stream minor version a predictor needs.
+int PredictorMinorVersion(uint8_t base) {
+  if (base == uint8_t(AttributePredictor::kSurfaceNormal) || base == uint8_t(AttributePredictor::kParamTexcoord)) {
+    return 5;
   }
-  return 3;
+  return base == uint8_t(AttributePredictor::kTangentNormal) ? 4 : 3;
+}
+
+}  // namespace
+
+int AttributesHeader::MinorVersion() const {
+  int minor = 3;
+  for (const AttributeHeader& h : attributes) {
+    minor = std::max(minor, PredictorMinorVersion(h.predictor & ~kPredictCopiesFlag));
+  }
+  return minor;
 }
 
 Status AttributesHeader::Read(ByteReader* r, int minor) {
@@ -770,8 +976,9 @@ Status AttributesHeader::Read(ByteReader* r, int minor) {
       return Corrupt("attributes: unknown predictor " + std::to_string(h.predictor));
     }
     const uint8_t base = h.predictor & ~kPredictCopiesFlag;
-    if (base == uint8_t(AttributePredictor::kTangentNormal) && minor < 4) {
-      return Corrupt("attributes: a tangent-from-normal prediction in a version 1." + std::to_string(minor) + " stream");
+    if (PredictorMinorVersion(base) > minor) {
+      return Corrupt(std::string("attributes: a ") + AttributePredictorName(base) + " prediction in a version 1." +
+                     std::to_string(minor) + " stream");
     }
     if (IsTangentPredictor(base)) {
       SM_RETURN_IF_ERROR(r->GetU8(&h.ref));
@@ -805,13 +1012,19 @@ Status AttributesHeader::Read(ByteReader* r, int minor) {
 }
 
 Status EncodeAttributes(const std::vector<uint32_t>& indices, const std::vector<uint8_t>& later_copy,
-                        const std::vector<float>* positions, const std::vector<MeshAttribute>& attributes,
+                        const AttributeGeometry& geometry, const std::vector<MeshAttribute>& attributes,
                         std::vector<uint8_t>* payload, std::vector<AttributeStats>* stats, int* minor,
-                        std::vector<MeshAttribute>* decoded) {
+                        std::vector<MeshAttribute>* decoded, const std::vector<int>& force) {
   const uint32_t num_vertices = uint32_t(later_copy.size());
   if (!later_copy.empty() && later_copy[0]) return InvalidArgument("attributes: vertex 0 cannot be a later copy");
-  if (positions != nullptr && positions->size() != size_t(num_vertices) * 3) {
+  if (geometry.positions != nullptr && geometry.positions->size() != size_t(num_vertices) * 3) {
     return InvalidArgument("attributes: not one position per vertex");
+  }
+  if (geometry.surface_normals != nullptr && geometry.surface_normals->size() != size_t(num_vertices) * 3) {
+    return InvalidArgument("attributes: not one surface normal per vertex");
+  }
+  if (geometry.corner_uv != nullptr && geometry.corner_uv->size() > indices.size() * 2) {
+    return InvalidArgument("attributes: more corner parameters than corners");
   }
   if (attributes.empty()) return InvalidArgument("no attributes to code");
   if (attributes.size() > kMaxAttributes) {
@@ -846,7 +1059,9 @@ Status EncodeAttributes(const std::vector<uint32_t>& indices, const std::vector<
     }
     Symbols sy;
     SM_RETURN_IF_ERROR(ToSymbols(a, num_vertices, &h, &sy));
-    sy.positions = positions;
+    sy.positions = geometry.positions;
+    sy.surface_normals = geometry.surface_normals;
+    sy.corner_uv = geometry.corner_uv;
     sy.later_copy = &later_copy;
     if (h.kind == AttributeKind::kWeights && h.quantized() && h.components > 1) {
       // Weights that sum to 1 keep summing to 1.
@@ -859,6 +1074,7 @@ Status EncodeAttributes(const std::vector<uint32_t>& indices, const std::vector<
     }
     // Every predictor; the smallest payload kept.
     std::vector<uint8_t> best;
+    std::vector<int64_t> best_symbols;
     // kTangent uses the first earlier 2-component texture coordinates.
     int tangent_ref = -1, normal_ref = -1;
     for (size_t k = 0; k < values.size() && tangent_ref < 0; ++k) {
@@ -869,11 +1085,24 @@ Status EncodeAttributes(const std::vector<uint32_t>& indices, const std::vector<
       if (values[k].kind == AttributeKind::kNormal && values[k].components == 3) normal_ref = int(k);
     }
     bool first = true;
+    // The first forced predictor that applies is the only one tried.
+    int forced = -1;
+    for (int f : force) {
+      if (f >= 0 && f <= 255 && (f & ~kPredictCopiesFlag) < int(AttributePredictor::kNumPredictors) &&
+          (!(f & kPredictCopiesFlag) || copies) && PredictorApplies(h, geometry, uint8_t(f & ~kPredictCopiesFlag)) &&
+          (!IsTangentPredictor(uint8_t(f & ~kPredictCopiesFlag)) || tangent_ref >= 0) &&
+          ((f & ~kPredictCopiesFlag) != int(AttributePredictor::kTangentNormal) || normal_ref >= 0)) {
+        forced = f;
+        break;
+      }
+    }
+    AttributeStats st;
     for (int q = 0; q < 2 * int(AttributePredictor::kNumPredictors); ++q) {
       const int num = int(AttributePredictor::kNumPredictors);
       const uint8_t p = uint8_t(q % num) | (q >= num ? kPredictCopiesFlag : 0);
+      if (forced >= 0 && p != uint8_t(forced)) continue;
       if ((p & kPredictCopiesFlag) && !copies) continue;
-      if (!PredictorApplies(h, positions != nullptr, uint8_t(p & ~kPredictCopiesFlag))) continue;
+      if (!PredictorApplies(h, geometry, uint8_t(p & ~kPredictCopiesFlag))) continue;
       const uint8_t base = p & ~kPredictCopiesFlag;
       sy.normals = nullptr;
       if (IsTangentPredictor(base)) {
@@ -887,10 +1116,15 @@ Status EncodeAttributes(const std::vector<uint32_t>& indices, const std::vector<
       RangeEncoder enc;
       Io<true> io;
       io.e = &enc;
-      SM_RETURN_IF_ERROR(CodeSymbols(io, adj, indices, num_vertices, p, &sy));
+      // kSurfaceNormal may trade a symbol for another of the same direction
+      // (OctReduce); every trial starts from the input's.
+      Symbols trial = sy;
+      SM_RETURN_IF_ERROR(CodeSymbols(io, adj, indices, num_vertices, p, &trial));
       std::vector<uint8_t> bytes = enc.Finish();
+      st.tried.emplace_back(AttributePredictorName(p), bytes.size());
       if (first || bytes.size() < best.size()) {
         first = false;
+        best_symbols = std::move(trial.s);
         best = std::move(bytes);
         h.predictor = p;
         h.ref = IsTangentPredictor(base) ? uint8_t(tangent_ref) : 0;
@@ -898,7 +1132,7 @@ Status EncodeAttributes(const std::vector<uint32_t>& indices, const std::vector<
       }
     }
     h.size = best.size();
-    AttributeStats st;
+    sy.s = std::move(best_symbols);
     st.kind = a.kind;
     st.components = a.components;
     st.bits = h.bits;
@@ -920,7 +1154,7 @@ Status EncodeAttributes(const std::vector<uint32_t>& indices, const std::vector<
 }
 
 Status DecodeAttributes(ByteReader* r, int minor, const std::vector<uint32_t>& indices,
-                        const std::vector<uint8_t>& later_copy, const std::vector<float>* positions,
+                        const std::vector<uint8_t>& later_copy, const AttributeGeometry& geometry,
                         std::vector<MeshAttribute>* attributes) {
   const uint32_t num_vertices = uint32_t(later_copy.size());
   AttributesHeader header;
@@ -938,11 +1172,14 @@ Status DecodeAttributes(ByteReader* r, int minor, const std::vector<uint32_t>& i
     Symbols sy;
     SetDomains(h, &sy);
     sy.later_copy = &later_copy;
-    if (!PredictorApplies(h, positions != nullptr, uint8_t(h.predictor & ~kPredictCopiesFlag))) {
+    if (!PredictorApplies(h, geometry, uint8_t(h.predictor & ~kPredictCopiesFlag))) {
       return Corrupt(std::string("attributes: a ") + AttributePredictorName(h.predictor) + " prediction of a " +
-                     AttributeKindName(h.kind) + " attribute" + (positions ? "" : " in mode bspline"));
+                     AttributeKindName(h.kind) + " attribute" +
+                     (geometry.positions ? " in mode tg" : " in mode bspline"));
     }
-    sy.positions = positions;
+    sy.positions = geometry.positions;
+    sy.surface_normals = geometry.surface_normals;
+    sy.corner_uv = geometry.corner_uv;
     const uint8_t base = h.predictor & ~kPredictCopiesFlag;
     if (IsTangentPredictor(base)) {
       sy.texcoords = &(*attributes)[h.ref].values;  // decoded before this one

@@ -5,10 +5,13 @@
 // Each attribute becomes integer symbols (integers as they are, floats
 // quantized on their box or kept as their bit patterns, normals and
 // tangents on an octahedral grid), predicted from the vertices decoded
-// before it over the decoded faces and range coded. The predictions depend
-// on the connectivity only, so an attribute decodes the same in every mode
-// and in every prefix of a bspline stream that holds a control layer (the
-// section comes before the geometry sections).
+// before it over the decoded faces and range coded. Most predictions depend
+// on the connectivity only, so the attribute decodes the same in every mode
+// and every prefix of a bspline stream that holds a control layer. The
+// exceptions read the geometry: in mode tg the exact positions; in mode
+// bspline the patches' (u, v) maps (connectivity only, so the same in every
+// prefix too) and the surfaces' normals, which are those of the control
+// layers decoded: a prefix's normals follow its surfaces.
 #ifndef SPLINEMESH_ATTRIBUTES_ATTRIBUTES_H_
 #define SPLINEMESH_ATTRIBUTES_ATTRIBUTES_H_
 
@@ -30,7 +33,9 @@ enum class AttributePredictor : uint8_t {
   kTexcoord = 3,       // texture coordinates of mode tg: a decoded triangle's map; else kParallelogram
   kTangent = 4,        // tangents of mode tg: from positions and an earlier texture coordinate; else kDelta
   kTangentNormal = 5,  // the same, orthogonal to an earlier normal attribute (stream 1.4); else kDelta
-  kNumPredictors = 6,
+  kSurfaceNormal = 6,  // octahedral normals of mode bspline: the surfaces' normal (stream 1.5); else kDelta
+  kParamTexcoord = 7,  // texture coordinates of mode bspline: kTexcoord's map from the patch's (u, v) (1.5)
+  kNumPredictors = 8,
 };
 // With this bit set on top of a predictor, a vertex that is not the first
 // decoded copy of its position (a seam or soup copy) is predicted as the
@@ -68,31 +73,46 @@ struct AttributeHeader {
 struct AttributesHeader {
   std::vector<AttributeHeader> attributes;
   void Write(ByteWriter* w) const;
-  // `minor`: the stream's minor version (kTangentNormal needs 4).
+  // `minor`: the stream's minor version (kTangentNormal needs 4, the
+  // surface predictions 5).
   Status Read(ByteReader* r, int minor);
-  // The minor version the section needs: 4 with kTangentNormal, else 3.
+  // The minor version the section needs: 5 with kSurfaceNormal or
+  // kParamTexcoord, 4 with kTangentNormal, else 3.
   int MinorVersion() const;
+};
+
+// What the predictions may read besides the connectivity and the earlier
+// attributes; null where the mode does not have it.
+struct AttributeGeometry {
+  // Mode tg: the decoded positions (exact in every decoder), 3 per vertex.
+  const std::vector<float>* positions = nullptr;
+  // Mode bspline: per vertex, its welded vertex's sum of unit surface
+  // normals (SurfaceFrames::normals, bspline/reconstruct.h), 3 per vertex.
+  const std::vector<double>* surface_normals = nullptr;
+  // Mode bspline: per decoded face, per corner, the (u, v) of its patch's
+  // map (SurfaceFrames::corner_uv); NaN or absent for faces in no patch.
+  const std::vector<double>* corner_uv = nullptr;
 };
 
 // Codes `attributes` (one value per vertex of the decoded mesh, in decoded
 // order; checked) over the decoded faces `indices`. Sets `minor` to the
 // stream minor version the section needs (AttributesHeader::MinorVersion).
 // Fills `stats` (one per attribute). kInvalidArgument on a bad attribute.
-// `decoded` (optional): what the decoder will make of them.
+// `decoded` (optional): what the decoder will make of them. `force`: an
+// attribute is coded with the first of these predictors (with or without
+// kPredictCopiesFlag) that applies to it, else with the smallest.
 // `later_copy[v]`: decoded vertex v is not the first decoded copy of its
-// welded vertex. `positions`: the decoded positions when they are exact
-// (mode tg), for kGeometric; null otherwise.
+// welded vertex. `geometry`: what the geometry gives the predictions.
 Status EncodeAttributes(const std::vector<uint32_t>& indices, const std::vector<uint8_t>& later_copy,
-                        const std::vector<float>* positions,
+                        const AttributeGeometry& geometry,
                         const std::vector<MeshAttribute>& attributes, std::vector<uint8_t>* payload,
                         std::vector<AttributeStats>* stats, int* minor,
-                        std::vector<MeshAttribute>* decoded = nullptr);
+                        std::vector<MeshAttribute>* decoded = nullptr, const std::vector<int>& force = {});
 
-// Decodes the section onto `attributes`. Safe on untrusted input.
-// `positions`: the decoded positions in mode tg (kGeometric is corrupt
-// without them).
+// Decodes the section onto `attributes`. Safe on untrusted input. A
+// prediction whose input `geometry` lacks is corrupt.
 Status DecodeAttributes(ByteReader* r, int minor, const std::vector<uint32_t>& indices,
-                        const std::vector<uint8_t>& later_copy, const std::vector<float>* positions,
+                        const std::vector<uint8_t>& later_copy, const AttributeGeometry& geometry,
                         std::vector<MeshAttribute>* attributes);
 
 }  // namespace splinemesh

@@ -21,6 +21,7 @@
 #include <memory>
 #include <vector>
 
+#include "bspline/reconstruct.h"
 #include "connectivity/tg_coder.h"
 #include "connectivity/topology.h"
 #include "splinemesh/splinemesh.h"
@@ -70,10 +71,13 @@ Status EncodeGeometryBspline(const std::vector<float>& positions, const TgConnec
 // one; `refine` may be null) was cut short; decode the complete layers it
 // holds. Safe on untrusted input.
 // With `stats`, also fills what the sections say (patches, grid, cut paths,
-// tg components, layer ends) for reports.
+// tg components, layer ends) for reports. With `frames`, also what the
+// attribute predictions read (bspline/reconstruct.h): the patches' maps and,
+// with frames->with_normals, the first control layer's surface normals.
 Status DecodeGeometryBspline(ByteReader* patches, ByteReader* control, ByteReader* refine, int minor, bool truncated,
                              const TgConnectivity& tg, const Layout& layout, const DecodeOptions& options,
-                             std::vector<float>* positions, BsplineStats* stats = nullptr);
+                             std::vector<float>* positions, BsplineStats* stats = nullptr,
+                             SurfaceFrames* frames = nullptr);
 
 }  // namespace splinemesh
 

@@ -47,7 +47,7 @@ void PerturbBase(double fraction, std::vector<float>* positions) {
 
 Status DecodeGeometryBspline(ByteReader* pr, ByteReader* cr, ByteReader* rr, int minor, bool truncated_last,
                              const TgConnectivity& tg, const Layout& layout, const DecodeOptions& options,
-                             std::vector<float>* positions, BsplineStats* stats) {
+                             std::vector<float>* positions, BsplineStats* stats, SurfaceFrames* frames) {
   const int layers = options.layers;
   const bool truncated = truncated_last && rr == nullptr;  // the control section was cut
   // 1. The patches section (bspline/patches_section.h).
@@ -96,16 +96,31 @@ Status DecodeGeometryBspline(ByteReader* pr, ByteReader* cr, ByteReader* rr, int
   PatchMaps maps;
   if (P.num_patches == 0) {
     *positions = fixed;
+    if (frames != nullptr) {
+      frames->corner_uv.assign(size_t(P.split.full.num_faces()) * 6, std::nan(""));
+      frames->normals.assign(frames->with_normals ? size_t(layout.num_welded) * 3 : 0, 0.0);
+    }
   } else {
     const GridLayout g = MakeLayout(P.num_patches, P.grid);
     if (uint64_t(g.width()) * g.height() > (1u << 26)) return LimitExceeded("control: image too large");
-    SM_RETURN_IF_ERROR(ParameterizePatches(P, FacesByPatch(P.face_patch, P.num_patches), &maps, false,
+    SM_RETURN_IF_ERROR(ParameterizePatches(P, FacesByPatch(P.face_patch, P.num_patches), &maps, frames != nullptr,
                                            options.second_solver_ordering ? SolverOrdering::kNatural
                                                                           : SolverOrdering::kAmd));
     const ImageShape shape{g.width(), g.height(), 3, kSampleBits};
     SM_ASSIGN_OR_RETURN(std::vector<int32_t> img, DecodeJ2k(codestream, h.layer_end[size_t(use) - 1], shape));
-    SM_RETURN_IF_ERROR(
-        Reconstruct(P, maps, img, DequantizeCorners(corner_q, h.box), h.ResidualBox(), fixed, positions));
+    const std::vector<std::vector<double>> corners = DequantizeCorners(corner_q, h.box);
+    SM_RETURN_IF_ERROR(Reconstruct(P, maps, img, corners, h.ResidualBox(), fixed, positions));
+    if (frames != nullptr) {
+      // The attribute predictions read the first control layer's surfaces.
+      std::vector<int32_t> first;
+      if (frames->with_normals && use > 1) {
+        SM_ASSIGN_OR_RETURN(first, DecodeJ2k(codestream, h.layer_end[0], shape));
+      }
+      SurfaceFramesOf(P, maps,
+                      frames->with_normals ? PatchControlPoints(P, use > 1 ? first : img, corners, h.ResidualBox())
+                                           : std::vector<std::vector<double>>(),
+                      layout.num_welded, frames);
+    }
   }
   // Control points far outside their box (only a damaged stream has them)
   // can take a surface past the binary32 range.

@@ -2,6 +2,7 @@
 #include "bspline/reconstruct.h"
 
 #include <chrono>
+#include <cmath>
 #include <string>
 
 #include "bspline/parameterization.h"
@@ -95,13 +96,73 @@ Status EvaluatePatches(const Patches& P, const PatchMaps& maps, const std::vecto
   return Status::Ok();
 }
 
-Status Reconstruct(const Patches& P, const PatchMaps& maps, const std::vector<int32_t>& image,
-                   const std::vector<std::vector<double>>& corners, const Box& rbox, const std::vector<float>& fixed,
-                   std::vector<float>* positions) {
+void SurfaceFramesOf(const Patches& P, const PatchMaps& maps, const std::vector<std::vector<double>>& control,
+                     uint32_t num_welded, SurfaceFrames* frames) {
+  const BSplineBasis basis{int(P.grid), P.degree};
+  // The full surface's face of each patch face (P.surface keeps the full
+  // surface's order without the tg components' faces).
+  const ComponentSplit& cs = P.split;
+  std::vector<uint8_t> is_tg(cs.num_components, 0);
+  for (uint32_t c : cs.tg_components) is_tg[c] = 1;
+  std::vector<uint32_t> full_face;
+  full_face.reserve(P.surface.num_faces());
+  for (uint32_t f = 0; f < cs.full.num_faces(); ++f) {
+    if (!is_tg[cs.component[f]]) full_face.push_back(f);
+  }
+  frames->corner_uv.assign(size_t(cs.full.num_faces()) * 6, std::nan(""));
+  const std::vector<std::vector<FaceId>> faces = FacesByPatch(P.face_patch, P.num_patches);
+  std::vector<std::vector<double>> wedge_normal(P.num_patches);
+  (void)ParallelFor(P.num_patches, 0, [&](uint32_t p) -> Status {
+    const std::vector<double>& uv = maps.uv[p];
+    const std::vector<uint32_t>& tri = maps.triangles[p];
+    double area = 0;
+    for (size_t i = 0; i < faces[p].size(); ++i) {
+      const uint32_t f = full_face[faces[p][i]];
+      const double* a = &uv[2 * size_t(tri[3 * i])];
+      const double* b = &uv[2 * size_t(tri[3 * i + 1])];
+      const double* c = &uv[2 * size_t(tri[3 * i + 2])];
+      area += (b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0]);
+      for (int k = 0; k < 3; ++k) {
+        frames->corner_uv[6 * size_t(f) + 2 * k] = uv[2 * size_t(tri[3 * i + k])];
+        frames->corner_uv[6 * size_t(f) + 2 * k + 1] = uv[2 * size_t(tri[3 * i + k]) + 1];
+      }
+    }
+    if (!frames->with_normals) return Status::Ok();
+    const double sigma = area < 0 ? -1.0 : 1.0;
+    std::vector<double>& out = wedge_normal[p];
+    out.assign(maps.wedge_welded[p].size() * 3, 0.0);
+    for (size_t w = 0; w < maps.wedge_welded[p].size(); ++w) {
+      double n[3];
+      EvaluateSurfaceNormal(basis, control[p].data(), uv[2 * w], uv[2 * w + 1], n);
+      const double len = std::sqrt((n[0] * n[0] + n[1] * n[1]) + n[2] * n[2]);
+      if (!(len > 0) || !std::isfinite(len)) continue;
+      for (int k = 0; k < 3; ++k) out[3 * w + k] = sigma * n[k] / len;
+    }
+    return Status::Ok();
+  });
+  frames->normals.clear();
+  if (!frames->with_normals) return;
+  frames->normals.assign(size_t(num_welded) * 3, 0.0);
+  for (uint32_t p = 0; p < P.num_patches; ++p) {
+    for (size_t w = 0; w < maps.wedge_welded[p].size(); ++w) {
+      const size_t v = maps.wedge_welded[p][Wedge(uint32_t(w))].value();
+      for (int k = 0; k < 3; ++k) frames->normals[3 * v + k] += wedge_normal[p][3 * w + k];
+    }
+  }
+}
+
+std::vector<std::vector<double>> PatchControlPoints(const Patches& P, const std::vector<int32_t>& image,
+                                                    const std::vector<std::vector<double>>& corners, const Box& rbox) {
   const GridLayout g = MakeLayout(P.num_patches, P.grid);
   std::vector<std::vector<double>> control(P.num_patches);
   for (uint32_t p = 0; p < P.num_patches; ++p) control[p] = ControlPoints(FromImage(g, image, p), corners[p], rbox, P.grid);
-  return EvaluatePatches(P, maps, control, fixed, positions);
+  return control;
+}
+
+Status Reconstruct(const Patches& P, const PatchMaps& maps, const std::vector<int32_t>& image,
+                   const std::vector<std::vector<double>>& corners, const Box& rbox, const std::vector<float>& fixed,
+                   std::vector<float>* positions) {
+  return EvaluatePatches(P, maps, PatchControlPoints(P, image, corners, rbox), fixed, positions);
 }
 
 }  // namespace splinemesh

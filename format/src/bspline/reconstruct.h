@@ -56,9 +56,36 @@ std::vector<uint8_t> EvaluatedVertices(const PatchMaps& maps, uint32_t num_welde
 Status EvaluatePatches(const Patches& P, const PatchMaps& maps, const std::vector<std::vector<double>>& control,
                        const std::vector<float>& fixed, std::vector<float>* positions);
 
-// The whole reconstruction from a decoded control image: control points of
-// every patch (ControlPoints on FromImage), then EvaluatePatches.
-// `corners`: per patch, the 12 dequantized corner values.
+// What the attribute predictions of mode bspline (attributes/attributes.h,
+// predictors 6 and 7) read from the patches: their maps, and the surfaces
+// of the first control layer, which every decodable prefix holds, so that
+// the attributes decode the same in every prefix.
+struct SurfaceFrames {
+  bool with_normals = true;  // input: compute `normals` (else left empty)
+  // Per face of the full surface (the decoded faces before the degenerate
+  // ones), per corner: its wedge's (u, v) in the face's patch; NaN for
+  // faces of tg components.
+  std::vector<double> corner_uv;
+  // Per welded vertex: the sum over its wedges, in patch then wedge order,
+  // of the unit surface normal sigma * (S_u x S_v) / |S_u x S_v| (wedges
+  // where it has no length left out), sigma = -1 for a patch whose (u, v)
+  // triangles have a negative summed signed area, else 1; 0 for a vertex in
+  // no patch.
+  std::vector<double> normals;
+};
+
+// Fills `frames` from the patches' maps (built with keep_triangles) and,
+// with frames->with_normals, control points (n * n * 3 doubles each).
+void SurfaceFramesOf(const Patches& P, const PatchMaps& maps, const std::vector<std::vector<double>>& control,
+                     uint32_t num_welded, SurfaceFrames* frames);
+
+// Every patch's control points from a decoded control image (ControlPoints
+// on FromImage). `corners`: per patch, the 12 dequantized corner values.
+std::vector<std::vector<double>> PatchControlPoints(const Patches& P, const std::vector<int32_t>& image,
+                                                    const std::vector<std::vector<double>>& corners, const Box& rbox);
+
+// The whole reconstruction from a decoded control image: PatchControlPoints,
+// then EvaluatePatches.
 Status Reconstruct(const Patches& P, const PatchMaps& maps, const std::vector<int32_t>& image,
                    const std::vector<std::vector<double>>& corners, const Box& rbox, const std::vector<float>& fixed,
                    std::vector<float>* positions);

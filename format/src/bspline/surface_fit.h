@@ -19,11 +19,18 @@ struct BSplineBasis {
   int p = 0;  // degree
   // The first non-zero basis function at t and the p + 1 values from it.
   int Evaluate(double t, double* values) const;
+  // The same, with the p + 1 first derivatives (Piegl and Tiller, A2.3 for
+  // the first derivative: p / (t[i+p] - t[i]) N[i,p-1] - p / (t[i+p+1] -
+  // t[i+1]) N[i+1,p-1], a term with a zero knot difference taken as 0).
+  int EvaluateWithDerivative(double t, double* values, double* derivatives) const;
 };
 
 // Control points: n * n, row v-major: index (j * n + i) for u index i, v
 // index j; 3 doubles each.
 void EvaluateSurface(const BSplineBasis& b, const double* control, double u, double v, double out[3]);
+
+// The surface's partial derivatives cross product, S_u x S_v, at (u, v).
+void EvaluateSurfaceNormal(const BSplineBasis& b, const double* control, double u, double v, double out[3]);
 
 // Least-squares fit of samples xyz (3 per sample) at uv (2 per sample),
 // plus `smoothing` times the summed squared second differences of the

@@ -234,6 +234,16 @@ std::vector<float> OutputPositions(const Layout& layout, const std::vector<float
   return out;
 }
 
+std::vector<double> OutputNormals(const Layout& layout, const std::vector<double>& welded) {
+  std::vector<double> out(size_t(layout.num_output_vertices()) * 3);
+  for (WeldedVertex w(0); w < WeldedVertex(layout.num_welded); ++w) {
+    for (OutputVertex v = layout.first_copy(w); v < layout.end_copy(w); ++v) {
+      for (int k = 0; k < 3; ++k) out[3 * size_t(v.value()) + k] = welded[3 * size_t(w.value()) + k];
+    }
+  }
+  return out;
+}
+
 std::vector<uint8_t> LaterCopies(const Layout& layout) {
   std::vector<uint8_t> later(layout.num_output_vertices(), 0);
   for (WeldedVertex w(0); w < WeldedVertex(layout.num_welded); ++w) {

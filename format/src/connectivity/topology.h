@@ -73,6 +73,8 @@ Status EncodeTopology(const TopologyEncoderInput& in, ByteWriter* out, Layout* l
 // Decoded positions (3 per output vertex, `num_output` of them) from welded
 // ones: every copy of a welded vertex gets its position.
 std::vector<float> OutputPositions(const Layout& layout, const std::vector<float>& welded, uint32_t num_output);
+// The same for 3 doubles per welded vertex (the surfaces' normals).
+std::vector<double> OutputNormals(const Layout& layout, const std::vector<double>& welded);
 // Per output vertex: 1 if it is not the first copy of its welded vertex.
 std::vector<uint8_t> LaterCopies(const Layout& layout);
 

@@ -16,6 +16,9 @@ inline int64_t RoundedMean(int64_t sum, int64_t n) {
   return a >= 0 ? a / b : -((-a + b - 1) / b);
 }
 
+// floor(a / b) for b > 0.
+inline int64_t FloorDiv(int64_t a, int64_t b) { return a >= 0 ? a / b : -((-a + b - 1) / b); }
+
 }  // namespace splinemesh
 
 #endif  // SPLINEMESH_CORE_INT_MATH_H_
