@@ -11,6 +11,7 @@
 //   splinemesh_bench subdivide IN OUT [--split K]
 //   splinemesh_bench compare [--meshes DIR] [--out DIR] [--jobs N]
 //   splinemesh_bench assets [--gltf DIR] [--tools DIR]   (assets.cc)
+//   splinemesh_bench normals [--meshes DIR] [--qp 14] [--qn 10] [FILE ...]
 //
 // The bspline bench encodes each mesh at every total rate (--bpv), decodes
 // it, and measures the symmetric Hausdorff and RMS surface distance to the
@@ -722,6 +723,88 @@ int RunCompareBench(int argc, char** argv) {
   return 0;
 }
 
+// Normals, bits per vertex of their payload at --qn: splinemesh in
+// mode tg (its geometric prediction from the exact positions, and the one
+// it chose) and in mode bspline at its defaults (the surface normal,
+// predictor 6, and the one it chose), next to Draco (libdraco at -cl 7,
+// draco_encoder's default, and -cl 10: the stream with the normals less
+// the stream without, the same -qp). Every mesh of --meshes with normals,
+// and the files given.
+int RunNormals(int argc, char** argv) {
+  std::string dir = "../shared/meshes";
+  int qp = 14, qn = 10;
+  std::vector<std::string> files;
+  for (int i = 0; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (a == "--meshes" && i + 1 < argc) dir = argv[++i];
+    else if (a == "--qp" && i + 1 < argc) qp = std::stoi(argv[++i]);
+    else if (a == "--qn" && i + 1 < argc) qn = std::stoi(argv[++i]);
+    else if (!a.empty() && a[0] != '-') files.push_back(a);
+    else {
+      std::fprintf(stderr, "unknown argument %s\n", a.c_str());
+      return 2;
+    }
+  }
+  std::vector<std::string> found;
+  std::error_code ec;
+  for (const auto& e : std::filesystem::directory_iterator(dir, ec)) {
+    const std::string x = e.path().extension().string();
+    if (x == ".obj" || x == ".ply") found.push_back(e.path().string());
+  }
+  std::sort(found.begin(), found.end());
+  found.insert(found.end(), files.begin(), files.end());
+  std::printf("Normals at --qn %d (tg at --qp %d), bits per vertex of the attribute\n\n", qn, qp);
+  std::printf("| mesh | vertices | tg geometric | tg chosen | bspline surface normal | bspline chosen | Draco -cl 7 | "
+              "Draco -cl 10 |\n|---|---|---|---|---|---|---|---|\n");
+  int rows = 0;
+  for (const std::string& path : found) {
+    auto data = ReadMeshFile(path);
+    if (!data.ok() || data->normals.size() != data->positions.size() || data->normals.empty()) continue;
+    Mesh m;
+    m.positions = data->positions;
+    m.indices = data->indices;
+    MeshAttribute n{AttributeKind::kNormal, ComponentType::kFloat, false, 3, qn, {}};
+    n.values.assign(data->normals.begin(), data->normals.end());
+    m.attributes = {n};
+    const double nv = double(m.num_vertices());
+    std::string cells[4];
+    for (int mode = 0; mode < 2; ++mode) {
+      EncodeOptions o;
+      o.mode = mode ? GeometryMode::kBspline : GeometryMode::kTg;
+      o.position_bits = qp;
+      auto enc = Encode(m, o);
+      if (!enc.ok() || enc->stats.attributes.empty()) continue;
+      const AttributeStats& a = enc->stats.attributes[0];
+      // The copies form when it is the smaller.
+      double own = -1;
+      for (const auto& [p, bytes] : a.tried) {
+        if (p.find(mode ? "surface normal" : "geometric") != std::string::npos && (own < 0 || double(bytes) < own)) {
+          own = double(bytes);
+        }
+      }
+      char buf[96];
+      std::snprintf(buf, sizeof(buf), "%.2f", own < 0 ? -1.0 : 8 * own / nv);
+      cells[2 * mode] = buf;
+      size_t chosen = SIZE_MAX;
+      for (const auto& tried : a.tried) chosen = std::min(chosen, tried.second);
+      std::snprintf(buf, sizeof(buf), "%.2f (%s)", 8 * double(chosen) / nv, a.predictor.c_str());
+      cells[2 * mode + 1] = buf;
+    }
+    double draco[2] = {-1, -1};
+    for (int k = 0; k < 2; ++k) {
+      const int level = k ? 10 : 7;
+      const std::vector<uint8_t> with = DracoEncode(m, level, qp, qn), without = DracoEncode(m, level, qp);
+      if (!with.empty() && !without.empty()) draco[k] = 8 * (double(with.size()) - double(without.size())) / nv;
+    }
+    std::printf("| %s | %u | %s | %s | %s | %s | %.2f | %.2f |\n",
+                std::filesystem::path(path).stem().string().c_str(), m.num_vertices(), cells[0].c_str(),
+                cells[1].c_str(), cells[2].c_str(), cells[3].c_str(), draco[0], draco[1]);
+    ++rows;
+  }
+  if (rows == 0) std::printf("(no mesh with normals)\n");
+  return 0;
+}
+
 }  // namespace
 }  // namespace splinemesh
 
@@ -733,6 +816,7 @@ int main(int argc, char** argv) {
   if (argc >= 2 && std::strcmp(argv[1], "subdivide") == 0) return splinemesh::RunSubdivide(argc - 2, argv + 2);
   if (argc >= 2 && std::strcmp(argv[1], "compare") == 0) return splinemesh::RunCompareBench(argc - 2, argv + 2);
   if (argc >= 2 && std::strcmp(argv[1], "assets") == 0) return splinemesh::RunAssets(argc - 2, argv + 2);
+  if (argc >= 2 && std::strcmp(argv[1], "normals") == 0) return splinemesh::RunNormals(argc - 2, argv + 2);
   std::fprintf(stderr,
                "usage: splinemesh_bench tg [--meshes DIR] [--qp 8,10,12,14] [--repeat N] [--json FILE]\n"
                "       splinemesh_bench bspline [--meshes DIR] [--names a,b] [--bpv 2,3,4] [--patches N] [--grid N]"
@@ -742,6 +826,7 @@ int main(int argc, char** argv) {
                "       splinemesh_bench nearlossless [--names a,b] [--qp 8,10,12]\n"
                "       splinemesh_bench subdivide IN OUT [--split K]\n"
                "       splinemesh_bench compare [--meshes DIR] [--out DIR] [--jobs N]\n"
-               "       splinemesh_bench assets [--gltf DIR] [--tools DIR]\n");
+               "       splinemesh_bench assets [--gltf DIR] [--tools DIR]\n"
+               "       splinemesh_bench normals [--meshes DIR] [--qp 14] [--qn 10] [FILE ...]\n");
   return 2;
 }

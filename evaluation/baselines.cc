@@ -12,7 +12,7 @@
 
 namespace splinemesh {
 
-std::vector<uint8_t> DracoEncode(const Mesh& mesh, int compression_level, int qp) {
+std::vector<uint8_t> DracoEncode(const Mesh& mesh, int compression_level, int qp, int qn) {
   draco::Mesh dm;
   dm.set_num_points(mesh.num_vertices());
   draco::GeometryAttribute ga;
@@ -21,12 +21,27 @@ std::vector<uint8_t> DracoEncode(const Mesh& mesh, int compression_level, int qp
   for (uint32_t v = 0; v < mesh.num_vertices(); ++v) {
     dm.attribute(att)->SetAttributeValue(draco::AttributeValueIndex(v), &mesh.positions[3 * v]);
   }
+  const MeshAttribute* normals = nullptr;
+  for (const MeshAttribute& a : mesh.attributes) {
+    if (qn > 0 && normals == nullptr && a.kind == AttributeKind::kNormal && a.components == 3) normals = &a;
+  }
+  if (normals != nullptr) {
+    draco::GeometryAttribute gn;
+    gn.Init(draco::GeometryAttribute::NORMAL, nullptr, 3, draco::DT_FLOAT32, false, sizeof(float) * 3, 0);
+    const int na = dm.AddAttribute(gn, true, mesh.num_vertices());
+    for (uint32_t v = 0; v < mesh.num_vertices(); ++v) {
+      const float n[3] = {float(normals->values[3 * size_t(v)]), float(normals->values[3 * size_t(v) + 1]),
+                          float(normals->values[3 * size_t(v) + 2])};
+      dm.attribute(na)->SetAttributeValue(draco::AttributeValueIndex(v), n);
+    }
+  }
   for (uint32_t f = 0; f < mesh.num_faces(); ++f) {
     draco::Mesh::Face face;
     for (int k = 0; k < 3; ++k) face[k] = draco::PointIndex(mesh.indices[3 * f + k]);
     dm.AddFace(face);
   }
   draco::Encoder enc;
+  if (normals != nullptr) enc.SetAttributeQuantization(draco::GeometryAttribute::NORMAL, qn);
   const int speed = 10 - compression_level;
   enc.SetSpeedOptions(speed, speed);
   enc.SetAttributeQuantization(draco::GeometryAttribute::POSITION, qp);

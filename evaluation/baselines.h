@@ -19,8 +19,10 @@
 
 namespace splinemesh {
 
-// Encodes positions and triangles only. Returns an empty vector on failure.
-std::vector<uint8_t> DracoEncode(const Mesh& mesh, int compression_level, int qp);
+// Encodes positions and triangles only; with `qn` > 0 also the mesh's
+// first 3-component normal attribute, quantized to qn bits (Draco's
+// -qn). Returns an empty vector on failure.
+std::vector<uint8_t> DracoEncode(const Mesh& mesh, int compression_level, int qp, int qn = 0);
 // Decodes a Draco mesh; false on failure.
 bool DracoDecode(const std::vector<uint8_t>& bytes, Mesh* mesh);
 
