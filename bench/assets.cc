@@ -40,6 +40,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "attribute_compare.h"
 #include "distortion.h"
 #include "gltf_io.h"
 #include "gltf_transcode.h"
@@ -200,103 +201,6 @@ Mesh Triangles(const MeshData& data) {
   m.positions = data.positions;
   m.indices = data.indices;
   return m;
-}
-
-// Normal angle and texture coordinate error of `test` against `ref`: each
-// vertex of `test` is matched with the vertices of `ref` nearest to it in
-// position (within a millionth of the diagonal of the nearest; several at a
-// seam), and takes the smallest error among them. Texture coordinates in
-// units of the reference's largest UV range side. -1: not measured.
-struct AttributeErrors {
-  double normal_max = -1, normal_mean = -1, uv_max = -1, uv_mean = -1;
-};
-
-AttributeErrors MeasureAttributes(const MeshData& ref, const MeshData& test) {
-  AttributeErrors e;
-  const bool normals = !ref.normals.empty() && !test.normals.empty();
-  const bool uvs = !ref.texcoords.empty() && !test.texcoords.empty();
-  if ((!normals && !uvs) || ref.num_vertices() == 0 || test.num_vertices() == 0) return e;
-  Mesh rm;
-  rm.positions = ref.positions;
-  const double diag = ScaleOf(rm).diagonal;
-  if (!(diag > 0)) return e;
-  // A hash grid of the reference positions.
-  const double cell = diag / 256;
-  auto key = [&](double x, double y, double z) {
-    const int64_t i = int64_t(std::floor(x / cell)), j = int64_t(std::floor(y / cell)), k = int64_t(std::floor(z / cell));
-    return (uint64_t(i) * 73856093u) ^ (uint64_t(j) * 19349663u) ^ (uint64_t(k) * 83492791u);
-  };
-  std::unordered_map<uint64_t, std::vector<uint32_t>> grid;
-  for (uint32_t v = 0; v < ref.num_vertices(); ++v) {
-    const float* p = &ref.positions[3 * size_t(v)];
-    grid[key(p[0], p[1], p[2])].push_back(v);
-  }
-  double uv_range = 0;
-  if (uvs) {
-    for (int k = 0; k < 2; ++k) {
-      double lo = 1e300, hi = -1e300;
-      for (size_t v = 0; v < ref.texcoords.size() / 2; ++v) {
-        lo = std::min(lo, double(ref.texcoords[2 * v + k]));
-        hi = std::max(hi, double(ref.texcoords[2 * v + k]));
-      }
-      uv_range = std::max(uv_range, hi - lo);
-    }
-    if (!(uv_range > 0)) uv_range = 1;
-  }
-  double n_sum = 0, uv_sum = 0;
-  size_t matched = 0;
-  e.normal_max = normals ? 0 : -1;
-  e.uv_max = uvs ? 0 : -1;
-  std::vector<std::pair<double, uint32_t>> near;
-  for (uint32_t v = 0; v < test.num_vertices(); ++v) {
-    const float* p = &test.positions[3 * size_t(v)];
-    near.clear();
-    double best = 1e300;
-    for (int dx = -1; dx <= 1; ++dx) {
-      for (int dy = -1; dy <= 1; ++dy) {
-        for (int dz = -1; dz <= 1; ++dz) {
-          auto it = grid.find(key(p[0] + dx * cell, p[1] + dy * cell, p[2] + dz * cell));
-          if (it == grid.end()) continue;
-          for (uint32_t r : it->second) {
-            const float* q = &ref.positions[3 * size_t(r)];
-            const double d = std::sqrt(double(p[0] - q[0]) * (p[0] - q[0]) + double(p[1] - q[1]) * (p[1] - q[1]) +
-                                       double(p[2] - q[2]) * (p[2] - q[2]));
-            near.emplace_back(d, r);
-            best = std::min(best, d);
-          }
-        }
-      }
-    }
-    if (near.empty()) continue;
-    double n_err = 1e300, uv_err = 1e300;
-    for (const auto& [d, r] : near) {
-      if (d > best + 1e-6 * diag) continue;
-      if (normals) {
-        const float* a = &ref.normals[3 * size_t(r)];
-        const float* b = &test.normals[3 * size_t(v)];
-        const double dot = double(a[0]) * b[0] + double(a[1]) * b[1] + double(a[2]) * b[2];
-        n_err = std::min(n_err, std::acos(std::clamp(dot, -1.0, 1.0)) * 180 / 3.14159265358979323846);
-      }
-      if (uvs) {
-        const double du = std::abs(double(ref.texcoords[2 * size_t(r)]) - test.texcoords[2 * size_t(v)]);
-        const double dv = std::abs(double(ref.texcoords[2 * size_t(r) + 1]) - test.texcoords[2 * size_t(v) + 1]);
-        uv_err = std::min(uv_err, std::max(du, dv) / uv_range);
-      }
-    }
-    ++matched;
-    if (normals) {
-      e.normal_max = std::max(e.normal_max, n_err);
-      n_sum += n_err;
-    }
-    if (uvs) {
-      e.uv_max = std::max(e.uv_max, uv_err);
-      uv_sum += uv_err;
-    }
-  }
-  if (matched == 0) return AttributeErrors();
-  if (normals) e.normal_mean = n_sum / double(matched);
-  if (uvs) e.uv_mean = uv_sum / double(matched);
-  return e;
 }
 
 struct Column {

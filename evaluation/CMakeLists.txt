@@ -12,7 +12,7 @@ pkg_check_modules(ZSTD REQUIRED IMPORTED_TARGET libzstd)
 find_library(MESHOPTIMIZER_LIBRARY meshoptimizer REQUIRED)
 find_path(MESHOPTIMIZER_INCLUDE_DIR meshoptimizer.h REQUIRED)
 
-add_library(splinemesh_evaluation baselines.cc compare.cc compare_command.cc render.cc spectral.cc)
+add_library(splinemesh_evaluation attribute_compare.cc baselines.cc compare.cc compare_command.cc render.cc spectral.cc)
 target_include_directories(splinemesh_evaluation PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}
   PRIVATE ${MESHOPTIMIZER_INCLUDE_DIR} ${METIS_INCLUDE_DIR})
 target_link_libraries(splinemesh_evaluation

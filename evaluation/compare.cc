@@ -356,7 +356,8 @@ Result<CompareResult> RunCompare(const Mesh& mesh, const CompareOptions& options
 
 std::string CompareTable(const CompareResult& r) {
   std::ostringstream o;
-  if (r.savings.empty()) return "no rate of ours to compare at\n";
+  const std::string attributes = r.attributes.empty() ? "" : "\n" + AttributeTable(r.attributes, r.attribute_vertices);
+  if (r.savings.empty()) return "no rate of ours to compare at\n" + attributes;
   o << "Bytes each codec needs for our symmetric Hausdorff error (and our saving):\n";
   o << "| bpv | ours bytes | Hausdorff % |";
   for (const std::string& c : r.savings[0].codecs) o << " " << c << " |";
@@ -368,6 +369,7 @@ std::string CompareTable(const CompareResult& r) {
     for (size_t i = 0; i < s.codecs.size(); ++i) o << " " << SavingCell(s.baseline_bytes[i], s.saving[i]) << " |";
     o << "\n";
   }
+  o << attributes;
   return o.str();
 }
 
@@ -468,13 +470,40 @@ Status WriteCompareOutputs(const CompareResult& r, const Mesh& mesh, const std::
     row["baselines"] = per;
     savings.push_back(row);
   }
-  const json doc = {{"input", r.input},
+  json doc = {{"input", r.input},
                     {"vertices", r.vertices},
                     {"faces", r.faces},
                     {"metric", "symmetric Hausdorff, mean and RMS surface distance relative to the input's bounding-box "
                                "diagonal (metrics/, Embree, area-uniform samples plus vertices)"},
                     {"points", points},
                     {"savings_at_equal_hausdorff", savings}};
+  if (!r.attributes.empty()) {
+    json runs = json::array();
+    auto opt = [](double x) { return x >= 0 ? json(x) : json(nullptr); };
+    for (const AttributeRun& a : r.attributes) {
+      json parts = json::array();
+      for (const AttributeRun::Part& p : a.parts) {
+        parts.push_back({{"attribute", p.attribute},
+                         {"bytes", p.bytes},
+                         {"bits_per_vertex", 8.0 * double(p.bytes) / std::max(1u, r.attribute_vertices)},
+                         {"predictor", p.predictor}});
+      }
+      runs.push_back({{"codec", a.codec},
+                      {"parameter", a.parameter},
+                      {"bytes", a.bytes},
+                      {"attributes", parts},
+                      {"normal_max_degrees", opt(a.errors.normal_max)},
+                      {"normal_mean_degrees", opt(a.errors.normal_mean)},
+                      {"uv_max", opt(a.errors.uv_max)},
+                      {"uv_mean", opt(a.errors.uv_mean)},
+                      {"color_max", opt(a.errors.color_max)},
+                      {"note", a.note}});
+    }
+    doc["attributes"] = {{"vertices", r.attribute_vertices},
+                                 {"metric", "errors against the input, each decoded vertex matched with the input "
+                                            "vertices nearest to it; UV error in units of the largest UV range side"},
+                                 {"runs", runs}};
+  }
   {
     std::ofstream f(fs::path(dir) / "results.json");
     f << doc.dump(1) << "\n";
@@ -579,6 +608,42 @@ Status WriteCompareOutputs(const CompareResult& r, const Mesh& mesh, const std::
       h << "</tr>\n";
     }
     h << "</table>\n<h2>Rate-distortion</h2>\n<img src='rd.png' width='100%' alt='rate-distortion plot'>\n";
+    if (!r.attributes.empty()) {
+      h << "<h2>Attributes</h2>\n<p>Each codec with the input's normals, texture coordinates and colours ("
+        << r.attribute_vertices << " vertices, seams kept), at gltf-transform's Draco precisions. Errors against "
+           "the input; UV error in units of the largest UV range side.</p>\n<table><tr><th>codec</th><th>settings</th>"
+           "<th>stream bytes</th><th>attribute</th><th>bytes</th><th>bpv</th><th>prediction</th>"
+           "<th>normal max / mean</th><th>UV max / mean</th><th>colour max</th></tr>\n";
+      for (const AttributeRun& a : r.attributes) {
+        const size_t rows = std::max<size_t>(1, a.parts.size());
+        for (size_t i = 0; i < rows; ++i) {
+          h << "<tr>";
+          if (i == 0) {
+            h << "<td rowspan=" << rows << ">" << HtmlEscape(a.codec) << "</td><td rowspan=" << rows << ">"
+              << HtmlEscape(a.parameter) << "</td><td rowspan=" << rows << ">"
+              << (a.bytes ? std::to_string(a.bytes) : HtmlEscape(a.note)) << "</td>";
+          }
+          if (i < a.parts.size()) {
+            const AttributeRun::Part& p = a.parts[i];
+            h << "<td>" << HtmlEscape(p.attribute) << "</td><td>" << p.bytes << "</td><td>"
+              << Fmt("%.2f", 8.0 * double(p.bytes) / std::max(1u, r.attribute_vertices)) << "</td><td>"
+              << HtmlEscape(p.predictor) << "</td>";
+          } else {
+            h << "<td></td><td></td><td></td><td></td>";
+          }
+          if (i == 0) {
+            const AttributeErrors& e = a.errors;
+            h << "<td rowspan=" << rows << ">"
+              << (e.normal_max >= 0 ? Fmt("%.3f°", e.normal_max) + " / " + Fmt("%.3f°", e.normal_mean) : "—")
+              << "</td><td rowspan=" << rows << ">"
+              << (e.uv_max >= 0 ? Fmt("%.6f", e.uv_max) + " / " + Fmt("%.6f", e.uv_mean) : "—")
+              << "</td><td rowspan=" << rows << ">" << (e.color_max >= 0 ? Fmt("%.4f", e.color_max) : "—") << "</td>";
+          }
+          h << "</tr>\n";
+        }
+      }
+      h << "</table>\n";
+    }
     h << "<h2>Renders at the same rate</h2>\n" << figures.str();
     h << "<h2>All runs</h2>\n<table><tr><th>codec</th><th>parameter</th><th>bytes</th><th>bpv</th><th>Hausdorff %</th>"
          "<th>mean %</th><th>RMS %</th><th>PSNR dB</th><th>encode ms</th><th>decode ms</th><th>note</th></tr>\n";

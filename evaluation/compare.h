@@ -21,6 +21,7 @@
 #include <string>
 #include <vector>
 
+#include "attribute_compare.h"
 #include "distortion.h"
 #include "splinemesh/splinemesh.h"
 #include "splinemesh/status.h"
@@ -70,6 +71,11 @@ struct CompareResult {
   uint32_t vertices = 0, faces = 0;
   std::vector<ComparePoint> points;  // grouped by codec, in sweep order
   std::vector<CompareSaving> savings;
+  // With an input that has normals, texture coordinates or colours: each
+  // codec with them (CompareAttributes), on the input's vertices as they
+  // are, `attribute_vertices` of them.
+  std::vector<AttributeRun> attributes;
+  uint32_t attribute_vertices = 0;
 };
 
 // The bytes a codec's sweep needs for `hausdorff` (see CompareSaving).

@@ -57,6 +57,8 @@ Status RunCompareCommand(const CompareJob& job, std::ostream& log) {
   }
   const auto t0 = std::chrono::steady_clock::now();
   SM_ASSIGN_OR_RETURN(CompareResult r, RunCompare(mesh, o));
+  r.attributes = CompareAttributes(data);
+  r.attribute_vertices = data.num_vertices();
   if (tty) std::fprintf(stderr, "\r%70s\r", "");
   r.input = job.input;
   if (!job.out_dir.empty()) SM_RETURN_IF_ERROR(WriteCompareOutputs(r, mesh, job.out_dir, &notes));

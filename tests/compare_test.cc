@@ -211,6 +211,68 @@ TEST_F(CompareTest, RendersAreNonEmptyImagesOfTheRightSize) {
   EXPECT_GT(hi - lo, 60) << "shading varies across the surface";
 }
 
+// With normals, texture coordinates and colours, compare runs each codec
+// with them: every run codes all three, splinemesh's decoded attributes are
+// within their quantization bounds of the input (matched vertex by vertex),
+// Draco's are measured, and results.json and index.html carry them.
+TEST(Compare, AttributesOfEveryCodec) {
+  const Mesh t = test::Torus(40, 20);
+  MeshData d;
+  d.positions = t.positions;
+  d.indices = t.indices;
+  const uint32_t n = t.num_vertices();
+  std::vector<double> nsum(size_t(n) * 3, 0.0);
+  for (size_t f = 0; f < t.indices.size(); f += 3) {
+    const float* a = &t.positions[3 * size_t(t.indices[f])];
+    const float* b = &t.positions[3 * size_t(t.indices[f + 1])];
+    const float* c = &t.positions[3 * size_t(t.indices[f + 2])];
+    const double e1[3] = {b[0] - a[0], b[1] - a[1], b[2] - a[2]}, e2[3] = {c[0] - a[0], c[1] - a[1], c[2] - a[2]};
+    const double x[3] = {e1[1] * e2[2] - e1[2] * e2[1], e1[2] * e2[0] - e1[0] * e2[2], e1[0] * e2[1] - e1[1] * e2[0]};
+    for (int k = 0; k < 3; ++k) {
+      for (int j = 0; j < 3; ++j) nsum[3 * size_t(t.indices[f + k]) + j] += x[j];
+    }
+  }
+  for (uint32_t v = 0; v < n; ++v) {
+    const double* q = &nsum[3 * size_t(v)];
+    const double l = std::sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2]);
+    for (int j = 0; j < 3; ++j) d.normals.push_back(float(q[j] / l));
+    const float* p = &t.positions[3 * size_t(v)];
+    d.texcoords.insert(d.texcoords.end(), {0.5f + 0.3f * p[0], 0.5f + 0.3f * p[1]});
+    d.colors.insert(d.colors.end(), {0.5f + 0.4f * std::sin(3 * p[0]), 0.5f + 0.4f * std::cos(2 * p[1]), 0.25f, 1.0f});
+  }
+  const std::vector<AttributeRun> runs = CompareAttributes(d);
+  ASSERT_EQ(runs.size(), 3u);
+  for (const AttributeRun& r : runs) {
+    SCOPED_TRACE(r.codec);
+    ASSERT_GT(r.bytes, 0u) << r.note;
+    ASSERT_EQ(r.parts.size(), 3u);
+    for (const AttributeRun::Part& p : r.parts) EXPECT_GT(p.bytes, 0u) << p.attribute;
+    ASSERT_GE(r.errors.normal_max, 0);
+    ASSERT_GE(r.errors.uv_max, 0);
+    ASSERT_GE(r.errors.color_max, 0);
+    if (r.codec == "draco") continue;
+    EXPECT_LE(r.errors.normal_max, 0.2) << "degrees at 10 octahedral bits";
+    EXPECT_LE(r.errors.uv_max, 0.5 / 4095 * 1.01 + 1e-6) << "half a 12-bit step of the range";
+    EXPECT_LE(r.errors.color_max, 0.5 * 0.8 / 255 * 1.01 + 1e-6) << "half an 8-bit step of the colours' range";
+    EXPECT_FALSE(r.parts[0].predictor.empty());
+  }
+  EXPECT_NE(AttributeTable(runs, n).find("| draco |"), std::string::npos);
+  CompareResult r;
+  r.input = "torus with attributes";
+  r.attributes = runs;
+  r.attribute_vertices = n;
+  const std::string dir = ::testing::TempDir() + "/compare_attributes_" + std::to_string(getpid());
+  fs::remove_all(dir);
+  std::vector<std::string> notes;
+  ASSERT_TRUE(WriteCompareOutputs(r, t, dir, &notes).ok());
+  const json doc = json::parse(ReadText(fs::path(dir) / "results.json"));
+  ASSERT_TRUE(doc.contains("attributes"));
+  ASSERT_EQ(doc["attributes"]["runs"].size(), 3u);
+  EXPECT_EQ(doc["attributes"]["runs"][2]["codec"], "draco");
+  EXPECT_EQ(doc["attributes"]["runs"][0]["attributes"].size(), 3u);
+  EXPECT_NE(ReadText(fs::path(dir) / "index.html").find("<h2>Attributes</h2>"), std::string::npos);
+}
+
 TEST(Compare, RejectsBadRequests) {
   const Mesh m = test::Torus(12, 6);
   CompareOptions o;
