@@ -5,7 +5,9 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <future>
 #include <map>
+#include <mutex>
 #include <optional>
 #include <tuple>
 #include <utility>
@@ -38,35 +40,39 @@ class Coder {
  public:
   Coder(const Mesh& mesh, const EncodeOptions& options) : mesh_(mesh), options_(options) {}
 
+  // Creates the session of this mode and layout now (so that it can be
+  // made while another runs). Thread-safe like Run.
+  Status Prepare(const EncodeOptions& options) { return SessionFor(options).status(); }
+
+  // Safe to call from several threads at once (EncoderSession::Encode is).
   Result<Trial> Run(const EncodeOptions& options) {
     const bool bs = options.mode == GeometryMode::kBspline;
-    Session& s = sessions_[Key(options)];
-    if (!s.session) {
-      EncodeOptions o = options_;
-      o.mode = options.mode;
-      o.patches = options.patches;
-      o.grid = options.grid;
-      const auto t0 = Clock::now();
-      SM_ASSIGN_OR_RETURN(s.session, EncoderSession::Create(mesh_, o));
-      s.setup_ms = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+    SM_ASSIGN_OR_RETURN(Session * s, SessionFor(options));
+    std::vector<uint32_t> indices;
+    {
+      std::lock_guard<std::mutex> lock(s->mutex);
+      indices = s->indices;
     }
     Trial t;
     t.options = options;
     const auto t0 = Clock::now();
-    SM_ASSIGN_OR_RETURN(t.encoded, s.session->Encode(options));
+    SM_ASSIGN_OR_RETURN(t.encoded, s->session->Encode(options));
     const auto t1 = Clock::now();
     // What one encode at this rate costs: the session's setup plus this.
-    t.encode_ms = s.setup_ms + std::chrono::duration<double, std::milli>(t1 - t0).count();
-    if (bs && !s.indices.empty() && !t.encoded.layer_positions.empty()) {
+    t.encode_ms = s->setup_ms + std::chrono::duration<double, std::milli>(t1 - t0).count();
+    if (bs && !indices.empty() && !t.encoded.layer_positions.empty()) {
       // The encoder says what the decoder gets (tests hold it to that), and
       // the triangles are the session's: no need to decode while searching.
-      t.decoded.indices = s.indices;
+      t.decoded.indices = std::move(indices);
       t.decoded.positions = t.encoded.layer_positions.back();
       t.verified = false;
       return t;
     }
     SM_RETURN_IF_ERROR(Verify(&t));
-    if (bs) s.indices = t.decoded.indices;
+    if (bs) {
+      std::lock_guard<std::mutex> lock(s->mutex);
+      s->indices = t.decoded.indices;
+    }
     return t;
   }
 
@@ -80,7 +86,10 @@ class Coder {
   }
   const Mesh& mesh() const { return mesh_; }
   // Frees the session of this mode and layout.
-  void Drop(const EncodeOptions& options) { sessions_.erase(Key(options)); }
+  void Drop(const EncodeOptions& options) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    sessions_.erase(Key(options));
+  }
 
  private:
   static std::tuple<int, uint32_t, int> Key(const EncodeOptions& o) {
@@ -88,13 +97,42 @@ class Coder {
     return {int(o.mode), bs ? o.patches : 0, bs ? o.grid : 0};
   }
   struct Session {
+    std::mutex mutex;  // guards the fields below; held while the session is made
     std::unique_ptr<EncoderSession> session;
     double setup_ms = 0;
     std::vector<uint32_t> indices;  // decoded triangles (bspline)
   };
+  // The session of this mode and layout, made on first use; encodes of
+  // other sessions go on meanwhile. The map's lock is held only to find the
+  // entry (std::map's nodes do not move).
+  Result<Session*> SessionFor(const EncodeOptions& options) {
+    Session* s;
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      std::unique_ptr<Session>& slot = sessions_[Key(options)];
+      if (!slot) slot = std::make_unique<Session>();
+      s = slot.get();
+    }
+    std::lock_guard<std::mutex> lock(s->mutex);
+    if (!s->session) {
+      // One session made at a time: two at once on two cores measured
+      // slower than one after the other (each is parallel inside).
+      std::lock_guard<std::mutex> create(create_mutex_);
+      EncodeOptions o = options_;
+      o.mode = options.mode;
+      o.patches = options.patches;
+      o.grid = options.grid;
+      const auto t0 = Clock::now();
+      SM_ASSIGN_OR_RETURN(s->session, EncoderSession::Create(mesh_, o));
+      s->setup_ms = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+    }
+    return s;
+  }
   const Mesh& mesh_;
   EncodeOptions options_;
-  std::map<std::tuple<int, uint32_t, int>, Session> sessions_;
+  std::map<std::tuple<int, uint32_t, int>, std::unique_ptr<Session>> sessions_;
+  std::mutex mutex_;         // guards sessions_
+  std::mutex create_mutex_;  // held while a session is made
 };
 
 // Distortion of every layer (bspline; only the last with `last_only`) or of
@@ -314,25 +352,55 @@ double StepAt(const MeshScale& sc, double q) { return sc.side / (std::exp2(q) - 
 // The finest of a one-parameter family of encodes that fits in `bytes`:
 // `set(o, x)` sets the refinement for parameter x, and sizes grow from
 // `coarse` towards `fine`. The coarse end first (nothing if it does not
-// fit), then a bisection, `steps` encodes in all. Returns the stream and its
-// parameter.
+// fit), then a search of the bracket between the finest that fits and the
+// coarsest that does not, until it is no wider than a bisection of `steps`
+// encodes would leave it, with at most `steps` encodes. The next parameter
+// is where the line through the two nearest sizes meets `bytes` (sizes grow
+// about linearly with the refinement's bits), kept at least a tenth of the
+// bracket from its ends (half-way when that leaves no progress). Returns
+// the stream and its parameter.
 Result<std::optional<std::pair<Trial, double>>> FinestThatFits(Coder& coder, EncodeOptions o, uint64_t bytes,
                                                                double coarse, double fine, int steps,
                                                                void (*set)(EncodeOptions*, double, const MeshScale&),
                                                                const MeshScale& sc) {
   std::optional<std::pair<Trial, double>> fit;
   double good = coarse, bad = fine;
+  double good_size = 0, bad_size = -1;  // bad_size < 0: not encoded
+  double prev_x = coarse, prev_size = 0;  // the encode before the latest that fits (for the secant)
+  const double tolerance = std::abs(fine - coarse) / std::exp2(double(steps - 1));
   for (int it = 0; it < steps; ++it) {
-    const double x = it == 0 ? coarse : 0.5 * (good + bad);
+    double x = coarse;
+    if (it > 0) {
+      if (std::abs(bad - good) <= tolerance) break;
+      x = 0.5 * (good + bad);
+      // The secant through the bracket's ends, else through the two latest
+      // that fit.
+      double x0 = good, s0 = good_size, x1 = bad, s1 = bad_size;
+      if (bad_size < 0) {
+        x1 = prev_x;
+        s1 = prev_size;
+      }
+      if (s1 != s0 && x1 != x0) {
+        const double guess = x0 + (double(bytes) - s0) * (x1 - x0) / (s1 - s0);
+        const double lo = std::min(good, bad) + 0.1 * std::abs(bad - good);
+        const double hi = std::max(good, bad) - 0.1 * std::abs(bad - good);
+        if (std::isfinite(guess)) x = std::clamp(guess, lo, hi);
+      }
+    }
     set(&o, x, sc);
     SM_ASSIGN_OR_RETURN(Trial t, coder.Run(o));
+    const double size = double(t.encoded.bytes.size());
     if (t.encoded.bytes.size() <= bytes) {
+      prev_x = good;
+      prev_size = good_size;
       good = x;
+      good_size = size;
       fit.emplace(std::move(t), x);
     } else if (it == 0) {
       break;  // even the coarsest does not fit
     } else {
       bad = x;
+      bad_size = size;
     }
   }
   return fit;
@@ -354,22 +422,43 @@ Result<Trial> RefinedAtRate(Coder& coder, const EncodeOptions& layout, uint64_t 
   char buf[160];
   const std::string plain_note = best.note;
   auto consider = [&](Trial t, const std::string& what) -> Status {
-    SM_RETURN_IF_ERROR(Measure(coder.mesh(), &t, sparse, true));
+    if (t.distortion.empty()) SM_RETURN_IF_ERROR(Measure(coder.mesh(), &t, sparse, true));
     note += (note.empty() ? "" : ", ") + what + " " + std::to_string(t.encoded.bytes.size()) + " bytes " +
             Percent(FinalHausdorff(t));
     if (FinalHausdorff(t) < FinalHausdorff(best)) std::swap(best, t);
     return Status::Ok();
   };
   const uint32_t nv = coder.mesh().num_vertices();
-  for (const RefineBase& base : RefineBases(layout, nv, false)) {
-    const double cbpv = base.control_bpv;
+  // The bases' searches (and the measures of what they find) are
+  // independent: run at once (the streams do not depend on it), then
+  // considered in order.
+  const std::vector<RefineBase> bases = RefineBases(layout, nv, false);
+  std::vector<EncodeOptions> base_options;
+  std::vector<std::future<Result<std::optional<std::pair<Trial, double>>>>> searches;
+  for (const RefineBase& base : bases) {
     EncodeOptions o = WithoutTargets(base.layout);
-    o.control_bytes = ControlBytesAt(cbpv, nv);
+    o.control_bytes = ControlBytesAt(base.control_bpv, nv);
+    base_options.push_back(o);
     // The step of q-bit quantization, q from 2 (coarse) to 20.
-    SM_ASSIGN_OR_RETURN(auto fit, FinestThatFits(
-                                      coder, o, bytes, 2, 20, 8,
-                                      [](EncodeOptions* e, double q, const MeshScale& m) { e->refine_step = StepAt(m, q); },
-                                      sc));
+    searches.push_back(std::async(std::launch::async, [&coder, o, bytes, &sc, &sparse]()
+                                      -> Result<std::optional<std::pair<Trial, double>>> {
+      SM_ASSIGN_OR_RETURN(auto fit, FinestThatFits(
+                                        coder, o, bytes, 2, 20, 8,
+                                        [](EncodeOptions* e, double q, const MeshScale& m) { e->refine_step = StepAt(m, q); },
+                                        sc));
+      if (fit) SM_RETURN_IF_ERROR(Measure(coder.mesh(), &fit->first, sparse, true));
+      return fit;
+    }));
+  }
+  for (size_t i = 0; i < bases.size(); ++i) {
+    const double cbpv = bases[i].control_bpv;
+    const EncodeOptions& o = base_options[i];
+    auto result = searches[i].get();
+    if (!result.ok()) {
+      for (size_t j = i + 1; j < searches.size(); ++j) searches[j].wait();
+      return result.status();
+    }
+    auto fit = std::move(*result);
     if (!fit) continue;
     std::snprintf(buf, sizeof buf, "%s, control %.2g bpv + refinement to %.1f bits", BaseName(o).c_str(), cbpv,
                   fit->second);
@@ -611,7 +700,20 @@ Result<Trial> TgAtVertexBound(Coder& coder, const EncodeOptions& options, double
 // the goal says no, the refined ones; the lowest Hausdorff error wins.
 Result<Trial> BsplineBestAtRate(Coder& coder, const EncodeOptions& options, uint64_t bytes, const GeometryGoal& goal,
                                 bool search) {
-  SM_ASSIGN_OR_RETURN(Trial plain, BsplineAtRate(coder, options, bytes, search));
+  // Without a layout search the refinement bases are known now: their
+  // sessions are made while the plain stream is searched.
+  std::vector<std::future<Status>> warm;
+  if (!search && !goal.no_refine && coder.mesh().num_vertices() <= goal.search_max_vertices) {
+    EncodeOptions layout = WithoutTargets(options);
+    layout.mode = GeometryMode::kBspline;
+    for (const RefineBase& base : RefineBases(layout, coder.mesh().num_vertices(), false)) {
+      if (base.layout.patches == layout.patches && base.layout.grid == layout.grid) continue;
+      warm.push_back(std::async(std::launch::async, [&coder, o = base.layout] { return coder.Prepare(o); }));
+    }
+  }
+  Result<Trial> plain_or = BsplineAtRate(coder, options, bytes, search);
+  for (auto& w : warm) SM_RETURN_IF_ERROR(w.get());
+  SM_ASSIGN_OR_RETURN(Trial plain, std::move(plain_or));
   if (goal.no_refine) return plain;
   if (coder.mesh().num_vertices() > goal.search_max_vertices) {
     // A bisection of refined encodes costs minutes per million vertices.
@@ -769,8 +871,14 @@ Result<Pick> CompareModes(const Mesh& mesh, Coder& coder, ModeSearcher& tg_searc
     SM_RETURN_IF_ERROR(Measure(mesh, &*bs, DistortionOptions(), true));
     return Pick{std::move(*bs), "auto: " + Describe(*bs) + " (tg: " + tg.status().message() + ")"};
   }
-  SM_RETURN_IF_ERROR(Measure(mesh, &*tg));
-  SM_RETURN_IF_ERROR(Measure(mesh, &*bs, DistortionOptions(), true));
+  {
+    // Both at once (independent).
+    auto tg_measure = std::async(std::launch::async, [&] { return Measure(mesh, &*tg); });
+    const Status bs_status = Measure(mesh, &*bs, DistortionOptions(), true);
+    const Status tg_status = tg_measure.get();
+    SM_RETURN_IF_ERROR(tg_status);
+    SM_RETURN_IF_ERROR(bs_status);
+  }
   bool pick_bs = FinalHausdorff(*bs) < FinalHausdorff(*tg);
   std::string why = "auto, at " + std::to_string(bytes) + " bytes: " + Describe(*tg) + " / " + Describe(*bs);
   if (pick_bs && tg->options.position_bits < 16 && bs->encoded.bytes.size() > tg->encoded.bytes.size()) {
@@ -888,7 +996,12 @@ Result<ChosenGeometry> ChooseAndEncodeAtGoal(const Mesh& mesh, const EncodeOptio
     return Finish(std::move(t), "");
   }
   const bool try_bspline = !goal.auto_mode || mesh.num_vertices() >= goal.auto_min_vertices;
-  const bool search = goal.search_layouts && mesh.num_vertices() <= goal.search_max_vertices;
+  // Layouts are searched only for a goal the user gave: at auto's default
+  // (tg's size at --qp, a high rate where the refinement layers set the
+  // error) the neighbouring layouts measured the same bspline error on every
+  // shared mesh at twice the time.
+  const bool search = goal.search_layouts && (rate > 0 || goal.max_error > 0) &&
+                      mesh.num_vertices() <= goal.search_max_vertices;
   Coder coder(mesh, options);
   auto measured = [&](Trial t, std::string why) -> Result<ChosenGeometry> {
     const size_t layers = std::max<size_t>(1, t.encoded.layer_positions.size());

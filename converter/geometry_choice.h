@@ -38,7 +38,8 @@ struct GeometryGoal {
   // Auto mode: meshes with fewer vertices are coded in tg without trying
   // bspline (too few vertices for patches to pay for themselves).
   uint32_t auto_min_vertices = 200;
-  // bspline with automatic patches and grid, at a rate or an error bound:
+  // bspline with automatic patches and grid, at a rate or an error bound
+  // the user gave (not at auto's default comparison at tg's size):
   // also try neighbouring layouts (patch count x 3/4 and x 3/2, grid - 4)
   // and the paper's 50 x 24^2, and keep the one with the lower error at the
   // rate (or the smaller stream within the bound). Up to five times the
