@@ -336,7 +336,7 @@ int RunAssets(int argc, char** argv) {
       auto enc = EncodeModel(loaded->model, o, &report);
       std::vector<std::string> notes;
       const std::string out = stem + (q == 0 ? "_sm.glb" : q == 1 ? "_sm14.glb" : "_smca.glb");
-      if (enc.ok() && SaveGltf(*enc, out, loaded->base_dir, &notes).ok()) col[q] = Measure(out, *reference, q != 5);
+      if (enc.ok() && SaveGltf(*enc, out, &notes).ok()) col[q] = Measure(out, *reference, q != 5);
     }
     if (RunTool(Quote(gt) + " draco " + Quote(path) + " " + Quote(stem + "_gt.glb"))) {
       col[2] = Measure(stem + "_gt.glb", *reference, true);

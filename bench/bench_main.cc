@@ -726,7 +726,7 @@ int RunCompareBench(int argc, char** argv) {
 // Normals, bits per vertex of their payload at --qn: splinemesh in
 // mode tg (its geometric prediction from the exact positions, and the one
 // it chose) and in mode bspline at its defaults (the surface normal,
-// predictor 6, and the one it chose), next to Draco (libdraco at -cl 7,
+// predictor 6, forced, and the one it chose), next to Draco (libdraco at -cl 7,
 // draco_encoder's default, and -cl 10: the stream with the normals less
 // the stream without, the same -qp). Every mesh of --meshes with normals,
 // and the files given.
@@ -775,9 +775,20 @@ int RunNormals(int argc, char** argv) {
       auto enc = Encode(m, o);
       if (!enc.ok() || enc->stats.attributes.empty()) continue;
       const AttributeStats& a = enc->stats.attributes[0];
-      // The copies form when it is the smaller.
+      // The geometric prediction (tried in mode tg; predictor 6 forced in
+      // mode bspline), the copies form when it is the smaller.
       double own = -1;
-      for (const auto& [p, bytes] : a.tried) {
+      std::vector<std::pair<std::string, size_t>> own_tried = a.tried;
+      if (mode == 1) {
+        for (int p : {6, 128 + 6}) {
+          o.attribute_predictors = {p};
+          auto forced = Encode(m, o);
+          if (forced.ok() && !forced->stats.attributes.empty()) {
+            for (const auto& t : forced->stats.attributes[0].tried) own_tried.push_back(t);
+          }
+        }
+      }
+      for (const auto& [p, bytes] : own_tried) {
         if (p.find(mode ? "surface normal" : "geometric") != std::string::npos && (own < 0 || double(bytes) < own)) {
           own = double(bytes);
         }

@@ -85,7 +85,8 @@ class Coder {
     return Status::Ok();
   }
   const Mesh& mesh() const { return mesh_; }
-  // Frees the session of this mode and layout.
+  // Frees the session of this mode and layout. Not while another thread
+  // may use it (Run keeps a pointer to it).
   void Drop(const EncodeOptions& options) {
     std::lock_guard<std::mutex> lock(mutex_);
     sessions_.erase(Key(options));
@@ -354,11 +355,13 @@ double StepAt(const MeshScale& sc, double q) { return sc.side / (std::exp2(q) - 
 // `coarse` towards `fine`. The coarse end first (nothing if it does not
 // fit), then a search of the bracket between the finest that fits and the
 // coarsest that does not, until it is no wider than a bisection of `steps`
-// encodes would leave it, with at most `steps` encodes. The next parameter
+// encodes would leave it or the stream that fits is within 1.5% of `bytes`,
+// with at most `steps` encodes. The next parameter
 // is where the line through the two nearest sizes meets `bytes` (sizes grow
 // about linearly with the refinement's bits), kept at least a tenth of the
-// bracket from its ends (half-way when that leaves no progress). Returns
-// the stream and its parameter.
+// bracket from its ends; after a step that did not halve the bracket, a
+// bisection, so the bracket at least halves every two encodes. Returns the
+// stream and its parameter.
 Result<std::optional<std::pair<Trial, double>>> FinestThatFits(Coder& coder, EncodeOptions o, uint64_t bytes,
                                                                double coarse, double fine, int steps,
                                                                void (*set)(EncodeOptions*, double, const MeshScale&),
@@ -368,11 +371,19 @@ Result<std::optional<std::pair<Trial, double>>> FinestThatFits(Coder& coder, Enc
   double good_size = 0, bad_size = -1;  // bad_size < 0: not encoded
   double prev_x = coarse, prev_size = 0;  // the encode before the latest that fits (for the secant)
   const double tolerance = std::abs(fine - coarse) / std::exp2(double(steps - 1));
+  double last_width = std::abs(fine - coarse) * 2;  // the bracket before the latest encode
   for (int it = 0; it < steps; ++it) {
     double x = coarse;
     if (it > 0) {
-      if (std::abs(bad - good) <= tolerance) break;
+      const double width = std::abs(bad - good);
+      // Done when the bracket is as narrow as a bisection would leave it,
+      // or the stream that fits is within 1.5% of the budget.
+      if (width <= tolerance || good_size >= 0.985 * double(bytes)) break;
       x = 0.5 * (good + bad);
+      // A secant step, unless the latest did not halve the bracket (a
+      // one-sided run on a curved size): then this one bisects.
+      const bool secant = width <= 0.5 * last_width;
+      last_width = width;
       // The secant through the bracket's ends, else through the two latest
       // that fit.
       double x0 = good, s0 = good_size, x1 = bad, s1 = bad_size;
@@ -380,10 +391,10 @@ Result<std::optional<std::pair<Trial, double>>> FinestThatFits(Coder& coder, Enc
         x1 = prev_x;
         s1 = prev_size;
       }
-      if (s1 != s0 && x1 != x0) {
+      if (secant && s1 != s0 && x1 != x0) {
         const double guess = x0 + (double(bytes) - s0) * (x1 - x0) / (s1 - s0);
-        const double lo = std::min(good, bad) + 0.1 * std::abs(bad - good);
-        const double hi = std::max(good, bad) - 0.1 * std::abs(bad - good);
+        const double lo = std::min(good, bad) + 0.1 * width;
+        const double hi = std::max(good, bad) - 0.1 * width;
         if (std::isfinite(guess)) x = std::clamp(guess, lo, hi);
       }
     }
@@ -408,7 +419,7 @@ Result<std::optional<std::pair<Trial, double>>> FinestThatFits(Coder& coder, Enc
 
 // Refined bspline streams within `bytes` on the layout of `layout` (mode
 // bspline, no targets): for each base of RefineBases, the
-// finest refinement step that fits (a bisection on the step, sizes only),
+// finest refinement step that fits (FinestThatFits on the step, sizes only),
 // and a sparse layer over 60% of the plain stream's control bytes with the
 // smallest threshold that fits. The one with the lowest Hausdorff error
 // (sparse samples) wins; `plain` is the plain stream to beat (measured).
@@ -430,34 +441,48 @@ Result<Trial> RefinedAtRate(Coder& coder, const EncodeOptions& layout, uint64_t 
   };
   const uint32_t nv = coder.mesh().num_vertices();
   // The bases' searches (and the measures of what they find) are
-  // independent: run at once (the streams do not depend on it), then
-  // considered in order.
+  // independent: those of different layouts run at once (the streams do not
+  // depend on it), those of one layout one after the other (its session
+  // keeps one control encoding), then all are considered in order.
   const std::vector<RefineBase> bases = RefineBases(layout, nv, false);
+  using Fit = Result<std::optional<std::pair<Trial, double>>>;
   std::vector<EncodeOptions> base_options;
-  std::vector<std::future<Result<std::optional<std::pair<Trial, double>>>>> searches;
-  for (const RefineBase& base : bases) {
-    EncodeOptions o = WithoutTargets(base.layout);
-    o.control_bytes = ControlBytesAt(base.control_bpv, nv);
+  std::vector<std::vector<size_t>> groups;  // indices into bases, by layout
+  for (size_t i = 0; i < bases.size(); ++i) {
+    EncodeOptions o = WithoutTargets(bases[i].layout);
+    o.control_bytes = ControlBytesAt(bases[i].control_bpv, nv);
     base_options.push_back(o);
-    // The step of q-bit quantization, q from 2 (coarse) to 20.
-    searches.push_back(std::async(std::launch::async, [&coder, o, bytes, &sc, &sparse]()
-                                      -> Result<std::optional<std::pair<Trial, double>>> {
-      SM_ASSIGN_OR_RETURN(auto fit, FinestThatFits(
-                                        coder, o, bytes, 2, 20, 8,
-                                        [](EncodeOptions* e, double q, const MeshScale& m) { e->refine_step = StepAt(m, q); },
-                                        sc));
-      if (fit) SM_RETURN_IF_ERROR(Measure(coder.mesh(), &fit->first, sparse, true));
-      return fit;
+    size_t g = 0;
+    while (g < groups.size() && !(base_options[groups[g][0]].patches == o.patches &&
+                                  base_options[groups[g][0]].grid == o.grid)) {
+      ++g;
+    }
+    if (g == groups.size()) groups.emplace_back();
+    groups[g].push_back(i);
+  }
+  std::vector<std::optional<Fit>> fits(bases.size());
+  std::vector<std::future<void>> searches;
+  for (const std::vector<size_t>& group : groups) {
+    searches.push_back(std::async(std::launch::async, [&, group] {
+      for (size_t i : group) {
+        // The step of q-bit quantization, q from 2 (coarse) to 20.
+        Fit fit = FinestThatFits(
+            coder, base_options[i], bytes, 2, 20, 8,
+            [](EncodeOptions* e, double q, const MeshScale& m) { e->refine_step = StepAt(m, q); }, sc);
+        if (fit.ok() && *fit) {
+          const Status st = Measure(coder.mesh(), &(*fit)->first, sparse, true);
+          if (!st.ok()) fit = st;
+        }
+        fits[i] = std::move(fit);
+      }
     }));
   }
+  for (auto& f : searches) f.get();
   for (size_t i = 0; i < bases.size(); ++i) {
     const double cbpv = bases[i].control_bpv;
     const EncodeOptions& o = base_options[i];
-    auto result = searches[i].get();
-    if (!result.ok()) {
-      for (size_t j = i + 1; j < searches.size(); ++j) searches[j].wait();
-      return result.status();
-    }
+    Fit& result = *fits[i];
+    if (!result.ok()) return result.status();
     auto fit = std::move(*result);
     if (!fit) continue;
     std::snprintf(buf, sizeof buf, "%s, control %.2g bpv + refinement to %.1f bits", BaseName(o).c_str(), cbpv,

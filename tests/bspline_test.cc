@@ -247,7 +247,7 @@ TEST(Bspline, SurfaceNormalIsTheCrossProductOfTheDerivatives) {
     for (double& x : ctl) x = unit(rng);
     for (int trial = 0; trial < 200; ++trial) {
       double u = unit(rng) * 0.96 + 0.02, v = unit(rng) * 0.96 + 0.02;
-      if (trial % 10 == 0) u = 0.4;  // a knot: k / (n - p) for p = 1 is 0.4 at n = 7 and k = 2
+      if (trial % 10 == 0) u = 2.0 / (b.n - p);  // an interior knot, k / (n - p)
       double N[kMaxDegree + 1], dN[kMaxDegree + 1];
       b.EvaluateWithDerivative(u, N, dN);
       double sum = 0;

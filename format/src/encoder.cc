@@ -321,11 +321,19 @@ Status AttachAttributes(const Mesh& decoded_mesh, const std::vector<MeshAttribut
   AttributeGeometry geometry;
   std::vector<double> surface_normals;
   SurfaceFrames frames;
+  // The surface predictions (6, 7) only when asked for, and the normals
+  // (a second codestream decode) only for 6.
+  bool want_surface = false, want_normals = false;
+  for (int p : predictors) {
+    want_surface |= (p & 127) == 6 || (p & 127) == 7;
+    want_normals |= (p & 127) == 6;
+  }
   if (exact) {
     geometry.positions = &decoded_mesh.positions;
-  } else {
+  } else if (want_surface) {
     // What every decoder of the whole stream reads from its surfaces (the
     // refinement layers do not change it).
+    frames.with_normals = want_normals;
     const Section* ps = FindSection(sections, kSectionPatches);
     const Section* ks = FindSection(sections, kSectionControl);
     if (ps == nullptr || ks == nullptr) return InvalidArgument("attributes: a bspline stream without its sections");
@@ -334,8 +342,10 @@ Status AttachAttributes(const Mesh& decoded_mesh, const std::vector<MeshAttribut
     std::vector<float> welded;
     SM_RETURN_IF_ERROR(DecodeGeometryBspline(&pr, &kr, nullptr, stream_minor, false, tg, layout, DecodeOptions(),
                                              &welded, nullptr, &frames));
-    surface_normals = OutputNormals(layout, frames.normals);
-    geometry.surface_normals = &surface_normals;
+    if (want_normals) {
+      surface_normals = OutputNormals(layout, frames.normals);
+      geometry.surface_normals = &surface_normals;
+    }
     geometry.corner_uv = &frames.corner_uv;
   }
   std::vector<uint8_t> payload;

@@ -128,8 +128,10 @@ struct EncodeOptions {
   // Attributes: predictions to code with, as Draco's
   // SetAttributePredictionScheme (the spec's predictor numbers, + 128 for a
   // copies form): each attribute gets the first that applies to it; the
-  // others, and all when empty, the smallest of every prediction (for
-  // experiments and tests).
+  // others, and all when empty, the smallest of predictions 0 to 5. The
+  // surface predictions of mode bspline (6, 7) are used only when listed
+  // here: they read floating-point maps and surfaces that another decoder
+  // need not reproduce bit for bit.
   std::vector<int> attribute_predictors;
 };
 

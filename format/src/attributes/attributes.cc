@@ -61,6 +61,11 @@ bool IsTangentPredictor(uint8_t base) {
   return base == uint8_t(AttributePredictor::kTangent) || base == uint8_t(AttributePredictor::kTangentNormal);
 }
 
+// The predictions from mode bspline's surfaces and maps (6 and 7).
+bool IsSurfacePredictor(uint8_t base) {
+  return base == uint8_t(AttributePredictor::kSurfaceNormal) || base == uint8_t(AttributePredictor::kParamTexcoord);
+}
+
 }  // namespace
 
 bool AttributeHeader::octahedral() const {
@@ -475,8 +480,8 @@ struct Models {
 // kSurfaceNormal's residuals: the octahedral square [0, M]^2 extended past
 // its edges by the octahedron's own folds, (x, M + d) ~ (M - x, M - d),
 // (x, -d) ~ (M - x, d), (M + d, y) ~ (M - d, M - y), (-d, y) ~ (d, M - y),
-// so that a prediction that moves a little (a prefix's surfaces) moves the
-// decoded normal a little. Brings (x, y) back into the square.
+// so that a prediction that moves a little moves the decoded normal a
+// little (residuals stay small across the square's edges). Brings (x, y) back into the square.
 void OctReduce(int64_t m, int64_t* x, int64_t* y) {
   *x = Wrap(*x, 2 * m);
   *y = Wrap(*y, 2 * m);
@@ -1103,6 +1108,9 @@ Status EncodeAttributes(const std::vector<uint32_t>& indices, const std::vector<
       if (forced >= 0 && p != uint8_t(forced)) continue;
       if ((p & kPredictCopiesFlag) && !copies) continue;
       if (!PredictorApplies(h, geometry, uint8_t(p & ~kPredictCopiesFlag))) continue;
+      // The surface predictions read floating-point maps and surfaces that
+      // another decoder need not reproduce bit for bit: only when asked.
+      if (IsSurfacePredictor(uint8_t(p & ~kPredictCopiesFlag)) && forced < 0) continue;
       const uint8_t base = p & ~kPredictCopiesFlag;
       sy.normals = nullptr;
       if (IsTangentPredictor(base)) {

@@ -9,9 +9,11 @@
 // on the connectivity only, so the attribute decodes the same in every mode
 // and every prefix of a bspline stream that holds a control layer. The
 // exceptions read the geometry: in mode tg the exact positions; in mode
-// bspline the patches' (u, v) maps (connectivity only, so the same in every
-// prefix too) and the surfaces' normals, which are those of the control
-// layers decoded: a prefix's normals follow its surfaces.
+// bspline the patches' (u, v) maps (connectivity only) and the first control
+// layer's surface normals, which every prefix holds, so they too decode the
+// same in every prefix. Those two (predictors 6 and 7) read floating-point
+// results another decoder need not reproduce bit for bit; the encoder uses
+// them only when asked (EncodeOptions::attribute_predictors).
 #ifndef SPLINEMESH_ATTRIBUTES_ATTRIBUTES_H_
 #define SPLINEMESH_ATTRIBUTES_ATTRIBUTES_H_
 
