@@ -3,8 +3,9 @@ find_package(nlohmann_json 3 REQUIRED)
 find_package(draco REQUIRED)
 find_package(CLI11 REQUIRED)
 
-# Mesh file I/O (OBJ / PLY / STL), used by the converter, tests and benchmarks.
-add_library(splinemesh_io mesh_io.cc)
+# Mesh file I/O (OBJ / PLY / STL), used by the converter, tests and benchmarks,
+# and where glTF resources may be read from (also the validator's).
+add_library(splinemesh_io mesh_io.cc resource_paths.cc)
 target_include_directories(splinemesh_io PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(splinemesh_io PUBLIC splinemesh_format)
 

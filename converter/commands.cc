@@ -42,8 +42,8 @@ size_t FileSize(const std::string& path) {
 }
 
 // The input as a glTF model, whatever its format.
-Result<LoadedModel> LoadAny(const std::string& path) {
-  if (IsGltfPath(path)) return LoadGltf(path);
+Result<LoadedModel> LoadAny(const std::string& path, const ResourcePolicy& resources) {
+  if (IsGltfPath(path)) return LoadGltf(path, resources);
   SM_ASSIGN_OR_RETURN(MeshData mesh, ReadMeshFile(path));
   if (mesh.num_vertices() == 0) return InvalidArgument(path + ": the file has no vertices");
   LoadedModel lm;
@@ -192,7 +192,7 @@ class ProgressLine {
 Status RunEncode(const EncodeJob& job, std::ostream& log) {
   ProgressLine progress(!job.quiet);
   const auto t0 = Clock::now();
-  SM_ASSIGN_OR_RETURN(LoadedModel in, LoadAny(job.input));
+  SM_ASSIGN_OR_RETURN(LoadedModel in, LoadAny(job.input, job.resources));
   const auto t1 = Clock::now();
   TranscodeReport report;
   ModelEncodeOptions mo;
@@ -211,7 +211,7 @@ Status RunEncode(const EncodeJob& job, std::ostream& log) {
   notes.insert(notes.end(), report.notes.begin(), report.notes.end());
   notes.insert(notes.end(), report.animation.notes.begin(), report.animation.notes.end());
   progress.Set("writing " + job.output);
-  SM_RETURN_IF_ERROR(SaveGltf(std::move(out), job.output, in.base_dir, &notes));
+  SM_RETURN_IF_ERROR(SaveGltf(std::move(out), job.output, &notes));
   const auto t3 = Clock::now();
   progress.Stop();
 
@@ -403,13 +403,13 @@ Status RunEncode(const EncodeJob& job, std::ostream& log) {
 }
 
 Status RunDecode(const DecodeJob& job, std::ostream& log) {
-  SM_ASSIGN_OR_RETURN(LoadedModel in, LoadGltf(job.input));
+  SM_ASSIGN_OR_RETURN(LoadedModel in, LoadGltf(job.input, job.resources));
   TranscodeReport report;
   SM_ASSIGN_OR_RETURN(tinygltf::Model out, DecodeModel(in.model, &report, job.layers, job.prefix_bytes));
   std::vector<std::string> notes = in.notes;
   notes.insert(notes.end(), report.notes.begin(), report.notes.end());
   if (IsGltfPath(job.output)) {
-    SM_RETURN_IF_ERROR(SaveGltf(std::move(out), job.output, in.base_dir, &notes));
+    SM_RETURN_IF_ERROR(SaveGltf(std::move(out), job.output, &notes));
   } else {
     SM_ASSIGN_OR_RETURN(MeshData mesh, ModelToMesh(out, &notes));
     SM_RETURN_IF_ERROR(WriteMeshFile(job.output, mesh));
@@ -426,8 +426,8 @@ Status RunDecode(const DecodeJob& job, std::ostream& log) {
   return Status::Ok();
 }
 
-Status RunInfo(const std::string& input, bool as_json, std::ostream& out) {
-  SM_ASSIGN_OR_RETURN(LoadedModel in, LoadGltf(input));
+Status RunInfo(const std::string& input, bool as_json, std::ostream& out, const ResourcePolicy& resources) {
+  SM_ASSIGN_OR_RETURN(LoadedModel in, LoadGltf(input, resources));
   const tinygltf::Model& m = in.model;
   json prims = json::array();
   for (size_t mi = 0; mi < m.meshes.size(); ++mi) {

@@ -28,6 +28,7 @@ struct EncodeJob {
   AnimationBits animation_bits;     // --qar, --qat, --qas
   bool keep_unused = false;
   bool quiet = false;
+  ResourcePolicy resources;  // --resource-root, --keep-external
 };
 Status RunEncode(const EncodeJob& job, std::ostream& log);
 
@@ -37,11 +38,12 @@ struct DecodeJob {
   int layers = 0;      // bspline: layers to decode (control, then refinement); 0: all
   size_t prefix_bytes = 0;  // bspline: decode from the first N stream bytes only (prefix mode); 0: all
   bool quiet = false;
+  ResourcePolicy resources;  // --resource-root, --keep-external
 };
 Status RunDecode(const DecodeJob& job, std::ostream& log);
 
 // Bytes and bits per vertex per section and per primitive.
-Status RunInfo(const std::string& input, bool json, std::ostream& out);
+Status RunInfo(const std::string& input, bool json, std::ostream& out, const ResourcePolicy& resources = {});
 
 // True for extensions a command accepts (lowercase, with the dot).
 bool IsGltfPath(const std::string& path);

@@ -10,6 +10,9 @@
 #include <nlohmann/json.hpp>
 #include <set>
 #include <sstream>
+#include <system_error>
+
+#include "resource_paths.h"
 
 namespace splinemesh {
 
@@ -28,6 +31,65 @@ bool KeepImageBytes(tinygltf::Image* image, const int, std::string*, std::string
 
 bool NoImageWrite(const std::string*, const std::string*, const tinygltf::Image*, bool, std::string*, void*) {
   return false;
+}
+
+// tinygltf file callbacks that open nothing outside the resource root (a
+// second line behind CheckResources, at the point a file is opened).
+bool ConfinedFileExists(const std::string& path, void* root) {
+  std::error_code ec;
+  return InsideResourceRoot(path, *static_cast<const std::string*>(root)) && fs::is_regular_file(path, ec);
+}
+
+std::string NoExpansion(const std::string& path, void*) { return path; }
+
+bool ConfinedReadWholeFile(std::vector<unsigned char>* out, std::string* err, const std::string& path, void* root) {
+  if (!InsideResourceRoot(path, *static_cast<const std::string*>(root))) {
+    if (err) *err += "refusing to read '" + path + "': outside the resource root\n";
+    return false;
+  }
+  std::ifstream f(path, std::ios::binary);
+  if (!f) {
+    if (err) *err += "cannot open '" + path + "'\n";
+    return false;
+  }
+  out->assign(std::istreambuf_iterator<char>(f), std::istreambuf_iterator<char>());
+  return !f.bad();
+}
+
+bool NoFileWrite(std::string* err, const std::string&, const std::vector<unsigned char>&, void*) {
+  if (err) *err += "the loader writes no file\n";
+  return false;
+}
+
+// Every buffer and image URI that is not a data URI must name a file inside
+// the root. Images outside it are kept as references with keep_external:
+// their URIs are swapped for an empty data URI while tinygltf loads (and
+// restored after, `kept`).
+Status CheckResources(nlohmann::json* j, const std::string& base_dir, const ResourcePolicy& policy,
+                      std::vector<std::pair<int, std::string>>* kept, std::vector<std::string>* notes) {
+  if (!j->is_object()) return Status::Ok();
+  for (const char* kind : {"buffers", "images"}) {
+    if (!j->contains(kind) || !(*j)[kind].is_array()) continue;
+    nlohmann::json& list = (*j)[kind];
+    for (size_t i = 0; i < list.size(); ++i) {
+      if (!list[i].is_object() || !list[i].contains("uri") || !list[i]["uri"].is_string()) continue;
+      const std::string uri = list[i]["uri"].get<std::string>();
+      if (uri.rfind("data:", 0) == 0) continue;
+      std::string path;
+      const Status st = ResolveResourceUri(uri, base_dir, policy.root, &path);
+      if (st.ok()) continue;
+      const std::string what = std::string(kind).substr(0, std::string(kind).size() - 1) + " " + std::to_string(i);
+      if (std::string(kind) == "images" && policy.keep_external) {
+        kept->emplace_back(int(i), uri);
+        list[i]["uri"] = "data:image/png;base64,AA==";  // one byte, dropped after the load
+        notes->push_back(what + ": " + st.message() + "; kept as a URI reference, not read (--keep-external)");
+        continue;
+      }
+      return InvalidArgument(what + ": " + st.message() +
+                             (std::string(kind) == "images" ? " (--keep-external keeps it as a reference)" : ""));
+    }
+  }
+  return Status::Ok();
 }
 
 std::string MimeForPath(const std::string& uri) {
@@ -200,21 +262,23 @@ void RemovePlaceholders(const Placeholders& ph, tinygltf::Model* m) {
 
 }  // namespace
 
-Result<LoadedModel> LoadGltf(const std::string& path) {
+Result<LoadedModel> LoadGltf(const std::string& path, const ResourcePolicy& policy) {
   std::ifstream f(path, std::ios::binary);
   if (!f) return IoError("cannot open " + path);
   std::string bytes((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
   if (f.bad()) return IoError("cannot read " + path);
-  return LoadGltfFromBytes(std::move(bytes), fs::path(path).parent_path().string(), path);
+  return LoadGltfFromBytes(std::move(bytes), fs::path(path).parent_path().string(), path, policy);
 }
 
-Result<LoadedModel> LoadGltfFromBytes(std::string bytes, const std::string& base_dir, const std::string& name) {
+Result<LoadedModel> LoadGltfFromBytes(std::string bytes, const std::string& base_dir, const std::string& name,
+                                      const ResourcePolicy& policy) {
   const bool glb = bytes.size() >= 4 && std::memcmp(bytes.data(), "glTF", 4) == 0;
   LoadedModel out;
   out.base_dir = base_dir;
 
   // Find the JSON text (the first chunk of a GLB) and patch it if needed.
   Placeholders ph;
+  std::vector<std::pair<int, std::string>> kept_images;  // outside the root, kept as references
   std::string json_text;
   size_t json_start = 0, json_len = 0;
   if (glb && bytes.size() >= 20) {
@@ -232,8 +296,11 @@ Result<LoadedModel> LoadGltfFromBytes(std::string bytes, const std::string& base
   if (json_len > 0) {
     nlohmann::json j = nlohmann::json::parse(bytes.begin() + json_start, bytes.begin() + json_start + json_len,
                                              nullptr, false);
+    const size_t notes_before = out.notes.size();
+    if (!j.is_discarded()) SM_RETURN_IF_ERROR(CheckResources(&j, base_dir, policy, &kept_images, &out.notes));
+    const bool kept = out.notes.size() != notes_before || !kept_images.empty();
     const bool fallbacks = !j.is_discarded() && PatchMeshoptFallbacks(&j, glb, &ph);
-    if (!j.is_discarded() && (PatchIndicesWithoutView(&j, &ph) || fallbacks)) {
+    if (!j.is_discarded() && (PatchIndicesWithoutView(&j, &ph) || fallbacks || kept)) {
       json_text = j.dump();
       if (glb) {
         while (json_text.size() % 4) json_text.push_back(' ');
@@ -254,6 +321,8 @@ Result<LoadedModel> LoadGltfFromBytes(std::string bytes, const std::string& base
 
   tinygltf::TinyGLTF loader;
   loader.SetImageLoader(KeepImageBytes, nullptr);
+  std::string root = policy.root.empty() ? (base_dir.empty() ? std::string(".") : base_dir) : policy.root;
+  loader.SetFsCallbacks({ConfinedFileExists, NoExpansion, ConfinedReadWholeFile, NoFileWrite, &root});
   std::string err, warn;
   const bool ok =
       glb ? loader.LoadBinaryFromMemory(&out.model, &err, &warn, reinterpret_cast<const unsigned char*>(bytes.data()),
@@ -265,6 +334,11 @@ Result<LoadedModel> LoadGltfFromBytes(std::string bytes, const std::string& base
     return InvalidArgument("cannot read glTF " + name + ": " + msg);
   }
   RemovePlaceholders(ph, &out.model);
+  for (const auto& [i, uri] : kept_images) {
+    if (size_t(i) >= out.model.images.size()) continue;
+    out.model.images[size_t(i)].uri = uri;
+    out.model.images[size_t(i)].image.clear();
+  }
   if (!warn.empty()) {
     size_t start = 0;
     while (start < warn.size()) {
@@ -277,8 +351,7 @@ Result<LoadedModel> LoadGltfFromBytes(std::string bytes, const std::string& base
   return out;
 }
 
-Status SaveGltf(tinygltf::Model model, const std::string& path, const std::string& source_dir,
-                std::vector<std::string>* notes) {
+Status SaveGltf(tinygltf::Model model, const std::string& path, std::vector<std::string>* notes) {
   std::string ext = fs::path(path).extension().string();
   for (char& c : ext) c = char(std::tolower(static_cast<unsigned char>(c)));
   const bool binary = ext == ".glb";
@@ -292,17 +365,27 @@ Status SaveGltf(tinygltf::Model model, const std::string& path, const std::strin
     if (img.bufferView >= 0) continue;
     const bool external = !img.uri.empty() && !IsDataUri(img.uri);
     if (external && !binary) {
-      const fs::path src = fs::path(source_dir) / img.uri;
-      const fs::path dst = out_dir / img.uri;
-      std::error_code ec;
-      if (!fs::exists(src, ec)) {
-        notes->push_back("image " + std::to_string(i) + ": '" + img.uri + "' was not found; its URI was kept as it was");
-      } else if (!fs::equivalent(fs::absolute(src).parent_path(), fs::absolute(dst).parent_path(), ec) &&
-                 !fs::exists(dst, ec)) {
-        fs::create_directories(dst.parent_path(), ec);
-        fs::copy_file(src, dst, ec);
-        if (ec) notes->push_back("image " + std::to_string(i) + ": could not copy '" + img.uri + "': " + ec.message());
+      // The bytes the loader read (inside its resource root) go next to the
+      // output, at the same relative URI, or by file name when that URI
+      // leaves the output's folder; nothing is read from disk here.
+      if (img.image.empty()) {
+        notes->push_back("image " + std::to_string(i) + ": '" + img.uri + "' was not read; its URI was kept as it was");
+        continue;
       }
+      fs::path dst = out_dir / img.uri;
+      std::error_code ec;
+      if (!InsideResourceRoot(dst.string(), out_dir.empty() ? "." : out_dir.string())) {
+        const std::string name = fs::path(img.uri).filename().string();
+        notes->push_back("image " + std::to_string(i) + ": '" + img.uri + "' would leave the output's folder; written as '" +
+                         name + "' beside it");
+        img.uri = name;
+        dst = out_dir / name;
+      }
+      if (fs::exists(dst, ec)) continue;  // never overwrite a file (the source itself when it is beside the output)
+      fs::create_directories(dst.parent_path(), ec);
+      std::ofstream f(dst, std::ios::binary);
+      f.write(reinterpret_cast<const char*>(img.image.data()), std::streamsize(img.image.size()));
+      if (!f) notes->push_back("image " + std::to_string(i) + ": could not write '" + dst.string() + "'");
       continue;
     }
     if (img.image.empty()) {

@@ -23,18 +23,32 @@ struct LoadedModel {
   std::vector<std::string> notes;   // warnings worth telling the user
 };
 
-// Reads .gltf or .glb (by content: GLB starts with "glTF").
-Result<LoadedModel> LoadGltf(const std::string& path);
+// Where external resources may be read from (resource_paths.h).
+struct ResourcePolicy {
+  std::string root;  // empty: the input file's folder (base_dir)
+  // An image outside the root (or with a scheme) is kept as a URI reference,
+  // not read, with a note, instead of failing the load. (A buffer never is:
+  // its data is needed.)
+  bool keep_external = false;
+};
+
+// Reads .gltf or .glb (by content: GLB starts with "glTF"). Buffers and
+// images are read only inside the policy's root: another URI (a scheme, an
+// absolute path, a `..` or a symbolic link that leaves the root) is an error
+// naming it.
+Result<LoadedModel> LoadGltf(const std::string& path, const ResourcePolicy& policy = {});
 // The same from bytes in memory; external resources are read relative to
 // `base_dir`; `name` is used in messages. Safe on untrusted input.
-Result<LoadedModel> LoadGltfFromBytes(std::string bytes, const std::string& base_dir, const std::string& name);
+Result<LoadedModel> LoadGltfFromBytes(std::string bytes, const std::string& base_dir, const std::string& name,
+                                      const ResourcePolicy& policy = {});
 
 // Writes .glb or .gltf (by extension). A .gltf gets its buffer in
-// "<stem>.bin" next to it; external images are copied next to it when the
-// output directory differs from `source_dir`. A .glb embeds every image whose
-// bytes are known. Appends notes about anything it could not carry.
-Status SaveGltf(tinygltf::Model model, const std::string& path, const std::string& source_dir,
-                std::vector<std::string>* notes);
+// "<stem>.bin" next to it and its external images written beside it from
+// the bytes the loader read, at their URIs (by file name when a URI would
+// leave the output's folder; an existing file is never overwritten). A .glb
+// embeds every image whose bytes are known. Appends notes about anything it
+// could not carry.
+Status SaveGltf(tinygltf::Model model, const std::string& path, std::vector<std::string>* notes);
 
 // Bytes per component, components per element; 0 for an unknown value.
 int ComponentSize(int component_type);

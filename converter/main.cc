@@ -183,6 +183,18 @@ int main(int argc, char** argv) {
   compare->add_option("--jobs", cmp.jobs, "Runs at once (timings are cleanest with 1)")->check(CLI::Range(1, 64));
   compare->add_flag("-q,--quiet", cmp.quiet, "Print nothing on success");
 
+  // Where external resources may be read from, for every command that reads glTF.
+  std::string resource_root;
+  bool keep_external = false;
+  for (CLI::App* c : {encode, decode, info, validate, compare}) {
+    c->add_option("--resource-root", resource_root,
+                  "Read buffers and images only inside DIR (default: the input file's folder)");
+  }
+  for (CLI::App* c : {encode, decode, info}) {
+    c->add_flag("--keep-external", keep_external,
+                "Keep an image outside the resource root as a URI reference (not read) instead of failing");
+  }
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -190,6 +202,9 @@ int main(int argc, char** argv) {
     return code == 0 ? kExitOk : kExitUsage;
   }
 
+  enc.resources = {resource_root, keep_external};
+  dec.resources = {resource_root, keep_external};
+  cmp.resource_root = resource_root;
   if (encode->parsed()) {
     if (!splinemesh::IsGltfPath(enc.input) && !splinemesh::IsMeshPath(enc.input)) {
       return Usage("encode: input must be .gltf, .glb, .obj, .ply or .stl: " + enc.input);
@@ -214,7 +229,7 @@ int main(int argc, char** argv) {
   }
   if (info->parsed()) {
     if (!splinemesh::IsGltfPath(info_input)) return Usage("info: input must be .gltf or .glb: " + info_input);
-    const splinemesh::Status s = splinemesh::RunInfo(info_input, info_json, std::cout);
+    const splinemesh::Status s = splinemesh::RunInfo(info_input, info_json, std::cout, {resource_root, keep_external});
     return s.ok() ? kExitOk : Fail(s);
   }
   if (compare->parsed()) {
@@ -235,6 +250,7 @@ int main(int argc, char** argv) {
     }
     if (validate_input.empty()) return Usage("validate: an input file is required");
     splinemesh::validator::ValidateOptions options;
+    options.resource_root = resource_root;
     auto report = splinemesh::validator::ValidateFile(validate_input, options);
     if (!report.ok()) return Fail(report.status());
     std::cout << (validate_json ? splinemesh::validator::ReportToJson(*report) + "\n" : splinemesh::validator::ReportToText(*report));

@@ -33,7 +33,9 @@ Status RunCompareCommand(const CompareJob& job, std::ostream& log) {
   std::vector<std::string> notes;
   MeshData data;
   if (IsGltfPath(job.input)) {
-    SM_ASSIGN_OR_RETURN(LoadedModel in, LoadGltf(job.input));
+    ResourcePolicy resources;
+    resources.root = job.resource_root;
+    SM_ASSIGN_OR_RETURN(LoadedModel in, LoadGltf(job.input, resources));
     TranscodeReport report;
     SM_ASSIGN_OR_RETURN(tinygltf::Model decoded, DecodeModel(in.model, &report, 0));
     std::vector<std::string> ignored;  // what OBJ would lose does not matter here

@@ -20,6 +20,7 @@ struct CompareJob {
   std::vector<std::string> codecs;  // empty: all
   int jobs = 2;
   bool quiet = false;
+  std::string resource_root;  // glTF inputs: external resources only inside it (empty: the input's folder)
 };
 // Prints the savings table (and a progress line on a terminal).
 Status RunCompareCommand(const CompareJob& job, std::ostream& log);

@@ -216,5 +216,93 @@ TEST_F(Cli, BadInputIsExitOne) {
   EXPECT_EQ(RunCli("validate " + dir_ + "/t.glb"), 1);
 }
 
+
+// External resources are read only inside the resource root (the input's
+// folder by default): a `..` that leaves it, an absolute path, a file: or
+// http: URI, a percent-encoded escape and a symbolic link that points out
+// are refused with exit 1 by encode, decode and info, and the validator
+// does not read such a buffer; `--resource-root` admits a `../textures/`
+// beside the scene, `--keep-external` keeps an outside image as a reference.
+// No output ever holds the outside file's bytes.
+TEST_F(Cli, ResourcesStayInsideTheRoot) {
+  const fs::path root = fs::path(dir_) / "root", scenes = root / "scenes";
+  fs::create_directories(scenes);
+  fs::create_directories(root / "textures");
+  const std::string secret = "SECRET-BYTES-0123456789";
+  std::ofstream(fs::path(dir_) / "secret.txt") << secret;
+  std::ofstream(fs::path(dir_) / "secret.bin") << secret << secret;
+  // A PNG signature and a few bytes: the image's content is carried, not decoded.
+  const std::string png = std::string("\x89PNG\r\n\x1a\n", 8) + "WOOD-TEXTURE";
+  std::ofstream(root / "textures" / "wood.png", std::ios::binary) << png;
+  {
+    // One triangle: positions (36 bytes) and indices (6 bytes, padded to 8).
+    std::ofstream b(scenes / "tri.bin", std::ios::binary);
+    const float pos[9] = {0, 0, 0, 1, 0, 0, 0, 1, 0};
+    const uint16_t idx[4] = {0, 1, 2, 0};
+    b.write(reinterpret_cast<const char*>(pos), sizeof pos);
+    b.write(reinterpret_cast<const char*>(idx), sizeof idx);
+  }
+  auto scene = [&](const std::string& image_uri, const std::string& buffer_uri) {
+    const std::string path = (scenes / "scene.gltf").string();
+    std::ofstream(path) << R"({"asset":{"version":"2.0"},"scene":0,"scenes":[{"nodes":[0]}],"nodes":[{"mesh":0}],)"
+                        << R"("meshes":[{"primitives":[{"attributes":{"POSITION":0},"indices":1,"material":0}]}],)"
+                        << R"("materials":[{"pbrMetallicRoughness":{"baseColorTexture":{"index":0}}}],)"
+                        << R"("textures":[{"source":0}],"images":[{"uri":")" << image_uri << R"("}],)"
+                        << R"("buffers":[{"uri":")" << buffer_uri << R"(","byteLength":44}],)"
+                        << R"("bufferViews":[{"buffer":0,"byteLength":36},{"buffer":0,"byteOffset":36,"byteLength":6}],)"
+                        << R"("accessors":[{"bufferView":0,"componentType":5126,"count":3,"type":"VEC3",)"
+                        << R"("min":[0,0,0],"max":[1,1,0]},{"bufferView":1,"componentType":5123,"count":3,"type":"SCALAR"}]})";
+    return path;
+  };
+  auto read = [](const std::string& p) {
+    std::ifstream f(p, std::ios::binary);
+    return std::string((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
+  };
+  const std::string out = dir_ + "/out.glb";
+  const std::string wood = "../textures/wood.png";
+  // Beside the scene: refused by default, read inside a widened root.
+  std::string in = scene(wood, "tri.bin");
+  EXPECT_EQ(RunCli("encode " + in + " " + out), 1);
+  EXPECT_EQ(RunCli("info " + in), 1);
+  EXPECT_EQ(RunCli("decode " + in + " " + dir_ + "/d.glb"), 1);
+  ASSERT_EQ(RunCli("encode " + in + " " + out + " --resource-root " + root.string()), 0);
+  EXPECT_NE(read(out).find("WOOD-TEXTURE"), std::string::npos) << "the texture is embedded";
+  EXPECT_EQ(RunCli("decode " + in + " " + dir_ + "/d.gltf --resource-root " + root.string()), 0);
+  EXPECT_TRUE(fs::exists(dir_ + "/wood.png")) << "written beside the output by name, not at ../textures/";
+  // Outside every root.
+  fs::create_symlink(fs::path(dir_) / "secret.txt", scenes / "link.png");
+  const std::string outside[] = {"../../secret.txt", "..%2F..%2Fsecret.txt", (fs::path(dir_) / "secret.txt").string(),
+                                 "file://" + (fs::path(dir_) / "secret.txt").string(), "http://example.com/x.png",
+                                 "link.png"};
+  for (const std::string& uri : outside) {
+    SCOPED_TRACE(uri);
+    in = scene(uri, "tri.bin");
+    fs::remove(out);
+    EXPECT_EQ(RunCli("encode " + in + " " + out + " --resource-root " + root.string()), 1);
+    EXPECT_FALSE(fs::exists(out));
+    EXPECT_EQ(RunCli("info " + in + " --resource-root " + root.string()), 1);
+    // Kept as a reference on request: the output names it and holds none of it.
+    ASSERT_EQ(RunCli("encode " + in + " " + out + " --keep-external"), 0);
+    const std::string bytes = read(out);
+    EXPECT_EQ(bytes.find(secret), std::string::npos);
+    EXPECT_NE(bytes.find("\"uri\""), std::string::npos);
+  }
+  // A buffer outside the root is refused even with --keep-external.
+  in = scene(wood, "../../secret.bin");
+  EXPECT_EQ(RunCli("encode " + in + " " + out + " --keep-external --resource-root " + root.string()), 1);
+  // The validator reads a stream's buffer only inside the root: a copy of
+  // a compressed .gltf one folder down, its buffer at "../".
+  fs::create_directories(dir_ + "/enc/sub");
+  ASSERT_EQ(RunCli("encode " + dir_ + "/torus.obj " + dir_ + "/enc/x.gltf"), 0);
+  std::string text = read(dir_ + "/enc/x.gltf");
+  const size_t at = text.find("\"x.bin\"");
+  ASSERT_NE(at, std::string::npos);
+  text.replace(at, 7, "\"../x.bin\"");
+  std::ofstream(dir_ + "/enc/sub/y.gltf") << text;
+  ASSERT_EQ(RunCliTo("validate " + dir_ + "/enc/sub/y.gltf --json", dir_ + "/v.json"), 1);
+  EXPECT_NE(read(dir_ + "/v.json").find("outside the resource root"), std::string::npos);
+  EXPECT_EQ(RunCli("validate " + dir_ + "/enc/sub/y.gltf --resource-root " + dir_ + "/enc"), 0);
+}
+
 }  // namespace
 }  // namespace splinemesh

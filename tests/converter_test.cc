@@ -315,8 +315,8 @@ TEST(Converter, SharedGltfAssetsRoundTrip) {
     }
     const std::string stem = dir + "/" + fs::path(path).stem().string();
     std::vector<std::string> notes;
-    ASSERT_TRUE(SaveGltf(*encoded, stem + ".glb", loaded->base_dir, &notes).ok());
-    ASSERT_TRUE(SaveGltf(*encoded, stem + ".gltf", loaded->base_dir, &notes).ok());
+    ASSERT_TRUE(SaveGltf(*encoded, stem + ".glb", &notes).ok());
+    ASSERT_TRUE(SaveGltf(*encoded, stem + ".gltf", &notes).ok());
 
     for (const std::string& written : {stem + ".glb", stem + ".gltf"}) {
       auto back = LoadGltf(written);
@@ -325,7 +325,7 @@ TEST(Converter, SharedGltfAssetsRoundTrip) {
       auto decoded = DecodeModel(back->model, &dec_report);
       ASSERT_TRUE(decoded.ok()) << decoded.status().ToString();
       CompareModels(*reference, *decoded, report);
-      ASSERT_TRUE(SaveGltf(*decoded, stem + "_decoded.glb", back->base_dir, &notes).ok());
+      ASSERT_TRUE(SaveGltf(*decoded, stem + "_decoded.glb", &notes).ok());
     }
     ExpectKhronosClean(path, {stem + ".glb", stem + ".gltf", stem + "_decoded.glb"});
     ExpectOwnValidatorClean({stem + ".glb", stem + ".gltf"});
@@ -519,7 +519,7 @@ TEST(Converter, SharedGeometryIsCodedOnce) {
   // Through a file, as a user has it.
   const std::string dir = TempDir("instanced");
   std::vector<std::string> notes;
-  ASSERT_TRUE(SaveGltf(m, dir + "/in.glb", dir, &notes).ok());
+  ASSERT_TRUE(SaveGltf(m, dir + "/in.glb", &notes).ok());
   auto loaded = LoadGltf(dir + "/in.glb");
   ASSERT_TRUE(loaded.ok());
   TranscodeReport ref_report;
@@ -540,14 +540,14 @@ TEST(Converter, SharedGeometryIsCodedOnce) {
   }
   EXPECT_EQ(views.size(), 1u) << "one stream";
   EXPECT_LT(NonImageBytes(*encoded), NonImageBytes(loaded->model));
-  ASSERT_TRUE(SaveGltf(*encoded, dir + "/out.glb", dir, &notes).ok());
+  ASSERT_TRUE(SaveGltf(*encoded, dir + "/out.glb", &notes).ok());
   auto back = LoadGltf(dir + "/out.glb");
   ASSERT_TRUE(back.ok());
   TranscodeReport dec_report;
   auto decoded = DecodeModel(back->model, &dec_report);
   ASSERT_TRUE(decoded.ok()) << decoded.status().ToString();
   CompareModels(*reference, *decoded, report);
-  ASSERT_TRUE(SaveGltf(*decoded, dir + "/decoded.glb", dir, &notes).ok());
+  ASSERT_TRUE(SaveGltf(*decoded, dir + "/decoded.glb", &notes).ok());
   ExpectOwnValidatorClean({dir + "/out.glb"});
   ExpectKhronosClean(dir + "/in.glb", {dir + "/out.glb", dir + "/decoded.glb"});
 }
@@ -616,14 +616,14 @@ TEST(Converter, MorphTargetsSparseSharedStripsAndPoints) {
   EXPECT_EQ(report.primitives[3].faces, 0u);
   const std::string dir = TempDir("everything");
   std::vector<std::string> notes;
-  ASSERT_TRUE(SaveGltf(*encoded, dir + "/e.glb", dir, &notes).ok());
+  ASSERT_TRUE(SaveGltf(*encoded, dir + "/e.glb", &notes).ok());
   auto back = LoadGltf(dir + "/e.glb");
   ASSERT_TRUE(back.ok()) << back.status().ToString();
   TranscodeReport dec_report;
   auto decoded = DecodeModel(back->model, &dec_report);
   ASSERT_TRUE(decoded.ok()) << decoded.status().ToString();
   CompareModels(*reference, *decoded, report);
-  ASSERT_TRUE(SaveGltf(*decoded, dir + "/e_decoded.glb", dir, &notes).ok());
+  ASSERT_TRUE(SaveGltf(*decoded, dir + "/e_decoded.glb", &notes).ok());
   ExpectOwnValidatorClean({dir + "/e.glb"});
   if (test::KhronosValidatorAvailable()) {
     for (const auto& [file, r] : test::RunKhronosValidator({dir + "/e.glb", dir + "/e_decoded.glb"})) {
@@ -723,8 +723,8 @@ TEST(Converter, CompressAnimationWithMeshopt) {
 
   const std::string dir = TempDir("animation");
   std::vector<std::string> notes;
-  ASSERT_TRUE(SaveGltf(*encoded, dir + "/a.glb", dir, &notes).ok());
-  ASSERT_TRUE(SaveGltf(*encoded, dir + "/a.gltf", dir, &notes).ok());
+  ASSERT_TRUE(SaveGltf(*encoded, dir + "/a.glb", &notes).ok());
+  ASSERT_TRUE(SaveGltf(*encoded, dir + "/a.gltf", &notes).ok());
   for (const std::string file : {"/a.glb", "/a.gltf"}) {
     auto back = LoadGltf(dir + file);
     ASSERT_TRUE(back.ok()) << back.status().ToString();

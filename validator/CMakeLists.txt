@@ -17,7 +17,7 @@ add_library(splinemesh_validator
   validate.cc
 )
 target_include_directories(splinemesh_validator PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(splinemesh_validator PUBLIC splinemesh_format nlohmann_json::nlohmann_json)
+target_link_libraries(splinemesh_validator PUBLIC splinemesh_format nlohmann_json::nlohmann_json PRIVATE splinemesh_io)
 
 if(SPLINEMESH_BUILD_TESTS)
   find_package(GTest REQUIRED)

@@ -6,6 +6,8 @@
 #include <fstream>
 #include <system_error>
 
+#include "resource_paths.h"
+
 namespace splinemesh::validator {
 
 namespace {
@@ -17,24 +19,6 @@ int Base64Value(char c) {
   if (c == '+') return 62;
   if (c == '/') return 63;
   return -1;
-}
-
-int HexValue(char c) {
-  if (c >= '0' && c <= '9') return c - '0';
-  if (c >= 'a' && c <= 'f') return c - 'a' + 10;
-  if (c >= 'A' && c <= 'F') return c - 'A' + 10;
-  return -1;
-}
-
-// RFC 3986 scheme: ALPHA *( ALPHA / DIGIT / "+" / "-" / "." ) ":".
-bool HasScheme(const std::string& uri) {
-  for (size_t i = 0; i < uri.size(); ++i) {
-    const char c = uri[i];
-    const bool alpha = (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z');
-    if (c == ':') return i > 0;
-    if (!alpha && (i == 0 || !((c >= '0' && c <= '9') || c == '+' || c == '-' || c == '.'))) return false;
-  }
-  return false;
 }
 
 bool StartsWith(const std::string& s, const char* prefix) { return s.rfind(prefix, 0) == 0; }
@@ -68,21 +52,7 @@ bool DecodeBase64(const std::string& in, size_t begin, std::vector<uint8_t>* out
   return true;
 }
 
-bool PercentDecode(const std::string& in, std::string* out) {
-  out->clear();
-  for (size_t i = 0; i < in.size(); ++i) {
-    if (in[i] != '%') {
-      *out += in[i];
-      continue;
-    }
-    if (i + 2 >= in.size()) return false;
-    const int hi = HexValue(in[i + 1]), lo = HexValue(in[i + 2]);
-    if (hi < 0 || lo < 0) return false;
-    *out += char(hi * 16 + lo);
-    i += 2;
-  }
-  return true;
-}
+bool PercentDecode(const std::string& in, std::string* out) { return PercentDecodeUri(in, out); }
 
 bool Resources::BufferViewBytes(uint64_t index, ViewBytes* out) {
   if (index >= CollectionSize(root_, "bufferViews")) return false;  // the caller resolved it
@@ -175,7 +145,7 @@ bool Resources::LoadUri(const std::string& uri, const std::string& pointer, uint
     b->size = b->owned.size();
     return true;
   }
-  if (HasScheme(uri) || StartsWith(uri, "/") || StartsWith(uri, "\\")) {
+  if (UriHasScheme(uri) || StartsWith(uri, "/") || StartsWith(uri, "\\")) {
     sink_->Add(IssueCode::kIoError, pointer,
                {{"error", "Non-relative URI " + shown + " is not loaded; the buffer cannot be validated."}});
     return false;
@@ -187,7 +157,12 @@ bool Resources::LoadUri(const std::string& uri, const std::string& pointer, uint
     return false;
   }
   namespace fs = std::filesystem;
-  const fs::path full = base_dir_.empty() ? fs::path(path) : fs::path(base_dir_) / path;
+  std::string confined;
+  if (const Status st = ResolveResourceUri(uri, base_dir_, resource_root_, &confined); !st.ok()) {
+    sink_->Add(IssueCode::kIoError, pointer, {{"error", st.message() + "; the buffer is not read."}});
+    return false;
+  }
+  const fs::path full(confined);
   std::error_code ec;
   const bool regular = fs::is_regular_file(full, ec);
   const uint64_t file_size = regular ? uint64_t(fs::file_size(full, ec)) : 0;

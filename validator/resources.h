@@ -4,7 +4,7 @@
 // loaded lazily, once each, only when a rule needs their bytes, so a missing
 // file matters only for buffers that hold streams. Sources: the GLB BIN chunk
 // (buffer 0 without uri), base64 data URIs, and relative file URIs resolved
-// against the asset's directory.
+// against the asset's directory, inside the resource root.
 #ifndef SPLINEMESH_VALIDATOR_RESOURCES_H_
 #define SPLINEMESH_VALIDATOR_RESOURCES_H_
 
@@ -41,8 +41,12 @@ bool PercentDecode(const std::string& in, std::string* out);
 class Resources {
  public:
   // `root` and `input` must outlive this object.
-  Resources(const Json& root, const GltfInput& input, std::string base_dir, IssueSink* sink)
-      : root_(root), input_(input), base_dir_(std::move(base_dir)), sink_(sink) {}
+  // External buffers are read only inside `resource_root` (empty:
+  // `base_dir`; converter/resource_paths.h).
+  Resources(const Json& root, const GltfInput& input, std::string base_dir, IssueSink* sink,
+            std::string resource_root = "")
+      : root_(root), input_(input), base_dir_(std::move(base_dir)), resource_root_(std::move(resource_root)),
+        sink_(sink) {}
 
   // The bytes of buffer view `index`, which must be an object in bufferViews.
   // Checks the view's buffer, byteOffset and byteLength and loads the buffer;
@@ -64,6 +68,7 @@ class Resources {
   const Json& root_;
   const GltfInput& input_;
   std::string base_dir_;
+  std::string resource_root_;
   IssueSink* sink_;
   std::map<uint64_t, Buffer> buffers_;
 };

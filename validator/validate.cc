@@ -58,7 +58,7 @@ ValidationReport ValidateBytes(const uint8_t* data, size_t size, const std::stri
       sink.Add(IssueCode::kTypeMismatch, "", {{"value", ValueForMessage(input.root)}, {"type", "object"}});
     } else if (input.has_json) {
       report.has_info = true;
-      Resources resources(input.root, input, base_dir, &sink);
+      Resources resources(input.root, input, base_dir, &sink, options.resource_root);
       CheckDocument(input.root, &resources, &sink, &report.info);
     }
   } catch (const std::exception& e) {  // out of memory; a bug. Report, don't crash.

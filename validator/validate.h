@@ -24,8 +24,10 @@
 // byteLength) and the counts that the splinemesh decoder accepts. Each
 // distinct stream byte range is decoded once, however many primitives or
 // buffer views refer to it.
-// External buffer files are read relative to the asset's directory; URIs with
-// a scheme other than data: and absolute paths are not followed.
+// External buffer files are read relative to the asset's directory and only
+// inside the resource root (ValidateOptions::resource_root); URIs with a
+// scheme other than data:, absolute paths and paths that leave the root
+// (symbolic links followed) are not read.
 //
 // Thread safety: all functions are reentrant; nothing is global.
 #ifndef SPLINEMESH_VALIDATOR_VALIDATE_H_
@@ -52,6 +54,9 @@ struct ValidateOptions {
   // Keep at most this many messages (0: all); the counts still cover every
   // issue and "truncated" is set when some were left out.
   int max_issues = 0;
+  // External buffers are read only inside this folder (empty: the asset's
+  // folder); see converter/resource_paths.h.
+  std::string resource_root;
 };
 
 // One named part of a stream and its size in bytes (from Inspect()).
