@@ -391,7 +391,8 @@ Status SaveGltf(tinygltf::Model model, const std::string& path, std::vector<std:
     if (img.image.empty()) {
       if (external) {
         notes->push_back("image " + std::to_string(i) + ": '" + img.uri +
-                         "' was not found, so it cannot be embedded; its URI was kept as it was");
+                         "' was not read (missing, or outside the resource root), so it cannot be embedded; its URI "
+                         "was kept as it was");
       }
       continue;
     }

@@ -1,7 +1,6 @@
 // Copyright 2026 The splinemesh Authors. Licensed under the Apache License 2.0.
 #include "attribute_compare.h"
 
-#include <draco/compression/decode.h>
 #include <draco/compression/encode.h>
 #include <draco/mesh/mesh.h>
 
@@ -12,6 +11,7 @@
 #include <sstream>
 #include <unordered_map>
 
+#include "baselines.h"
 #include "scale.h"
 #include "splinemesh/splinemesh.h"
 
@@ -206,35 +206,6 @@ std::vector<uint8_t> DracoWith(const Mesh& m, int qp, int skip) {
   draco::EncoderBuffer buf;
   if (!enc.EncodeMeshToBuffer(dm, &buf).ok()) return {};
   return std::vector<uint8_t>(buf.data(), buf.data() + buf.size());
-}
-
-bool DracoDecodeData(const std::vector<uint8_t>& bytes, MeshData* out) {
-  draco::DecoderBuffer buf;
-  buf.Init(reinterpret_cast<const char*>(bytes.data()), bytes.size());
-  draco::Decoder dec;
-  auto result = dec.DecodeMeshFromBuffer(&buf);
-  if (!result.ok()) return false;
-  const draco::Mesh& dm = *result.value();
-  auto read = [&](draco::GeometryAttribute::Type t, int comps, std::vector<float>* v) {
-    const draco::PointAttribute* a = dm.GetNamedAttribute(t);
-    if (a == nullptr) return;
-    v->assign(size_t(dm.num_points()) * comps, 0.0f);
-    std::vector<float> tmp(size_t(a->num_components()), 0.0f);
-    for (draco::PointIndex p(0); p < dm.num_points(); ++p) {
-      a->GetMappedValue(p, tmp.data());
-      for (int c = 0; c < comps && c < int(tmp.size()); ++c) (*v)[size_t(p.value()) * comps + c] = tmp[size_t(c)];
-      if (comps == 4 && tmp.size() == 3) (*v)[size_t(p.value()) * 4 + 3] = 1.0f;
-    }
-  };
-  read(draco::GeometryAttribute::POSITION, 3, &out->positions);
-  read(draco::GeometryAttribute::NORMAL, 3, &out->normals);
-  read(draco::GeometryAttribute::TEX_COORD, 2, &out->texcoords);
-  read(draco::GeometryAttribute::COLOR, 4, &out->colors);
-  out->indices.resize(size_t(dm.num_faces()) * 3);
-  for (draco::FaceIndex f(0); f < dm.num_faces(); ++f) {
-    for (int k = 0; k < 3; ++k) out->indices[3 * size_t(f.value()) + k] = dm.face(f)[k].value();
-  }
-  return true;
 }
 
 std::string Fmt(const char* f, double v) {

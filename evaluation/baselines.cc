@@ -51,23 +51,42 @@ std::vector<uint8_t> DracoEncode(const Mesh& mesh, int compression_level, int qp
   return std::vector<uint8_t>(buf.data(), buf.data() + buf.size());
 }
 
-bool DracoDecode(const std::vector<uint8_t>& bytes, Mesh* mesh) {
+bool DracoDecodeData(const std::vector<uint8_t>& bytes, MeshData* out) {
   draco::DecoderBuffer buf;
   buf.Init(reinterpret_cast<const char*>(bytes.data()), bytes.size());
   draco::Decoder dec;
   auto result = dec.DecodeMeshFromBuffer(&buf);
   if (!result.ok()) return false;
   const draco::Mesh& dm = *result.value();
-  const draco::PointAttribute* pos = dm.GetNamedAttribute(draco::GeometryAttribute::POSITION);
-  if (pos == nullptr) return false;
-  mesh->positions.resize(size_t(dm.num_points()) * 3);
-  for (draco::PointIndex p(0); p < dm.num_points(); ++p) {
-    pos->GetMappedValue(p, &mesh->positions[3 * p.value()]);
-  }
-  mesh->indices.resize(size_t(dm.num_faces()) * 3);
+  if (dm.GetNamedAttribute(draco::GeometryAttribute::POSITION) == nullptr) return false;
+  auto read = [&](draco::GeometryAttribute::Type t, int comps, std::vector<float>* v) {
+    v->clear();
+    const draco::PointAttribute* a = dm.GetNamedAttribute(t);
+    if (a == nullptr) return;
+    v->assign(size_t(dm.num_points()) * comps, 0.0f);
+    std::vector<float> tmp(size_t(a->num_components()), 0.0f);
+    for (draco::PointIndex p(0); p < dm.num_points(); ++p) {
+      a->GetMappedValue(p, tmp.data());
+      for (int c = 0; c < comps && c < int(tmp.size()); ++c) (*v)[size_t(p.value()) * comps + c] = tmp[size_t(c)];
+      if (comps == 4 && tmp.size() == 3) (*v)[size_t(p.value()) * 4 + 3] = 1.0f;
+    }
+  };
+  read(draco::GeometryAttribute::POSITION, 3, &out->positions);
+  read(draco::GeometryAttribute::NORMAL, 3, &out->normals);
+  read(draco::GeometryAttribute::TEX_COORD, 2, &out->texcoords);
+  read(draco::GeometryAttribute::COLOR, 4, &out->colors);
+  out->indices.resize(size_t(dm.num_faces()) * 3);
   for (draco::FaceIndex f(0); f < dm.num_faces(); ++f) {
-    for (int k = 0; k < 3; ++k) mesh->indices[3 * f.value() + k] = dm.face(f)[k].value();
+    for (int k = 0; k < 3; ++k) out->indices[3 * size_t(f.value()) + k] = dm.face(f)[k].value();
   }
+  return true;
+}
+
+bool DracoDecode(const std::vector<uint8_t>& bytes, Mesh* mesh) {
+  MeshData d;
+  if (!DracoDecodeData(bytes, &d)) return false;
+  mesh->positions = std::move(d.positions);
+  mesh->indices = std::move(d.indices);
   return true;
 }
 

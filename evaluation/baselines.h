@@ -14,6 +14,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "mesh_io.h"
 #include "splinemesh/splinemesh.h"
 #include "splinemesh/status.h"
 
@@ -25,6 +26,9 @@ namespace splinemesh {
 std::vector<uint8_t> DracoEncode(const Mesh& mesh, int compression_level, int qp, int qn = 0);
 // Decodes a Draco mesh; false on failure.
 bool DracoDecode(const std::vector<uint8_t>& bytes, Mesh* mesh);
+// The same with its normals, texture coordinates and colours (RGBA; RGB
+// gets alpha 1), each empty when the stream has none.
+bool DracoDecodeData(const std::vector<uint8_t>& bytes, MeshData* mesh);
 
 struct MeshoptEncoded {
   std::vector<uint8_t> index_bytes, vertex_bytes;  // meshopt_encodeIndexBuffer / meshopt_encodeVertexBuffer
