@@ -104,6 +104,40 @@ std::string MimeForPath(const std::string& uri) {
 
 bool IsDataUri(const std::string& uri) { return uri.compare(0, 5, "data:") == 0; }
 
+// The format an image's bytes are, by their signature: image/png,
+// image/jpeg, image/webp, image/ktx2, or empty.
+std::string SniffImage(const std::vector<unsigned char>& b) {
+  auto starts = [&](const char* sig, size_t n, size_t at = 0) {
+    return b.size() >= at + n && std::memcmp(b.data() + at, sig, n) == 0;
+  };
+  if (starts("\x89PNG\r\n\x1a\n", 8)) return "image/png";
+  if (starts("\xff\xd8\xff", 3)) return "image/jpeg";
+  if (starts("RIFF", 4) && starts("WEBP", 4, 8)) return "image/webp";
+  if (starts("\xabKTX 20\xbb\r\n\x1a\n", 12)) return "image/ktx2";
+  return "";
+}
+
+// A note for each image whose bytes are not the format its mimeType (or,
+// without one, its URI's extension) says, as the Khronos validator warns
+// (IMAGE_MIME_TYPE_INVALID, IMAGE_UNRECOGNIZED_FORMAT); the bytes are
+// carried unchanged.
+void CheckImageFormats(const tinygltf::Model& m, std::vector<std::string>* notes) {
+  for (size_t i = 0; i < m.images.size(); ++i) {
+    const tinygltf::Image& img = m.images[i];
+    if (img.image.empty()) continue;
+    const std::string is = SniffImage(img.image);
+    const std::string said = !img.mimeType.empty() ? img.mimeType : MimeForPath(img.uri);
+    const std::string where = "image " + std::to_string(i) + (img.uri.empty() || IsDataUri(img.uri) ? "" : " ('" + img.uri + "')");
+    if (is.empty()) {
+      notes->push_back(where + ": its bytes are in no format glTF images use (PNG, JPEG, WebP, KTX2); carried unchanged");
+    } else if (!said.empty() && is != said) {
+      notes->push_back(where + ": its bytes are " + is + ", not the " + said + " its " +
+                       (img.mimeType.empty() ? "file extension" : "mimeType") + " says; carried unchanged");
+    }
+  }
+}
+
+
 nlohmann::json ValueToJson(const tinygltf::Value& v) {
   switch (v.Type()) {
     case tinygltf::BOOL_TYPE: return v.Get<bool>();
@@ -334,6 +368,7 @@ Result<LoadedModel> LoadGltfFromBytes(std::string bytes, const std::string& base
     return InvalidArgument("cannot read glTF " + name + ": " + msg);
   }
   RemovePlaceholders(ph, &out.model);
+  CheckImageFormats(out.model, &out.notes);
   for (const auto& [i, uri] : kept_images) {
     if (size_t(i) >= out.model.images.size()) continue;
     out.model.images[size_t(i)].uri = uri;

@@ -5,6 +5,7 @@
 // every attribute preserved per vertex; every file written passes the
 // Khronos glTF-Validator with no error the input did not already have.
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <array>
 #include <cmath>
@@ -972,6 +973,37 @@ TEST(Converter, SharedMeshesThroughTheCommandLineLibrary) {
   for (const auto& [file, r] : test::RunKhronosValidator(written)) {
     EXPECT_EQ(r.num_errors, 0) << file << ": " << (r.errors.empty() ? "" : *r.errors.begin());
   }
+}
+
+
+// An image whose bytes are not the format its mimeType or file extension
+// says, or in no image format at all, gets a note when the file is read (the
+// Khronos validator's IMAGE_MIME_TYPE_INVALID and IMAGE_UNRECOGNIZED_FORMAT
+// warnings); a correct one gets none, and the bytes are carried unchanged.
+TEST(Converter, ImageFormatsAreChecked) {
+  const fs::path dir = fs::path(::testing::TempDir()) / ("image_formats_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const std::string png = std::string("\x89PNG\r\n\x1a\n", 8) + "PNG-BODY";
+  const std::string jpeg = std::string("\xff\xd8\xff\xe0", 4) + "JPEG-BODY";
+  std::ofstream(dir / "ok.png", std::ios::binary) << png;
+  std::ofstream(dir / "fake.png", std::ios::binary) << jpeg;
+  std::ofstream(dir / "noise.png", std::ios::binary) << "not an image at all";
+  std::ofstream(dir / "scene.gltf")
+      << R"({"asset":{"version":"2.0"},"images":[{"uri":"ok.png"},{"uri":"fake.png"},{"uri":"noise.png"},)"
+      << R"({"uri":"data:image/png;base64,/9j/4EpQRUctQk9EWQ=="}]})";
+  auto m = LoadGltf((dir / "scene.gltf").string());
+  ASSERT_TRUE(m.ok()) << m.status().ToString();
+  std::string all;
+  for (const std::string& n : m->notes) all += n + "\n";
+  EXPECT_EQ(all.find("'ok.png'"), std::string::npos) << all;
+  EXPECT_NE(all.find("image 1 ('fake.png'): its bytes are image/jpeg, not the image/png its file extension says"),
+            std::string::npos) << all;
+  EXPECT_NE(all.find("image 2 ('noise.png'): its bytes are in no format"), std::string::npos) << all;
+  EXPECT_NE(all.find("image 3: its bytes are image/jpeg, not the image/png its mimeType says"),
+            std::string::npos) << all;
+  ASSERT_EQ(m->model.images.size(), 4u);
+  EXPECT_EQ(std::string(m->model.images[1].image.begin(), m->model.images[1].image.end()), jpeg) << "carried unchanged";
 }
 
 }  // namespace
