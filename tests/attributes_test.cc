@@ -209,11 +209,9 @@ TEST(Attributes, SeamsStaySplit) {
   for (size_t i = 0; i < enc->vertex_map.size(); ++i) EXPECT_EQ(dec->attributes[0].values[i], double(enc->vertex_map[i]));
 }
 
-// A bspline prefix with the first control layer has every attribute, the
-// same as the whole stream.
-TEST(Attributes, BsplinePrefixesHoldThemWhole) {
-  Mesh m = test::Concat({test::Icosphere(3), test::Torus(30, 12)});
-  m.attributes = MakeAttributes(m);
+// Mode bspline in 8 patches of 8 x 8, three control layers in 600 bytes and
+// refinement layers: several prefixes on a small mesh.
+EncodeOptions LayeredBspline() {
   EncodeOptions o;
   o.mode = GeometryMode::kBspline;
   o.patches = 8;
@@ -221,7 +219,15 @@ TEST(Attributes, BsplinePrefixesHoldThemWhole) {
   o.layers = 3;
   o.control_bytes = 600;
   o.refine_step = 1.0 / 1023;
-  auto enc = Encode(m, o);
+  return o;
+}
+
+// A bspline prefix with the first control layer has every attribute, the
+// same as the whole stream.
+TEST(Attributes, BsplinePrefixesHoldThemWhole) {
+  Mesh m = test::Concat({test::Icosphere(3), test::Torus(30, 12)});
+  m.attributes = MakeAttributes(m);
+  auto enc = Encode(m, LayeredBspline());
   ASSERT_TRUE(enc.ok()) << enc.status().ToString();
   ASSERT_GE(enc->layer_prefix.size(), 4u);
   auto whole = Decode(enc->bytes.data(), enc->bytes.size());
@@ -249,13 +255,7 @@ TEST(Attributes, SurfacePredictionsInModeBspline) {
   for (int predictor : {6, 7, 128 + 6, 128 + 7}) {
     SCOPED_TRACE("predictor " + std::to_string(predictor));
     const bool normals = (predictor & 127) == 6;
-    EncodeOptions o;
-    o.mode = GeometryMode::kBspline;
-    o.patches = 8;
-    o.grid = 8;
-    o.layers = 3;
-    o.control_bytes = 600;
-    o.refine_step = 1.0 / 1023;
+    EncodeOptions o = LayeredBspline();
     o.tg_component_vertices = 0;
     o.attribute_predictors = {predictor};
     auto enc = Encode(m, o);

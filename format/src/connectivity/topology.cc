@@ -224,8 +224,12 @@ Status EncodeTopology(const TopologyEncoderInput& in, ByteWriter* out, Layout* l
   return Status::Ok();
 }
 
-std::vector<float> OutputPositions(const Layout& layout, const std::vector<float>& welded, uint32_t num_output) {
-  std::vector<float> out(size_t(num_output) * 3);
+namespace {
+
+// Three values per welded vertex -> three per output vertex (every copy).
+template <typename T>
+std::vector<T> PerOutputVertex(const Layout& layout, const std::vector<T>& welded, uint32_t num_output) {
+  std::vector<T> out(size_t(num_output) * 3);
   for (WeldedVertex w(0); w < WeldedVertex(layout.num_welded); ++w) {
     for (OutputVertex v = layout.first_copy(w); v < layout.end_copy(w); ++v) {
       for (int k = 0; k < 3; ++k) out[3 * size_t(v.value()) + k] = welded[3 * size_t(w.value()) + k];
@@ -234,14 +238,14 @@ std::vector<float> OutputPositions(const Layout& layout, const std::vector<float
   return out;
 }
 
+}  // namespace
+
+std::vector<float> OutputPositions(const Layout& layout, const std::vector<float>& welded, uint32_t num_output) {
+  return PerOutputVertex(layout, welded, num_output);
+}
+
 std::vector<double> OutputNormals(const Layout& layout, const std::vector<double>& welded) {
-  std::vector<double> out(size_t(layout.num_output_vertices()) * 3);
-  for (WeldedVertex w(0); w < WeldedVertex(layout.num_welded); ++w) {
-    for (OutputVertex v = layout.first_copy(w); v < layout.end_copy(w); ++v) {
-      for (int k = 0; k < 3; ++k) out[3 * size_t(v.value()) + k] = welded[3 * size_t(w.value()) + k];
-    }
-  }
-  return out;
+  return PerOutputVertex(layout, welded, layout.num_output_vertices());
 }
 
 std::vector<uint8_t> LaterCopies(const Layout& layout) {
