@@ -29,4 +29,6 @@ target_include_directories(splinemesh_converter PRIVATE ${MESHOPTIMIZER_INCLUDE_
 
 add_executable(splinemesh main.cc)
 target_link_libraries(splinemesh PRIVATE splinemesh_converter splinemesh_validator splinemesh_evaluation CLI11::CLI11)
+# Where `validate` finds the Khronos glTF-Validator by default (npm ci in that folder installs it).
+target_compile_definitions(splinemesh PRIVATE SPLINEMESH_KHRONOS_VALIDATOR_DIR="${PROJECT_SOURCE_DIR}/tools/gltf-validator")
 install(TARGETS splinemesh)

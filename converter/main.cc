@@ -20,6 +20,7 @@ namespace {
 constexpr int kExitOk = 0;
 constexpr int kExitBadInput = 1;
 constexpr int kExitUsage = 2;
+constexpr int kExitCoreNotChecked = 3;  // validate --require-core without the Khronos validator
 
 // A command's failure is about its input (usage errors are caught here,
 // before any command runs, and go through Usage).
@@ -167,6 +168,36 @@ int main(int argc, char** argv) {
   validate->add_option("input", validate_input, "Input .gltf or .glb");
   validate->add_flag("--json", validate_json, "Print the report as JSON (glTF-Validator format)");
   validate->add_flag("--list-issues", list_issues, "Print the catalogue of issue codes (Markdown) and exit");
+  bool no_core = false, require_core = false;
+  int max_issues = 0;
+  std::vector<std::string> ignored, only, overrides;
+  std::string node = "node", khronos_dir;
+  if (const char* env = std::getenv("SPLINEMESH_KHRONOS_VALIDATOR")) khronos_dir = env;
+#ifdef SPLINEMESH_KHRONOS_VALIDATOR_DIR
+  if (khronos_dir.empty()) khronos_dir = SPLINEMESH_KHRONOS_VALIDATOR_DIR;
+#endif
+  validate->add_flag("--no-core", no_core,
+                     "Check the extension's rules only, not the core glTF rules (no Khronos validator run)");
+  validate->add_flag("--require-core", require_core,
+                     "Exit with status 3 when the core rules could not be checked (no node or gltf-validator)");
+  validate->add_option("--node", node, "The node executable that runs the Khronos validator");
+  validate->add_option("--khronos-validator", khronos_dir,
+                       "Folder with report.js and node_modules/gltf-validator (env SPLINEMESH_KHRONOS_VALIDATOR)")
+      ->capture_default_str();
+  // One value per occurrence (repeat the option or separate codes by commas),
+  // so that the input file after it is not taken for a code.
+  validate->add_option("--ignore", ignored, "Leave out messages with these codes (comma-separated)")
+      ->delimiter(',')
+      ->allow_extra_args(false);
+  validate->add_option("--only", only, "Keep only messages with these codes (comma-separated)")
+      ->delimiter(',')
+      ->allow_extra_args(false);
+  validate->add_option("--severity", overrides,
+                       "Change a code's severity: CODE=error|warning|information|hint (comma-separated)")
+      ->delimiter(',')
+      ->allow_extra_args(false);
+  validate->add_option("--max-issues", max_issues, "List at most N messages (the counts cover all; 0: all)")
+      ->check(CLI::NonNegativeNumber);
 
   splinemesh::CompareJob cmp;
   CLI::App* compare = app.add_subcommand(
@@ -249,12 +280,34 @@ int main(int argc, char** argv) {
       return kExitOk;
     }
     if (validate_input.empty()) return Usage("validate: an input file is required");
-    splinemesh::validator::ValidateOptions options;
+    namespace v = splinemesh::validator;
+    v::ValidateOptions options;
     options.resource_root = resource_root;
-    auto report = splinemesh::validator::ValidateFile(validate_input, options);
+    options.core_rules = !no_core;
+    options.node = node;
+    options.khronos_validator = khronos_dir;
+    options.ignored_issues = ignored;
+    options.only_issues = only;
+    options.max_issues = max_issues;
+    for (const std::string& o : overrides) {
+      const size_t eq = o.find('=');
+      const std::string level = eq == std::string::npos ? "" : o.substr(eq + 1);
+      const std::map<std::string, v::Severity> kLevels = {{"error", v::Severity::kError},
+                                                          {"warning", v::Severity::kWarning},
+                                                          {"information", v::Severity::kInformation},
+                                                          {"info", v::Severity::kInformation},
+                                                          {"hint", v::Severity::kHint}};
+      if (eq == 0 || kLevels.count(level) == 0) {
+        return Usage("validate: --severity takes CODE=error|warning|information|hint, not '" + o + "'");
+      }
+      options.severity_overrides.emplace_back(o.substr(0, eq), kLevels.at(level));
+    }
+    auto report = v::ValidateFile(validate_input, options);
     if (!report.ok()) return Fail(report.status());
-    std::cout << (validate_json ? splinemesh::validator::ReportToJson(*report) + "\n" : splinemesh::validator::ReportToText(*report));
-    return splinemesh::validator::HasErrors(*report) ? kExitBadInput : kExitOk;
+    std::cout << (validate_json ? v::ReportToJson(*report) + "\n" : v::ReportToText(*report));
+    if (v::HasErrors(*report)) return kExitBadInput;
+    if (require_core && report->core.state != v::CoreCheck::State::kChecked) return kExitCoreNotChecked;
+    return kExitOk;
   }
   return kExitUsage;
 }

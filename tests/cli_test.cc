@@ -173,6 +173,31 @@ TEST_F(Cli, EncodeDecodeInfoValidate) {
   EXPECT_EQ(RunCli("encode " + dir_ + "/t.gltf " + dir_ + "/t2.gltf"), 0);
 }
 
+// validate runs the core glTF rules through the Khronos validator when it can,
+// says so when it cannot, and exits 3 then only with --require-core.
+TEST_F(Cli, ValidateCoreRulesAndConfiguration) {
+  ASSERT_EQ(RunCli("encode " + dir_ + "/torus.obj " + dir_ + "/t.glb --qp 10"), 0);
+  const std::string t = dir_ + "/t.glb";
+  EXPECT_EQ(RunCli("validate --node /nonexistent/node " + t), 0);
+  EXPECT_EQ(RunCli("validate --require-core --node /nonexistent/node " + t), 3);
+  EXPECT_EQ(RunCli("validate --require-core --khronos-validator /nonexistent " + t), 3);
+  EXPECT_EQ(RunCli("validate --require-core --no-core " + t), 3);
+  ASSERT_EQ(RunCliTo("validate --json --node /nonexistent/node " + t, dir_ + "/v.json"), 0);
+  nlohmann::json j = nlohmann::json::parse(std::ifstream(dir_ + "/v.json"));
+  EXPECT_EQ(j["info"]["coreRules"]["checked"], false);
+  ASSERT_EQ(j["issues"]["messages"].size(), 1u);
+  EXPECT_EQ(j["issues"]["messages"][0]["code"], "CORE_RULES_NOT_CHECKED");
+  // The configuration applies to every message, ours included.
+  ASSERT_EQ(RunCliTo("validate --json --node /nonexistent/node --ignore CORE_RULES_NOT_CHECKED " + t, dir_ + "/v.json"),
+            0);
+  j = nlohmann::json::parse(std::ifstream(dir_ + "/v.json"));
+  EXPECT_EQ(j["issues"]["numWarnings"], 0);
+  EXPECT_EQ(RunCli("validate --node /nonexistent/node --severity CORE_RULES_NOT_CHECKED=error " + t), 1);
+  EXPECT_EQ(RunCli("validate --severity CORE_RULES_NOT_CHECKED=fatal " + t), 2);
+  EXPECT_EQ(RunCli("validate --severity =error " + t), 2);
+  EXPECT_EQ(RunCli("validate --max-issues -1 " + t), 2);
+}
+
 // info --json reports what the stream holds, as the encoder's report does.
 TEST_F(Cli, InfoReadsTheStructureOffTheStream) {
   const std::string in = dir_ + "/torus.obj", out = dir_ + "/b.glb", rep = dir_ + "/b.json", info = dir_ + "/i.json";

@@ -280,6 +280,37 @@ void ExpectKhronosClean(const std::string& input, const std::vector<std::string>
   }
 }
 
+// The complete report (`splinemesh validate`) of each compressed file has
+// exactly the errors the Khronos validator finds in `decoded`, its decoded
+// copy written by the converter (by code: decoding renumbers buffer views and
+// accessors, so pointers differ).
+void ExpectCompleteReport(const std::vector<std::string>& compressed, const std::string& decoded) {
+  if (!test::KhronosValidatorAvailable()) {
+    if (test::KhronosValidatorRequired()) FAIL() << "the Khronos glTF-Validator is required but not installed";
+    return;
+  }
+  std::set<std::string> khronos;
+  const auto reports = test::RunKhronosValidator({decoded});
+  for (const std::string& e : reports.at(decoded).errors) {
+    khronos.insert(e.substr(0, e.find(' ')));
+  }
+  for (const std::string& f : compressed) {
+    SCOPED_TRACE(f);
+    validator::ValidateOptions options;
+    options.core_rules = true;
+    options.khronos_validator = test::SourceDir() + "/tools/gltf-validator";
+    auto complete = validator::ValidateFile(f, options);
+    ASSERT_TRUE(complete.ok());
+    ASSERT_EQ(complete->core.state, validator::CoreCheck::State::kChecked) << complete->core.reason;
+    EXPECT_EQ(complete->core.decoded_copy, !complete->info.compressed_primitives.empty());
+    std::set<std::string> merged;
+    for (const validator::ValidationMessage& m : complete->messages) {
+      if (m.severity == validator::Severity::kError) merged.insert(m.code);
+    }
+    EXPECT_EQ(merged, khronos) << validator::ReportToText(*complete);
+  }
+}
+
 TEST(Converter, SharedGltfAssetsRoundTrip) {
   const std::vector<std::string> assets = test::FilesWithExtensions(test::SharedDir() + "/gltf", {".gltf", ".glb"});
   if (assets.empty()) GTEST_SKIP() << "no glTF assets in " << test::SharedDir() << "/gltf";
@@ -330,6 +361,7 @@ TEST(Converter, SharedGltfAssetsRoundTrip) {
     }
     ExpectKhronosClean(path, {stem + ".glb", stem + ".gltf", stem + "_decoded.glb"});
     ExpectOwnValidatorClean({stem + ".glb", stem + ".gltf"});
+    ExpectCompleteReport({stem + ".glb", stem + ".gltf"}, stem + "_decoded.glb");
     ++converted;
   }
   EXPECT_GE(converted, 8);
@@ -970,9 +1002,11 @@ TEST(Converter, SharedMeshesThroughTheCommandLineLibrary) {
     if (test::KhronosValidatorRequired()) FAIL() << "the Khronos glTF-Validator is required but not installed";
     return;
   }
-  for (const auto& [file, r] : test::RunKhronosValidator(written)) {
+  const auto reports = test::RunKhronosValidator(written);
+  for (const auto& [file, r] : reports) {
     EXPECT_EQ(r.num_errors, 0) << file << ": " << (r.errors.empty() ? "" : *r.errors.begin());
   }
+  for (size_t i = 0; i + 1 < written.size(); i += 2) ExpectCompleteReport({written[i]}, written[i + 1]);
 }
 
 

@@ -13,6 +13,8 @@ add_library(splinemesh_validator
   primitive_rules.cc
   accessor_rules.cc
   fallback_rules.cc
+  decoded_copy.cc
+  khronos.cc
   report.cc
   validate.cc
 )
@@ -31,6 +33,7 @@ if(SPLINEMESH_BUILD_TESTS)
     test/validator_test.cc
     test/rules_test.cc
     test/robustness_test.cc
+    test/core_rules_test.cc
   )
   target_link_libraries(validator_test PRIVATE splinemesh_validator GTest::gtest_main)
   target_compile_definitions(validator_test PRIVATE SPLINEMESH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

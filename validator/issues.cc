@@ -88,6 +88,10 @@ std::vector<IssueType> BuildCatalog() {
        "An uncompressed fallback accessor lies within its buffer view."},
       {C::kInternalError, "INTERNAL_ERROR", E, P, "Validation stopped early: {error}",
        "The validator itself failed (out of memory, or a bug); the report is incomplete."},
+      {C::kCoreRulesNotChecked, "CORE_RULES_NOT_CHECKED", W, P,
+       "The core glTF 2.0 rules were not checked, only the extension's: {reason}.",
+       "`splinemesh validate` runs the Khronos glTF-Validator for the core rules; it could not (node or npm "
+       "gltf-validator missing), so the report covers the extension's rules only."},
       // Declarations.
       {C::kExtUndeclaredExtension, "EXT_BSPLINE_UNDECLARED_EXTENSION", E, P,
        "Extension 'EXT_bspline_mesh_compression' is used but not declared in extensionsUsed.",

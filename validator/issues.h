@@ -62,6 +62,7 @@ enum class IssueCode : int {
   kAccessorTooLong,
   // The validator itself.
   kInternalError,
+  kCoreRulesNotChecked,
   // EXT_bspline_mesh_compression: declarations.
   kExtUndeclaredExtension,
   kExtNotRequired,

@@ -254,6 +254,11 @@ bool CheckPrimitiveAccessors(RuleContext* ctx, const Json& prim, const std::stri
       const std::string ref = PointerAppend(attributes_pointer, it.key());
       AccessorFacts a = ReadAccessor(ctx, it.value(), ref);
       if (!a.ok) continue;
+      if (stream != nullptr && it.key() == "POSITION") {
+        ctx->plan.fills.push_back({a.index, stream, CopyPlan::Role::kPositions, 0});
+      } else if (stream != nullptr && stream_ids.count(it.key()) != 0) {
+        ctx->plan.fills.push_back({a.index, stream, CopyPlan::Role::kAttribute, stream_ids.at(it.key())});
+      }
       if (it.key() == "POSITION") {
         CheckPositionAccessor(ctx, a, ref, stream);
         position_view = a.has_buffer_view;
@@ -272,6 +277,7 @@ bool CheckPrimitiveAccessors(RuleContext* ctx, const Json& prim, const std::stri
     const std::string ref = PointerAppend(base, "indices");
     AccessorFacts a = ReadAccessor(ctx, *indices, ref);
     if (a.ok) {
+      if (stream != nullptr) ctx->plan.fills.push_back({a.index, stream, CopyPlan::Role::kIndices, 0});
       CheckIndicesAccessor(ctx, a, ref, stream);
       indices_view = a.has_buffer_view;
     }
@@ -296,6 +302,7 @@ bool CheckPrimitiveAccessors(RuleContext* ctx, const Json& prim, const std::stri
         if (!a.ok) continue;
         const auto id = stream_ids.find("targets/" + std::to_string(t) + "/" + it.key());
         if (id != stream_ids.end()) {
+          if (stream != nullptr) ctx->plan.fills.push_back({a.index, stream, CopyPlan::Role::kAttribute, id->second});
           CheckStreamAttributeAccessor(ctx, a, ref, id->first, id->second, stream);
         } else {
           CheckVertexCountAccessor(ctx, a, ref, stream);
@@ -363,6 +370,7 @@ void CheckCompressedPrimitive(RuleContext* ctx, uint64_t mesh, uint64_t primitiv
   const std::string base = PointerAppend(PointerAppend(PointerAppend("/meshes", mesh), "primitives"), primitive);
   const std::string ext_pointer = PointerAppend(PointerAppend(base, "extensions"), kExtensionName);
   std::vector<CompressedPrimitiveInfo>& infos = ctx->info->compressed_primitives;
+  ++ctx->plan.compressed_primitives;
   infos.emplace_back();
   infos.back().pointer = base;
   if (!ext.is_object()) {
@@ -393,6 +401,7 @@ void CheckCompressedPrimitive(RuleContext* ctx, uint64_t mesh, uint64_t primitiv
   uint64_t view = 0;
   if (ResolveStreamView(ctx, ext, ext_pointer, &view)) {
     read = &DecodeView(ctx, view);
+    ctx->plan.stream_views.insert(view);
     const std::string view_pointer = PointerAppend(ext_pointer, "bufferView");
     if (read->have_bytes && !read->inspected) ReportDecodeFailure(ctx, *read, read->inspect_status, view, view_pointer);
     if (read->inspected && !read->decoded) ReportDecodeFailure(ctx, *read, read->decode_status, view, view_pointer);
@@ -425,6 +434,9 @@ void CheckCompressedPrimitive(RuleContext* ctx, uint64_t mesh, uint64_t primitiv
               {{"faces", std::to_string(decoded->faces)}});
   }
   const bool has_fallback = CheckPrimitiveAccessors(ctx, prim, base, points, decoded, stream_ids);
+  if (decoded != nullptr && !decoded->index_out_of_range) {
+    ctx->plan.decoded_primitives.emplace_back(mesh, primitive);
+  }
   infos.back().has_fallback = has_fallback;
 }
 

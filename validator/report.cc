@@ -94,7 +94,28 @@ std::string ReportToJson(const ValidationReport& report, int indent) {
   issues["messages"] = messages;
   issues["truncated"] = report.truncated;
   j["issues"] = issues;
-  if (report.has_info) j["info"] = InfoJson(report.info);
+  if (report.has_info || !report.core_info_json.empty() || report.core.state != CoreCheck::State::kNotRequested) {
+    OrderedJson info = report.has_info ? InfoJson(report.info) : OrderedJson::object();
+    if (report.core.state != CoreCheck::State::kNotRequested) {
+      OrderedJson core;
+      core["checked"] = report.core.state == CoreCheck::State::kChecked;
+      if (report.core.state == CoreCheck::State::kChecked) {
+        core["validatorVersion"] = report.core.validator_version;
+        core["decodedCopy"] = report.core.decoded_copy;
+      } else {
+        core["reason"] = report.core.reason;
+      }
+      info["coreRules"] = core;
+    }
+    const OrderedJson extra = OrderedJson::parse(report.core_info_json.empty() ? "{}" : report.core_info_json,
+                                                 nullptr, false);
+    if (extra.is_object()) {
+      for (auto it = extra.begin(); it != extra.end(); ++it) {
+        if (!info.contains(it.key())) info[it.key()] = it.value();
+      }
+    }
+    j["info"] = info;
+  }
   return j.dump(indent, ' ', /*ensure_ascii=*/false, OrderedJson::error_handler_t::replace);
 }
 
@@ -106,6 +127,16 @@ std::string ReportToText(const ValidationReport& report) {
     t += std::string("    ") + SeverityName(m.severity) + ": " + m.code + ": " + Location(m) + ": " + m.message + "\n";
   }
   if (report.truncated) t += "    (more issues not listed)\n";
+  switch (report.core.state) {
+    case CoreCheck::State::kNotRequested: break;
+    case CoreCheck::State::kChecked:
+      t += "    Core glTF 2.0 rules: checked by the Khronos glTF-Validator " + report.core.validator_version +
+           (report.core.decoded_copy ? " on the decoded copy" : "") + "\n";
+      break;
+    case CoreCheck::State::kNotChecked:
+      t += "    Core glTF 2.0 rules: NOT checked (" + report.core.reason + ")\n";
+      break;
+  }
   for (const CompressedPrimitiveInfo& p : report.info.compressed_primitives) {
     t += "    " + p.pointer + ": ";
     if (!p.inspected) {

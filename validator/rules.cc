@@ -64,7 +64,8 @@ const Json* ArrayMember(const Json& obj, const std::string& obj_pointer, const c
 
 }  // namespace
 
-void CheckDocument(const Json& root, Resources* resources, IssueSink* sink, AssetInfo* info) {
+void CheckDocument(const Json& root, Resources* resources, IssueSink* sink, AssetInfo* info,
+                   const GltfInput* input, DecodedCopy* copy) {
   RuleContext ctx(root, resources, sink, info);
   ReadAsset(root, info);
   uint64_t required_index = 0;
@@ -116,6 +117,7 @@ void CheckDocument(const Json& root, Resources* resources, IssueSink* sink, Asse
   if (ctx.ext_used && !ctx.any_use) {
     sink->Add(IssueCode::kExtUnusedExtension, PointerAppend("/extensionsUsed", ctx.ext_used_index));
   }
+  if (copy != nullptr && input != nullptr) BuildDecodedCopy(root, *input, ctx.plan, copy);
 }
 
 std::string FormatDouble(double v) {

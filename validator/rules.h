@@ -15,6 +15,7 @@
 #include <string>
 #include <tuple>
 
+#include "decoded_copy.h"
 #include "issue_sink.h"
 #include "json_util.h"
 #include "resources.h"
@@ -62,10 +63,14 @@ struct RuleContext {
   std::map<std::tuple<uint64_t, uint64_t, uint64_t>, DecodedStream> streams;
   std::map<uint64_t, const DecodedStream*> views;
   DecodedStream unavailable;  // for views whose bytes could not be read
+  CopyPlan plan;              // for the decoded copy
 };
 
-// Checks a parsed document whose root is a JSON object; fills `info`.
-void CheckDocument(const Json& root, Resources* resources, IssueSink* sink, AssetInfo* info);
+// Checks a parsed document whose root is a JSON object; fills `info`. With
+// `copy`, also builds the decoded copy of the document read from `input`
+// (decoded_copy.h).
+void CheckDocument(const Json& root, Resources* resources, IssueSink* sink, AssetInfo* info,
+                   const GltfInput* input = nullptr, DecodedCopy* copy = nullptr);
 
 // Checks one primitive that has the extension; appends to ctx->info.
 void CheckCompressedPrimitive(RuleContext* ctx, uint64_t mesh, uint64_t primitive, const Json& prim,

@@ -14,8 +14,18 @@
 // mode, indices and attributes, and the stream itself, which is decoded and
 // compared with the accessors (counts, POSITION min/max, index range, and
 // an uncompressed fallback when the extension is optional). These are the
-// spec's "JSON validity rules" (spec/README.md). Everything else about the
-// file is left to the Khronos validator; run both.
+// spec's "JSON validity rules" (spec/README.md).
+//
+// With ValidateOptions::core_rules, the report is complete: the Khronos
+// glTF-Validator (npm gltf-validator, run with node) checks every core glTF
+// 2.0 rule on a decoded copy of the file in which the compressed primitives'
+// accessors hold the decoded data (decoded_copy.h), and its messages are
+// merged into the report with pointers that name the objects of the original
+// file. The few messages that only the copy causes are left out: the
+// extension reported as unsupported, the streams' buffer views reported as
+// unused, and byte offsets into a rewritten copy (the container and JSON
+// syntax of the original are checked here). A message both tools report at
+// the same place is listed once.
 //
 // Untrusted input: every function here is safe on arbitrary bytes (truncated,
 // corrupt or hostile files, any JSON). Problems with the input are issues in
@@ -36,6 +46,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "issues.h"
@@ -57,6 +68,29 @@ struct ValidateOptions {
   // External buffers are read only inside this folder (empty: the asset's
   // folder); see converter/resource_paths.h.
   std::string resource_root;
+
+  // Also check the core glTF 2.0 rules with the Khronos glTF-Validator (see
+  // above). It reads the asset's external buffers and images, inside the
+  // resource root only. When it cannot run (no node, not installed) the
+  // report says so with CORE_RULES_NOT_CHECKED and core.state.
+  bool core_rules = false;
+  std::string node = "node";     // the node executable (looked up in PATH)
+  std::string khronos_validator;  // folder with report.js and node_modules/gltf-validator
+
+  // The Khronos validator's configuration, applied to every message of the
+  // report: codes left out, codes kept (empty: all), severities changed.
+  std::vector<std::string> ignored_issues;
+  std::vector<std::string> only_issues;
+  std::vector<std::pair<std::string, Severity>> severity_overrides;
+};
+
+// Whether and how the core glTF rules were checked.
+struct CoreCheck {
+  enum class State { kNotRequested, kChecked, kNotChecked };
+  State state = State::kNotRequested;
+  std::string validator_version;  // the Khronos report's validatorVersion (kChecked)
+  bool decoded_copy = false;      // kChecked: on a decoded copy, not the original bytes
+  std::string reason;             // kNotChecked: why
 };
 
 // One named part of a stream and its size in bytes (from Inspect()).
@@ -109,6 +143,10 @@ struct ValidationReport {
   bool truncated = false;                   // messages were cut at max_issues
   bool has_info = false;  // the JSON root object was read; `info` is meaningful
   AssetInfo info;
+  CoreCheck core;
+  // The Khronos report's "info" (JSON object text, "" if none) without what
+  // `info` says or the copy added: resources, counts of the decoded copy.
+  std::string core_info_json;
 };
 
 // Validates the glTF or GLB file at `path` (GLB when the file starts with the

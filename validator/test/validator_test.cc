@@ -18,6 +18,12 @@
 namespace splinemesh::validator::test {
 namespace {
 
+ValidateOptions NoTimestamp() {
+  ValidateOptions o;
+  o.write_timestamp = false;
+  return o;
+}
+
 using Codes = std::vector<std::string>;
 
 const std::string kPrim = "/meshes/0/primitives/0";
@@ -92,13 +98,13 @@ TEST(ValidAsset, ExternalBufferFileIsRead) {
     std::ofstream gltf(dir / "mesh.gltf", std::ios::binary);
     gltf << a.gltf.dump(1);
   }
-  auto r = ValidateFile((dir / "mesh.gltf").string(), ValidateOptions{false, 0, ""});
+  auto r = ValidateFile((dir / "mesh.gltf").string(), NoTimestamp());
   ASSERT_TRUE(r.ok()) << r.status().ToString();
   EXPECT_EQ(Issues(*r), Codes{});
   EXPECT_TRUE(r->info.compressed_primitives.at(0).decoded);
 
   fs::remove(dir / "my mesh.bin");
-  r = ValidateFile((dir / "mesh.gltf").string(), ValidateOptions{false, 0, ""});
+  r = ValidateFile((dir / "mesh.gltf").string(), NoTimestamp());
   ASSERT_TRUE(r.ok());
   EXPECT_EQ(Issues(*r), Codes{"IO_ERROR@/buffers/0/uri"});
   fs::remove_all(dir);
@@ -885,7 +891,7 @@ TEST(Report, MaxIssuesTruncatesButKeepsCounts) {
 }
 
 TEST(Report, NonUtf8UriIsReplaced) {
-  ValidationReport r = ValidateBytes(nullptr, 0, "bad\xff.gltf", "", ValidateOptions{false, 0, ""});
+  ValidationReport r = ValidateBytes(nullptr, 0, "bad\xff.gltf", "", NoTimestamp());
   EXPECT_TRUE(Json::accept(ReportToJson(r)));
 }
 
