@@ -18,10 +18,20 @@ namespace {
 
 std::vector<uint8_t> Bytes(const std::string& s) { return std::vector<uint8_t>(s.begin(), s.end()); }
 
+// The complete report's path up to running the Khronos validator: the decoded
+// copy is built from the damaged input, then the run stops at once (no
+// validator folder) with CORE_RULES_NOT_CHECKED.
+ValidateOptions WithDecodedCopy() {
+  ValidateOptions o;
+  o.core_rules = true;
+  o.khronos_validator = "";
+  return o;
+}
+
 void ExpectReportOnEveryPrefix(const std::vector<uint8_t>& bytes, const std::string& uri) {
   for (size_t n = 0; n < bytes.size(); ++n) {
     const std::vector<uint8_t> prefix(bytes.begin(), bytes.begin() + long(n));
-    ValidationReport r = ValidateChecked(prefix, uri);
+    ValidationReport r = ValidateChecked(prefix, uri, "", nullptr, WithDecodedCopy());
     EXPECT_TRUE(HasErrors(r)) << uri << " prefix of " << n << " bytes gave no error";
     if (::testing::Test::HasFailure()) return;
   }
@@ -31,7 +41,7 @@ void ExpectReportOnEveryBitFlip(const std::vector<uint8_t>& bytes, const std::st
   for (size_t i = 0; i < bytes.size(); ++i) {
     std::vector<uint8_t> damaged = bytes;
     damaged[i] ^= uint8_t(1u << (i % 8));
-    ValidateChecked(damaged, uri);
+    ValidateChecked(damaged, uri, "", nullptr, WithDecodedCopy());
     if (::testing::Test::HasFailure()) return;
   }
 }
@@ -50,7 +60,7 @@ void ExpectReportOnRandomDamage(const std::vector<uint8_t>& bytes, const std::st
         default: damaged[at] = uint8_t(rng() % 2 ? 0xFF : 0x00); break;
       }
     }
-    ValidateChecked(damaged, uri);
+    ValidateChecked(damaged, uri, "", nullptr, WithDecodedCopy());
     if (::testing::Test::HasFailure()) return;
   }
 }
