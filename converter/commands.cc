@@ -213,6 +213,11 @@ Status RunEncode(const EncodeJob& job, std::ostream& log) {
   progress.Set("writing " + job.output);
   SM_RETURN_IF_ERROR(SaveGltf(std::move(out), job.output, &notes));
   const auto t3 = Clock::now();
+  OutputCheck check;
+  if (job.check_output) {
+    progress.Set("checking " + job.output);
+    check = job.check_output(job.output);
+  }
   progress.Stop();
 
   const size_t in_bytes = FileSize(job.input), out_bytes = FileSize(job.output);
@@ -367,6 +372,8 @@ Status RunEncode(const EncodeJob& job, std::ostream& log) {
     log << "  " << compressed << " of " << report.primitives.size() << " primitives compressed; file " << in_bytes
         << " -> " << out_bytes << " bytes\n";
     PrintNotes(notes, log);
+    if (!check.summary.empty()) log << "  " << check.summary << "\n";
+    for (const std::string& line : check.issues) log << "  warning: " << line << "\n";
   }
   if (!job.report.empty()) {
     json r = {{"input", job.input},
@@ -390,6 +397,7 @@ Status RunEncode(const EncodeJob& job, std::ostream& log) {
                {{"read", std::chrono::duration<double, std::milli>(t1 - t0).count()},
                 {"encode", std::chrono::duration<double, std::milli>(t2 - t1).count()},
                 {"write", std::chrono::duration<double, std::milli>(t3 - t2).count()}}}};
+    if (!check.report_json.empty()) r["output_check"] = json::parse(check.report_json, nullptr, false);
     if (job.compress_animation) {
       r["animation"] = {{"accessors", report.animation.accessors},
                         {"raw_bytes", report.animation.raw_bytes},

@@ -6,6 +6,7 @@
 #ifndef SPLINEMESH_CONVERTER_COMMANDS_H_
 #define SPLINEMESH_CONVERTER_COMMANDS_H_
 
+#include <functional>
 #include <ostream>
 #include <string>
 #include <vector>
@@ -15,6 +16,15 @@
 #include "splinemesh/splinemesh.h"
 
 namespace splinemesh {
+
+// What a check of the written file found (the command line runs the complete
+// validator, validate.h): a summary line, one line per issue to list, and
+// JSON for the report's "output_check".
+struct OutputCheck {
+  std::string summary;
+  std::vector<std::string> issues;
+  std::string report_json;  // a JSON object; "" for none
+};
 
 struct EncodeJob {
   std::string input;   // .gltf .glb .obj .ply .stl
@@ -29,6 +39,9 @@ struct EncodeJob {
   bool keep_unused = false;
   bool quiet = false;
   ResourcePolicy resources;  // --resource-root, --keep-external
+  // Checks the output once written (unset: no check); its issues are listed
+  // as warnings, since they are now in a new file.
+  std::function<OutputCheck(const std::string& output)> check_output;
 };
 Status RunEncode(const EncodeJob& job, std::ostream& log);
 

@@ -684,7 +684,8 @@ void ComputeMinMaxBytes(const std::vector<uint8_t>& bytes, int component_type, i
   }
 }
 
-Status Finalize(const tinygltf::Model& in, tinygltf::Model* out, PendingData pending) {
+Status Finalize(const tinygltf::Model& in, tinygltf::Model* out, PendingData pending,
+                std::vector<std::string>* notes) {
   struct Piece {
     const uint8_t* data;
     size_t size;
@@ -739,8 +740,50 @@ Status Finalize(const tinygltf::Model& in, tinygltf::Model* out, PendingData pen
     pieces.push_back(std::move(p));
     for (const auto& [a, offset] : mv.accessors) meshopt_accessors[a] = {int(pieces.size() - 1), offset};
   }
+  // Accessors whose views may not have a byteStride, and the target they get.
+  std::map<int, int> unstrided;
+  for (const tinygltf::Skin& skin : out->skins) {
+    if (skin.inverseBindMatrices >= 0) unstrided[skin.inverseBindMatrices] = 0;
+  }
+  for (const tinygltf::Animation& anim : out->animations) {
+    for (const tinygltf::AnimationSampler& s : anim.samplers) {
+      if (s.input >= 0) unstrided[s.input] = 0;
+      if (s.output >= 0) unstrided[s.output] = 0;
+    }
+  }
+  for (const tinygltf::Mesh& mesh : out->meshes) {
+    for (const tinygltf::Primitive& prim : mesh.primitives) {
+      if (prim.indices >= 0) unstrided[prim.indices] = TINYGLTF_TARGET_ELEMENT_ARRAY_BUFFER;
+    }
+  }
+  int repacked = 0;
   for (size_t i = 0; i < out->accessors.size(); ++i) {
     tinygltf::Accessor& a = out->accessors[i];
+    const auto no_stride = unstrided.find(int(i));
+    if (no_stride != unstrided.end() && pending.accessors.count(int(i)) == 0 &&
+        meshopt_accessors.count(int(i)) == 0 && !a.sparse.isSparse &&
+        a.bufferView >= 0 && size_t(a.bufferView) < in.bufferViews.size() &&
+        in.bufferViews[a.bufferView].byteStride > 0) {
+      // `a` still names `in`'s view (accessor indices may differ between the models).
+      const tinygltf::BufferView& v = in.bufferViews[a.bufferView];
+      const size_t elem = size_t(ComponentSize(a.componentType)) * size_t(ComponentCount(a.type));
+      const size_t stride = size_t(v.byteStride);
+      const std::string name = "accessor " + std::to_string(i);
+      if (elem == 0 || stride < elem) return InvalidArgument(name + ": byteStride smaller than the element");
+      if (v.buffer < 0 || size_t(v.buffer) >= in.buffers.size()) return InvalidArgument(name + ": bad buffer");
+      const std::vector<unsigned char>& data = in.buffers[v.buffer].data;
+      if (v.byteOffset > data.size() || v.byteLength > data.size() - v.byteOffset ||
+          (a.count > 0 && (a.byteOffset > v.byteLength || (a.count - 1) * stride + elem > v.byteLength - a.byteOffset))) {
+        return InvalidArgument(name + ": data exceeds its bufferView");
+      }
+      std::vector<uint8_t> bytes(a.count * elem);
+      const uint8_t* base = data.data() + v.byteOffset + a.byteOffset;
+      for (size_t e = 0; e < a.count; ++e) std::memcpy(&bytes[e * elem], base + e * stride, elem);
+      a.bufferView = add(std::move(bytes), no_stride->second, 0);
+      a.byteOffset = 0;
+      ++repacked;
+      continue;
+    }
     if (auto m = meshopt_accessors.find(int(i)); m != meshopt_accessors.end()) {
       a.bufferView = m->second.first;
       a.byteOffset = m->second.second;
@@ -821,6 +864,11 @@ Status Finalize(const tinygltf::Model& in, tinygltf::Model* out, PendingData pen
   }
   out->buffers.clear();
   if (!pieces.empty()) out->buffers.push_back(std::move(buffer));
+  if (repacked > 0 && notes != nullptr) {
+    notes->push_back(std::to_string(repacked) +
+                     " accessors of animation samplers, inverse bind matrices or indices were given views without "
+                     "byteStride (glTF 2.0 allows byteStride only for vertex attributes); their values are unchanged");
+  }
   if (!pending.meshopt_views.empty()) {
     tinygltf::Buffer fallback;
     tinygltf::Value::Object e;

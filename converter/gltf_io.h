@@ -111,7 +111,12 @@ void RemoveExtensionName(std::vector<std::string>* list, const std::string& name
 // references any more are dropped. `out` must have been copied from `in`.
 // With meshopt views, a second buffer without data is their fallback
 // (EXT_meshopt_compression's "fallback": true); SaveGltf writes it.
-Status Finalize(const tinygltf::Model& in, tinygltf::Model* out, PendingData pending);
+// Accessors of animation samplers, inverse bind matrices and indices whose
+// view has a byteStride (which glTF 2.0 allows only for vertex attributes;
+// the Khronos validator's *_WITH_BYTESTRIDE errors) get a tightly packed view
+// of their own, the same values; a note in `notes` says how many.
+Status Finalize(const tinygltf::Model& in, tinygltf::Model* out, PendingData pending,
+                std::vector<std::string>* notes = nullptr);
 
 }  // namespace splinemesh
 

@@ -486,7 +486,7 @@ Result<tinygltf::Model> DecodeAll(const tinygltf::Model& original, TranscodeRepo
       RemoveExtensionName(&out.extensionsRequired, ext);
     }
   }
-  SM_RETURN_IF_ERROR(Finalize(in, &out, std::move(pending)));
+  SM_RETURN_IF_ERROR(Finalize(in, &out, std::move(pending), &report->notes));
   return out;
 }
 
@@ -1219,7 +1219,7 @@ Result<tinygltf::Model> EncodeModel(const tinygltf::Model& original, const Model
                                         ", which may refer to accessors splinemesh does not know of");
     }
   }
-  SM_RETURN_IF_ERROR(Finalize(in, &out, std::move(pending)));
+  SM_RETURN_IF_ERROR(Finalize(in, &out, std::move(pending), &report->notes));
   RefreshBounds(&out, report);
   return out;
 }

@@ -3,9 +3,11 @@
 // splinemesh: the command line. Parses arguments (CLI11) and calls the
 // library; exit status 0 on success, 1 on bad input, 2 on bad usage.
 #include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
 #include <malloc.h>
 
 #include <algorithm>
+#include <cctype>
 #include <iostream>
 #include <string>
 
@@ -27,6 +29,53 @@ constexpr int kExitCoreNotChecked = 3;  // validate --require-core without the K
 int Fail(const splinemesh::Status& s) {
   std::cerr << "splinemesh: error: " << s.message() << "\n";
   return kExitBadInput;
+}
+
+// The complete validator on a file the encoder wrote: what it will hand the
+// user, listed as warnings (problems of the input carried into the output).
+splinemesh::OutputCheck CheckOutput(const std::string& output, const std::string& node, const std::string& khronos_dir) {
+  namespace v = splinemesh::validator;
+  v::ValidateOptions options;
+  options.write_timestamp = false;
+  options.core_rules = true;
+  options.node = node;
+  options.khronos_validator = khronos_dir;
+  splinemesh::OutputCheck check;
+  const auto report = v::ValidateFile(output, options);
+  if (!report.ok()) {
+    check.summary = "output check: " + report.status().message();
+    return check;
+  }
+  const bool core = report->core.state == v::CoreCheck::State::kChecked;
+  check.summary = "output check (" +
+                  (core ? "core rules by the Khronos glTF-Validator " + report->core.validator_version + ", "
+                        : std::string("core rules NOT checked: ") + report->core.reason + "; ") +
+                  "extension rules): " + std::to_string(report->num_errors) + " errors, " +
+                  std::to_string(report->num_warnings) + " warnings, " + std::to_string(report->num_infos) +
+                  " infos" + (report->num_errors + report->num_warnings + report->num_infos > 0
+                                  ? " (splinemesh validate " + output + " for the full report)"
+                                  : "");
+  constexpr size_t kListed = 20;
+  size_t listed = 0;
+  for (const v::ValidationMessage& m : report->messages) {
+    if (m.severity == v::Severity::kHint || m.code == "CORE_RULES_NOT_CHECKED") continue;
+    if (listed++ == kListed) {
+      check.issues.push_back("... and more");
+      break;
+    }
+    std::string severity = v::SeverityName(m.severity);
+    for (char& c : severity) c = char(std::tolower(static_cast<unsigned char>(c)));
+    check.issues.push_back("the output has " + m.code + " (" + severity + ") at " +
+                           (m.pointer ? (m.pointer->empty() ? "/" : *m.pointer) : "@" + std::to_string(*m.offset)) +
+                           ": " + m.message);
+  }
+  const nlohmann::json j = nlohmann::json::parse(v::ReportToJson(*report, -1), nullptr, false);
+  if (j.is_object()) {
+    nlohmann::json c = {{"core_rules_checked", core}, {"issues", j["issues"]}};
+    if (!core) c["reason"] = report->core.reason;
+    check.report_json = c.dump();
+  }
+  return check;
 }
 
 int Usage(const std::string& message) {
@@ -156,6 +205,10 @@ int main(int argc, char** argv) {
                      "fetched them (the extension's layers list where each layer ends)")
       ->check(CLI::PositiveNumber);
 
+  bool no_check = false;
+  encode->add_flag("--no-check", no_check,
+                   "Do not check the written file with the validator (core glTF rules by the Khronos "
+                   "glTF-Validator, and the extension's)");
   std::string info_input;
   bool info_json = false;
   CLI::App* info = app.add_subcommand("info", "Bytes and bits per vertex per section and per primitive");
@@ -180,10 +233,12 @@ int main(int argc, char** argv) {
                      "Check the extension's rules only, not the core glTF rules (no Khronos validator run)");
   validate->add_flag("--require-core", require_core,
                      "Exit with status 3 when the core rules could not be checked (no node or gltf-validator)");
-  validate->add_option("--node", node, "The node executable that runs the Khronos validator");
-  validate->add_option("--khronos-validator", khronos_dir,
-                       "Folder with report.js and node_modules/gltf-validator (env SPLINEMESH_KHRONOS_VALIDATOR)")
-      ->capture_default_str();
+  for (CLI::App* c : {encode, validate}) {
+    c->add_option("--node", node, "The node executable that runs the Khronos validator");
+    c->add_option("--khronos-validator", khronos_dir,
+                  "Folder with report.js and node_modules/gltf-validator (env SPLINEMESH_KHRONOS_VALIDATOR)")
+        ->capture_default_str();
+  }
   // One value per occurrence (repeat the option or separate codes by commas),
   // so that the input file after it is not taken for a code.
   validate->add_option("--ignore", ignored, "Leave out messages with these codes (comma-separated)")
@@ -246,6 +301,7 @@ int main(int argc, char** argv) {
     if ((enc.goal.refine_qp > 0 || enc.goal.refine_sparse > 0) && mode != "bspline") {
       return Usage("encode: --refine-qp and --refine-sparse add refinement layers to mode bspline: add --mode bspline");
     }
+    if (!no_check) enc.check_output = [&](const std::string& output) { return CheckOutput(output, node, khronos_dir); };
     const splinemesh::Status s = splinemesh::RunEncode(enc, std::cout);
     return s.ok() ? kExitOk : Fail(s);
   }

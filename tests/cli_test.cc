@@ -11,6 +11,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "khronos_validator.h"
 #include "mesh_io.h"
 #include "test_meshes.h"
 
@@ -196,6 +197,41 @@ TEST_F(Cli, ValidateCoreRulesAndConfiguration) {
   EXPECT_EQ(RunCli("validate --severity CORE_RULES_NOT_CHECKED=fatal " + t), 2);
   EXPECT_EQ(RunCli("validate --severity =error " + t), 2);
   EXPECT_EQ(RunCli("validate --max-issues -1 " + t), 2);
+}
+
+// encode checks what it wrote and lists the problems as warnings: here a
+// texture bound without the TEXCOORD_0 it needs, carried from the input.
+TEST_F(Cli, EncodeWarnsAboutWhatItWrites) {
+  if (!test::KhronosValidatorAvailable()) {
+    if (test::KhronosValidatorRequired()) FAIL() << "the Khronos glTF-Validator is required but not installed";
+    GTEST_SKIP() << "node or npm gltf-validator missing";
+  }
+  ASSERT_EQ(RunCli("encode " + dir_ + "/torus.obj " + dir_ + "/t.glb"), 0);
+  ASSERT_EQ(RunCli("decode " + dir_ + "/t.glb " + dir_ + "/plain.gltf"), 0);
+  nlohmann::json g = nlohmann::json::parse(std::ifstream(dir_ + "/plain.gltf"));
+  g["materials"] = {{{"pbrMetallicRoughness", {{"baseColorTexture", {{"index", 0}}}}}}};
+  g["textures"] = {{{"source", 0}}};
+  g["images"] = {{{"uri",
+                   "data:image/png;base64,iVBORw0KGgoAAAANSUhEUgAAAAEAAAABCAYAAAAfFcSJAAAADUlEQVR42mNk+M9QDwADhgGAWjR9aw"
+                   "AAAABJRU5ErkJggg=="}}};
+  g["meshes"][0]["primitives"][0]["material"] = 0;
+  std::ofstream(dir_ + "/in.gltf") << g.dump();
+  ASSERT_EQ(RunCliTo("encode " + dir_ + "/in.gltf " + dir_ + "/o.glb --report " + dir_ + "/r.json", dir_ + "/log"),
+            0);
+  std::ifstream log_file(dir_ + "/log");
+  const std::string log((std::istreambuf_iterator<char>(log_file)), std::istreambuf_iterator<char>());
+  EXPECT_NE(log.find("warning: the output has MESH_PRIMITIVE_TOO_FEW_TEXCOORDS (error) at /meshes/0/primitives/0"),
+            std::string::npos)
+      << log;
+  const nlohmann::json r = nlohmann::json::parse(std::ifstream(dir_ + "/r.json"));
+  ASSERT_TRUE(r.contains("output_check")) << r.dump(1);
+  EXPECT_EQ(r["output_check"]["core_rules_checked"], true);
+  EXPECT_GE(r["output_check"]["issues"]["numErrors"], 1);
+  // Without the check, nothing is said.
+  ASSERT_EQ(RunCliTo("encode --no-check " + dir_ + "/in.gltf " + dir_ + "/o.glb --report " + dir_ + "/r.json",
+                     dir_ + "/log"),
+            0);
+  EXPECT_FALSE(nlohmann::json::parse(std::ifstream(dir_ + "/r.json")).contains("output_check"));
 }
 
 // info --json reports what the stream holds, as the encoder's report does.

@@ -729,6 +729,85 @@ tinygltf::Model AnimatedModel() {
   return m;
 }
 
+// Gives accessor `index` a view of its own with byteStride `stride`, the
+// gaps between elements filled with junk.
+void Restride(tinygltf::Model* m, int index, int stride) {
+  const auto read = ReadAccessorBytes(*m, index);
+  ASSERT_TRUE(read.ok()) << read.status().ToString();
+  const std::vector<uint8_t>& bytes = *read;
+  tinygltf::Accessor& a = m->accessors[index];
+  const size_t elem = bytes.size() / a.count;
+  auto& buf = m->buffers[0].data;
+  while (buf.size() % 4) buf.push_back(0);
+  tinygltf::BufferView v;
+  v.buffer = 0;
+  v.byteOffset = buf.size();
+  v.byteLength = size_t(stride) * (a.count - 1) + elem;
+  v.byteStride = stride;
+  for (size_t e = 0; e < a.count; ++e) {
+    buf.insert(buf.end(), bytes.begin() + long(e * elem), bytes.begin() + long((e + 1) * elem));
+    if (e + 1 < a.count) buf.insert(buf.end(), size_t(stride) - elem, 0xAB);
+  }
+  m->bufferViews.push_back(v);
+  a.bufferView = int(m->bufferViews.size() - 1);
+  a.byteOffset = 0;
+}
+
+// byteStride on the views of animation samplers, inverse bind matrices and
+// indices is an error (the Khronos validator's *_WITH_BYTESTRIDE) only about
+// layout: the output has the same values in views without it, and a note.
+TEST(Converter, LayoutOnlyErrorsAreNotCarried) {
+  tinygltf::Model original = AnimatedModel();
+  Restride(&original, original.skins[0].inverseBindMatrices, 80);
+  Restride(&original, original.animations[0].samplers[0].input, 8);
+  Restride(&original, original.animations[0].samplers[0].output, 32);
+  for (const ModelEncodeOptions& options : {ModelEncodeOptions(), [] {
+         ModelEncodeOptions o;
+         o.compress_animation = true;
+         return o;
+       }()}) {
+    TranscodeReport report;
+    auto encoded = EncodeModel(original, options, &report);
+    ASSERT_TRUE(encoded.ok()) << encoded.status().ToString();
+    const std::vector<int> accessors = {encoded->skins[0].inverseBindMatrices,
+                                        encoded->animations[0].samplers[0].input,
+                                        encoded->animations[0].samplers[0].output};
+    for (int a : accessors) {
+      const tinygltf::Accessor& acc = encoded->accessors[a];
+      ASSERT_GE(acc.bufferView, 0);
+      EXPECT_EQ(encoded->bufferViews[acc.bufferView].byteStride, 0) << "accessor " << a;
+    }
+    if (!options.compress_animation) {
+      const std::vector<int> before = {original.skins[0].inverseBindMatrices, original.animations[0].samplers[0].input,
+                                       original.animations[0].samplers[0].output};
+      for (size_t k = 0; k < accessors.size(); ++k) {
+        const auto got = ReadAccessorBytes(*encoded, accessors[k]), want = ReadAccessorBytes(original, before[k]);
+        ASSERT_TRUE(got.ok() && want.ok()) << got.status().ToString() << want.status().ToString();
+        EXPECT_EQ(*got, *want) << "accessor " << accessors[k];
+      }
+      EXPECT_TRUE(std::any_of(report.notes.begin(), report.notes.end(),
+                              [](const std::string& n) { return n.find("without byteStride") != std::string::npos; }));
+    }
+    const std::string dir = TempDir(options.compress_animation ? "restride_meshopt" : "restride");
+    std::vector<std::string> notes;
+    ASSERT_TRUE(SaveGltf(original, dir + "/in.glb", &notes).ok());
+    ASSERT_TRUE(SaveGltf(*encoded, dir + "/out.glb", &notes).ok());
+    if (!test::KhronosValidatorAvailable()) {
+      if (test::KhronosValidatorRequired()) FAIL() << "the Khronos glTF-Validator is required but not installed";
+      continue;
+    }
+    const auto reports = test::RunKhronosValidator({dir + "/in.glb", dir + "/out.glb"});
+    auto codes = [&](const std::string& f) {
+      std::set<std::string> c;
+      for (const std::string& e : reports.at(f).errors) c.insert(e.substr(0, e.find(' ')));
+      return c;
+    };
+    EXPECT_TRUE(codes(dir + "/in.glb").count("SKIN_IBM_ACCESSOR_WITH_BYTESTRIDE"));
+    EXPECT_TRUE(codes(dir + "/in.glb").count("ANIMATION_SAMPLER_ACCESSOR_WITH_BYTESTRIDE"));
+    EXPECT_EQ(codes(dir + "/out.glb"), std::set<std::string>{}) << "compress_animation " << options.compress_animation;
+  }
+}
+
 // --compress-animation stores samplers and inverse bind matrices with
 // EXT_meshopt_compression: key times, matrices and weights exactly,
 // rotations within the quaternion filter's error, translations and scales
