@@ -14,6 +14,7 @@
 #include "khronos_validator.h"
 #include "mesh_io.h"
 #include "test_meshes.h"
+#include "test_paths.h"
 
 namespace splinemesh {
 namespace {
@@ -232,6 +233,46 @@ TEST_F(Cli, EncodeWarnsAboutWhatItWrites) {
                      dir_ + "/log"),
             0);
   EXPECT_FALSE(nlohmann::json::parse(std::ifstream(dir_ + "/r.json")).contains("output_check"));
+}
+
+// The security corpus (validator/test/corpus/security): every command refuses
+// a resource outside the root, naming its URI; with --keep-external an image
+// stays a reference, and no output holds a byte of what the URIs name.
+TEST_F(Cli, SecurityCorpusReadsNothingOutsideTheRoot) {
+  const std::string corpus = test::SourceDir() + "/validator/test/corpus/security";
+  const char kSecret[] = "SPLINEMESH-CORPUS-SECRET";
+  auto contains_secret = [&](const std::string& path) {
+    std::ifstream f(path, std::ios::binary);
+    const std::string bytes((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
+    return bytes.find(kSecret) != std::string::npos;
+  };
+  int cases = 0;
+  for (const auto& entry : fs::directory_iterator(corpus + "/root")) {
+    const std::string in = entry.path().string();
+    if (entry.path().extension() != ".gltf") continue;
+    SCOPED_TRACE(in);
+    ++cases;
+    const bool image = entry.path().filename().string().rfind("image_", 0) == 0;
+    const std::string err = dir_ + "/err";
+    const std::string cmd = std::string(SPLINEMESH_CLI) + " encode " + in + " " + dir_ + "/o.glb > /dev/null 2> " + err;
+    const int rc = std::system(cmd.c_str());
+    EXPECT_TRUE(WIFEXITED(rc) && WEXITSTATUS(rc) == 1);
+    std::ifstream ef(err);
+    const std::string message((std::istreambuf_iterator<char>(ef)), std::istreambuf_iterator<char>());
+    EXPECT_NE(message.find("URI '"), std::string::npos) << message;
+    EXPECT_EQ(RunCli("info " + in), 1);
+    EXPECT_EQ(RunCli("decode " + in + " " + dir_ + "/d.glb"), 1);
+    EXPECT_EQ(RunCli("encode --keep-external " + in + " " + dir_ + "/k.glb"), image ? 0 : 1);
+    EXPECT_EQ(RunCli("encode --keep-external " + in + " " + dir_ + "/k.gltf"), image ? 0 : 1);
+    for (const auto& written : fs::directory_iterator(dir_)) {
+      EXPECT_FALSE(contains_secret(written.path().string())) << written.path();
+    }
+  }
+  EXPECT_GE(cases, 9);
+  // A legitimate ../ inside a widened root.
+  const std::string shared = corpus + "/scenes/shared_texture.gltf";
+  EXPECT_EQ(RunCli("encode --no-check " + shared + " " + dir_ + "/s.glb"), 1);
+  EXPECT_EQ(RunCli("encode --no-check --resource-root " + corpus + " " + shared + " " + dir_ + "/s.glb"), 0);
 }
 
 // info --json reports what the stream holds, as the encoder's report does.

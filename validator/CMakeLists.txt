@@ -34,6 +34,7 @@ if(SPLINEMESH_BUILD_TESTS)
     test/rules_test.cc
     test/robustness_test.cc
     test/core_rules_test.cc
+    test/corpus_test.cc
   )
   target_link_libraries(validator_test PRIVATE splinemesh_validator GTest::gtest_main)
   target_compile_definitions(validator_test PRIVATE SPLINEMESH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
