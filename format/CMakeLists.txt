@@ -1,7 +1,8 @@
 # The codec library: no glTF dependency. Sources by pipeline stage (see
 # format/src/README.md). The decoder's sources form a library of their own
-# (splinemesh_decoder: OpenJPEG and Eigen's headers, no METIS); the full
-# library adds the encoder's.
+# (splinemesh_decoder: OpenJPEG and Eigen's headers, no METIS, no encoder
+# stage; SPLINEMESH_DECODER_ONLY builds it alone); the full library
+# (splinemesh_format) adds the encoder's.
 set(SPLINEMESH_FORMAT_DECODER
   src/core/status.cc
   src/container/stream_format.cc
@@ -13,7 +14,7 @@ set(SPLINEMESH_FORMAT_DECODER
   src/bspline/patch_disc.cc
   src/bspline/parameterization.cc
   src/bspline/surface_fit.cc
-  src/bspline/j2k.cc
+  src/bspline/j2k_decoder.cc
   src/bspline/control_image.cc
   src/bspline/reconstruct.cc
   src/bspline/geometry_bspline_decoder.cc
@@ -33,14 +34,14 @@ set(SPLINEMESH_FORMAT_ENCODER
   src/bspline/segmentation.cc
   src/bspline/metis_lock.cc
   src/bspline/geometry_bspline.cc
+  src/bspline/j2k_encoder.cc
+  src/bspline/surface_fit_encoder.cc
 )
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(Threads REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(OPENJPEG REQUIRED IMPORTED_TARGET libopenjp2)
-find_path(METIS_INCLUDE_DIR metis.h REQUIRED)
-find_library(METIS_LIBRARY metis REQUIRED)
 
 add_library(splinemesh_decoder ${SPLINEMESH_FORMAT_DECODER})
 target_include_directories(splinemesh_decoder
@@ -48,14 +49,25 @@ target_include_directories(splinemesh_decoder
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(splinemesh_decoder PRIVATE Eigen3::Eigen PkgConfig::OPENJPEG Threads::Threads)
 
+# Decoded positions must not depend on whether the compiler fuses a multiply
+# and an add (the spec forbids fusing).
+target_compile_options(splinemesh_decoder PRIVATE -ffp-contract=off)
+# One section per function, so that a decoder-only program linked with
+# --gc-sections drops the encoder halves of the shared coders (tests/check_decoder_symbols.sh).
+target_compile_options(splinemesh_decoder PRIVATE -ffunction-sections -fdata-sections)
+
+# The encoder (everything else) needs METIS; not built with SPLINEMESH_DECODER_ONLY.
+if(SPLINEMESH_DECODER_ONLY)
+  return()
+endif()
+find_path(METIS_INCLUDE_DIR metis.h REQUIRED)
+find_library(METIS_LIBRARY metis REQUIRED)
 add_library(splinemesh_format ${SPLINEMESH_FORMAT_ENCODER})
 target_include_directories(splinemesh_format
   PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src ${METIS_INCLUDE_DIR})
-target_link_libraries(splinemesh_format PUBLIC splinemesh_decoder PRIVATE Eigen3::Eigen ${METIS_LIBRARY} Threads::Threads)
-# Decoded positions must not depend on whether the compiler fuses a multiply
-# and an add (the spec forbids fusing).
-target_compile_options(splinemesh_decoder PRIVATE -ffp-contract=off)
+target_link_libraries(splinemesh_format PUBLIC splinemesh_decoder
+  PRIVATE Eigen3::Eigen PkgConfig::OPENJPEG ${METIS_LIBRARY} Threads::Threads)
 target_compile_options(splinemesh_format PRIVATE -ffp-contract=off)
 # Internal headers, for the library's own tests.
 add_library(splinemesh_format_internal INTERFACE)

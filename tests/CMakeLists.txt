@@ -1,6 +1,23 @@
 find_package(GTest REQUIRED)
-find_package(nlohmann_json 3 REQUIRED)
 include(GoogleTest)
+
+# Links the decoder-only library and nothing else of ours.
+add_executable(decoder_only_test decoder_only_test.cc)
+target_link_libraries(decoder_only_test PRIVATE splinemesh_decoder GTest::gtest_main)
+target_compile_definitions(decoder_only_test PRIVATE SPLINEMESH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+gtest_discover_tests(decoder_only_test DISCOVERY_TIMEOUT 60)
+# Unreferenced functions are dropped, so that the symbol check below sees what
+# a decoder-only program really holds.
+target_link_options(decoder_only_test PRIVATE -Wl,--gc-sections)
+add_test(NAME DecoderOnly.NoEncoderSymbols
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_decoder_symbols.sh $<TARGET_FILE:splinemesh_decoder>
+          $<TARGET_FILE:decoder_only_test>)
+
+if(SPLINEMESH_DECODER_ONLY)
+  return()
+endif()
+
+find_package(nlohmann_json 3 REQUIRED)
 
 set(SPLINEMESH_TEST_DEFINES
   SPLINEMESH_SHARED_DIR="${SPLINEMESH_SHARED_DIR}"
@@ -15,12 +32,6 @@ target_include_directories(splinemesh_test_support PUBLIC ${CMAKE_CURRENT_SOURCE
 add_executable(format_test format_test.cc robustness_test.cc golden_test.cc)
 target_link_libraries(format_test PRIVATE splinemesh_test_support splinemesh_format_internal GTest::gtest_main)
 gtest_discover_tests(format_test DISCOVERY_TIMEOUT 60)
-
-# Links the decoder-only library and nothing else of ours.
-add_executable(decoder_only_test decoder_only_test.cc)
-target_link_libraries(decoder_only_test PRIVATE splinemesh_decoder GTest::gtest_main)
-target_compile_definitions(decoder_only_test PRIVATE SPLINEMESH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-gtest_discover_tests(decoder_only_test DISCOVERY_TIMEOUT 60)
 
 add_executable(stages_test stages_test.cc)
 target_link_libraries(stages_test PRIVATE splinemesh_test_support splinemesh_format_internal GTest::gtest_main)

@@ -658,6 +658,7 @@ TEST(Converter, MorphTargetsSparseSharedStripsAndPoints) {
   CompareModels(*reference, *decoded, report);
   ASSERT_TRUE(SaveGltf(*decoded, dir + "/e_decoded.glb", &notes).ok());
   ExpectOwnValidatorClean({dir + "/e.glb"});
+  ExpectCompleteReport({dir + "/e.glb"}, dir + "/e_decoded.glb");
   if (test::KhronosValidatorAvailable()) {
     for (const auto& [file, r] : test::RunKhronosValidator({dir + "/e.glb", dir + "/e_decoded.glb"})) {
       EXPECT_EQ(r.num_errors, 0) << file << ": " << (r.errors.empty() ? "" : *r.errors.begin());
@@ -896,6 +897,15 @@ TEST(Converter, CompressAnimationWithMeshopt) {
     EXPECT_LT(translation, 1.0 / 32768);
   }
   ExpectOwnValidatorClean({dir + "/a.glb", dir + "/a.gltf"});
+  {
+    auto back = LoadGltf(dir + "/a.glb");
+    ASSERT_TRUE(back.ok()) << back.status().ToString();
+    TranscodeReport r;
+    auto decoded = DecodeModel(back->model, &r);
+    ASSERT_TRUE(decoded.ok()) << decoded.status().ToString();
+    ASSERT_TRUE(SaveGltf(*decoded, dir + "/a_decoded.glb", &notes).ok());
+    ExpectCompleteReport({dir + "/a.glb", dir + "/a.gltf"}, dir + "/a_decoded.glb");
+  }
   if (test::KhronosValidatorAvailable()) {
     for (const auto& [file, r] : test::RunKhronosValidator({dir + "/a.glb", dir + "/a.gltf"})) {
       EXPECT_EQ(r.num_errors, 0) << file << ": " << (r.errors.empty() ? "" : *r.errors.begin());
@@ -1032,6 +1042,9 @@ TEST(Converter, PointCloudFilesBecomePoints) {
   EXPECT_EQ(back->num_faces(), 0u);
   ExpectKhronosClean(job.input, {job.output});
   ExpectOwnValidatorClean({job.output});
+  dj.output = dir + "/back.glb";
+  ASSERT_TRUE(RunDecode(dj, log).ok());
+  ExpectCompleteReport({job.output}, dj.output);
   {
     std::ofstream f(dir + "/empty.obj");
     f << "# nothing\n";

@@ -1,0 +1,103 @@
+// Copyright 2026 The splinemesh Authors. Licensed under the Apache License 2.0.
+//
+// The decoder half of j2k.h; j2k_encoder.cc has the encoder.
+#include <openjpeg.h>
+
+#include <algorithm>
+#include <cstring>
+#include <memory>
+#include <string>
+
+#include "bspline/j2k.h"
+#include "bspline/j2k_stream_io.h"
+
+namespace splinemesh {
+
+using namespace j2k_io;  // NOLINT: this file's OpenJPEG plumbing
+
+namespace {
+
+uint32_t Be(const uint8_t* p, int n) {
+  uint32_t v = 0;
+  for (int i = 0; i < n; ++i) v = (v << 8) | p[i];
+  return v;
+}
+
+}  // namespace
+
+Status CheckJ2kHeader(const uint8_t* data, size_t size, const ImageShape& expected) {
+  // SOC, then SIZ: Lsiz Rsiz Xsiz Ysiz XOsiz YOsiz XTsiz YTsiz XTOsiz YTOsiz Csiz
+  // (2, 2, 4 x 8, 2 bytes), then Ssiz XRsiz YRsiz per component.
+  const size_t need = 4 + 38 + 3 * size_t(expected.components);
+  if (size < need) return Corrupt("control images: JPEG 2000 main header cut short");
+  if (Be(data, 2) != 0xFF4F || Be(data + 2, 2) != 0xFF51) return Corrupt("control images: not a JPEG 2000 codestream");
+  const uint8_t* z = data + 4;
+  const uint32_t lsiz = Be(z, 2), xsiz = Be(z + 4, 4), ysiz = Be(z + 8, 4), xo = Be(z + 12, 4), yo = Be(z + 16, 4);
+  const uint32_t xt = Be(z + 20, 4), yt = Be(z + 24, 4), xto = Be(z + 28, 4), yto = Be(z + 32, 4), csiz = Be(z + 36, 2);
+  if (csiz != expected.components || lsiz != 38 + 3 * csiz || xo > xsiz || yo > ysiz ||
+      xsiz - xo != expected.width || ysiz - yo != expected.height) {
+    return Corrupt("control images: JPEG 2000 image of the wrong shape");
+  }
+  // One tile covering the image (what the encoder writes; many tiny tiles
+  // would make OpenJPEG allocate per tile before any check of ours).
+  if (xt == 0 || yt == 0 || xto > xo || yto > yo || (xsiz - xto - 1) / xt != 0 || (ysiz - yto - 1) / yt != 0) {
+    return Corrupt("control images: the JPEG 2000 image is not one tile");
+  }
+  for (uint32_t c = 0; c < csiz; ++c) {
+    const uint8_t* q = z + 38 + 3 * c;
+    if (q[0] != uint8_t(expected.precision - 1) || q[1] != 1 || q[2] != 1) {
+      return Corrupt("control images: JPEG 2000 components of the wrong format");
+    }
+  }
+  return Status::Ok();
+}
+
+Result<std::vector<int32_t>> DecodeJ2k(const uint8_t* data, size_t size, const ImageShape& expected) {
+  SM_RETURN_IF_ERROR(CheckJ2kHeader(data, size, expected));
+  Buffer in;
+  in.data.assign(data, data + size);
+  in.data.push_back(0xFF);
+  in.data.push_back(0xD9);
+  std::unique_ptr<opj_codec_t, CodecDeleter> codec(opj_create_decompress(OPJ_CODEC_J2K));
+  opj_set_error_handler(codec.get(), Quiet, nullptr);
+  opj_set_warning_handler(codec.get(), Quiet, nullptr);
+  opj_set_info_handler(codec.get(), Quiet, nullptr);
+  opj_dparameters_t p;
+  opj_set_default_decoder_parameters(&p);
+  if (!opj_setup_decoder(codec.get(), &p)) return Internal("JPEG 2000: decoder setup failed");
+  std::unique_ptr<opj_stream_t, StreamDeleter> stream(opj_stream_create(1 << 16, OPJ_TRUE));
+  opj_stream_set_user_data(stream.get(), &in, nullptr);
+  opj_stream_set_user_data_length(stream.get(), in.data.size());
+  opj_stream_set_read_function(stream.get(), Read);
+  opj_stream_set_skip_function(stream.get(), Skip);
+  opj_stream_set_seek_function(stream.get(), Seek);
+  opj_image_t* raw = nullptr;
+  if (!opj_read_header(stream.get(), codec.get(), &raw)) {
+    if (raw) opj_image_destroy(raw);
+    return Corrupt("control images: bad JPEG 2000 header");
+  }
+  std::unique_ptr<opj_image_t, ImageDeleter> image(raw);
+  if (image->numcomps != expected.components || image->x1 - image->x0 != expected.width ||
+      image->y1 - image->y0 != expected.height) {
+    return Corrupt("control images: JPEG 2000 image of the wrong shape");
+  }
+  for (uint32_t c = 0; c < image->numcomps; ++c) {
+    if (image->comps[c].prec != OPJ_UINT32(expected.precision) || image->comps[c].sgnd ||
+        image->comps[c].dx != 1 || image->comps[c].dy != 1) {
+      return Corrupt("control images: JPEG 2000 components of the wrong format");
+    }
+  }
+  if (!opj_decode(codec.get(), stream.get(), image.get()) || !opj_end_decompress(codec.get(), stream.get())) {
+    return Corrupt("control images: JPEG 2000 data does not decode");
+  }
+  const size_t plane = size_t(expected.width) * expected.height;
+  std::vector<int32_t> out(plane * expected.components);
+  const int32_t max = (1 << expected.precision) - 1;
+  for (uint32_t c = 0; c < expected.components; ++c) {
+    if (image->comps[c].data == nullptr) return Corrupt("control images: JPEG 2000 component missing");
+    for (size_t i = 0; i < plane; ++i) out[c * plane + i] = std::clamp(image->comps[c].data[i], 0, max);
+  }
+  return out;
+}
+
+}  // namespace splinemesh

@@ -1,0 +1,131 @@
+// Copyright 2026 The splinemesh Authors. Licensed under the Apache License 2.0.
+//
+// The encoder half of j2k.h (not in the decoder-only library).
+#include <openjpeg.h>
+
+#include <algorithm>
+#include <cstring>
+#include <memory>
+#include <string>
+
+#include "bspline/j2k.h"
+#include "bspline/j2k_stream_io.h"
+
+namespace splinemesh {
+
+namespace {
+
+using namespace j2k_io;  // NOLINT: this file's OpenJPEG plumbing
+
+// One encode with the first `layers` rate targets, `extra` bytes added to
+// the last one's budget. Returns the codestream.
+Result<std::vector<uint8_t>> EncodeOnce(const std::vector<int32_t>& samples, const ImageShape& shape,
+                                        const std::vector<uint32_t>& layer_bytes, size_t layers, int resolutions,
+                                        int extra) {
+  std::vector<opj_image_cmptparm_t> params(shape.components);
+  for (opj_image_cmptparm_t& p : params) {
+    std::memset(&p, 0, sizeof(p));
+    p.dx = p.dy = 1;
+    p.w = shape.width;
+    p.h = shape.height;
+    p.prec = OPJ_UINT32(shape.precision);
+    p.sgnd = 0;
+  }
+  std::unique_ptr<opj_image_t, ImageDeleter> image(
+      opj_image_create(shape.components, params.data(), OPJ_CLRSPC_UNSPECIFIED));
+  if (!image) return Internal("JPEG 2000: cannot create an image");
+  image->x0 = image->y0 = 0;
+  image->x1 = shape.width;
+  image->y1 = shape.height;
+  const size_t plane = size_t(shape.width) * shape.height;
+  for (uint32_t c = 0; c < shape.components; ++c) {
+    std::memcpy(image->comps[c].data, &samples[c * plane], plane * sizeof(int32_t));
+  }
+  opj_cparameters_t p;
+  opj_set_default_encoder_parameters(&p);
+  p.tcp_numlayers = int(layers);
+  p.cp_disto_alloc = 1;
+  const double raw = double(plane) * shape.components * ((shape.precision + 7) / 8);
+  for (size_t k = 0; k < layers; ++k) {
+    const double budget = double(layer_bytes[k]) + (k + 1 == layers ? extra : 0);
+    p.tcp_rates[k] = float(raw / std::max(1.0, budget));
+  }
+  p.irreversible = 1;
+  // Every resolution level needs at least one sample in each direction.
+  int levels = resolutions;
+  while (levels > 1 && ((shape.width >> (levels - 1)) == 0 || (shape.height >> (levels - 1)) == 0)) --levels;
+  p.numresolution = levels;
+  p.prog_order = OPJ_LRCP;
+  p.tcp_mct = 0;
+  p.cblockw_init = p.cblockh_init = 64;
+  std::unique_ptr<opj_codec_t, CodecDeleter> codec(opj_create_compress(OPJ_CODEC_J2K));
+  opj_set_error_handler(codec.get(), Quiet, nullptr);
+  opj_set_warning_handler(codec.get(), Quiet, nullptr);
+  opj_set_info_handler(codec.get(), Quiet, nullptr);
+  if (!opj_setup_encoder(codec.get(), &p, image.get())) return Internal("JPEG 2000: encoder setup failed");
+  Buffer out;
+  std::unique_ptr<opj_stream_t, StreamDeleter> stream(opj_stream_create(1 << 16, OPJ_FALSE));
+  opj_stream_set_user_data(stream.get(), &out, nullptr);
+  opj_stream_set_write_function(stream.get(), Write);
+  opj_stream_set_skip_function(stream.get(), Skip);
+  opj_stream_set_seek_function(stream.get(), Seek);
+  if (!opj_start_compress(codec.get(), image.get(), stream.get()) || !opj_encode(codec.get(), stream.get()) ||
+      !opj_end_compress(codec.get(), stream.get())) {
+    return Internal("JPEG 2000: encoding failed");
+  }
+  return std::move(out.data);
+}
+
+// Offset of the (only) SOT marker, or 0.
+size_t FindSot(const std::vector<uint8_t>& cs) {
+  for (size_t i = 2; i + 12 <= cs.size(); ++i) {
+    if (cs[i] == 0xFF && cs[i + 1] == 0x90) return i;
+  }
+  return 0;
+}
+
+}  // namespace
+
+Result<J2kStream> EncodeJ2k(const std::vector<int32_t>& samples, const ImageShape& shape,
+                            const std::vector<uint32_t>& layer_bytes, int resolutions) {
+  if (layer_bytes.empty() || layer_bytes.size() > 64) return InvalidArgument("JPEG 2000: 1 to 64 layers");
+  J2kStream out;
+  SM_ASSIGN_OR_RETURN(std::vector<uint8_t> full,
+                      EncodeOnce(samples, shape, layer_bytes, layer_bytes.size(), resolutions, 0));
+  if (full.size() < 14 || full[full.size() - 2] != 0xFF || full[full.size() - 1] != 0xD9) {
+    return Internal("JPEG 2000: unexpected codestream end");
+  }
+  // A codestream of the first k layers, cut exactly as in the full one, is
+  // its prefix (but for the layer count in COD and the tile-part length),
+  // so its length is the layer boundary. OpenJPEG budgets the last layer of
+  // a codestream a few bytes differently (the EOC marker), so try small
+  // budget corrections until the packets agree; a boundary that cannot be
+  // matched merges the layer into the next.
+  const size_t full_sot = FindSot(full);
+  std::vector<uint32_t> ends;
+  for (size_t k = 1; k < layer_bytes.size(); ++k) {
+    for (int extra : {0, 1, 2, 3, -1, 4, 5, -2, 6, 8}) {
+      SM_ASSIGN_OR_RETURN(std::vector<uint8_t> part, EncodeOnce(samples, shape, layer_bytes, k, resolutions, extra));
+      const size_t sot = FindSot(part);
+      const size_t len = part.size() - 2;
+      if (sot != full_sot || sot == 0 || len > full.size() ||
+          !std::equal(part.begin() + std::ptrdiff_t(sot + 12), part.begin() + std::ptrdiff_t(len),
+                      full.begin() + std::ptrdiff_t(sot + 12))) {
+        continue;
+      }
+      if (ends.empty() || len > ends.back()) ends.push_back(uint32_t(len));
+      break;
+    }
+  }
+  full.resize(full.size() - 2);  // drop EOC
+  while (!ends.empty() && ends.back() >= full.size()) ends.pop_back();
+  out.layer_end = std::move(ends);
+  out.layer_end.push_back(uint32_t(full.size()));
+  const size_t sot = FindSot(full);
+  if (sot == 0) return Internal("JPEG 2000: no tile-part");
+  for (int i = 0; i < 4; ++i) full[sot + 6 + i] = 0;  // Psot = 0: until EOC
+  out.bytes = std::move(full);
+  return out;
+}
+
+}  // namespace splinemesh
