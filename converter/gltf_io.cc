@@ -772,8 +772,10 @@ Status Finalize(const tinygltf::Model& in, tinygltf::Model* out, PendingData pen
       if (elem == 0 || stride < elem) return InvalidArgument(name + ": byteStride smaller than the element");
       if (v.buffer < 0 || size_t(v.buffer) >= in.buffers.size()) return InvalidArgument(name + ": bad buffer");
       const std::vector<unsigned char>& data = in.buffers[v.buffer].data;
+      if (a.count > (size_t(1) << 28)) return InvalidArgument(name + ": count too large");
       if (v.byteOffset > data.size() || v.byteLength > data.size() - v.byteOffset ||
-          (a.count > 0 && (a.byteOffset > v.byteLength || (a.count - 1) * stride + elem > v.byteLength - a.byteOffset))) {
+          (a.count > 0 && (a.byteOffset > v.byteLength || elem > v.byteLength - a.byteOffset ||
+                           (a.count - 1) > (v.byteLength - a.byteOffset - elem) / stride))) {
         return InvalidArgument(name + ": data exceeds its bufferView");
       }
       std::vector<uint8_t> bytes(a.count * elem);

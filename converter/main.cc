@@ -47,12 +47,13 @@ splinemesh::OutputCheck CheckOutput(const std::string& output, const std::string
     return check;
   }
   const bool core = report->core.state == v::CoreCheck::State::kChecked;
+  const int warnings = report->num_warnings - (core ? 0 : 1);  // CORE_RULES_NOT_CHECKED is the summary's
   check.summary = "output check (" +
                   (core ? "core rules by the Khronos glTF-Validator " + report->core.validator_version + ", "
                         : std::string("core rules NOT checked: ") + report->core.reason + "; ") +
                   "extension rules): " + std::to_string(report->num_errors) + " errors, " +
-                  std::to_string(report->num_warnings) + " warnings, " + std::to_string(report->num_infos) +
-                  " infos" + (report->num_errors + report->num_warnings + report->num_infos > 0
+                  std::to_string(warnings) + " warnings, " + std::to_string(report->num_infos) +
+                  " infos" + (report->num_errors + warnings + report->num_infos > 0
                                   ? " (splinemesh validate " + output + " for the full report)"
                                   : "");
   constexpr size_t kListed = 20;
@@ -229,10 +230,12 @@ int main(int argc, char** argv) {
 #ifdef SPLINEMESH_KHRONOS_VALIDATOR_DIR
   if (khronos_dir.empty()) khronos_dir = SPLINEMESH_KHRONOS_VALIDATOR_DIR;
 #endif
-  validate->add_flag("--no-core", no_core,
-                     "Check the extension's rules only, not the core glTF rules (no Khronos validator run)");
-  validate->add_flag("--require-core", require_core,
-                     "Exit with status 3 when the core rules could not be checked (no node or gltf-validator)");
+  CLI::Option* no_core_flag = validate->add_flag(
+      "--no-core", no_core, "Check the extension's rules only, not the core glTF rules (no Khronos validator run)");
+  validate
+      ->add_flag("--require-core", require_core,
+                 "Exit with status 3 when the core rules could not be checked (no node or gltf-validator)")
+      ->excludes(no_core_flag);
   for (CLI::App* c : {encode, validate}) {
     c->add_option("--node", node, "The node executable that runs the Khronos validator");
     c->add_option("--khronos-validator", khronos_dir,

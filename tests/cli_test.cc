@@ -183,7 +183,7 @@ TEST_F(Cli, ValidateCoreRulesAndConfiguration) {
   EXPECT_EQ(RunCli("validate --node /nonexistent/node " + t), 0);
   EXPECT_EQ(RunCli("validate --require-core --node /nonexistent/node " + t), 3);
   EXPECT_EQ(RunCli("validate --require-core --khronos-validator /nonexistent " + t), 3);
-  EXPECT_EQ(RunCli("validate --require-core --no-core " + t), 3);
+  EXPECT_EQ(RunCli("validate --require-core --no-core " + t), 2);  // they exclude each other
   ASSERT_EQ(RunCliTo("validate --json --node /nonexistent/node " + t, dir_ + "/v.json"), 0);
   nlohmann::json j = nlohmann::json::parse(std::ifstream(dir_ + "/v.json"));
   EXPECT_EQ(j["info"]["coreRules"]["checked"], false);

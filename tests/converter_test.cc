@@ -282,8 +282,8 @@ void ExpectKhronosClean(const std::string& input, const std::vector<std::string>
 
 // The complete report (`splinemesh validate`) of each compressed file has
 // exactly the errors the Khronos validator finds in `decoded`, its decoded
-// copy written by the converter (by code: decoding renumbers buffer views and
-// accessors, so pointers differ).
+// copy written by the converter: the same codes and as many (not the same
+// pointers: decoding renumbers buffer views and accessors).
 void ExpectCompleteReport(const std::vector<std::string>& compressed, const std::string& decoded) {
   if (!test::KhronosValidatorAvailable()) {
     if (test::KhronosValidatorRequired()) FAIL() << "the Khronos glTF-Validator is required but not installed";
@@ -308,6 +308,7 @@ void ExpectCompleteReport(const std::vector<std::string>& compressed, const std:
       if (m.severity == validator::Severity::kError) merged.insert(m.code);
     }
     EXPECT_EQ(merged, khronos) << validator::ReportToText(*complete);
+    EXPECT_EQ(complete->num_errors, reports.at(decoded).num_errors) << validator::ReportToText(*complete);
   }
 }
 
@@ -807,6 +808,12 @@ TEST(Converter, LayoutOnlyErrorsAreNotCarried) {
     EXPECT_TRUE(codes(dir + "/in.glb").count("ANIMATION_SAMPLER_ACCESSOR_WITH_BYTESTRIDE"));
     EXPECT_EQ(codes(dir + "/out.glb"), std::set<std::string>{}) << "compress_animation " << options.compress_animation;
   }
+  // A count whose byte size wraps is an error, not an overflow.
+  tinygltf::Model hostile = original;
+  hostile.accessors[hostile.animations[0].samplers[0].input].count = (size_t(1) << 62) + 1;
+  TranscodeReport report;
+  auto encoded = EncodeModel(hostile, ModelEncodeOptions(), &report);
+  EXPECT_FALSE(encoded.ok());
 }
 
 // --compress-animation stores samplers and inverse bind matrices with

@@ -55,7 +55,12 @@ void PutComponent(double v, uint64_t component_type, uint8_t* out) {
 // The accessor's declared count, type and component type, when they are
 // well-formed and it has no data of its own.
 bool ReadFillable(const Json& accessor, uint64_t* count, int* components, uint64_t* component_type) {
-  if (!accessor.is_object() || accessor.contains("bufferView") || accessor.contains("sparse")) return false;
+  // An accessor with a byteOffset (but no bufferView) keeps its fault for the
+  // Khronos validator to see.
+  if (!accessor.is_object() || accessor.contains("bufferView") || accessor.contains("sparse") ||
+      accessor.contains("byteOffset")) {
+    return false;
+  }
   const Json* c = Member(accessor, "count");
   const Json* t = Member(accessor, "type");
   const Json* ct = Member(accessor, "componentType");
@@ -86,8 +91,8 @@ bool FillValues(const CopyPlan::Fill& f, uint64_t count, int components, uint64_
     case CopyPlan::Role::kAttribute: {
       if (f.attribute_id == 0 || f.attribute_id > mesh.attributes.size()) return false;
       const MeshAttribute& a = mesh.attributes[f.attribute_id - 1];
-      if (GltfComponentType(a.type) != component_type || a.components != components ||
-          a.values.size() != count * uint64_t(components)) {
+      if (count != mesh.num_vertices() || GltfComponentType(a.type) != component_type ||
+          a.components != components || a.values.size() != count * uint64_t(components)) {
         return false;
       }
       *values = a.values;
@@ -159,10 +164,14 @@ std::vector<std::string> ExternalUris(const Json& root) {
   return uris;
 }
 
-void BuildDecodedCopy(const Json& root, const GltfInput& input, const CopyPlan& plan, DecodedCopy* copy) {
-  *copy = DecodedCopy();
-  copy->stream_views = plan.stream_views;
+void BuildDecodedCopy(const Json& root, const GltfInput& input, const CopyPlan& plan, DecodedCopy* out) {
+  *out = DecodedCopy();
+  out->stream_views = plan.stream_views;
   if (plan.decoded_primitives.empty() || !root.is_object()) return;
+  // Built aside and moved in whole, so that a failure leaves no half copy.
+  DecodedCopy local;
+  local.stream_views = plan.stream_views;
+  DecodedCopy* copy = &local;
   Json doc = root;
   Json& accessors = doc["accessors"];
   Json& views = doc["bufferViews"];
@@ -204,7 +213,6 @@ void BuildDecodedCopy(const Json& root, const GltfInput& input, const CopyPlan& 
     const std::string accessor_pointer = PointerAppend("/accessors", f.accessor);
     copy->pointer_map.emplace_back(PointerAppend("/bufferViews", views.size()), accessor_pointer);
     accessor["bufferView"] = views.size();
-    accessor.erase("byteOffset");
     views.push_back(std::move(view));
   }
 
@@ -231,6 +239,7 @@ void BuildDecodedCopy(const Json& root, const GltfInput& input, const CopyPlan& 
   const std::string json = doc.dump(-1, ' ', false, Json::error_handler_t::replace);
   copy->file = input.is_glb ? MakeGlb(json, input) : std::vector<uint8_t>(json.begin(), json.end());
   copy->rewritten = true;
+  *out = std::move(local);
 }
 
 }  // namespace splinemesh::validator

@@ -11,7 +11,9 @@
 // the same objects: only the appended buffer views and the buffer are new,
 // and pointer_map takes them back to the accessor they were made for.
 // Accessors with a bufferView (an uncompressed fallback) keep their data;
-// EXT_BSPLINE_FALLBACK_MISMATCH compares it with the stream.
+// EXT_BSPLINE_FALLBACK_MISMATCH compares it with the stream. Accessors with
+// a byteOffset or sparse data, or whose format or count does not fit the
+// stream (the extension's rules report why), are left as they are.
 #ifndef SPLINEMESH_VALIDATOR_DECODED_COPY_H_
 #define SPLINEMESH_VALIDATOR_DECODED_COPY_H_
 
@@ -60,7 +62,7 @@ struct DecodedCopy {
 // Builds the copy of the document `root` read from `input`. Leaves
 // copy->rewritten false when nothing decoded or the document's collections
 // are not arrays (then the original is what the Khronos validator sees).
-void BuildDecodedCopy(const Json& root, const GltfInput& input, const CopyPlan& plan, DecodedCopy* copy);
+void BuildDecodedCopy(const Json& root, const GltfInput& input, const CopyPlan& plan, DecodedCopy* out);
 
 // Every buffer and image URI of `root` that is not a data: URI, for the
 // Khronos validator's resource list.

@@ -6,8 +6,12 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <signal.h>
+
 #include <cerrno>
+#include <chrono>
 #include <cstring>
+#include <thread>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
@@ -74,7 +78,7 @@ bool RunKhronosValidator(const KhronosRun& run, Json* report, std::string* why) 
   }
   TempDir dir;
   if (dir.path().empty()) {
-    *why = "no temporary folder for the decoded copy: " + std::string(std::strerror(errno));
+    *why = "no temporary folder for the decoded copy could be made";
     return false;
   }
   const std::string asset = dir.path() + "/" + (run.file_name.empty() ? "asset.gltf" : run.file_name);
@@ -103,6 +107,9 @@ bool RunKhronosValidator(const KhronosRun& run, Json* report, std::string* why) 
   posix_spawn_file_actions_addopen(&actions, 0, "/dev/null", O_RDONLY, 0);
   posix_spawn_file_actions_addopen(&actions, 1, out_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0600);
   posix_spawn_file_actions_addopen(&actions, 2, err_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0600);
+#if defined(__GLIBC__) && (__GLIBC__ > 2 || (__GLIBC__ == 2 && __GLIBC_MINOR__ >= 34))
+  posix_spawn_file_actions_addclosefrom_np(&actions, 3);  // nothing else of ours is inherited
+#endif
   std::vector<std::string> args = {run.node, script, asset, list};
   std::vector<char*> argv;
   for (std::string& a : args) argv.push_back(a.data());
@@ -116,11 +123,22 @@ bool RunKhronosValidator(const KhronosRun& run, Json* report, std::string* why) 
     return false;
   }
   int status = 0;
-  while (waitpid(pid, &status, 0) < 0) {
-    if (errno != EINTR) {
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(run.timeout_seconds);
+  for (;;) {
+    const pid_t done = waitpid(pid, &status, WNOHANG);
+    if (done == pid) break;
+    if (done < 0 && errno != EINTR) {
       *why = "lost the Khronos validator process: " + std::string(std::strerror(errno));
       return false;
     }
+    if (std::chrono::steady_clock::now() > deadline) {
+      kill(pid, SIGKILL);
+      while (waitpid(pid, &status, 0) < 0 && errno == EINTR) {
+      }
+      *why = "the Khronos glTF-Validator did not finish within " + std::to_string(run.timeout_seconds) + " s";
+      return false;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
   }
   if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) {
     *why = "the Khronos glTF-Validator failed (" +

@@ -33,6 +33,7 @@ struct KhronosRun {
   // Files to write beside the asset and serve under their URI (the decoded
   // copy's buffer).
   std::map<std::string, const std::vector<uint8_t>*> extra_files;
+  int timeout_seconds = 900;  // then the process is killed and the run fails
 };
 
 // Runs the validator; on success stores its report in *report. Otherwise

@@ -130,7 +130,9 @@ void CheckCoreRules(const uint8_t* data, size_t size, const std::string& uri, co
       } else {
         m.pointer = "";
       }
-      if (CopyArtefact(m, copy) || !seen.insert(LocationKey(m)).second) continue;
+      // Listed once when both sides report it; the Khronos validator's own
+      // repeats (one message per element) all stay.
+      if (CopyArtefact(m, copy) || seen.count(LocationKey(m)) != 0) continue;
       messages->push_back(std::move(m));
     }
   }
@@ -160,8 +162,10 @@ void Configure(const ValidateOptions& options, std::vector<ValidationMessage>* m
     return std::find(codes.begin(), codes.end(), code) != codes.end();
   };
   for (ValidationMessage& m : *messages) {
-    if (listed(options.ignored_issues, m.code)) continue;
-    if (!options.only_issues.empty() && !listed(options.only_issues, m.code)) continue;
+    // A validation that stopped early is never hidden.
+    const bool internal = m.code == GetIssueType(IssueCode::kInternalError).code;
+    if (!internal && listed(options.ignored_issues, m.code)) continue;
+    if (!internal && !options.only_issues.empty() && !listed(options.only_issues, m.code)) continue;
     for (const auto& [code, severity] : options.severity_overrides) {
       if (code == m.code) m.severity = severity;
     }
@@ -230,6 +234,7 @@ Result<ValidationReport> ValidateFile(const std::string& path, const ValidateOpt
   if (!file || std::filesystem::is_directory(path, ec)) return IoError("cannot open '" + path + "'");
   std::vector<uint8_t> bytes((std::istreambuf_iterator<char>(file)), std::istreambuf_iterator<char>());
   if (file.bad()) return IoError("cannot read '" + path + "'");
+  file.close();  // not inherited by the Khronos validator's process
   const std::string base_dir = std::filesystem::path(path).parent_path().string();
   return ValidateBytes(bytes.data(), bytes.size(), path, base_dir, options);
 }

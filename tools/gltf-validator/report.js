@@ -8,6 +8,9 @@
 // in its JSON, to {"path": FILE} (read it) or {"error": REASON} (report it as
 // not readable); a URI not listed is not read either. So the caller decides
 // which files may be read (splinemesh keeps them inside the resource root).
+// The validator asks for a URI in its normalized form ("%2e%2e/a.png" as
+// "../a.png", "my a.png" as "my%20a.png"), so URIs are matched after
+// percent-decoding both sides.
 // Exit status: 0 with a report, 1 if the validator failed, 2 on bad usage.
 'use strict';
 const fs = require('fs');
@@ -21,6 +24,15 @@ const validator = require('gltf-validator');
     process.exit(2);
   }
   const resources = JSON.parse(fs.readFileSync(resourcesFile, 'utf8'));
+  const decode = (u) => {
+    try {
+      return decodeURIComponent(u);
+    } catch (e) {
+      return u;
+    }
+  };
+  const byDecoded = new Map();
+  for (const [k, v] of Object.entries(resources)) byDecoded.set(decode(k), v);
   const bytes = new Uint8Array(fs.readFileSync(file));
   const report = await validator.validateBytes(bytes, {
     uri: path.basename(file),
@@ -28,7 +40,9 @@ const validator = require('gltf-validator');
     maxIssues: 0,
     externalResourceFunction: (uri) =>
       new Promise((resolve, reject) => {
-        const r = Object.prototype.hasOwnProperty.call(resources, uri) ? resources[uri] : null;
+        const r = Object.prototype.hasOwnProperty.call(resources, uri)
+          ? resources[uri]
+          : byDecoded.has(decode(uri)) ? byDecoded.get(decode(uri)) : null;
         if (r === null || typeof r.path !== 'string') {
           reject(r !== null && r.error ? r.error : 'not a resource of this asset');
           return;

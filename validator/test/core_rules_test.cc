@@ -217,6 +217,21 @@ TEST(CoreRules, ImagesAreReadOnlyInsideTheResourceRoot) {
   }
   EXPECT_TRUE(refused) << ReportToText(*r);
 
+  // Names with a space or an escape are the same files to both validators.
+  for (const char* uri : {"../shared.png", "my image.png", "my%20image.png"}) {
+    fs::copy_file(dir / "shared.png", dir / "scene" / "my image.png", fs::copy_options::overwrite_existing);
+    Asset b = CoreErrorsAsset();
+    b.gltf["images"][0]["uri"] = uri;
+    const std::vector<uint8_t> text = ToGltf(b);
+    std::ofstream((dir / "scene" / "b.gltf").string(), std::ios::binary)
+        .write(reinterpret_cast<const char*>(text.data()), text.size());
+    ValidateOptions o = Core();
+    o.resource_root = dir.string();
+    r = ValidateFile((dir / "scene" / "b.gltf").string(), o);
+    ASSERT_TRUE(r.ok());
+    EXPECT_EQ(Count(*r, "IO_ERROR"), 0) << uri << "\n" << ReportToText(*r);
+  }
+
   ValidateOptions wide = Core();
   wide.resource_root = dir.string();
   r = ValidateFile((dir / "scene" / "a.gltf").string(), wide);

@@ -412,7 +412,7 @@ TEST(Corpus, EveryRuleFileHasItsGoldenReport) {
 // with the corpus folder written as <corpus>.
 
 const std::string kSecurity = kCorpus + "/security";
-const char kSecret[] = "SPLINEMESH-CORPUS-SECRET";
+const char kSecret[] = "SPLINEMESH-CORPUS-SECRET";  // in what the URIs name
 
 struct SecurityCase {
   std::string name;
@@ -516,13 +516,21 @@ TEST(Corpus, SecurityCasesAreRefusedInTheirReports) {
       refused |= m["code"] == "IO_ERROR" && m.value("pointer", "") == pointer;
     }
     EXPECT_TRUE(refused) << r.dump(1);
-    EXPECT_EQ(r.dump().find(kSecret), std::string::npos);
+    // What the Khronos validator read: an image it read has its format and size.
+    for (const Json& res : r["info"]["resources"]) {
+      EXPECT_FALSE(res.contains("image") || (res.value("pointer", "") == "/images/0" && res.contains("mimeType")))
+          << res.dump();
+    }
   }
   const fs::path shared = kSecurity + "/scenes/shared_texture.gltf";
   CheckOrUpdateComplete(shared, "", ".report.json");
   CheckOrUpdateComplete(shared, kSecurity, ".wide.report.json");
   EXPECT_NE(CompleteReport(shared, "").find("IO_ERROR"), std::string::npos);
-  EXPECT_EQ(CompleteReport(shared, kSecurity).find("IO_ERROR"), std::string::npos);
+  const Json wide = Json::parse(CompleteReport(shared, kSecurity));
+  EXPECT_EQ(wide.dump().find("IO_ERROR"), std::string::npos);
+  bool read = false;
+  for (const Json& res : wide["info"]["resources"]) read |= res.value("pointer", "") == "/images/0" && res.contains("image");
+  EXPECT_TRUE(read) << wide.dump(1);
 }
 
 // No file in the corpus is anything but a case: a stale one would go unchecked.

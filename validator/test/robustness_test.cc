@@ -119,6 +119,38 @@ TEST(Robustness, HostileNumbersAndCounts) {
   EXPECT_TRUE(HasErrors(ValidateChecked(Bytes("{\"accessors\": [{\"count\": 1e99999}]}"), "x.gltf")));
 }
 
+// The decoded copy checks counts against the stream before it sizes anything:
+// a VEC2 or VEC4 count that wraps to the vertex count when multiplied is not
+// filled (it once overflowed the copy's buffer).
+TEST(Robustness, WrappingCountsInTheDecodedCopy) {
+  Mesh m = Tetrahedron();
+  MeshAttribute uv{AttributeKind::kTexcoord, ComponentType::kFloat, false, 2, 0, {}};
+  MeshAttribute color{AttributeKind::kColor, ComponentType::kFloat, false, 4, 0, {}};
+  for (uint32_t v = 0; v < m.num_vertices(); ++v) {
+    uv.values.insert(uv.values.end(), {0.25 * v, 0.5});
+    color.values.insert(color.values.end(), {0.5, 0.5, 0.5, 1.0});
+  }
+  m.attributes = {uv, color};
+  AssetOptions o;
+  o.normals = false;
+  Asset a = MakeAsset(m, o);
+  const uint64_t nv = m.num_vertices();
+  Json& prim = a.gltf["meshes"][0]["primitives"][0];
+  a.gltf["accessors"].push_back({{"componentType", 5126}, {"count", (uint64_t(1) << 63) + nv}, {"type", "VEC2"}});
+  a.gltf["accessors"].push_back({{"componentType", 5126}, {"count", (uint64_t(1) << 62) + nv}, {"type", "VEC4"}});
+  prim["attributes"]["TEXCOORD_0"] = 2;
+  prim["attributes"]["COLOR_0"] = 3;
+  prim["extensions"][kExtensionName]["attributes"]["TEXCOORD_0"] = 1;
+  prim["extensions"][kExtensionName]["attributes"]["COLOR_0"] = 2;
+  ValidateOptions copy;
+  copy.core_rules = true;
+  copy.khronos_validator = "";
+  const ValidationReport r = ValidateChecked(ToGltf(a), "x.gltf", "", &a.gltf, copy);
+  int mismatches = 0;
+  for (const ValidationMessage& msg : r.messages) mismatches += msg.code == "EXT_BSPLINE_ATTRIBUTE_COUNT_MISMATCH";
+  EXPECT_EQ(mismatches, 2) << ReportToText(r);
+}
+
 TEST(Robustness, ManyPrimitivesShareOneStream) {
   // Each stream is decoded once, however many primitives point at it.
   Asset a = MakeAsset(Icosahedron());
