@@ -33,6 +33,9 @@ set(SPLINEMESH_SHARED_DIR "${CMAKE_CURRENT_SOURCE_DIR}/../shared" CACHE PATH "Sh
 
 add_subdirectory(format)
 if(SPLINEMESH_DECODER_ONLY)
+  if(EMSCRIPTEN)
+    add_subdirectory(web)
+  endif()
   if(SPLINEMESH_BUILD_TESTS)
     enable_testing()
     add_subdirectory(tests)

@@ -40,8 +40,19 @@ set(SPLINEMESH_FORMAT_ENCODER
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(Threads REQUIRED)
-find_package(PkgConfig REQUIRED)
-pkg_check_modules(OPENJPEG REQUIRED IMPORTED_TARGET libopenjp2)
+if(EMSCRIPTEN)
+  # The WebAssembly build (web/build-wasm.sh) links OpenJPEG built with
+  # emscripten from Debian's source package; OPENJPEG_WASM_PREFIX holds it.
+  set(OPENJPEG_WASM_PREFIX "" CACHE PATH "OpenJPEG built for WebAssembly (include/, lib/libopenjp2.a)")
+  add_library(openjp2_wasm STATIC IMPORTED)
+  set_target_properties(openjp2_wasm PROPERTIES
+    IMPORTED_LOCATION "${OPENJPEG_WASM_PREFIX}/lib/libopenjp2.a"
+    INTERFACE_INCLUDE_DIRECTORIES "${OPENJPEG_WASM_PREFIX}/include/openjpeg-2.5")
+  add_library(PkgConfig::OPENJPEG ALIAS openjp2_wasm)
+else()
+  find_package(PkgConfig REQUIRED)
+  pkg_check_modules(OPENJPEG REQUIRED IMPORTED_TARGET libopenjp2)
+endif()
 
 add_library(splinemesh_decoder ${SPLINEMESH_FORMAT_DECODER})
 target_include_directories(splinemesh_decoder
