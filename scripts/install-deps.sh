@@ -3,8 +3,10 @@
 # Debian packages it builds against and the npm Khronos glTF-Validator the
 # tests run. Safe to run again.
 #   scripts/install-deps.sh [--wasm]
-# --wasm also installs what web/build-wasm.sh needs: emscripten, node-acorn,
-# dpkg-dev, and deb-src lines for the Debian archive (OpenJPEG's source).
+# --wasm also installs what web/ needs: for web/build-wasm.sh emscripten,
+# node-acorn, dpkg-dev and deb-src lines for the Debian archive (OpenJPEG's
+# source); for the browser tests chromium and web/'s npm packages (three,
+# puppeteer-core, draco3d, pinned in web/package-lock.json).
 set -euo pipefail
 WASM=0
 for arg in "$@"; do
@@ -29,7 +31,7 @@ PACKAGES=(
 )
 command -v node > /dev/null 2>&1 && command -v npm > /dev/null 2>&1 || PACKAGES+=(nodejs npm)
 if [ "$WASM" -eq 1 ]; then
-  PACKAGES+=(emscripten node-acorn dpkg-dev xz-utils)
+  PACKAGES+=(emscripten node-acorn dpkg-dev xz-utils chromium)
   # Source lines for the archives the binary packages come from.
   src=/etc/apt/sources.list.d/splinemesh-deb-src.sources
   if [ ! -f "$src" ] && [ ! -f "${src%.sources}.list" ]; then
@@ -44,3 +46,4 @@ fi
 $SUDO apt-get update
 $SUDO apt-get install -y --no-install-recommends "${PACKAGES[@]}"
 npm ci --prefix tools/gltf-validator --no-audit --no-fund
+if [ "$WASM" -eq 1 ]; then npm ci --prefix web --no-audit --no-fund; fi
