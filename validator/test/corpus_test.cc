@@ -351,15 +351,26 @@ void WriteFile(const fs::path& p, const std::vector<uint8_t>& bytes) {
 
 bool Updating() { return std::getenv("SPLINEMESH_UPDATE_GOLDEN") != nullptr; }
 
+// The corpus folder in a report is written <corpus>, so that reports do not
+// depend on where the sources are.
+std::string WithoutCorpusPath(std::string report) {
+  for (const std::string& dir : {fs::weakly_canonical(kCorpus).string(), kCorpus}) {
+    for (size_t at = report.find(dir); at != std::string::npos; at = report.find(dir)) {
+      report.replace(at, dir.size(), "<corpus>");
+    }
+  }
+  return report;
+}
+
 // The golden report of a corpus file: the extension's rules, no timestamp.
 std::string GoldenReport(const fs::path& file, const std::string& root = "") {
   const std::vector<uint8_t> bytes = ReadFile(file);
   ValidateOptions o;
   o.write_timestamp = false;
   o.resource_root = root;
-  return ReportToJson(ValidateBytes(bytes.data(), bytes.size(), file.filename().string(),
-                                    file.parent_path().string(), o)) +
-         "\n";
+  return WithoutCorpusPath(ReportToJson(ValidateBytes(bytes.data(), bytes.size(), file.filename().string(),
+                                                      file.parent_path().string(), o)) +
+                           "\n");
 }
 
 void CheckOrUpdate(const fs::path& file, const std::string& root = "") {
@@ -452,15 +463,9 @@ std::string CompleteReport(const fs::path& file, const std::string& root) {
   o.resource_root = root;
   o.core_rules = true;
   o.khronos_validator = SPLINEMESH_SOURCE_DIR "/tools/gltf-validator";
-  std::string report = ReportToJson(ValidateBytes(bytes.data(), bytes.size(), file.filename().string(),
-                                                  file.parent_path().string(), o)) +
-                       "\n";
-  for (const std::string& dir : {fs::weakly_canonical(kCorpus).string(), kCorpus}) {
-    for (size_t at = report.find(dir); at != std::string::npos; at = report.find(dir)) {
-      report.replace(at, dir.size(), "<corpus>");
-    }
-  }
-  return report;
+  return WithoutCorpusPath(ReportToJson(ValidateBytes(bytes.data(), bytes.size(), file.filename().string(),
+                                                      file.parent_path().string(), o)) +
+                           "\n");
 }
 
 void CheckOrUpdateComplete(const fs::path& file, const std::string& root, const std::string& golden_suffix) {
