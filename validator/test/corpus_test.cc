@@ -70,21 +70,11 @@ CaseFile Tetra(const std::function<void(Asset*)>& mutate, AssetOptions o = {}) {
   return Gltf(a);
 }
 
-// A stream with a normal and texture coordinates (stream 1.3); NORMAL is the stream's.
-Asset AttributeAsset() {
-  Mesh m = Tetrahedron();
-  MeshAttribute normal{AttributeKind::kNormal, ComponentType::kFloat, false, 3, 10, {}};
-  MeshAttribute uv{AttributeKind::kTexcoord, ComponentType::kFloat, false, 2, 12, {}};
-  for (uint32_t v = 0; v < m.num_vertices(); ++v) {
-    normal.values.insert(normal.values.end(), {0.0, 0.0, 1.0});
-    uv.values.insert(uv.values.end(), {0.25 * v, 0.5});
-  }
-  m.attributes = {normal, uv};
-  Asset a = MakeAsset(m);
-  Ext(&a)["attributes"]["NORMAL"] = 1;
+// test_assets' AttributeAsset with its texture coordinates named too.
+Asset NamedAttributeAsset() {
+  Asset a = AttributeAsset();
   Ext(&a)["attributes"]["TEXCOORD_0"] = 2;
-  a.gltf["accessors"][2].erase("bufferView");
-  a.gltf["accessors"].push_back({{"componentType", 5126}, {"count", m.num_vertices()}, {"type", "VEC2"}});
+  a.gltf["accessors"].push_back({{"componentType", 5126}, {"count", a.decoded.num_vertices()}, {"type", "VEC2"}});
   Prim(&a)["attributes"]["TEXCOORD_0"] = 3;
   return a;
 }
@@ -216,22 +206,22 @@ std::vector<Case> RuleCases() {
   c.push_back({"ext_bspline_invalid_attribute_id",
                [] { return Tetra([](Asset* a) { Ext(a)["attributes"]["POSITION"] = 1; }); }});
   c.push_back({"ext_bspline_attribute_not_in_stream", [] {
-                 Asset a = AttributeAsset();
+                 Asset a = NamedAttributeAsset();
                  Ext(&a)["attributes"]["TEXCOORD_0"] = 3;
                  return Gltf(a);
                }});
   c.push_back({"ext_bspline_duplicate_attribute_id", [] {
-                 Asset a = AttributeAsset();
+                 Asset a = NamedAttributeAsset();
                  Ext(&a)["attributes"]["TEXCOORD_0"] = 1;
                  return Gltf(a);
                }});
   c.push_back({"ext_bspline_invalid_targets", [] {
-                 Asset a = AttributeAsset();
+                 Asset a = NamedAttributeAsset();
                  Ext(&a)["targets"] = Json::array({Json::object({{"POSITION", 2}})});
                  return Gltf(a);
                }});
   c.push_back({"ext_bspline_attribute_unreferenced", [] {
-                 Asset a = AttributeAsset();
+                 Asset a = NamedAttributeAsset();
                  Ext(&a)["attributes"].erase("TEXCOORD_0");
                  return Gltf(a);
                }});
@@ -305,12 +295,12 @@ std::vector<Case> RuleCases() {
   c.push_back({"ext_bspline_attribute_count_mismatch",
                [] { return Tetra([](Asset* a) { a->gltf["accessors"][2]["count"] = 3; }); }});
   c.push_back({"ext_bspline_attribute_accessor_mismatch", [] {
-                 Asset a = AttributeAsset();
+                 Asset a = NamedAttributeAsset();
                  a.gltf["accessors"][2]["type"] = "VEC2";
                  return Gltf(a);
                }});
   c.push_back({"ext_bspline_attribute_bounds_mismatch", [] {
-                 Asset a = AttributeAsset();
+                 Asset a = NamedAttributeAsset();
                  a.gltf["accessors"][2]["min"] = Json::array({0.0, 0.0, 0.5});
                  a.gltf["accessors"][2]["max"] = Json::array({0.0, 0.0, 1.0});
                  return Gltf(a);
@@ -362,27 +352,31 @@ std::string WithoutCorpusPath(std::string report) {
   return report;
 }
 
-// The golden report of a corpus file: the extension's rules, no timestamp.
-std::string GoldenReport(const fs::path& file, const std::string& root = "") {
+// A corpus file's report without the timestamp: the extension's rules, or
+// (complete) the Khronos validator's too.
+std::string CorpusReport(const fs::path& file, const std::string& root, bool complete) {
   const std::vector<uint8_t> bytes = ReadFile(file);
   ValidateOptions o;
   o.write_timestamp = false;
   o.resource_root = root;
+  o.core_rules = complete;
+  o.khronos_validator = SPLINEMESH_SOURCE_DIR "/tools/gltf-validator";
   return WithoutCorpusPath(ReportToJson(ValidateBytes(bytes.data(), bytes.size(), file.filename().string(),
                                                       file.parent_path().string(), o)) +
                            "\n");
 }
+std::string GoldenReport(const fs::path& file) { return CorpusReport(file, "", false); }
+std::string CompleteReport(const fs::path& file, const std::string& root) { return CorpusReport(file, root, true); }
 
-void CheckOrUpdate(const fs::path& file, const std::string& root = "") {
-  const fs::path golden = file.string() + ".report.json";
-  const std::string report = GoldenReport(file, root);
+// Compares `report` with the golden file, or writes it when updating.
+void CheckOrUpdate(const fs::path& golden, const std::string& report) {
   if (Updating()) {
     WriteFile(golden, Bytes(report));
     return;
   }
   ASSERT_TRUE(fs::exists(golden)) << golden << " missing (SPLINEMESH_UPDATE_GOLDEN=1 makes it)";
   const std::vector<uint8_t> want = ReadFile(golden);
-  EXPECT_EQ(report, std::string(want.begin(), want.end())) << file;
+  EXPECT_EQ(report, std::string(want.begin(), want.end())) << golden;
 }
 
 TEST(Corpus, EveryRuleFileHasItsGoldenReport) {
@@ -400,7 +394,7 @@ TEST(Corpus, EveryRuleFileHasItsGoldenReport) {
     fs::path file = kCorpus + "/" + c.name + ".gltf";
     if (!fs::exists(file)) file = kCorpus + "/" + c.name + ".glb";
     ASSERT_TRUE(fs::exists(file)) << c.name << " is not in the corpus (SPLINEMESH_UPDATE_GOLDEN=1 makes it)";
-    CheckOrUpdate(file);
+    CheckOrUpdate(file.string() + ".report.json", GoldenReport(file));
     const Json report = Json::parse(GoldenReport(file));
     std::set<std::string> codes;
     for (const Json& m : report["issues"]["messages"]) codes.insert(m["code"].get<std::string>());
@@ -456,30 +450,6 @@ std::vector<uint8_t> SecurityAsset(const SecurityCase& c) {
   return ToGltf(a);
 }
 
-std::string CompleteReport(const fs::path& file, const std::string& root) {
-  const std::vector<uint8_t> bytes = ReadFile(file);
-  ValidateOptions o;
-  o.write_timestamp = false;
-  o.resource_root = root;
-  o.core_rules = true;
-  o.khronos_validator = SPLINEMESH_SOURCE_DIR "/tools/gltf-validator";
-  return WithoutCorpusPath(ReportToJson(ValidateBytes(bytes.data(), bytes.size(), file.filename().string(),
-                                                      file.parent_path().string(), o)) +
-                           "\n");
-}
-
-void CheckOrUpdateComplete(const fs::path& file, const std::string& root, const std::string& golden_suffix) {
-  const fs::path golden = file.string() + golden_suffix;
-  const std::string report = CompleteReport(file, root);
-  if (Updating()) {
-    WriteFile(golden, Bytes(report));
-    return;
-  }
-  ASSERT_TRUE(fs::exists(golden)) << golden << " missing (SPLINEMESH_UPDATE_GOLDEN=1 makes it)";
-  const std::vector<uint8_t> want = ReadFile(golden);
-  EXPECT_EQ(report, std::string(want.begin(), want.end())) << file;
-}
-
 bool KhronosAvailable() {
   std::error_code ec;
   return fs::exists(SPLINEMESH_SOURCE_DIR "/tools/gltf-validator/node_modules/gltf-validator/package.json", ec) &&
@@ -513,7 +483,7 @@ TEST(Corpus, SecurityCasesAreRefusedInTheirReports) {
     SCOPED_TRACE(c.name);
     const fs::path file = kSecurity + "/root/" + c.name + ".gltf";
     ASSERT_TRUE(fs::exists(file));
-    CheckOrUpdateComplete(file, "", ".report.json");
+    CheckOrUpdate(file.string() + ".report.json", CompleteReport(file, ""));
     const Json r = Json::parse(CompleteReport(file, ""));
     const std::string pointer = c.image_uri.empty() ? "/buffers/0/uri" : "/images/0/uri";
     bool refused = false;
@@ -528,8 +498,8 @@ TEST(Corpus, SecurityCasesAreRefusedInTheirReports) {
     }
   }
   const fs::path shared = kSecurity + "/scenes/shared_texture.gltf";
-  CheckOrUpdateComplete(shared, "", ".report.json");
-  CheckOrUpdateComplete(shared, kSecurity, ".wide.report.json");
+  CheckOrUpdate(shared.string() + ".report.json", CompleteReport(shared, ""));
+  CheckOrUpdate(shared.string() + ".wide.report.json", CompleteReport(shared, kSecurity));
   EXPECT_NE(CompleteReport(shared, "").find("IO_ERROR"), std::string::npos);
   const Json wide = Json::parse(CompleteReport(shared, kSecurity));
   EXPECT_EQ(wide.dump().find("IO_ERROR"), std::string::npos);

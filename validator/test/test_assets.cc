@@ -163,6 +163,21 @@ Asset MakeAsset(const Mesh& mesh, const AssetOptions& options) {
   return a;
 }
 
+Asset AttributeAsset() {
+  Mesh m = Tetrahedron();
+  MeshAttribute normal{AttributeKind::kNormal, ComponentType::kFloat, false, 3, 10, {}};
+  MeshAttribute uv{AttributeKind::kTexcoord, ComponentType::kFloat, false, 2, 12, {}};
+  for (uint32_t v = 0; v < m.num_vertices(); ++v) {
+    normal.values.insert(normal.values.end(), {0.0, 0.0, 1.0});
+    uv.values.insert(uv.values.end(), {0.25 * v, 0.5});
+  }
+  m.attributes = {normal, uv};
+  Asset a = MakeAsset(m);
+  a.gltf["meshes"][0]["primitives"][0]["extensions"][kExtensionName]["attributes"]["NORMAL"] = 1;
+  a.gltf["accessors"][2].erase("bufferView");
+  return a;
+}
+
 std::string Base64(const std::vector<uint8_t>& bytes) {
   static const char kAlphabet[] = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
   std::string out;

@@ -45,6 +45,11 @@ struct Asset {
 
 Asset MakeAsset(const Mesh& mesh, const AssetOptions& options = {});
 
+// A tetrahedron whose stream has an attributes section (stream 1.3): a
+// normal and texture coordinates. The NORMAL accessor (2) becomes the
+// stream's attribute 1, without data; the texture coordinates are not named.
+Asset AttributeAsset();
+
 std::string Base64(const std::vector<uint8_t>& bytes);
 
 // The asset as .gltf text, with bin embedded as a data URI in buffers[0].uri

@@ -237,23 +237,6 @@ TEST(ExtensionObject, OtherAttributesAreNotInVersion1Streams) {
                                             "EXT_BSPLINE_ATTRIBUTE_NOT_IN_STREAM@" + kExt + "/attributes/a~1b"}));
 }
 
-// A stream with an attributes section (stream 1.3): a normal and texture
-// coordinates; the NORMAL accessor (2) becomes the stream's.
-Asset AttributeAsset() {
-  Mesh m = Tetrahedron();
-  MeshAttribute normal{AttributeKind::kNormal, ComponentType::kFloat, false, 3, 10, {}};
-  MeshAttribute uv{AttributeKind::kTexcoord, ComponentType::kFloat, false, 2, 12, {}};
-  for (uint32_t v = 0; v < m.num_vertices(); ++v) {
-    normal.values.insert(normal.values.end(), {0.0, 0.0, 1.0});
-    uv.values.insert(uv.values.end(), {0.25 * v, 0.5});
-  }
-  m.attributes = {normal, uv};
-  Asset a = MakeAsset(m);
-  Ext(&a)["attributes"]["NORMAL"] = 1;
-  a.gltf["accessors"][2].erase("bufferView");
-  return a;
-}
-
 TEST(StreamAttributes, NamedAttributesAreChecked) {
   Asset a = AttributeAsset();
   // The texture coordinates are in the stream but not named: a warning only.

@@ -21,6 +21,7 @@ const assert = require('assert');
 const [cli, source, outArg] = process.argv.slice(2);
 const web = path.resolve(source, 'web');
 const out = outArg || fs.mkdtempSync(path.join(os.tmpdir(), 'splinemesh-browser-'));
+fs.mkdirSync(out, {recursive: true});
 const data = fs.mkdtempSync(path.join(os.tmpdir(), 'splinemesh-browser-data-'));
 const puppeteer = require(path.join(web, 'node_modules', 'puppeteer-core'));
 const {start} = require('./serve.js');
