@@ -304,9 +304,45 @@ Result<LoadedModel> LoadGltf(const std::string& path, const ResourcePolicy& poli
   return LoadGltfFromBytes(std::move(bytes), fs::path(path).parent_path().string(), path, policy);
 }
 
+namespace {
+
+uint32_t GetU32(const std::string& b, size_t at) {
+  uint32_t v;
+  std::memcpy(&v, b.data() + at, 4);
+  return v;
+}
+
+// The GLB container checked before tinygltf reads it (its reader trusts the
+// chunk lengths): the header, a declared length within the file (bytes past
+// it are dropped), and every chunk inside the declared length.
+Status CheckGlbContainer(const std::string& name, std::string* bytes) {
+  const auto bad = [&](const std::string& why) { return InvalidArgument("cannot read glTF " + name + ": GLB " + why); };
+  if (bytes->size() < 20) return bad("file of " + std::to_string(bytes->size()) + " bytes is shorter than its header");
+  if (GetU32(*bytes, 4) != 2) return bad("version " + std::to_string(GetU32(*bytes, 4)) + " is not 2");
+  const uint32_t length = GetU32(*bytes, 8);
+  if (length > bytes->size()) {
+    return bad("header says " + std::to_string(length) + " bytes but the file has " + std::to_string(bytes->size()));
+  }
+  if (length < 20) return bad("header's length " + std::to_string(length) + " leaves no room for a chunk");
+  bytes->resize(length);
+  for (size_t at = 12; at < length;) {
+    if (length - at < 8) return bad("chunk header at byte " + std::to_string(at) + " is cut short");
+    const uint32_t chunk = GetU32(*bytes, at);
+    if (chunk > length - at - 8) {
+      return bad("chunk at byte " + std::to_string(at) + " of " + std::to_string(chunk) + " bytes runs past the end");
+    }
+    if (at == 12 && GetU32(*bytes, 16) != 0x4E4F534Au) return bad("first chunk is not JSON");
+    at += 8 + size_t(chunk);
+  }
+  return Status::Ok();
+}
+
+}  // namespace
+
 Result<LoadedModel> LoadGltfFromBytes(std::string bytes, const std::string& base_dir, const std::string& name,
                                       const ResourcePolicy& policy) {
   const bool glb = bytes.size() >= 4 && std::memcmp(bytes.data(), "glTF", 4) == 0;
+  if (glb) SM_RETURN_IF_ERROR(CheckGlbContainer(name, &bytes));
   LoadedModel out;
   out.base_dir = base_dir;
 

@@ -669,6 +669,56 @@ TEST(Converter, MorphTargetsSparseSharedStripsAndPoints) {
   }
 }
 
+// The GLB container is checked before tinygltf reads it (its reader trusts
+// the chunk lengths; the fuzzer found it copying past the end): a chunk that
+// runs past the end, a length beyond the file, a cut chunk header and a first
+// chunk that is not JSON are errors that say so; bytes after the declared
+// length are dropped.
+TEST(Converter, GlbContainerIsCheckedFirst) {
+  const std::string dir = test::SourceDir() + "/tests/fuzz_regressions";
+  int files = 0;
+  for (const auto& entry : fs::directory_iterator(dir)) {
+    if (entry.path().extension() != ".glb") continue;
+    std::ifstream f(entry.path(), std::ios::binary);
+    std::string bytes((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
+    auto r = LoadGltfFromBytes(bytes, "", entry.path().filename().string());
+    ASSERT_FALSE(r.ok()) << entry.path();
+    EXPECT_NE(r.status().message().find("GLB"), std::string::npos) << r.status().ToString();
+    ++files;
+  }
+  EXPECT_GE(files, 1);
+  // A valid GLB, then damaged.
+  tinygltf::Model m = EverythingModel();
+  const std::string path = TempDir("glb_container") + "/a.glb";
+  std::vector<std::string> notes;
+  ASSERT_TRUE(SaveGltf(m, path, &notes).ok());
+  std::ifstream f(path, std::ios::binary);
+  const std::string good((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
+  ASSERT_TRUE(LoadGltfFromBytes(good, "", "a.glb").ok());
+  ASSERT_TRUE(LoadGltfFromBytes(good + std::string(8, '\0'), "", "a.glb").ok()) << "bytes past the length are dropped";
+  auto put = [](std::string s, size_t at, uint32_t v) {
+    std::memcpy(&s[at], &v, 4);
+    return s;
+  };
+  uint32_t json_length;
+  std::memcpy(&json_length, good.data() + 12, 4);
+  const size_t bin_header = 20 + json_length;
+  const std::vector<std::pair<std::string, std::string>> bad = {
+      {put(good, 8, uint32_t(good.size() + 4)), "the file has"},
+      {put(good, bin_header, uint32_t(good.size())), "runs past the end"},
+      {put(good, 12, uint32_t(good.size())), "runs past the end"},
+      {put(good, 16, 0x004E4942u), "not JSON"},
+      {put(good, 4, 1), "version"},
+      {good.substr(0, 16), "shorter than its header"},
+      {put(good.substr(0, bin_header + 4), 8, uint32_t(bin_header + 4)), "cut short"},
+  };
+  for (const auto& [bytes, why] : bad) {
+    auto r = LoadGltfFromBytes(bytes, "", "a.glb");
+    ASSERT_FALSE(r.ok()) << why;
+    EXPECT_NE(r.status().message().find(why), std::string::npos) << r.status().ToString();
+  }
+}
+
 // EverythingModel with a 40-joint skeleton, a skin and a 240-key
 // animation of rotations, translations, scales and morph weights.
 tinygltf::Model AnimatedModel() {
