@@ -573,10 +573,13 @@ Status SaveGltf(tinygltf::Model model, const std::string& path, std::vector<std:
   return Status::Ok();
 }
 
-Result<std::vector<uint8_t>> ReadAccessorBytes(const tinygltf::Model& m, int index) {
-  if (index < 0 || size_t(index) >= m.accessors.size()) return InvalidArgument("accessor " + std::to_string(index) + " does not exist");
-  const tinygltf::Accessor& a = m.accessors[index];
-  const std::string name = "accessor " + std::to_string(index);
+namespace {
+
+// The values of accessor `a`, dense, read through `m`'s buffer views and
+// buffers (`a` need not be one of `m`'s accessors: Finalize reads the output
+// model's accessors through the input's views); `name` is for messages.
+Result<std::vector<uint8_t>> ReadAccessorValues(const tinygltf::Model& m, const tinygltf::Accessor& a,
+                                                const std::string& name) {
   const int csize = ComponentSize(a.componentType), ncomp = ComponentCount(a.type);
   if (csize == 0 || ncomp == 0) return InvalidArgument(name + ": unknown component type or type");
   const size_t elem = size_t(csize) * size_t(ncomp);
@@ -634,6 +637,13 @@ Result<std::vector<uint8_t>> ReadAccessorBytes(const tinygltf::Model& m, int ind
     }
   }
   return out;
+}
+
+}  // namespace
+
+Result<std::vector<uint8_t>> ReadAccessorBytes(const tinygltf::Model& m, int index) {
+  if (index < 0 || size_t(index) >= m.accessors.size()) return InvalidArgument("accessor " + std::to_string(index) + " does not exist");
+  return ReadAccessorValues(m, m.accessors[index], "accessor " + std::to_string(index));
 }
 
 namespace {
@@ -800,24 +810,10 @@ Status Finalize(const tinygltf::Model& in, tinygltf::Model* out, PendingData pen
         meshopt_accessors.count(int(i)) == 0 && !a.sparse.isSparse &&
         a.bufferView >= 0 && size_t(a.bufferView) < in.bufferViews.size() &&
         in.bufferViews[a.bufferView].byteStride > 0) {
-      // `a` still names `in`'s view (accessor indices may differ between the models).
-      const tinygltf::BufferView& v = in.bufferViews[a.bufferView];
-      const size_t elem = size_t(ComponentSize(a.componentType)) * size_t(ComponentCount(a.type));
-      const size_t stride = size_t(v.byteStride);
-      const std::string name = "accessor " + std::to_string(i);
-      if (elem == 0 || stride < elem) return InvalidArgument(name + ": byteStride smaller than the element");
-      if (v.buffer < 0 || size_t(v.buffer) >= in.buffers.size()) return InvalidArgument(name + ": bad buffer");
-      const std::vector<unsigned char>& data = in.buffers[v.buffer].data;
-      if (a.count > (size_t(1) << 28)) return InvalidArgument(name + ": count too large");
-      if (v.byteOffset > data.size() || v.byteLength > data.size() - v.byteOffset ||
-          (a.count > 0 && (a.byteOffset > v.byteLength || elem > v.byteLength - a.byteOffset ||
-                           (a.count - 1) > (v.byteLength - a.byteOffset - elem) / stride))) {
-        return InvalidArgument(name + ": data exceeds its bufferView");
-      }
-      std::vector<uint8_t> bytes(a.count * elem);
-      const uint8_t* base = data.data() + v.byteOffset + a.byteOffset;
-      for (size_t e = 0; e < a.count; ++e) std::memcpy(&bytes[e * elem], base + e * stride, elem);
-      a.bufferView = add(std::move(bytes), no_stride->second, 0);
+      // `a` still names `in`'s views (accessor indices may differ between the models).
+      Result<std::vector<uint8_t>> bytes = ReadAccessorValues(in, a, "accessor " + std::to_string(i));
+      if (!bytes.ok()) return bytes.status();
+      a.bufferView = add(std::move(bytes.value()), no_stride->second, 0);
       a.byteOffset = 0;
       ++repacked;
       continue;

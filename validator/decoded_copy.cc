@@ -169,9 +169,8 @@ void BuildDecodedCopy(const Json& root, const GltfInput& input, const CopyPlan& 
   out->stream_views = plan.stream_views;
   if (plan.decoded_primitives.empty() || !root.is_object()) return;
   // Built aside and moved in whole, so that a failure leaves no half copy.
-  DecodedCopy local;
-  local.stream_views = plan.stream_views;
-  DecodedCopy* copy = &local;
+  DecodedCopy copy;
+  copy.stream_views = plan.stream_views;
   Json doc = root;
   Json& accessors = doc["accessors"];
   Json& views = doc["bufferViews"];
@@ -198,20 +197,20 @@ void BuildDecodedCopy(const Json& root, const GltfInput& input, const CopyPlan& 
     const size_t element = size_t(bytes) * components;
     const bool vertex = f.role != CopyPlan::Role::kIndices;
     const size_t stride = vertex ? (element + 3) / 4 * 4 : element;
-    while (copy->buffer.size() % 4 != 0) copy->buffer.push_back(0);
-    const size_t start = copy->buffer.size();
+    while (copy.buffer.size() % 4 != 0) copy.buffer.push_back(0);
+    const size_t start = copy.buffer.size();
     const size_t length = stride * (count - 1) + element;
-    copy->buffer.resize(start + length, 0);
+    copy.buffer.resize(start + length, 0);
     for (uint64_t i = 0; i < count; ++i) {
       for (int c = 0; c < components; ++c) {
-        PutComponent(values[i * components + c], component_type, &copy->buffer[start + i * stride + c * bytes]);
+        PutComponent(values[i * components + c], component_type, &copy.buffer[start + i * stride + c * bytes]);
       }
     }
     Json view = {{"buffer", buffer_index}, {"byteOffset", start}, {"byteLength", length},
                  {"target", vertex ? kArrayBuffer : kElementArrayBuffer}};
     if (stride != element) view["byteStride"] = stride;
     const std::string accessor_pointer = PointerAppend("/accessors", f.accessor);
-    copy->pointer_map.emplace_back(PointerAppend("/bufferViews", views.size()), accessor_pointer);
+    copy.pointer_map.emplace_back(PointerAppend("/bufferViews", views.size()), accessor_pointer);
     accessor["bufferView"] = views.size();
     views.push_back(std::move(view));
   }
@@ -228,18 +227,18 @@ void BuildDecodedCopy(const Json& root, const GltfInput& input, const CopyPlan& 
     if (doc.contains("extensionsUsed") && doc["extensionsUsed"].empty()) doc.erase("extensionsUsed");
     if (doc.contains("extensionsRequired") && doc["extensionsRequired"].empty()) doc.erase("extensionsRequired");
   }
-  if (!copy->buffer.empty()) {
-    while (copy->buffer.size() % 4 != 0) copy->buffer.push_back(0);
-    copy->buffer_uri = FreshUri(root);
-    buffers.push_back({{"uri", copy->buffer_uri}, {"byteLength", copy->buffer.size()}});
-    copy->buffer_pointer = PointerAppend("/buffers", buffer_index);
+  if (!copy.buffer.empty()) {
+    while (copy.buffer.size() % 4 != 0) copy.buffer.push_back(0);
+    copy.buffer_uri = FreshUri(root);
+    buffers.push_back({{"uri", copy.buffer_uri}, {"byteLength", copy.buffer.size()}});
+    copy.buffer_pointer = PointerAppend("/buffers", buffer_index);
   }
   if (views.empty()) doc.erase("bufferViews");
   if (buffers.empty()) doc.erase("buffers");
   const std::string json = doc.dump(-1, ' ', false, Json::error_handler_t::replace);
-  copy->file = input.is_glb ? MakeGlb(json, input) : std::vector<uint8_t>(json.begin(), json.end());
-  copy->rewritten = true;
-  *out = std::move(local);
+  copy.file = input.is_glb ? MakeGlb(json, input) : std::vector<uint8_t>(json.begin(), json.end());
+  copy.rewritten = true;
+  *out = std::move(copy);
 }
 
 }  // namespace splinemesh::validator

@@ -21,20 +21,13 @@ namespace {
 namespace fs = std::filesystem;
 using namespace test;  // NOLINT: the test assets
 
-const char kToolDir[] = SPLINEMESH_SOURCE_DIR "/tools/gltf-validator";
 // A 1 x 1 PNG.
 const char kPngBase64[] =
     "iVBORw0KGgoAAAANSUhEUgAAAAEAAAABCAYAAAAfFcSJAAAADUlEQVR42mNk+M9QDwADhgGAWjR9awAAAABJRU5ErkJggg==";
 
-bool KhronosAvailable() {
-  std::error_code ec;
-  return fs::exists(std::string(kToolDir) + "/node_modules/gltf-validator/package.json", ec) &&
-         std::system("node --version > /dev/null 2>&1") == 0;
-}
-
 #define REQUIRE_KHRONOS()                                                                  \
   do {                                                                                     \
-    if (!KhronosAvailable()) {                                                             \
+    if (!KhronosValidatorAvailable()) {                                                             \
       if (std::getenv("SPLINEMESH_REQUIRE_GLTF_VALIDATOR") != nullptr) FAIL() << "no node"; \
       GTEST_SKIP() << "node or npm gltf-validator missing";                                \
     }                                                                                      \
@@ -44,7 +37,7 @@ ValidateOptions Core() {
   ValidateOptions o;
   o.write_timestamp = false;
   o.core_rules = true;
-  o.khronos_validator = kToolDir;
+  o.khronos_validator = kKhronosValidatorDir;
   return o;
 }
 

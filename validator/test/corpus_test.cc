@@ -52,17 +52,6 @@ CaseFile Text(const std::string& s) { return {Bytes(s), ".gltf"}; }
 Json& Ext(Asset* a) { return a->gltf["meshes"][0]["primitives"][0]["extensions"][kExtensionName]; }
 Json& Prim(Asset* a) { return a->gltf["meshes"][0]["primitives"][0]; }
 
-std::vector<uint8_t> JsonChunk(const Asset& a) {
-  std::vector<uint8_t> d = Bytes(a.gltf.dump());
-  while (d.size() % 4) d.push_back(' ');
-  return d;
-}
-std::vector<uint8_t> BinChunk(const Asset& a) {
-  std::vector<uint8_t> d = a.bin;
-  while (d.size() % 4) d.push_back(0);
-  return d;
-}
-
 // A tetrahedron, mutated.
 CaseFile Tetra(const std::function<void(Asset*)>& mutate, AssetOptions o = {}) {
   Asset a = MakeAsset(Tetrahedron(), o);
@@ -115,12 +104,12 @@ std::vector<Case> RuleCases() {
   c.push_back({"glb_invalid_version", [tetra] { auto g = ToGlb(tetra); g[4] = 1; return Glb(g); }});
   c.push_back({"glb_length_too_small", [] { return Glb(AssembleGlb({})); }});
   c.push_back({"glb_length_mismatch", [tetra] {
-                 const size_t n = AssembleGlb({{kJsonChunk, JsonChunk(tetra)}, {kBinChunk, BinChunk(tetra)}}).size();
-                 return Glb(AssembleGlb({{kJsonChunk, JsonChunk(tetra)}, {kBinChunk, BinChunk(tetra)}}, int64_t(n) + 4));
+                 const size_t n = AssembleGlb({{kJsonChunk, JsonChunkData(tetra)}, {kBinChunk, BinChunkData(tetra)}}).size();
+                 return Glb(AssembleGlb({{kJsonChunk, JsonChunkData(tetra)}, {kBinChunk, BinChunkData(tetra)}}, int64_t(n) + 4));
                }});
   c.push_back({"glb_unexpected_end_of_chunk_header", [tetra] {
                  auto g = ToGlb(tetra);
-                 g.resize(12 + 8 + JsonChunk(tetra).size() + 3);
+                 g.resize(12 + 8 + JsonChunkData(tetra).size() + 3);
                  return Glb(g);
                }});
   c.push_back({"glb_unexpected_end_of_chunk_data", [tetra] { auto g = ToGlb(tetra); g.resize(g.size() - 4); return Glb(g); }});
@@ -132,31 +121,31 @@ std::vector<Case> RuleCases() {
   c.push_back({"glb_chunk_too_big", [tetra] {
                  // The BIN chunk's length runs past the declared total.
                  std::vector<uint8_t> g = ToGlb(tetra);
-                 const size_t bin_header = 12 + 8 + JsonChunk(tetra).size();
-                 const uint32_t len = uint32_t(BinChunk(tetra).size() + 64);
+                 const size_t bin_header = 12 + 8 + JsonChunkData(tetra).size();
+                 const uint32_t len = uint32_t(BinChunkData(tetra).size() + 64);
                  for (int i = 0; i < 4; ++i) g[bin_header + i] = uint8_t(len >> (8 * i));
                  return Glb(g);
                }});
   c.push_back({"glb_unexpected_first_chunk", [tetra] {
-                 return Glb(AssembleGlb({{kBinChunk, BinChunk(tetra)}, {kJsonChunk, JsonChunk(tetra)}}));
+                 return Glb(AssembleGlb({{kBinChunk, BinChunkData(tetra)}, {kJsonChunk, JsonChunkData(tetra)}}));
                }});
   c.push_back({"glb_empty_chunk", [] { return Glb(AssembleGlb({{kJsonChunk, {}}})); }});
   c.push_back({"glb_duplicate_chunk", [tetra] {
                  return Glb(AssembleGlb(
-                     {{kJsonChunk, JsonChunk(tetra)}, {kBinChunk, BinChunk(tetra)}, {kBinChunk, {0, 0, 0, 0}}}));
+                     {{kJsonChunk, JsonChunkData(tetra)}, {kBinChunk, BinChunkData(tetra)}, {kBinChunk, {0, 0, 0, 0}}}));
                }});
   c.push_back({"glb_unexpected_bin_chunk", [tetra] {
                  return Glb(AssembleGlb(
-                     {{kJsonChunk, JsonChunk(tetra)}, {0x12345678, {1, 2, 3, 4}}, {kBinChunk, BinChunk(tetra)}}));
+                     {{kJsonChunk, JsonChunkData(tetra)}, {0x12345678, {1, 2, 3, 4}}, {kBinChunk, BinChunkData(tetra)}}));
                }});
   c.push_back({"glb_unknown_chunk_type", [tetra] {
                  return Glb(AssembleGlb(
-                     {{kJsonChunk, JsonChunk(tetra)}, {kBinChunk, BinChunk(tetra)}, {0x12345678, {1, 2, 3, 4}}}));
+                     {{kJsonChunk, JsonChunkData(tetra)}, {kBinChunk, BinChunkData(tetra)}, {0x12345678, {1, 2, 3, 4}}}));
                }});
   c.push_back({"glb_empty_bin_chunk", [tetra] {
                  Asset a = tetra;
                  a.gltf["buffers"][0]["uri"] = "data:application/octet-stream;base64," + Base64(a.bin);
-                 return Glb(AssembleGlb({{kJsonChunk, JsonChunk(a)}, {kBinChunk, {}}}));
+                 return Glb(AssembleGlb({{kJsonChunk, JsonChunkData(a)}, {kBinChunk, {}}}));
                }});
   // JSON.
   c.push_back({"invalid_json", [] { return Text("{\"asset\": {\"version\": \"2.0\"} x"); }});
@@ -360,7 +349,7 @@ std::string CorpusReport(const fs::path& file, const std::string& root, bool com
   o.write_timestamp = false;
   o.resource_root = root;
   o.core_rules = complete;
-  o.khronos_validator = SPLINEMESH_SOURCE_DIR "/tools/gltf-validator";
+  o.khronos_validator = kKhronosValidatorDir;
   return WithoutCorpusPath(ReportToJson(ValidateBytes(bytes.data(), bytes.size(), file.filename().string(),
                                                       file.parent_path().string(), o)) +
                            "\n");
@@ -450,12 +439,6 @@ std::vector<uint8_t> SecurityAsset(const SecurityCase& c) {
   return ToGltf(a);
 }
 
-bool KhronosAvailable() {
-  std::error_code ec;
-  return fs::exists(SPLINEMESH_SOURCE_DIR "/tools/gltf-validator/node_modules/gltf-validator/package.json", ec) &&
-         std::system("node --version > /dev/null 2>&1") == 0;
-}
-
 TEST(Corpus, SecurityCasesAreRefusedInTheirReports) {
   if (Updating()) {
     fs::create_directories(kSecurity + "/root");
@@ -475,7 +458,7 @@ TEST(Corpus, SecurityCasesAreRefusedInTheirReports) {
     WriteFile(kSecurity + "/textures/ok.png", png);
     WriteFile(kSecurity + "/scenes/shared_texture.gltf", SecurityAsset({"shared_texture", "../textures/ok.png", ""}));
   }
-  if (!KhronosAvailable()) {
+  if (!KhronosValidatorAvailable()) {
     if (std::getenv("SPLINEMESH_REQUIRE_GLTF_VALIDATOR") != nullptr) FAIL() << "the Khronos validator is required";
     GTEST_SKIP() << "node or npm gltf-validator missing: the security reports are complete reports";
   }

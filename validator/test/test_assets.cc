@@ -5,7 +5,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <cstring>
+#include <filesystem>
 
 #include "issues.h"
 
@@ -203,14 +205,31 @@ std::vector<uint8_t> ToGltf(const Asset& asset) {
   return std::vector<uint8_t>(text.begin(), text.end());
 }
 
-std::vector<uint8_t> ToGlb(const Asset& asset, size_t extra_bin) {
+std::vector<uint8_t> JsonChunkData(const Asset& asset) {
   const std::string text = asset.gltf.dump();
-  Chunk json{kJsonChunk, std::vector<uint8_t>(text.begin(), text.end())};
-  PadTo4(&json.data, ' ');
-  Chunk bin{kBinChunk, asset.bin};
-  PadTo4(&bin.data, 0);
+  std::vector<uint8_t> d(text.begin(), text.end());
+  PadTo4(&d, ' ');
+  return d;
+}
+
+std::vector<uint8_t> BinChunkData(const Asset& asset) {
+  std::vector<uint8_t> d = asset.bin;
+  PadTo4(&d, 0);
+  return d;
+}
+
+std::vector<uint8_t> ToGlb(const Asset& asset, size_t extra_bin) {
+  Chunk bin{kBinChunk, BinChunkData(asset)};
   bin.data.resize(bin.data.size() + extra_bin, 0);
-  return AssembleGlb({json, bin});
+  return AssembleGlb({{kJsonChunk, JsonChunkData(asset)}, bin});
+}
+
+const char kKhronosValidatorDir[] = SPLINEMESH_SOURCE_DIR "/tools/gltf-validator";
+
+bool KhronosValidatorAvailable() {
+  std::error_code ec;
+  return std::filesystem::exists(std::string(kKhronosValidatorDir) + "/node_modules/gltf-validator/package.json", ec) &&
+         std::system("node --version > /dev/null 2>&1") == 0;
 }
 
 std::vector<uint8_t> AssembleGlb(const std::vector<Chunk>& chunks, int64_t declared_length) {

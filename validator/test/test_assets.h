@@ -60,6 +60,16 @@ std::vector<uint8_t> ToGltf(const Asset& asset);
 // (zero-padded) plus `extra_bin` more zero bytes.
 std::vector<uint8_t> ToGlb(const Asset& asset, size_t extra_bin = 0);
 
+// The JSON and BIN chunks' data of the asset's GLB: the JSON space-padded,
+// the BIN chunk zero-padded to 4 bytes.
+std::vector<uint8_t> JsonChunkData(const Asset& asset);
+std::vector<uint8_t> BinChunkData(const Asset& asset);
+
+// The Khronos validator's folder (tools/gltf-validator), and whether node and
+// its npm package are there to run it.
+extern const char kKhronosValidatorDir[];
+bool KhronosValidatorAvailable();
+
 // Assembles a GLB from raw chunks: {type, data}; lengths written as given
 // (data not padded), total length = the real size unless `declared_length` >= 0.
 struct Chunk {

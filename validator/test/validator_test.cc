@@ -684,18 +684,6 @@ TEST(Buffers, GlbChunkTooBig) {
 
 std::vector<uint8_t> Bytes(const std::string& s) { return std::vector<uint8_t>(s.begin(), s.end()); }
 
-std::vector<uint8_t> JsonChunkData(const Asset& a) {
-  std::vector<uint8_t> d = Bytes(a.gltf.dump());
-  while (d.size() % 4) d.push_back(' ');
-  return d;
-}
-
-std::vector<uint8_t> BinChunkData(const Asset& a) {
-  std::vector<uint8_t> d = a.bin;
-  while (d.size() % 4) d.push_back(0);
-  return d;
-}
-
 TEST(Glb, ShortHeader) {
   EXPECT_EQ(Issues(ValidateChecked({'g', 'l', 'T', 'F', 2, 0, 0, 0}, "x.glb")), Codes{"GLB_UNEXPECTED_END_OF_HEADER@8"});
   EXPECT_EQ(Issues(ValidateChecked({}, "x.glb")), Codes{"GLB_UNEXPECTED_END_OF_HEADER@0"});

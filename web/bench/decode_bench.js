@@ -11,6 +11,7 @@
 const fs = require('fs');
 const path = require('path');
 const {performance} = require('perf_hooks');
+const {compressedStreams} = require('../test/glb.js');
 
 const [glbPath, drcPath, runsArg] = process.argv.slice(2);
 if (!glbPath || !drcPath) {
@@ -18,24 +19,6 @@ if (!glbPath || !drcPath) {
   process.exit(2);
 }
 const runs = Number(runsArg || 20);
-
-// The stream of the first primitive with EXT_bspline_mesh_compression.
-function streamOf(glb) {
-  const dv = new DataView(glb.buffer, glb.byteOffset, glb.byteLength);
-  const jsonLength = dv.getUint32(12, true);
-  const json = JSON.parse(new TextDecoder().decode(glb.subarray(20, 20 + jsonLength)));
-  const binStart = 20 + jsonLength + 8;
-  for (const mesh of json.meshes || []) {
-    for (const p of mesh.primitives) {
-      const ext = p.extensions && p.extensions.EXT_bspline_mesh_compression;
-      if (!ext) continue;
-      const view = json.bufferViews[ext.bufferView];
-      return {bytes: glb.subarray(binStart + (view.byteOffset || 0), binStart + (view.byteOffset || 0) + view.byteLength),
-              layers: ext.layers || []};
-    }
-  }
-  throw new Error('no EXT_bspline_mesh_compression primitive in ' + glbPath);
-}
 
 function median(xs) {
   const s = xs.slice().sort((a, b) => a - b);
@@ -58,7 +41,9 @@ function time(fn) {
   const draco3d = require(path.join(__dirname, '..', 'node_modules', 'draco3d'));
   const sm = await createDecoder();
   const draco = await draco3d.createDecoderModule({});
-  const {bytes, layers} = streamOf(new Uint8Array(fs.readFileSync(glbPath)));
+  const first = compressedStreams(new Uint8Array(fs.readFileSync(glbPath)))[0];
+  if (!first) throw new Error('no EXT_bspline_mesh_compression primitive in ' + glbPath);
+  const {bytes, layers} = first;
   const drc = new Uint8Array(fs.readFileSync(drcPath));
 
   let smMesh;

@@ -25,27 +25,11 @@ fs.mkdirSync(out, {recursive: true});
 const data = fs.mkdtempSync(path.join(os.tmpdir(), 'splinemesh-browser-data-'));
 const puppeteer = require(path.join(web, 'node_modules', 'puppeteer-core'));
 const {start} = require('./serve.js');
+const {compressedStreams} = require('./glb.js');
 const {createDecoder} = require(path.join(web, 'dist', 'splinemesh.js'));
 
-function glbParts(bytes) {
-  const dv = new DataView(bytes.buffer, bytes.byteOffset, bytes.byteLength);
-  const jsonLength = dv.getUint32(12, true);
-  const json = JSON.parse(new TextDecoder().decode(bytes.subarray(20, 20 + jsonLength)));
-  return {json, bin: bytes.subarray(20 + jsonLength + 8), binOffset: 20 + jsonLength + 8};
-}
-
 function streams(file) {
-  const bytes = new Uint8Array(fs.readFileSync(file));
-  const {json, bin, binOffset} = glbParts(bytes);
-  const list = [];
-  (json.meshes || []).forEach((mesh) => mesh.primitives.forEach((p) => {
-    const ext = p.extensions && p.extensions.EXT_bspline_mesh_compression;
-    if (!ext) return;
-    const v = json.bufferViews[ext.bufferView];
-    list.push({bytes: bin.subarray(v.byteOffset || 0, (v.byteOffset || 0) + v.byteLength),
-               fileOffset: binOffset + (v.byteOffset || 0), layers: ext.layers || []});
-  }));
-  return list;
+  return compressedStreams(new Uint8Array(fs.readFileSync(file)));
 }
 
 function diagonal(positions) {

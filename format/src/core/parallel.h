@@ -21,11 +21,9 @@ namespace splinemesh {
 // hardware thread). Returns the error of the lowest failing i, if any.
 inline Status ParallelFor(uint32_t n, int threads, const std::function<Status(uint32_t)>& fn) {
 #if defined(__EMSCRIPTEN__) && !defined(__EMSCRIPTEN_PTHREADS__)
-  const uint32_t hw = 1;  // WebAssembly without threads: one thread, the same results
-  threads = 1;
-#else
-  const uint32_t hw = std::max(1u, std::thread::hardware_concurrency());
+  threads = 1;  // WebAssembly without threads: one thread, the same results
 #endif
+  const uint32_t hw = std::max(1u, std::thread::hardware_concurrency());
   const uint32_t t = std::min<uint32_t>(n, threads > 0 ? uint32_t(threads) : hw);
   std::vector<Status> status(n);
   if (t <= 1) {
