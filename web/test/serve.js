@@ -2,9 +2,12 @@
 //
 // A small static server for the browser tests and the viewer: web/ at /, and
 // optionally a data folder at /data/. GET with Range requests (a progressive
-// loader fetches layer prefixes), nothing outside the two folders.
+// loader fetches layer prefixes), nothing outside the two folders. With
+// `throttle` (bytes per second) the data folder's files go out over one
+// simulated link of that rate, shared by all requests, each request first
+// waiting `latency` ms (a slow connection, for time-to-first-picture).
 //
-//   node web/test/serve.js [--port N] [--data DIR]     (prints the URL)
+//   node web/test/serve.js [--port N] [--data DIR] [--throttle BYTES_PER_S] [--latency MS]
 'use strict';
 const http = require('http');
 const fs = require('fs');
@@ -14,14 +17,51 @@ const TYPES = {'.html': 'text/html', '.js': 'text/javascript', '.mjs': 'text/jav
                '.glb': 'model/gltf-binary', '.gltf': 'model/gltf+json', '.bin': 'application/octet-stream',
                '.png': 'image/png', '.jpg': 'image/jpeg', '.wasm': 'application/wasm', '.css': 'text/css'};
 
-function start({port = 0, data = null, root = path.join(__dirname, '..')} = {}) {
+// Sends `bytes` in 16 KB pieces at the link's rate; `link.free` is when the
+// link has sent what was queued before.
+function sendThrottled(res, bytes, link, latency) {
+  const piece = 16384;
+  let at = 0;
+  const next = () => {
+    if (at >= bytes.length || res.destroyed) return res.end();
+    const n = Math.min(piece, bytes.length - at);
+    const now = Date.now();
+    link.free = Math.max(link.free, now) + (1000 * n) / link.rate;
+    const chunk = bytes.subarray(at, at + n);
+    at += n;
+    setTimeout(() => { res.write(chunk); next(); }, Math.max(0, link.free - now));
+  };
+  setTimeout(next, latency);
+}
+
+function start({port = 0, data = null, root = path.join(__dirname, '..'), throttle = 0, latency = 0} = {}) {
   const roots = [['/data/', data], ['/', root]].filter(([, dir]) => dir);
+  const link = {rate: throttle, free: 0};
   const server = http.createServer((req, res) => {
-    const url = decodeURIComponent(new URL(req.url, 'http://x').pathname);
+    let url;
+    try {
+      url = decodeURIComponent(new URL(req.url, 'http://x').pathname);
+    } catch (e) {
+      return res.writeHead(400).end();
+    }
+    // draco3d's WebAssembly decoder under the names three.js's DRACOLoader asks for.
+    const draco = {'/draco3d/draco_wasm_wrapper.js': 'draco_decoder_nodejs.js', '/draco3d/draco_decoder.wasm': 'draco_decoder.wasm'}[url];
+    if (draco) url = '/node_modules/draco3d/' + draco;
+    // The data folder's glTF files, for the viewer's list.
+    if (url === '/data/' && data) {
+      return fs.readdir(data, (err, names) => {
+        const list = err ? [] : names.filter((n) => /\.(glb|gltf)$/i.test(n)).sort();
+        res.writeHead(200, {'Content-Type': 'application/json', 'Cache-Control': 'no-store'}).end(JSON.stringify(list));
+      });
+    }
     const entry = roots.find(([prefix]) => url.startsWith(prefix));
     if (!entry) return res.writeHead(404).end();
+    const send = (res, file, start, end) => {
+      if (!link.rate || entry[0] !== '/data/') return fs.createReadStream(file, {start, end}).pipe(res);
+      fs.readFile(file, (err, all) => (err ? res.destroy() : sendThrottled(res, all.subarray(start, end + 1), link, latency)));
+    };
     const base = path.resolve(entry[1]);
-    const file = path.resolve(base, '.' + url.slice(entry[0].length - 1));
+    const file = path.resolve(base, '.' + url.slice(entry[0].length - 1) + (url.endsWith('/') ? 'index.html' : ''));
     if (file !== base && !file.startsWith(base + path.sep)) return res.writeHead(403).end();
     fs.stat(file, (err, st) => {
       if (err || !st.isFile()) return res.writeHead(404).end();
@@ -33,11 +73,11 @@ function start({port = 0, data = null, root = path.join(__dirname, '..')} = {}) 
         const end = range[2] ? Math.min(Number(range[2]), st.size - 1) : st.size - 1;
         if (start > end) return res.writeHead(416, {'Content-Range': `bytes */${st.size}`}).end();
         res.writeHead(206, {...headers, 'Content-Range': `bytes ${start}-${end}/${st.size}`, 'Content-Length': end - start + 1});
-        fs.createReadStream(file, {start, end}).pipe(res);
+        send(res, file, start, end);
         return;
       }
       res.writeHead(200, {...headers, 'Content-Length': st.size});
-      fs.createReadStream(file).pipe(res);
+      send(res, file, 0, st.size - 1);
     });
   });
   return new Promise((resolve) => server.listen(port, '127.0.0.1', () => resolve(server)));
@@ -51,6 +91,9 @@ if (require.main === module) {
   for (let i = 0; i < args.length; ++i) {
     if (args[i] === '--port') opt.port = Number(args[++i]);
     else if (args[i] === '--data') opt.data = args[++i];
+    else if (args[i] === '--throttle') opt.throttle = Number(args[++i]);
+    else if (args[i] === '--latency') opt.latency = Number(args[++i]);
   }
-  start({port: opt.port || 8080, data: opt.data}).then((s) => console.log(`http://127.0.0.1:${s.address().port}/`));
+  start({port: opt.port === undefined ? 8080 : opt.port, data: opt.data, throttle: opt.throttle, latency: opt.latency})
+    .then((s) => console.log(`http://127.0.0.1:${s.address().port}/viewer/`));
 }

@@ -32,7 +32,7 @@ self.onmessage = async (event) => {
   try {
     if (type === 'init') {
       importScripts(decoderPath + 'splinemesh_decoder.js', decoderPath + 'splinemesh.js');
-      decoder = await self.SplinemeshDecoder.createDecoder();
+      decoder = await self.SplinemeshDecoder.createDecoder({warmUp: true});
       self.postMessage({id, ok: true});
       return;
     }
@@ -43,15 +43,18 @@ self.onmessage = async (event) => {
     for (const a of mesh.attributes) transfer.push(a.array.buffer);
     self.postMessage({id, ok: true, mesh}, transfer);
   } catch (e) {
-    self.postMessage({id, ok: false, code: e.code || 'INTERNAL', message: String(e.message || e)});
+    self.postMessage({id, ok: false, code: e.code || 'INTERNAL', message: String(e.detail || e.message || e)});
   }
 };`;
 
+// As web/splinemesh.js's: `code` is the library's status, `detail` where;
+// the message is both.
 export class SplinemeshError extends Error {
-  constructor(code, message) {
-    super(message);
+  constructor(code, detail) {
+    super(code + ': ' + detail);
     this.name = 'SplinemeshError';
     this.code = code;
+    this.detail = detail;
   }
 }
 
@@ -118,6 +121,13 @@ export class SplinemeshDecoderPool {
     return this._call(best, {type: 'decode', bytes: copy.buffer, options}, [copy.buffer]);
   }
 
+  // Starts every worker and loads the decoder in each; resolves when they are ready.
+  preload() {
+    const ready = [];
+    for (let i = 0; i < this.size; ++i) ready.push(this._worker(i).ready);
+    return Promise.all(ready);
+  }
+
   dispose() {
     for (const w of this.workers) if (w) w.worker.terminate();
     this.workers = [];
@@ -127,14 +137,161 @@ export class SplinemeshDecoderPool {
 
 const INDEX_ARRAYS = {5121: Uint8Array, 5123: Uint16Array, 5125: Uint32Array};
 
+// Reads a .glb or .gltf file's buffers by HTTP Range requests, so that a
+// progressive load fetches only what it shows: the JSON first, then every
+// buffer view the scene needs (textures, animations, ...) and the first
+// layer of each compressed stream, then each further layer's bytes. Bytes
+// are fetched once and kept. A server that ignores Range (200) gives the
+// whole file, which is then used for everything (data: URIs likewise).
+//
+//   const source = await SplinemeshRangeSource.open(url);
+//   loader.register((parser) => new SplinemeshGLTFPlugin(parser, {pool, progressive: true, source}));
+//   const gltf = await loader.parseAsync(source.json, source.resourcePath);
+//
+// source.fetchedBytes counts the bytes received, source.requests the requests.
+export class SplinemeshRangeSource {
+  static async open(url, options = {}) {
+    const source = new SplinemeshRangeSource(url, options);
+    await source._open();
+    return source;
+  }
+
+  constructor(url, options = {}) {
+    const base = typeof location !== 'undefined' ? location.href : undefined;
+    this.url = new URL(url, base).href;
+    this.resourcePath = this.url.slice(0, this.url.lastIndexOf('/') + 1);
+    this.fetch = options.fetch || ((...args) => fetch(...args));
+    this.headBytes = options.headBytes || 16384;
+    this.fetchedBytes = 0;
+    this.requests = 0;
+    this.files = new Map();  // url -> {whole: Uint8Array | null, chunks: [{start, bytes}], size}
+    this.buffers = [];       // per buffer: {url, offset}
+  }
+
+  async _get(url, start, end) {
+    const headers = end !== undefined ? {Range: `bytes=${start}-${end - 1}`} : {};
+    ++this.requests;
+    const response = await this.fetch(url, {headers});
+    if (!response.ok) throw new Error(`SplinemeshRangeSource: ${url}: HTTP ${response.status}`);
+    const bytes = new Uint8Array(await response.arrayBuffer());
+    this.fetchedBytes += bytes.length;
+    const file = this._file(url);
+    if (response.status === 206) {
+      const total = /\/(\d+)$/.exec(response.headers.get('Content-Range') || '');
+      if (total) file.size = Number(total[1]);
+      const at = Number((/bytes (\d+)-/.exec(response.headers.get('Content-Range') || '') || [0, start])[1]);
+      this._keep(file, at, bytes);
+    } else {
+      file.whole = bytes;  // the server ignored the Range header
+      file.size = bytes.length;
+    }
+    return file;
+  }
+
+  _file(url) {
+    if (!this.files.has(url)) this.files.set(url, {whole: null, chunks: [], inflight: [], size: undefined});
+    return this.files.get(url);
+  }
+
+  // Keeps [at, at + bytes.length), merging it with the chunks it touches.
+  _keep(file, at, bytes) {
+    let start = at, end = at + bytes.length;
+    const touching = file.chunks.filter((c) => c.start <= end && c.start + c.bytes.length >= start);
+    for (const c of touching) { start = Math.min(start, c.start); end = Math.max(end, c.start + c.bytes.length); }
+    const merged = new Uint8Array(end - start);
+    for (const c of touching) merged.set(c.bytes, c.start - start);
+    merged.set(bytes, at - start);
+    file.chunks = file.chunks.filter((c) => touching.indexOf(c) < 0);
+    file.chunks.push({start, bytes: merged});
+    file.chunks.sort((a, b) => a.start - b.start);
+  }
+
+  // The cached bytes [start, end) of a file, or null when some are missing.
+  _cached(file, start, end) {
+    if (file.whole) return end <= file.whole.length ? file.whole.subarray(start, end) : null;
+    const c = file.chunks.find((c) => c.start <= start && c.start + c.bytes.length >= end);
+    return c ? c.bytes.subarray(start - c.start, end - c.start) : null;
+  }
+
+  async _read(url, start, end) {
+    const file = this._file(url);
+    let hit = this._cached(file, start, end);
+    if (hit) return hit;
+    // A request under way for part of the range comes first.
+    const overlapping = file.inflight.filter((f) => f.start < end && f.end > start);
+    if (overlapping.length) {
+      await Promise.all(overlapping.map((f) => f.done));
+      return this._read(url, start, end);
+    }
+    // Fetch only what is missing after the cached bytes that start the range.
+    let from = start;
+    const head = file.chunks.find((c) => c.start <= start && c.start + c.bytes.length > start);
+    if (head) from = head.start + head.bytes.length;
+    const entry = {start: from, end};
+    entry.done = this._get(url, from, end).finally(() => { file.inflight.splice(file.inflight.indexOf(entry), 1); });
+    file.inflight.push(entry);
+    await entry.done;
+    hit = this._cached(file, start, end);
+    if (!hit) throw new Error(`SplinemeshRangeSource: ${url}: bytes ${start}-${end} are past the end`);
+    return hit;
+  }
+
+  async _open() {
+    const glb = !/\.gltf([?#]|$)/i.test(this.url);
+    if (!glb) {
+      const file = await this._get(this.url);
+      this.json = new TextDecoder().decode(file.whole);
+    } else {
+      let file = await this._get(this.url, 0, this.headBytes);
+      let head = this._cached(file, 0, Math.min(20, file.whole ? file.whole.length : 20));
+      const dv = new DataView(head.buffer, head.byteOffset, head.byteLength);
+      if (head.length < 20 || dv.getUint32(0, true) !== 0x46546c67 || dv.getUint32(16, true) !== 0x4e4f534a) {
+        throw new Error(`SplinemeshRangeSource: ${this.url} is not a GLB whose first chunk is JSON`);
+      }
+      const jsonLength = dv.getUint32(12, true);
+      const jsonBytes = await this._read(this.url, 20, 20 + jsonLength);
+      this.json = new TextDecoder().decode(jsonBytes);
+      this.binOffset = 20 + jsonLength + 8;
+    }
+    const json = JSON.parse(this.json);
+    this.buffers = (json.buffers || []).map((b, i) => {
+      if (b.uri === undefined && i === 0 && glb) return {url: this.url, offset: this.binOffset};
+      return {url: new URL(b.uri || '', this.resourcePath).href, offset: 0};
+    });
+  }
+
+  // Bytes [start, end) of buffer `index` (a Uint8Array view; do not change it).
+  read(index, start, end) {
+    const b = this.buffers[index];
+    if (!b) return Promise.reject(new Error(`SplinemeshRangeSource: no buffer ${index}`));
+    return this._read(b.url, b.offset + start, b.offset + end);
+  }
+
+  // Fetches several ranges of buffers at once ([{buffer, start, end}]),
+  // ranges closer than `gap` bytes in one request.
+  async prefetch(ranges, gap = 16384) {
+    const sorted = ranges.filter((r) => r.end > r.start).sort((a, b) => a.buffer - b.buffer || a.start - b.start);
+    const merged = [];
+    for (const r of sorted) {
+      const last = merged[merged.length - 1];
+      if (last && last.buffer === r.buffer && r.start <= last.end + gap) last.end = Math.max(last.end, r.end);
+      else merged.push({...r});
+    }
+    await Promise.all(merged.map((r) => this.read(r.buffer, r.start, r.end)));
+  }
+}
+
 export class SplinemeshGLTFPlugin {
   // options: pool (a SplinemeshDecoderPool, or anything with decode(bytes,
-  // options) -> Promise), progressive (bool), onProgress (function).
+  // options) -> Promise), progressive (bool), onProgress (function), source
+  // (a SplinemeshRangeSource: every buffer view is read through it, and a
+  // progressive load fetches each layer when it decodes it).
   constructor(parser, options = {}) {
     this.name = NAME;
     this.parser = parser;
     this.pool = options.pool;
     this.progressive = !!options.progressive;
+    this.source = options.source || null;
     this.onProgress = options.onProgress || null;
     this.slots = [];
     this.primitives = [];
@@ -143,27 +300,58 @@ export class SplinemeshGLTFPlugin {
   beforeRoot() {
     const json = this.parser.json;
     const used = (json.extensionsUsed || []).indexOf(NAME) >= 0;
-    if (!used) return null;
+    if (!used) return this.source ? this._prefetch([]) : null;
     if (!this.pool) throw new Error('SplinemeshGLTFPlugin: pass {pool: new SplinemeshDecoderPool(...)}');
-    const tasks = [];
+    const found = [];
     (json.meshes || []).forEach((mesh, m) => {
       (mesh.primitives || []).forEach((prim, p) => {
         const ext = prim.extensions && prim.extensions[NAME];
-        if (ext) tasks.push(this._prepare(m, p, prim, ext));
+        if (ext) found.push({m, p, prim, ext});
       });
     });
-    return Promise.all(tasks);
+    const start = this.source ? this._prefetch(found) : Promise.resolve();
+    return start.then(() => Promise.all(found.map((f) => this._prepare(f.m, f.p, f.prim, f.ext))));
+  }
+
+  // The bytes [start, end) of a stream's buffer view.
+  async _streamBytes(record, end) {
+    if (!this.source) return record.bytes.subarray(0, end);
+    const view = this.parser.json.bufferViews[record.view];
+    const offset = view.byteOffset || 0;
+    return this.source.read(view.buffer, offset, offset + end);
+  }
+
+  // One round of requests for what the first picture needs: every buffer
+  // view but the streams, and each stream's first layer (its whole bytes
+  // when not progressive).
+  _prefetch(found) {
+    const json = this.parser.json;
+    const streams = new Map(found.map((f) => [f.ext.bufferView, f.ext]));
+    const ranges = [];
+    (json.bufferViews || []).forEach((view, i) => {
+      const start = view.byteOffset || 0;
+      let length = view.byteLength;
+      const ext = streams.get(i);
+      if (ext && this.progressive && Array.isArray(ext.layers) && ext.layers.length > 1) length = ext.layers[0];
+      ranges.push({buffer: view.buffer, start, end: start + length});
+    });
+    return this.source.prefetch(ranges);
   }
 
   async _prepare(m, p, prim, ext) {
-    const view = await this.parser.getDependency('bufferView', ext.bufferView);
-    const bytes = new Uint8Array(view);
     const layers = Array.isArray(ext.layers) ? ext.layers : [];
     const partial = this.progressive && layers.length > 1;
+    const record = {m, p, view: ext.bufferView, layers, layer: partial ? 1 : Math.max(1, layers.length)};
+    if (this.source) {
+      record.totalBytes = this.parser.json.bufferViews[ext.bufferView].byteLength;
+    } else {
+      record.bytes = new Uint8Array(await this.parser.getDependency('bufferView', ext.bufferView));
+      record.totalBytes = record.bytes.length;
+    }
     const t0 = performance.now();
-    const mesh = await this.pool.decode(partial ? bytes.subarray(0, layers[0]) : bytes,
-                                        partial ? {prefixBytes: layers[0]} : {});
-    const record = {m, p, bytes, layers, layer: partial ? 1 : Math.max(1, layers.length), vertexCount: mesh.vertexCount};
+    const bytes = await this._streamBytes(record, partial ? layers[0] : record.totalBytes);
+    const mesh = await this.pool.decode(bytes, partial ? {prefixBytes: layers[0]} : {});
+    record.vertexCount = mesh.vertexCount;
     this._fill(prim, ext, mesh, record);
     this.primitives.push(record);
     this._report(record, mesh, performance.now() - t0);
@@ -174,8 +362,8 @@ export class SplinemeshGLTFPlugin {
     const n = Math.max(1, record.layers.length);
     this.onProgress({
       mesh: record.m, primitive: record.p, layer: record.layer, layers: n,
-      bytes: record.layers.length ? record.layers[record.layer - 1] : record.bytes.length,
-      totalBytes: record.bytes.length, decodeMs: mesh.decodeMs !== undefined ? mesh.decodeMs : ms,
+      bytes: record.layers.length ? record.layers[record.layer - 1] : record.totalBytes,
+      totalBytes: record.totalBytes, fetchedBytes: this.source ? this.source.fetchedBytes : undefined, decodeMs: mesh.decodeMs !== undefined ? mesh.decodeMs : ms,
       vertices: mesh.vertexCount, faces: mesh.faceCount, positions: mesh.positions,
     });
   }
@@ -212,24 +400,28 @@ export class SplinemeshGLTFPlugin {
       const Type = accessor && INDEX_ARRAYS[accessor.componentType];
       if (Type) give(prim.indices, Type === Uint32Array ? mesh.indices : Type.from(mesh.indices));
     }
-    record.positionAccessor = prim.attributes ? prim.attributes.POSITION : undefined;
+    record.ids = ids;
   }
 
   loadBufferView(index) {
     const view = this.parser.json.bufferViews[index];
     const e = view && view.extensions && view.extensions[NAME];
     if (e && e.decoded !== undefined) return Promise.resolve(this.slots[e.decoded]);
+    if (this.source && view) {
+      const start = view.byteOffset || 0;
+      return this.source.read(view.buffer, start, start + view.byteLength).then((bytes) => bytes.slice().buffer);
+    }
     return null;
   }
 
+  // After the scene is built: gltf.userData.splinemesh = {primitives, layers,
+  // layer(), showLayer(k)}: showLayer(k) decodes every layered primitive from
+  // the prefix ending at its layer k (its last when it has fewer) and writes
+  // the values into its geometry in place (POSITION, and NORMAL and TANGENT
+  // when they are compressed too); it resolves when all are shown. With
+  // `progressive`, gltf.userData.splinemeshRefined shows the layers one by one.
   afterRoot(result) {
-    const pending = this.primitives.filter((r) => r.layer < r.layers.length);
-    if (!this.progressive || pending.length === 0) {
-      result.userData.splinemeshRefined = Promise.resolve();
-      return null;
-    }
-    // The three.js meshes of each compressed primitive.
-    const targets = new Map();
+    const targets = new Map();  // 'mesh/primitive' -> three.js meshes
     result.scene.traverse((object) => {
       const a = this.parser.associations.get(object);
       if (object.isMesh && a && a.meshes !== undefined && a.primitives !== undefined) {
@@ -238,28 +430,58 @@ export class SplinemeshGLTFPlugin {
         targets.get(key).push(object);
       }
     });
-    const refine = async (record) => {
-      for (let k = record.layer; k < record.layers.length; ++k) {
-        const t0 = performance.now();
-        const mesh = await this.pool.decode(record.bytes.subarray(0, record.layers[k]), {prefixBytes: record.layers[k]});
-        record.layer = k + 1;
-        const done = new Set();
-        for (const object of targets.get(record.m + '/' + record.p) || []) {
-          const geometry = object.geometry;
-          if (done.has(geometry)) continue;
-          done.add(geometry);
-          const position = geometry.getAttribute('position');
-          if (position && position.array.length === mesh.positions.length) {
-            position.array.set(mesh.positions);
-            position.needsUpdate = true;
-            geometry.computeBoundingBox();
-            geometry.computeBoundingSphere();
-          }
-        }
-        this._report(record, mesh, performance.now() - t0);
-      }
+    const layered = this.primitives.filter((r) => r.layers.length > 1);
+    let queue = Promise.resolve();
+    const showLayer = (k) => {
+      // One change at a time, in the order asked.
+      queue = queue.then(() => Promise.all(layered.map((r) => this._show(r, Math.max(1, Math.min(k, r.layers.length)), targets))));
+      return queue;
     };
-    result.userData.splinemeshRefined = Promise.all(pending.map(refine));
+    result.userData.splinemesh = {
+      primitives: this.primitives,
+      layers: layered.reduce((n, r) => Math.max(n, r.layers.length), 1),
+      layer: () => layered.reduce((n, r) => Math.max(n, r.layer), 1),
+      showLayer,
+    };
+    const pending = layered.filter((r) => r.layer < r.layers.length);
+    if (!this.progressive || pending.length === 0) {
+      result.userData.splinemeshRefined = Promise.resolve();
+      return null;
+    }
+    const refine = async (record) => {
+      for (let k = record.layer + 1; k <= record.layers.length; ++k) await this._show(record, k, targets);
+    };
+    result.userData.splinemeshRefined = queue = Promise.all(pending.map(refine));
     return null;
+  }
+
+  async _show(record, k, targets) {
+    if (record.layer === k) return;
+    const t0 = performance.now();
+    const bytes = await this._streamBytes(record, record.layers[k - 1]);
+    const mesh = await this.pool.decode(bytes, {prefixBytes: record.layers[k - 1]});
+    record.layer = k;
+    const changed = [['position', mesh.positions]];
+    for (const [semantic, name] of [['NORMAL', 'normal'], ['TANGENT', 'tangent']]) {
+      const id = record.ids[semantic];
+      if (id > 0 && id <= mesh.attributes.length) changed.push([name, mesh.attributes[id - 1].array]);
+    }
+    const done = new Set();
+    for (const object of targets.get(record.m + '/' + record.p) || []) {
+      const geometry = object.geometry;
+      if (done.has(geometry)) continue;
+      done.add(geometry);
+      for (const [name, array] of changed) {
+        const attribute = geometry.getAttribute(name);
+        if (attribute && !attribute.isInterleavedBufferAttribute && attribute.array.length === array.length &&
+            attribute.array.constructor === array.constructor) {
+          attribute.array.set(array);
+          attribute.needsUpdate = true;
+        }
+      }
+      geometry.computeBoundingBox();
+      geometry.computeBoundingSphere();
+    }
+    this._report(record, mesh, performance.now() - t0);
   }
 }
