@@ -6,7 +6,8 @@
 # --wasm also installs what web/ needs: for web/build-wasm.sh emscripten,
 # node-acorn, dpkg-dev and deb-src lines for the Debian archive (OpenJPEG's
 # source); for the browser tests chromium and web/'s npm packages (three,
-# puppeteer-core, draco3d, pinned in web/package-lock.json).
+# puppeteer-core, draco3d, pinned in web/package-lock.json) and gltf-transform
+# (tools/baselines, for the viewer's Draco side).
 set -euo pipefail
 WASM=0
 for arg in "$@"; do
@@ -46,4 +47,8 @@ fi
 $SUDO apt-get update
 $SUDO apt-get install -y --no-install-recommends "${PACKAGES[@]}"
 npm ci --prefix tools/gltf-validator --no-audit --no-fund
-if [ "$WASM" -eq 1 ]; then npm ci --prefix web --no-audit --no-fund; fi
+if [ "$WASM" -eq 1 ]; then
+  npm ci --prefix web --no-audit --no-fund
+  # gltf-transform, for the viewer's Draco side (web/viewer/pair.js) and the browser test of it.
+  npm ci --prefix tools/baselines --no-audit --no-fund
+fi

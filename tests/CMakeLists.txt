@@ -78,3 +78,25 @@ endif()
 add_executable(metrics_test metrics_test.cc)
 target_link_libraries(metrics_test PRIVATE splinemesh_test_support splinemesh_metrics GTest::gtest_main)
 gtest_discover_tests(metrics_test DISCOVERY_TIMEOUT 60)
+
+# The WebAssembly decoder under Node and the three.js plugin and viewer in
+# headless Chromium (web/test/). They need web/dist (web/build-wasm.sh), web's
+# npm packages and chromium (scripts/install-deps.sh --wasm); without them
+# they are skipped, unless SPLINEMESH_REQUIRE_WEB is set (CI sets it). The
+# Node test also replays the damaged streams of the robustness suite, which
+# Web.DamageCorpus writes with the native decoder's outcomes.
+find_program(SPLINEMESH_NODE node)
+if(SPLINEMESH_NODE)
+  add_test(NAME Web.DamageCorpus
+    COMMAND ${CMAKE_COMMAND} -E env SPLINEMESH_DAMAGE_CORPUS=${CMAKE_BINARY_DIR}/damage-corpus
+            $<TARGET_FILE:format_test> --gtest_filter=Robustness.*)
+  set_tests_properties(Web.DamageCorpus PROPERTIES FIXTURES_SETUP damage_corpus)
+  add_test(NAME Web.NodeDecoder
+    COMMAND ${SPLINEMESH_NODE} ${PROJECT_SOURCE_DIR}/web/test/node_decode_test.js ${PROJECT_SOURCE_DIR}/web/dist
+            ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR}/damage-corpus)
+  set_tests_properties(Web.NodeDecoder PROPERTIES FIXTURES_REQUIRED damage_corpus SKIP_RETURN_CODE 77 TIMEOUT 600)
+  add_test(NAME Web.Browser
+    COMMAND ${SPLINEMESH_NODE} ${PROJECT_SOURCE_DIR}/web/test/browser_test.js $<TARGET_FILE:splinemesh>
+            ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR}/web-screenshots)
+  set_tests_properties(Web.Browser PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 900)
+endif()

@@ -3,20 +3,52 @@
 // Untrusted streams: every strict prefix, hundreds of bit-flipped copies,
 // appended bytes, wrong magic and version give a Status or a valid mesh,
 // never a crash or a hang. CI runs this suite under ASan and UBSan too.
+//
+// With SPLINEMESH_DAMAGE_CORPUS=DIR, the damaged streams the suite decodes
+// (DecodeAndRecord) are written to DIR/damage.bin, each with its decode
+// options and the native decoder's outcome (status name, or the mesh's
+// digest) in DIR/damage.jsonl: the WebAssembly decoder's Node test
+// (web/test/node_decode_test.js) checks it gives the same for each.
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
 #include <random>
 #include <string>
 
+#include "mesh_digest.h"
 #include "splinemesh/splinemesh.h"
 #include "test_meshes.h"
 
 namespace splinemesh {
 namespace {
+
+Result<Mesh> DecodeAndRecord(const uint8_t* data, size_t size, const DecodeOptions& options = DecodeOptions()) {
+  Result<Mesh> r = Decode(data, size, options);
+  static const char* dir = std::getenv("SPLINEMESH_DAMAGE_CORPUS");
+  if (dir == nullptr || *dir == 0) return r;
+  static std::ofstream bin, index;
+  static uint64_t offset = 0;
+  if (!bin.is_open()) {
+    std::filesystem::create_directories(dir);
+    bin.open(std::string(dir) + "/damage.bin", std::ios::binary | std::ios::trunc);
+    index.open(std::string(dir) + "/damage.jsonl", std::ios::trunc);
+  }
+  bin.write(reinterpret_cast<const char*>(data), std::streamsize(size));
+  char digest[17];
+  std::snprintf(digest, sizeof(digest), "%016llx", r.ok() ? static_cast<unsigned long long>(test::Digest(*r)) : 0ull);
+  index << "{\"offset\":" << offset << ",\"size\":" << size << ",\"layers\":" << options.layers
+        << ",\"prefix\":" << (options.allow_prefix ? "true" : "false") << ",\"status\":\""
+        << (r.ok() ? "OK" : StatusCodeName(r.status().code())) << "\",\"digest\":\"" << (r.ok() ? digest : "") << "\"}\n";
+  bin.flush();
+  index.flush();
+  offset += size;
+  return r;
+}
 
 // A decoded mesh must at least be internally consistent.
 void ExpectValid(const Result<Mesh>& m) {
@@ -57,7 +89,7 @@ TEST(Robustness, BitFlipsNeverCrash) {
     std::vector<uint8_t> bad = bytes;
     const int flips = 1 + int(rng() % 4);
     for (int f = 0; f < flips; ++f) bad[rng() % bad.size()] ^= uint8_t(1u << (rng() % 8));
-    auto r = Decode(bad.data(), bad.size());
+    auto r = DecodeAndRecord(bad.data(), bad.size());
     ExpectValid(r);
     errors += !r.ok();
   }
@@ -103,11 +135,11 @@ TEST(Robustness, RefinedBsplineStreams) {
     std::vector<uint8_t> bad = bytes;
     const int flips = 1 + int(rng() % 3);
     for (int f = 0; f < flips; ++f) bad[control_end + rng() % (bad.size() - control_end)] ^= uint8_t(1u << (rng() % 8));
-    ExpectValid(Decode(bad.data(), bad.size()));
+    ExpectValid(DecodeAndRecord(bad.data(), bad.size()));
     for (int layers = 3; layers <= 6; ++layers) {
       DecodeOptions d;
       d.layers = layers;
-      ExpectValid(Decode(bad.data(), bad.size(), d));
+      ExpectValid(DecodeAndRecord(bad.data(), bad.size(), d));
     }
   }
 }
@@ -156,7 +188,7 @@ TEST(Robustness, BsplineSectionsDamaged) {
       DecodeOptions d;
       d.allow_prefix = prefix;
       d.layers = int(rng() % 6);
-      auto r = Decode(bad.data(), bad.size(), d);
+      auto r = DecodeAndRecord(bad.data(), bad.size(), d);
       ExpectValid(r);
       if (r.ok()) {
         for (float x : r->positions) ASSERT_TRUE(std::isfinite(x));
@@ -203,7 +235,7 @@ TEST(Robustness, FuzzRegressions) {
       DecodeOptions d;
       d.allow_prefix = prefix;
       d.layers = prefix ? int(bytes.size() % 19) : 0;
-      ExpectValid(Decode(bytes.data(), bytes.size(), d));
+      ExpectValid(DecodeAndRecord(bytes.data(), bytes.size(), d));
     }
     (void)Inspect(bytes.data(), bytes.size(), InspectDepth::kStructure);
   }
@@ -249,7 +281,7 @@ TEST(Robustness, RandomBytesNeverCrash) {
     // A valid preamble so that the section parsers are reached.
     const uint8_t pre[6] = {'S', 'P', 'L', 'M', kStreamVersionMajor, 0};
     std::copy(pre, pre + 6, bytes.begin());
-    ExpectValid(Decode(bytes.data(), bytes.size()));
+    ExpectValid(DecodeAndRecord(bytes.data(), bytes.size()));
   }
 }
 

@@ -3,14 +3,20 @@
 // The three.js plugin in a real browser: Debian's chromium, headless, driven
 // by puppeteer-core (web/package.json), three.js's GLTFLoader loading files
 // the command line wrote (mode tg, mode bspline with layers, a refined
-// stream, and every asset of ../shared/gltf that converts).
+// stream, three assets of ../shared/gltf and the largest mesh of
+// ../shared/meshes when they are there).
 //   node web/test/browser_test.js SPLINEMESH_CLI SOURCE_DIR [OUT_DIR]
 // For each file: vertex and index counts and positions equal the WebAssembly
 // decoder's under Node (itself the native decoder's, bit for bit: the Node
 // test), within 1e-6 of the bounding-box diagonal, after a whole load and at
-// every layer of a progressive one; the render is not blank. A damaged stream
-// rejects the load's promise and the page keeps working. Screenshots go to
-// OUT_DIR.
+// every layer of a progressive one, from the loaded file and by HTTP Range
+// requests (which fetch no byte twice, and less than the file for the first
+// layer); the render is not blank and matches, pixel for pixel within a
+// tolerance, the render of the command line's decode of the file loaded
+// without the plugin. A damaged stream rejects the load's promise and the
+// page keeps working. The viewer (web/viewer/) loads a pair (splinemesh and
+// Draco at the same size, web/viewer/pair.js) with its stats, toggles and
+// layer slider. Screenshots go to OUT_DIR.
 'use strict';
 const fs = require('fs');
 const os = require('os');
@@ -20,6 +26,11 @@ const assert = require('assert');
 
 const [cli, source, outArg] = process.argv.slice(2);
 const web = path.resolve(source, 'web');
+require('./requirements.js').require([
+  [path.join(web, 'dist', 'splinemesh_decoder.js'), 'no web/dist/splinemesh_decoder.js (web/build-wasm.sh)'],
+  [path.join(web, 'node_modules', 'puppeteer-core'), "no web/node_modules (npm ci --prefix web)"],
+  [process.env.CHROMIUM || '/usr/bin/chromium', 'no chromium (apt-get install chromium)'],
+]);
 const out = outArg || fs.mkdtempSync(path.join(os.tmpdir(), 'splinemesh-browser-'));
 fs.mkdirSync(out, {recursive: true});
 const data = fs.mkdtempSync(path.join(os.tmpdir(), 'splinemesh-browser-data-'));
@@ -60,6 +71,8 @@ function maxDifference(a, b) {
   encode(sample, 'tg.glb', ['--mode', 'tg', '--qp', '12']);
   encode(sample, 'bspline.glb', ['--mode', 'bspline', '--layers', '3']);
   encode(sample, 'refined.glb', ['--mode', 'bspline', '--refine-qp', '12']);
+  const bunny = path.join(source, '..', 'shared', 'meshes', 'stanford-bunny.obj');
+  if (fs.existsSync(bunny)) encode(bunny, 'stanford-bunny.glb', ['--mode', 'bspline']);
   const shared = path.join(source, '..', 'shared', 'gltf');
   if (fs.existsSync(shared)) {
     for (const asset of ['Box/glTF/Box.gltf', 'VertexColorTest/glTF/VertexColorTest.gltf', 'simple_skin.gltf']) {
@@ -77,6 +90,17 @@ function maxDifference(a, b) {
   for (let i = 24; i < s.bytes.length; i += 7) damaged[s.fileOffset + i] ^= 0x5a;
   fs.writeFileSync(path.join(data, 'damaged.glb'), damaged);
 
+  // The native decoder's output of each file, as plain glTF.
+  for (const name of files) execFileSync(cli, ['decode', '-q', path.join(data, name), path.join(data, name.replace(/\.glb$/, '.native.glb'))]);
+  // The viewer's pair: splinemesh and Draco at the same size (gltf-transform, tools/baselines).
+  let pair = null;
+  try {
+    pair = require(path.join(web, 'viewer', 'pair.js')).pair(sample, path.join(data, 'pair'), ['--mode', 'bspline', '--layers', '4'],
+                                                             {splinemesh: cli});
+  } catch (e) {
+    if (process.env.SPLINEMESH_REQUIRE_WEB) throw e;
+    console.log(`skip the viewer's Draco side: ${e.message.split('\n')[0]}`);
+  }
   const decoder = await createDecoder();
   const server = await start({data});
   const url = `http://127.0.0.1:${server.address().port}`;
@@ -123,17 +147,82 @@ function maxDifference(a, b) {
         check(r.covered > 0.01, `${label}: the render covers ${(100 * r.covered).toFixed(1)}% of the canvas`);
         if (!progressive) await page.screenshot({path: path.join(out, name.replace(/\.glb$/, '.png'))});
       }
+      // By Range requests, a small first request: the same events and positions.
+      const size = fs.statSync(path.join(data, name)).size;
+      const r = await page.evaluate((u) => window.loadModel(u, true, {ranges: true, headBytes: 1024}), `${url}/data/${name}`);
+      const whole = await page.evaluate((u) => window.loadModel(u, true), `${url}/data/${name}`);
+      const same = r.meshes.length === whole.meshes.length &&
+                   r.meshes.every((m, i) => maxDifference(m.positions, whole.meshes[i].positions) === 0) &&
+                   r.events.length === whole.events.length &&
+                   r.events.every((e, i) => maxDifference(e.positions, whole.events[i].positions) === 0);
+      check(same && r.fetched.size === size && r.fetched.bytes <= size,
+            `${name} by Range requests: the same ${r.events.length} layers, ${r.fetched.bytes} of ${size} bytes in ${r.fetched.requests} requests`);
+      const layered = refs.length === 1 && refs[0].st.layers.length > 1;
+      if (layered) {
+        const first = r.events[0];
+        check(first.fetchedBytes < size, `${name} by Range requests: the first layer shown after ${first.fetchedBytes} of ${size} bytes`);
+      }
+      // Against a render of the native decoder's output.
+      const native = await page.evaluate((u, v) => window.compareWithNative(u, v, 8), `${url}/data/${name}`,
+                                         `${url}/data/${name.replace(/\.glb$/, '.native.glb')}`);
+      check(native.covered > 0.01 && native.differing <= 0.002,
+            `${name}: the render and the native decode's differ in ${(100 * native.differing).toFixed(3)}% of the pixels (largest ${native.largest})`);
     }
     // A damaged stream: a rejected promise, and the page still works.
-    const bad = await page.evaluate((u) => window.loadModel(u, false).then(() => 'loaded', (e) => 'rejected: ' + e.code + ': ' + e.message),
+    const bad = await page.evaluate((u) => window.loadModel(u, false).then(() => 'loaded', (e) => 'rejected: ' + e.message),
                                     `${url}/data/damaged.glb`);
     check(bad.startsWith('rejected: '), `damaged.glb: ${bad.slice(0, 120)}`);
     const again = await page.evaluate((u) => window.loadModel(u, false).then((r) => r.meshes.length), `${url}/data/tg.glb`);
     check(again === 1, 'the page loads again after the damaged stream');
     check(errors.length === 0, `no page errors${errors.length ? ': ' + errors.join('; ') : ''}`);
+
+    // The viewer.
+    const viewer = await browser.newPage();
+    await viewer.setViewport({width: 1200, height: 600});
+    const viewerErrors = [];
+    viewer.on('pageerror', (e) => viewerErrors.push(String(e)));
+    await viewer.goto(`${url}/viewer/`);
+    await viewer.waitForFunction('window.viewer && window.viewer.ready');
+    const main = pair ? '../data/pair/torus_knot.glb' : '../data/bspline.glb';
+    const mainFile = pair ? pair.splinemesh : path.join(data, 'bspline.glb');
+    const st = await viewer.evaluate((a, b) => window.viewer.load(a, b), main, pair ? '../data/pair/torus_knot.draco.glb' : null);
+    const ref = streams(mainFile).map((x) => ({x, mesh: decoder.decode(x.bytes)}))[0];
+    check(st.main.vertices === ref.mesh.vertexCount && st.main.faces === ref.mesh.faceCount &&
+          st.main.layer === ref.x.layers.length && st.main.layers === ref.x.layers.length &&
+          st.main.fetchedBytes === fs.statSync(mainFile).size && st.main.firstPictureMs > 0 && st.main.allLayersMs >= st.main.firstPictureMs,
+          `viewer: ${st.main.vertices} vertices, ${st.main.faces} faces, layer ${st.main.layer}/${st.main.layers}, ` +
+          `${st.main.fetchedBytes} bytes fetched (${st.main.firstPictureBytes} for the first picture), first picture ${st.main.firstPictureMs.toFixed(0)} ms`);
+    if (pair) {
+      check(st.draco && st.draco.vertices > 0 && st.draco.fetchedBytes === pair.dracoBytes,
+            `viewer: Draco side ${st.draco.vertices} vertices, ${st.draco.fetchedBytes} bytes (splinemesh ${pair.splinemeshBytes}), ${pair.positionBits} position bits`);
+    }
+    const shot = async (file) => {
+      const png = await viewer.screenshot({path: path.join(out, file)});
+      return Buffer.from(png);
+    };
+    const plain = await shot('viewer.png');
+    await viewer.evaluate(() => window.viewer.setWireframe(true));
+    const wire = await shot('viewer-wireframe.png');
+    await viewer.evaluate(() => window.viewer.setWireframe(false));
+    await viewer.evaluate(() => window.viewer.setFlat(true));
+    const flatShot = await shot('viewer-flat.png');
+    await viewer.evaluate(() => window.viewer.setFlat(false));
+    check(!wire.equals(plain) && !flatShot.equals(plain), 'viewer: the wireframe and flat-shading toggles change the picture');
+    await viewer.evaluate(() => window.viewer.showLayer(1));
+    const layer1 = await viewer.evaluate(() => window.viewer.positions());
+    const want1 = decoder.decode(ref.x.bytes, {prefixBytes: ref.x.layers[0]});
+    const slider = await viewer.evaluate(() => [document.getElementById('layer').value, document.getElementById('layer').disabled]);
+    const d1 = maxDifference(layer1[0], want1.positions) / diagonal(want1.positions);
+    await shot('viewer-layer1.png');
+    check(d1 <= 1e-6 && slider[0] === '1' && !slider[1], `viewer: the layer slider shows layer 1 (within ${d1.toExponential(1)})`);
+    const badViewer = await viewer.evaluate(() => window.viewer.load('../data/damaged.glb', null).then(() => 'loaded', (e) => 'rejected: ' + e.code));
+    const shown = await viewer.evaluate(() => document.getElementById('message').textContent);
+    check(badViewer === 'rejected: CORRUPT' && /CORRUPT/.test(shown), `viewer: a damaged file is reported: "${shown.slice(0, 100)}"`);
+    check(viewerErrors.length === 0, `viewer: no page errors${viewerErrors.length ? ': ' + viewerErrors.join('; ') : ''}`);
   } finally {
     await browser.close();
     server.close();
+    fs.rmSync(data, {recursive: true, force: true});
   }
   console.log(`${failures} failures; screenshots in ${out}`);
   process.exit(failures === 0 ? 0 : 1);

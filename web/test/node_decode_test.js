@@ -1,7 +1,7 @@
 // Copyright 2026 The splinemesh Authors. Licensed under the Apache License 2.0.
 //
-// The WebAssembly decoder under Node (ctest Web.NodeDecoder):
-//   node web/test/node_decode_test.js DIST_DIR SOURCE_DIR
+// The WebAssembly decoder under Node:
+//   node web/test/node_decode_test.js DIST_DIR SOURCE_DIR [DAMAGE_DIR]
 // 1. Every golden stream (tests/golden/*.splm) decodes to its recorded
 //    digest (FNV-1a over positions, indices and attribute values, as
 //    tests/mesh_digest.h), as the native decoder does.
@@ -9,12 +9,22 @@
 //    SplinemeshError (or, for a bspline prefix decoded as a prefix, a mesh),
 //    never a crash, a hang or a dead module; the module decodes afterwards.
 // 3. A prefix decode with prefixBytes at a layer end gives that layer's mesh.
+// 4. DAMAGE_DIR: the damaged streams of the native robustness suite
+//    (SPLINEMESH_DAMAGE_CORPUS=DIR build/tests/format_test
+//    --gtest_filter='Robustness.*', tests/robustness_test.cc) give the
+//    outcome the native decoder gave, each: the same status, or a mesh of
+//    the same digest.
+// 5. The warm-up streams decode (createDecoder({warmUp: true})).
+// 6. The fuzz regressions (tests/fuzz_regressions/*.splm) are rejected quickly.
 'use strict';
 const fs = require('fs');
 const path = require('path');
 const assert = require('assert');
 
-const [dist, source] = process.argv.slice(2);
+const [dist, source, damageDir] = process.argv.slice(2);
+require('./requirements.js').require([
+  [path.resolve(dist, 'splinemesh_decoder.js'), `no ${path.resolve(dist, 'splinemesh_decoder.js')} (web/build-wasm.sh)`],
+]);
 const {createDecoder, SplinemeshError} = require(path.resolve(dist, 'splinemesh.js'));
 
 function digest(mesh) {
@@ -78,6 +88,49 @@ function digest(mesh) {
   assert.ok(decoder.decode(new Uint8Array(fs.readFileSync(path.join(dir, 'icosphere2_q12.splm')))).vertexCount > 0);
   console.log(`${streams} golden streams, ${failures} digest mismatches`);
   assert.ok(streams >= 4);
+
+  // The native robustness suite's damaged streams: the same outcome.
+  const outcome = (bytes, options) => {
+    try {
+      return {status: 'OK', digest: digest(decoder.decode(bytes, options)).padStart(16, '0')};
+    } catch (e) {
+      if (!(e instanceof SplinemeshError)) throw e;
+      return {status: e.code, digest: ''};
+    }
+  };
+  if (damageDir) {
+    const bin = new Uint8Array(fs.readFileSync(path.join(damageDir, 'damage.bin')));
+    const cases = fs.readFileSync(path.join(damageDir, 'damage.jsonl'), 'utf8').trim().split('\n').map((l) => JSON.parse(l));
+    let differ = 0;
+    const counts = {};
+    for (const c of cases) {
+      const bytes = bin.subarray(c.offset, c.offset + c.size);
+      const got = outcome(bytes, c.prefix ? {layers: c.layers, prefixBytes: c.size} : {layers: c.layers});
+      counts[c.status] = (counts[c.status] || 0) + 1;
+      if (got.status !== c.status || got.digest !== c.digest) {
+        if (++differ <= 10) console.log(`FAIL damage at ${c.offset}: native ${c.status} ${c.digest}, WebAssembly ${got.status} ${got.digest}`);
+      }
+    }
+    console.log(`${differ === 0 ? 'ok  ' : 'FAIL'} ${cases.length} damaged streams of the native robustness suite: ` +
+                `${differ} outcomes differ (${Object.entries(counts).map(([k, v]) => `${v} ${k}`).join(', ')})`);
+    assert.ok(cases.length > 1000, 'the damage corpus is too small');
+    failures += differ;
+  }
+
+  // The warm-up streams.
+  const warm = await createDecoder({warmUp: 1});
+  console.log(`ok   the warm-up streams decode (${warm.warmUpMs} ms)`);
+
+  // The fuzz regressions: rejected, each in under 2 s.
+  const regressions = path.join(source, 'tests', 'fuzz_regressions');
+  for (const f of fs.readdirSync(regressions).filter((f) => f.endsWith('.splm')).sort()) {
+    const t0 = Date.now();
+    const got = outcome(new Uint8Array(fs.readFileSync(path.join(regressions, f))), {});
+    const ms = Date.now() - t0;
+    const ok = got.status !== 'OK' && got.status !== 'INTERNAL' && ms < 2000;
+    console.log(`${ok ? 'ok  ' : 'FAIL'} ${f}: ${got.status} in ${ms} ms`);
+    if (!ok) ++failures;
+  }
   process.exit(failures === 0 ? 0 : 1);
 })().catch((e) => {
   console.error(e);
