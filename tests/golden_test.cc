@@ -309,3 +309,49 @@ TEST(Golden, DamagedRefinedStreamOfVersion1_2) {
 
 }  // namespace
 }  // namespace splinemesh
+
+namespace splinemesh {
+namespace {
+
+// DecodeOptions::timings: each stage of the stream's mode is timed, the
+// others stay 0, the laps add up to no more than the total, and the mesh is
+// the one decoded without it.
+TEST(Golden, DecodeTimingsChangeNothing) {
+  for (const char* name : {"icosphere2_q12", "refined_v1_2", "attributes_v1_3"}) {
+    SCOPED_TRACE(name);
+    std::ifstream f(Path(name, ".splm"), std::ios::binary);
+    ASSERT_TRUE(f) << "missing " << Path(name, ".splm");
+    const std::vector<uint8_t> bytes((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
+    auto plain = Decode(bytes.data(), bytes.size());
+    ASSERT_TRUE(plain.ok()) << plain.status().ToString();
+    DecodeTimings t;
+    t.geometry_tg = t.parameterize = -1;  // overwritten
+    DecodeOptions o;
+    o.timings = &t;
+    auto timed = Decode(bytes.data(), bytes.size(), o);
+    ASSERT_TRUE(timed.ok()) << timed.status().ToString();
+    EXPECT_EQ(Digest(*timed), Digest(*plain));
+    const double laps[] = {t.sections, t.connectivity, t.geometry_tg, t.patches, t.parameterize,
+                           t.image,    t.surfaces,     t.refine,      t.attributes};
+    double sum = 0;
+    for (double x : laps) {
+      EXPECT_GE(x, 0);
+      sum += x;
+    }
+    EXPECT_LE(sum, t.total * (1 + 1e-9) + 1e-6);
+    EXPECT_GT(t.connectivity, 0);
+    const bool bspline = std::string(name) == "refined_v1_2";
+    if (bspline) {
+      EXPECT_EQ(t.geometry_tg, 0);
+      EXPECT_GT(t.parameterize, 0);
+      EXPECT_GT(t.image, 0);
+      EXPECT_GT(t.refine, 0);
+    } else {
+      EXPECT_GT(t.geometry_tg, 0);
+      EXPECT_EQ(t.parameterize + t.image + t.surfaces + t.refine + t.patches, 0);
+    }
+  }
+}
+
+}  // namespace
+}  // namespace splinemesh

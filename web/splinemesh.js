@@ -8,7 +8,8 @@
 //   const mesh = decoder.decode(bytes, {layers: 0, prefixBytes: 0});
 //   // mesh.positions (Float32Array, xyz), mesh.indices (Uint32Array),
 //   // mesh.attributes [{kind, kindName, componentType, components,
-//   //                   normalized, bits, array}], mesh.mode, mesh.layers
+//   //                   normalized, bits, array}], mesh.mode, mesh.layers,
+//   // mesh.timings {sections, connectivity, ..., total} (ms per stage)
 //
 // decode() copies everything out of the module's memory and frees its own
 // allocations before it returns, so nothing needs releasing; a stream it
@@ -146,6 +147,9 @@
           });
         }
         for (let i = 0; i < M._sm_num_layers(result); ++i) out.layers.push(M._sm_layer_end(result, i));
+        // Milliseconds per stage of the decode (DecodeTimings in splinemesh.h).
+        out.timings = {};
+        for (let i = 0; i < M._sm_num_stages(); ++i) out.timings[M.UTF8ToString(M._sm_stage_name(i))] = M._sm_timing(result, i);
         return out;
       } catch (e) {
         if (e instanceof SplinemeshError) throw e;

@@ -10,18 +10,22 @@
 #include "connectivity/topology.h"
 #include "container/byte_io.h"
 #include "container/stream_format.h"
+#include "core/stage_clock.h"
 #include "refine/refine.h"
 #include "splinemesh/splinemesh.h"
 #include "tg/geometry_tg.h"
 
 namespace splinemesh {
 
-Result<Mesh> Decode(const uint8_t* data, size_t size, const DecodeOptions& options) {
+namespace {
+
+Result<Mesh> DecodeStages(const uint8_t* data, size_t size, const DecodeOptions& options, StageClock* clock) {
   std::vector<Section> sections;
   int minor = 0;
   SM_RETURN_IF_ERROR(ReadSections(data, size, &sections, &minor, options.allow_prefix));
   StreamHeader header;
   SM_RETURN_IF_ERROR(ReadHeader(*FindSection(sections, kSectionHeader), &header));
+  clock->Lap(&DecodeTimings::sections);
 
   const Section& cs = *FindSection(sections, kSectionConnectivity);
   ByteReader cr(cs.data, cs.size, "connectivity");
@@ -34,6 +38,7 @@ Result<Mesh> Decode(const uint8_t* data, size_t size, const DecodeOptions& optio
   SM_RETURN_IF_ERROR(
       DecodeTopology(&tr, tg, header.num_vertices, header.num_faces, header.num_welded, &layout));
   SM_RETURN_IF_ERROR(CheckConsumed(tr, "topology"));
+  clock->Lap(&DecodeTimings::connectivity);
 
   std::vector<float> welded_positions;
   const Section* as = FindSection(sections, kSectionAttributes);
@@ -60,7 +65,7 @@ Result<Mesh> Decode(const uint8_t* data, size_t size, const DecodeOptions& optio
     std::unique_ptr<ByteReader> rr;
     if (rs != nullptr) rr = std::make_unique<ByteReader>(rs->data, rs->size, "refine");
     SM_RETURN_IF_ERROR(DecodeGeometryBspline(&pr, &kr, rr.get(), minor, (rs ? rs : ks)->truncated, tg, layout,
-                                             options, &welded_positions, nullptr, as ? &frames : nullptr));
+                                             options, &welded_positions, nullptr, as ? &frames : nullptr, clock));
   } else {
     const Section* gs = FindSection(sections, kSectionGeometryTg);
     if (gs == nullptr) {
@@ -69,6 +74,7 @@ Result<Mesh> Decode(const uint8_t* data, size_t size, const DecodeOptions& optio
       ByteReader gr(gs->data, gs->size, "geometry");
       SM_RETURN_IF_ERROR(DecodeGeometryTg(&gr, tg, layout, &welded_positions));
     }
+    clock->Lap(&DecodeTimings::geometry_tg);
   }
 
   Mesh mesh;
@@ -89,6 +95,16 @@ Result<Mesh> Decode(const uint8_t* data, size_t size, const DecodeOptions& optio
     }
     SM_RETURN_IF_ERROR(DecodeAttributes(&ar, minor, mesh.indices, LaterCopies(layout), geometry, &mesh.attributes));
   }
+  clock->Lap(&DecodeTimings::attributes);
+  return mesh;
+}
+
+}  // namespace
+
+Result<Mesh> Decode(const uint8_t* data, size_t size, const DecodeOptions& options) {
+  StageClock clock(options.timings);
+  Result<Mesh> mesh = DecodeStages(data, size, options, &clock);
+  clock.Finish();
   return mesh;
 }
 

@@ -1,89 +1,98 @@
 // Copyright 2026 The splinemesh Authors. Licensed under the Apache License 2.0.
 //
-// WebAssembly decode time under Node: splinemesh's decoder on the stream of
-// a GLB's first compressed primitive against draco3d's decoder on a .drc of
-// the same mesh (make it at the same quantization, e.g. draco_encoder -qp 14
-// -cl 7 next to splinemesh encode --mode tg --qp 14, for equal position
-// error). Prints the median of N runs of each, and their ratio.
+// WebAssembly decode time, under Node and in headless Chromium: splinemesh's
+// decoder on the first compressed primitive of each GLB (and on its first
+// layer, for a layered stream) against draco3d's decoder on a .drc of the
+// same mesh (make them at equal position error, e.g. draco_encoder -qp 14
+// -cl 7 next to splinemesh encode --mode tg --qp 14). Prints the median of
+// RUNS decodes of each, the ratio to draco3d, and the median time of each
+// decoder stage (DecodeTimings).
 //
-//   node web/bench/decode_bench.js FILE.glb FILE.drc [RUNS]
+//   node web/bench/decode_bench.js [--runs 20] [--env node,chromium] FILE.drc FILE.glb [FILE.glb ...]
 'use strict';
 const fs = require('fs');
+const os = require('os');
 const path = require('path');
-const {performance} = require('perf_hooks');
 const {compressedStreams} = require('../test/glb.js');
+const {run} = require('./decode_common.js');
 
-const [glbPath, drcPath, runsArg] = process.argv.slice(2);
-if (!glbPath || !drcPath) {
-  console.error('usage: node web/bench/decode_bench.js FILE.glb FILE.drc [RUNS]');
+const args = process.argv.slice(2);
+const option = (name, value) => {
+  const i = args.indexOf(name);
+  return i >= 0 ? args.splice(i, 2)[1] : value;
+};
+const runs = Number(option('--runs', 20));
+const envs = option('--env', 'node,chromium').split(',');
+const [drcPath, ...glbs] = args;
+if (!drcPath || glbs.length === 0) {
+  console.error('usage: node web/bench/decode_bench.js [--runs N] [--env node,chromium] FILE.drc FILE.glb [FILE.glb ...]');
   process.exit(2);
 }
-const runs = Number(runsArg || 20);
+const web = path.join(__dirname, '..');
 
-function median(xs) {
-  const s = xs.slice().sort((a, b) => a - b);
-  return s[Math.floor(s.length / 2)];
+// [{name, bytes, options}] for the benchmark, and files for the browser.
+function streamsOf() {
+  const list = [];
+  for (const glb of glbs) {
+    const first = compressedStreams(new Uint8Array(fs.readFileSync(glb)))[0];
+    if (!first) throw new Error('no EXT_bspline_mesh_compression primitive in ' + glb);
+    const name = path.basename(glb);
+    list.push({name, bytes: first.bytes, options: {}});
+    if (first.layers.length > 1) {
+      list.push({name: `${name} (layer 1 of ${first.layers.length})`, bytes: first.bytes.slice(0, first.layers[0]),
+                 options: {prefixBytes: first.layers[0]}});
+    }
+  }
+  return list;
 }
 
-function time(fn) {
-  fn();  // warm-up
-  const t = [];
-  for (let i = 0; i < runs; ++i) {
-    const t0 = performance.now();
-    fn();
-    t.push(performance.now() - t0);
+async function inNode(streams, drc) {
+  const {createDecoder} = require(path.join(web, 'dist', 'splinemesh.js'));
+  const draco3d = require(path.join(web, 'node_modules', 'draco3d'));
+  return run(await createDecoder(), await draco3d.createDecoderModule({}), streams, drc, runs);
+}
+
+async function inChromium(streams, drc) {
+  const puppeteer = require(path.join(web, 'node_modules', 'puppeteer-core'));
+  const {start} = require(path.join(web, 'test', 'serve.js'));
+  const data = fs.mkdtempSync(path.join(os.tmpdir(), 'splinemesh-decode-bench-'));
+  const list = streams.map((s, i) => {
+    fs.writeFileSync(path.join(data, `${i}.splm`), s.bytes);
+    return {name: s.name, url: `/data/${i}.splm`, options: s.options};
+  });
+  fs.writeFileSync(path.join(data, 'mesh.drc'), drc);
+  const server = await start({data});
+  const browser = await puppeteer.launch({executablePath: process.env.CHROMIUM || '/usr/bin/chromium', headless: true,
+                                          args: ['--no-sandbox']});
+  try {
+    const page = await browser.newPage();
+    await page.goto(`http://127.0.0.1:${server.address().port}/bench/decode_bench.html`);
+    await page.waitForFunction('window.ready === true');
+    return await page.evaluate((l, r) => window.bench(l, '/data/mesh.drc', r), list, runs);
+  } finally {
+    await browser.close();
+    server.close();
+    fs.rmSync(data, {recursive: true, force: true});
   }
-  return median(t);
 }
 
 (async () => {
-  const {createDecoder} = require(path.join(__dirname, '..', 'dist', 'splinemesh.js'));
-  const draco3d = require(path.join(__dirname, '..', 'node_modules', 'draco3d'));
-  const sm = await createDecoder();
-  const draco = await draco3d.createDecoderModule({});
-  const first = compressedStreams(new Uint8Array(fs.readFileSync(glbPath)))[0];
-  if (!first) throw new Error('no EXT_bspline_mesh_compression primitive in ' + glbPath);
-  const {bytes, layers} = first;
+  const streams = streamsOf();
   const drc = new Uint8Array(fs.readFileSync(drcPath));
-
-  let smMesh;
-  const smMs = time(() => {
-    smMesh = sm.decode(bytes);
-  });
-  let dracoVertices = 0;
-  const dracoMs = time(() => {
-    const decoder = new draco.Decoder();
-    const buffer = new draco.DecoderBuffer();
-    buffer.Init(drc, drc.length);
-    const mesh = new draco.Mesh();
-    const status = decoder.DecodeBufferToMesh(buffer, mesh);
-    if (!status.ok()) throw new Error('draco: ' + status.error_msg());
-    const n = mesh.num_points();
-    const attr = decoder.GetAttribute(mesh, decoder.GetAttributeId(mesh, draco.POSITION));
-    const ptr = draco._malloc(n * 12);
-    decoder.GetAttributeDataArrayForAllPoints(mesh, attr, draco.DT_FLOAT32, n * 12, ptr);
-    const positions = new Float32Array(draco.HEAPF32.buffer, ptr, n * 3).slice();
-    draco._free(ptr);
-    const faces = mesh.num_faces();
-    const iptr = draco._malloc(faces * 12);
-    decoder.GetTrianglesUInt32Array(mesh, faces * 12, iptr);
-    const indices = new Uint32Array(draco.HEAPU32.buffer, iptr, faces * 3).slice();
-    draco._free(iptr);
-    dracoVertices = positions.length / 3 + indices.length * 0;
-    draco.destroy(mesh);
-    draco.destroy(buffer);
-    draco.destroy(decoder);
-  });
-  const result = {
-    glb: path.basename(glbPath), mode: smMesh.mode, vertices: smMesh.vertexCount, faces: smMesh.faceCount,
-    stream_bytes: bytes.length, drc_bytes: drc.length, draco_vertices: dracoVertices,
-    splinemesh_ms: Number(smMs.toFixed(3)), draco3d_ms: Number(dracoMs.toFixed(3)),
-    ratio: Number((smMs / dracoMs).toFixed(2)),
-  };
-  if (layers.length > 1) {
-    result.first_layer_ms = Number(time(() => sm.decode(bytes, {prefixBytes: layers[0]})).toFixed(3));
+  for (const env of envs) {
+    const r = env === 'chromium' ? await inChromium(streams, drc) : await inNode(streams, drc);
+    console.log(`\n${env}: median of ${runs} decodes; draco3d ${r.draco.ms.toFixed(2)} ms ` +
+                `(${path.basename(drcPath)}, ${r.draco.bytes} bytes, ${r.draco.vertices} vertices)`);
+    console.log('| stream | mode | vertices | bytes | ms | / draco3d |');
+    console.log('|---|---|---|---|---|---|');
+    for (const s of r.streams) {
+      console.log(`| ${s.name} | ${s.mode} | ${s.vertices} | ${s.bytes} | ${s.ms.toFixed(2)} | ${(s.ms / r.draco.ms).toFixed(2)} |`);
+    }
+    const stages = Object.keys(r.streams[0].stages).filter((k) => k !== 'total');
+    console.log(`\n| stream (ms per stage) | ${stages.join(' | ')} |`);
+    console.log(`|---|${stages.map(() => '---').join('|')}|`);
+    for (const s of r.streams) console.log(`| ${s.name} | ${stages.map((k) => s.stages[k].toFixed(2)).join(' | ')} |`);
   }
-  console.log(JSON.stringify(result));
 })().catch((e) => {
   console.error(e);
   process.exit(1);

@@ -61,7 +61,23 @@ struct SmResult {
   std::vector<Attribute> attributes;
   std::vector<double> layer_ends;  // stream bytes up to each layer (double: JS numbers)
   int refine_layers = 0;
+  splinemesh::DecodeTimings timings;
 };
+
+namespace {
+
+// The stages of DecodeTimings, in the order sm_timing numbers them.
+constexpr double splinemesh::DecodeTimings::*kStages[] = {
+    &splinemesh::DecodeTimings::sections,     &splinemesh::DecodeTimings::connectivity,
+    &splinemesh::DecodeTimings::geometry_tg,  &splinemesh::DecodeTimings::patches,
+    &splinemesh::DecodeTimings::parameterize, &splinemesh::DecodeTimings::image,
+    &splinemesh::DecodeTimings::surfaces,     &splinemesh::DecodeTimings::refine,
+    &splinemesh::DecodeTimings::attributes,   &splinemesh::DecodeTimings::total};
+constexpr const char* kStageNames[] = {"sections", "connectivity", "geometryTg", "patches", "parameterize",
+                                       "image",    "surfaces",     "refine",     "attributes", "total"};
+constexpr int kNumStages = int(sizeof(kStageNames) / sizeof(kStageNames[0]));
+
+}  // namespace
 
 extern "C" {
 
@@ -75,6 +91,7 @@ EMSCRIPTEN_KEEPALIVE SmResult* sm_decode(const uint8_t* data, uint32_t size, int
   splinemesh::DecodeOptions options;
   options.layers = layers;
   options.allow_prefix = allow_prefix != 0;
+  options.timings = &r->timings;
   splinemesh::Result<splinemesh::Mesh> mesh = splinemesh::Decode(data, size, options);
   if (!mesh.ok()) {
     r->code = mesh.status().code();
@@ -86,6 +103,10 @@ EMSCRIPTEN_KEEPALIVE SmResult* sm_decode(const uint8_t* data, uint32_t size, int
     r->mode = int(stats->mode);
     for (size_t end : stats->bspline.layer_prefix) r->layer_ends.push_back(double(end));
     r->refine_layers = int(stats->bspline.refine_layers);
+  } else if (allow_prefix) {
+    // Inspect reads whole streams; a stream that decodes only as a prefix
+    // is in mode bspline (its layer table is the extension's `layers`).
+    r->mode = int(splinemesh::GeometryMode::kBspline);
   }
   r->positions = std::move(mesh->positions);
   r->indices = std::move(mesh->indices);
@@ -135,5 +156,11 @@ EMSCRIPTEN_KEEPALIVE double sm_layer_end(const SmResult* r, int i) {
   return r == nullptr || i < 0 || size_t(i) >= r->layer_ends.size() ? 0 : r->layer_ends[size_t(i)];
 }
 EMSCRIPTEN_KEEPALIVE int sm_refine_layers(const SmResult* r) { return r == nullptr ? 0 : r->refine_layers; }
+// The decode's time in stage i (0 <= i < sm_num_stages()), milliseconds.
+EMSCRIPTEN_KEEPALIVE int sm_num_stages() { return kNumStages; }
+EMSCRIPTEN_KEEPALIVE const char* sm_stage_name(int i) { return i >= 0 && i < kNumStages ? kStageNames[i] : ""; }
+EMSCRIPTEN_KEEPALIVE double sm_timing(const SmResult* r, int i) {
+  return r != nullptr && i >= 0 && i < kNumStages ? r->timings.*kStages[i] : 0.0;
+}
 
 }  // extern "C"

@@ -47,6 +47,7 @@ function digest(mesh) {
     const bytes = new Uint8Array(fs.readFileSync(path.join(dir, f)));
     const want = fs.readFileSync(path.join(dir, f.replace(/\.splm$/, '.digest')), 'utf8').trim().replace(/^0x/, '');
     const mesh = decoder.decode(bytes);
+    assert.ok(mesh.timings.total > 0 && mesh.timings.connectivity >= 0, `${f}: no decode timings`);
     const got = digest(mesh);
     const ok = got === want.toLowerCase().replace(/^0+/, '') || got.padStart(16, '0') === want.toLowerCase().padStart(16, '0');
     console.log(`${ok ? 'ok  ' : 'FAIL'} ${f}: ${mesh.mode}, ${mesh.vertexCount} vertices, ${mesh.faceCount} faces, ` +

@@ -205,7 +205,24 @@ struct EncodedMesh {
   std::vector<std::vector<float>> layer_positions;
 };
 
+// Where a decode's wall time went, in milliseconds (DecodeOptions::timings).
+// The stages of the mode a stream does not use stay 0.
+struct DecodeTimings {
+  double sections = 0;      // the framing and the header
+  double connectivity = 0;  // TG connectivity and topology
+  double geometry_tg = 0;   // mode tg: the positions
+  double patches = 0;       // mode bspline: the patches and control sections' headers
+  double parameterize = 0;  // mode bspline: the patches' parameterization (Tutte, stretch steps)
+  double image = 0;         // mode bspline: JPEG 2000 decoding of the control image
+  double surfaces = 0;      // mode bspline: surface evaluation at the vertices, and the surface frames
+  double refine = 0;        // mode bspline: refinement layers
+  double attributes = 0;    // the attributes section
+  double total = 0;         // all of Decode
+};
+
 struct DecodeOptions {
+  // When set, Decode fills it (the results do not depend on it).
+  DecodeTimings* timings = nullptr;
   // Mode bspline: layers to use, control layers first, then refinement
   // layers; 0 = all there are.
   int layers = 0;

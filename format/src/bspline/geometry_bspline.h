@@ -30,6 +30,7 @@
 namespace splinemesh {
 
 class ByteReader;
+class StageClock;
 
 struct BsplineEncoding {
   std::vector<uint8_t> patches;  // section payloads
@@ -74,10 +75,11 @@ Status EncodeGeometryBspline(const std::vector<float>& positions, const TgConnec
 // tg components, layer ends) for reports. With `frames`, also what the
 // attribute predictions read (bspline/reconstruct.h): the patches' maps and,
 // with frames->with_normals, the first control layer's surface normals.
+// With `clock`, times its stages.
 Status DecodeGeometryBspline(ByteReader* patches, ByteReader* control, ByteReader* refine, int minor, bool truncated,
                              const TgConnectivity& tg, const Layout& layout, const DecodeOptions& options,
                              std::vector<float>* positions, BsplineStats* stats = nullptr,
-                             SurfaceFrames* frames = nullptr);
+                             SurfaceFrames* frames = nullptr, StageClock* clock = nullptr);
 
 }  // namespace splinemesh
 

@@ -16,6 +16,7 @@
 #include "bspline/patches_section.h"
 #include "bspline/reconstruct.h"
 #include "container/byte_io.h"
+#include "core/stage_clock.h"
 #include "refine/refine.h"
 #include "tg/geometry_tg.h"
 
@@ -47,7 +48,10 @@ void PerturbBase(double fraction, std::vector<float>* positions) {
 
 Status DecodeGeometryBspline(ByteReader* pr, ByteReader* cr, ByteReader* rr, int minor, bool truncated_last,
                              const TgConnectivity& tg, const Layout& layout, const DecodeOptions& options,
-                             std::vector<float>* positions, BsplineStats* stats, SurfaceFrames* frames) {
+                             std::vector<float>* positions, BsplineStats* stats, SurfaceFrames* frames,
+                             StageClock* clock) {
+  StageClock none(nullptr);
+  if (clock == nullptr) clock = &none;
   const int layers = options.layers;
   const bool truncated = truncated_last && rr == nullptr;  // the control section was cut
   // 1. The patches section (bspline/patches_section.h).
@@ -92,6 +96,7 @@ Status DecodeGeometryBspline(ByteReader* pr, ByteReader* cr, ByteReader* rr, int
     stats->layer_bytes = h.layer_end;
   }
 
+  clock->Lap(&DecodeTimings::patches);
   // 3. Parameterization, control image and evaluation (bspline/reconstruct.h).
   PatchMaps maps;
   if (P.num_patches == 0) {
@@ -106,15 +111,19 @@ Status DecodeGeometryBspline(ByteReader* pr, ByteReader* cr, ByteReader* rr, int
     SM_RETURN_IF_ERROR(ParameterizePatches(P, FacesByPatch(P.face_patch, P.num_patches), &maps, frames != nullptr,
                                            options.second_solver_ordering ? SolverOrdering::kNatural
                                                                           : SolverOrdering::kAmd));
+    clock->Lap(&DecodeTimings::parameterize);
     const ImageShape shape{g.width(), g.height(), 3, kSampleBits};
     SM_ASSIGN_OR_RETURN(std::vector<int32_t> img, DecodeJ2k(codestream, h.layer_end[size_t(use) - 1], shape));
+    clock->Lap(&DecodeTimings::image);
     const std::vector<std::vector<double>> corners = DequantizeCorners(corner_q, h.box);
     SM_RETURN_IF_ERROR(Reconstruct(P, maps, img, corners, h.ResidualBox(), fixed, positions));
     if (frames != nullptr) {
       // The attribute predictions read the first control layer's surfaces.
       std::vector<int32_t> first;
       if (frames->with_normals && use > 1) {
+        clock->Lap(&DecodeTimings::surfaces);
         SM_ASSIGN_OR_RETURN(first, DecodeJ2k(codestream, h.layer_end[0], shape));
+        clock->Lap(&DecodeTimings::image);
       }
       SurfaceFramesOf(P, maps,
                       frames->with_normals ? PatchControlPoints(P, use > 1 ? first : img, corners, h.ResidualBox())
@@ -127,6 +136,7 @@ Status DecodeGeometryBspline(ByteReader* pr, ByteReader* cr, ByteReader* rr, int
   for (float x : *positions) {
     if (!std::isfinite(x)) return Corrupt("control: a decoded position is not finite");
   }
+  clock->Lap(&DecodeTimings::surfaces);
   // 4. Refinement layers (refine/refine.h); DecodeRefinement checks the
   // positions it writes.
   if (refine_layers > 0) {
@@ -134,6 +144,7 @@ Status DecodeGeometryBspline(ByteReader* pr, ByteReader* cr, ByteReader* rr, int
     const RefineGeometry rg = BuildRefineGeometry(P.split.full, *positions, EvaluatedVertices(maps, layout.num_welded),
                                                   GeometryCodingOrder(tg, layout));
     SM_RETURN_IF_ERROR(DecodeRefinement(rg, rr, minor, truncated_last, refine_layers, positions));
+    clock->Lap(&DecodeTimings::refine);
   }
   return Status::Ok();
 }
