@@ -161,7 +161,7 @@ export class SplinemeshRangeSource {
     this.url = new URL(url, base).href;
     this.resourcePath = this.url.slice(0, this.url.lastIndexOf('/') + 1);
     this.fetch = options.fetch || ((...args) => fetch(...args));
-    this.headBytes = options.headBytes || 16384;
+    this.headBytes = options.headBytes || 4096;
     this.fetchedBytes = 0;
     this.requests = 0;
     this.files = new Map();  // url -> {whole: Uint8Array | null, chunks: [{start, bytes}], size}
