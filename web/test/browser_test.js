@@ -189,9 +189,10 @@ function maxDifference(a, b) {
     const ref = streams(mainFile).map((x) => ({x, mesh: decoder.decode(x.bytes)}))[0];
     check(st.main.vertices === ref.mesh.vertexCount && st.main.faces === ref.mesh.faceCount &&
           st.main.layer === ref.x.layers.length && st.main.layers === ref.x.layers.length &&
-          st.main.fetchedBytes === fs.statSync(mainFile).size && st.main.firstPictureMs > 0 && st.main.allLayersMs >= st.main.firstPictureMs,
+          st.main.fileBytes === fs.statSync(mainFile).size && st.main.fetchedBytes <= st.main.fileBytes &&
+          st.main.firstPictureBytes < st.main.fetchedBytes && st.main.firstPictureMs > 0 && st.main.allLayersMs >= st.main.firstPictureMs,
           `viewer: ${st.main.vertices} vertices, ${st.main.faces} faces, layer ${st.main.layer}/${st.main.layers}, ` +
-          `${st.main.fetchedBytes} bytes fetched (${st.main.firstPictureBytes} for the first picture), first picture ${st.main.firstPictureMs.toFixed(0)} ms`);
+          `${st.main.fetchedBytes} of ${st.main.fileBytes} bytes fetched (${st.main.firstPictureBytes} for the first picture), first picture ${st.main.firstPictureMs.toFixed(0)} ms`);
     if (pair) {
       check(st.draco && st.draco.vertices > 0 && st.draco.fetchedBytes === pair.dracoBytes,
             `viewer: Draco side ${st.draco.vertices} vertices, ${st.draco.fetchedBytes} bytes (splinemesh ${pair.splinemeshBytes}), ${pair.positionBits} position bits`);
