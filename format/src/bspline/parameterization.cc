@@ -113,6 +113,11 @@ Status Solve(const PatchDisc& d, int stretch_steps, std::vector<double>* uv_out)
 
   Solver solver;
   bool analyzed = false;
+  // The matrix keeps its pattern from step to step: built once, then each
+  // step writes its values in place (where each edge's and each diagonal
+  // entry is), the same matrix setFromTriplets would build.
+  Eigen::SparseMatrix<double> A(n, n);
+  std::vector<ptrdiff_t> edge_entry(edges.size(), -1), diag_entry(size_t(n), -1);
   for (int step = 0; step <= stretch_steps; ++step) {
     if (step > 0) {
       // Per-face L2 stretch of the map from (u, v) to the reference triangle
@@ -153,8 +158,6 @@ Status Solve(const PatchDisc& d, int stretch_steps, std::vector<double>* uv_out)
       }
     }
     // Row i: sum_j w(i, j) (x_i - x_j) = 0, boundary values on the right.
-    std::vector<Eigen::Triplet<double>> trip;
-    trip.reserve(edges.size() + size_t(n));
     Eigen::MatrixXd rhs = Eigen::MatrixXd::Zero(n, 2);
     std::vector<double> diag(size_t(n), 0.0);
     for (size_t e = 0; e < edges.size(); ++e) {
@@ -162,16 +165,32 @@ Status Solve(const PatchDisc& d, int stretch_steps, std::vector<double>* uv_out)
       if (index[i] < 0) continue;
       const double w = weight[e];
       diag[index[i]] += w;
-      if (index[j] >= 0) {
-        trip.emplace_back(index[i], index[j], -w);
-      } else {
+      if (index[j] < 0) {
         rhs(index[i], 0) += w * uv[2 * j];
         rhs(index[i], 1) += w * uv[2 * j + 1];
       }
     }
-    for (int32_t i = 0; i < n; ++i) trip.emplace_back(i, i, diag[i]);
-    Eigen::SparseMatrix<double> A(n, n);
-    A.setFromTriplets(trip.begin(), trip.end());
+    if (step == 0) {
+      std::vector<Eigen::Triplet<double>> trip;
+      trip.reserve(edges.size() + size_t(n));
+      for (size_t e = 0; e < edges.size(); ++e) {
+        const uint32_t i = edges[e].first, j = edges[e].second;
+        if (index[i] >= 0 && index[j] >= 0) trip.emplace_back(index[i], index[j], -weight[e]);
+      }
+      for (int32_t i = 0; i < n; ++i) trip.emplace_back(i, i, diag[i]);
+      A.setFromTriplets(trip.begin(), trip.end());
+      for (size_t e = 0; e < edges.size(); ++e) {
+        const uint32_t i = edges[e].first, j = edges[e].second;
+        if (index[i] >= 0 && index[j] >= 0) edge_entry[e] = &A.coeffRef(index[i], index[j]) - A.valuePtr();
+      }
+      for (int32_t i = 0; i < n; ++i) diag_entry[size_t(i)] = &A.coeffRef(i, i) - A.valuePtr();
+    } else {
+      double* values = A.valuePtr();
+      for (size_t e = 0; e < edges.size(); ++e) {
+        if (edge_entry[e] >= 0) values[edge_entry[e]] = -weight[e];
+      }
+      for (int32_t i = 0; i < n; ++i) values[diag_entry[size_t(i)]] = diag[size_t(i)];
+    }
     if (!analyzed) {
       solver.analyzePattern(A);
       analyzed = true;

@@ -13,14 +13,25 @@ std::vector<std::vector<FaceId>> FacesByPatch(const std::vector<uint32_t>& face_
   return out;
 }
 
+std::vector<uint32_t> LocalFaceIndex(const std::vector<std::vector<FaceId>>& faces_by_patch, size_t num_faces) {
+  std::vector<uint32_t> local(num_faces, kInvalidId);
+  for (const std::vector<FaceId>& faces : faces_by_patch) {
+    for (uint32_t i = 0; i < faces.size(); ++i) local[faces[i]] = i;
+  }
+  return local;
+}
+
 PatchDisc BuildPatchDisc(const Surface& s, const std::vector<uint32_t>& face_patch, uint32_t patch,
-                         const std::vector<FaceId>& faces, const std::vector<uint8_t>& cut) {
+                         const std::vector<FaceId>& faces, const std::vector<uint8_t>& cut,
+                         const std::vector<uint32_t>* local_index) {
   PatchDisc d;
   d.faces = faces;
   const uint32_t nf = uint32_t(faces.size());
   // Local corner 3i+k is corner k of faces[i]. Faces are increasing, so a
-  // surface face is found by binary search.
+  // surface face is found by binary search, or in `local_index`. Only faces
+  // of the patch are looked up.
   auto local_face = [&](FaceId f) -> uint32_t {
+    if (local_index != nullptr) return (*local_index)[f];
     auto it = std::lower_bound(faces.begin(), faces.end(), f);
     return it != faces.end() && *it == f ? uint32_t(it - faces.begin()) : kInvalidId;
   };

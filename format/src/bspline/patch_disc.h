@@ -37,11 +37,17 @@ struct PatchDisc {
 // Builds the wedge mesh of the faces labelled `patch`: corners around a
 // vertex are joined across edges that are inside the patch and not cut.
 // `cut[c]` marks the edge opposite corner c (both sides must be marked).
+// `local_index` (LocalFaceIndex), when given, saves searching `faces` for
+// each neighbour face; the result is the same.
 PatchDisc BuildPatchDisc(const Surface& s, const std::vector<uint32_t>& face_patch, uint32_t patch,
-                         const std::vector<FaceId>& faces, const std::vector<uint8_t>& cut);
+                         const std::vector<FaceId>& faces, const std::vector<uint8_t>& cut,
+                         const std::vector<uint32_t>* local_index = nullptr);
 
 // Faces of each patch, increasing (patch labels must be < num_patches).
 std::vector<std::vector<FaceId>> FacesByPatch(const std::vector<uint32_t>& face_patch, uint32_t num_patches);
+
+// Per surface face, its position in its patch's list of FacesByPatch.
+std::vector<uint32_t> LocalFaceIndex(const std::vector<std::vector<FaceId>>& faces_by_patch, size_t num_faces);
 
 // Marks the edges of a vertex path as cut, inside `patch`. Returns false if
 // two consecutive vertices share no edge of the patch.

@@ -43,8 +43,9 @@ Status ParameterizePatches(const Patches& P, const std::vector<std::vector<FaceI
   maps->boundary.assign(P.num_patches, 0);
   maps->ms.assign(P.num_patches, 0.0);
   maps->triangles.assign(keep_triangles ? P.num_patches : 0, {});
+  const std::vector<uint32_t> local = LocalFaceIndex(faces, P.face_patch.size());
   return ParallelFor(P.num_patches, 0, [&](uint32_t p) -> Status {
-    const PatchDisc d = BuildPatchDisc(P.surface, P.face_patch, p, faces[p], P.cut);
+    const PatchDisc d = BuildPatchDisc(P.surface, P.face_patch, p, faces[p], P.cut, &local);
     if (!d.is_disc()) return Corrupt("patches: patch " + std::to_string(p) + " is not a disc");
     const auto t0 = std::chrono::steady_clock::now();
     SM_RETURN_IF_ERROR(Parameterize(d, P.stretch_steps, &maps->uv[p], ordering));

@@ -43,7 +43,7 @@ struct PatchMaps {
 
 // Builds and parameterizes every patch's disc, patches in parallel (the
 // result does not depend on the thread count). kCorrupt if a patch is not
-// a disc.
+// a disc. `faces`: FacesByPatch(P.face_patch, P.num_patches).
 Status ParameterizePatches(const Patches& P, const std::vector<std::vector<FaceId>>& faces, PatchMaps* maps,
                            bool keep_triangles = false, SolverOrdering ordering = SolverOrdering::kAmd);
 

@@ -20,26 +20,16 @@ constexpr int kMaxLength = 18;        // bit length of |residual| for bits <= 16
 constexpr int kMaxCandidates = 4;     // parallelograms considered per vertex
 constexpr int kMaxAdaptiveMantissa = 6;  // mantissa bits below the leading one coded adaptively, at most
 
-// Vertex -> corners of the TG faces that have no dummy vertex.
-struct CornerIndex {
-  std::vector<uint32_t> start;  // per TG vertex + 1
-  std::vector<CornerId> corners;
-  CornerIndex(const TgConnectivity& tg, const Layout& L) {
-    start.assign(size_t(tg.num_vertices) + 1, 0);
-    const size_t n = tg.faces.size();
-    auto real = [&](CornerId c) {
-      const CornerId b = 3 * FaceOf(c);
-      return L.welded_of[TgVertex(tg.faces[b])].value() != kInvalidId && L.welded_of[TgVertex(tg.faces[b + 1])].value() != kInvalidId &&
-             L.welded_of[TgVertex(tg.faces[b + 2])].value() != kInvalidId;
-    };
-    for (CornerId c = 0; c < n; ++c) {
-      if (real(c)) ++start[tg.faces[c] + 1];
-    }
-    for (size_t v = 0; v < tg.num_vertices; ++v) start[v + 1] += start[v];
-    corners.resize(start.back());
-    std::vector<uint32_t> fill(start.begin(), start.end() - 1);
-    for (CornerId c = 0; c < n; ++c) {
-      if (real(c)) corners[fill[tg.faces[c]]++] = c;
+// Per TG corner, its welded vertex (kInvalidId at a dummy), and per TG face
+// whether it is real (no dummy vertex): looked up once, read by the
+// traversal and the predictor for every corner.
+struct CornerWelded {
+  std::vector<uint32_t> of;   // per corner
+  std::vector<uint8_t> real;  // per face
+  CornerWelded(const TgConnectivity& tg, const Layout& L) : of(tg.faces.size()), real(tg.faces.size() / 3) {
+    for (size_t c = 0; c < of.size(); ++c) of[c] = L.welded_of[TgVertex(tg.faces[c])].value();
+    for (size_t f = 0; f < real.size(); ++f) {
+      real[f] = of[3 * f] != kInvalidId && of[3 * f + 1] != kInvalidId && of[3 * f + 2] != kInvalidId;
     }
   }
 };
@@ -52,12 +42,10 @@ struct CornerIndex {
 // one parallelogram, except at the start of a component or a boundary.
 // Components start at their first face in TG order; loose vertices come
 // last, in welded order.
-std::vector<uint32_t> GeometryOrder(const TgConnectivity& tg, const Layout& L) {
+std::vector<uint32_t> GeometryOrder(const TgConnectivity& tg, const Layout& L, const CornerWelded& cw) {
   const uint32_t num_faces = uint32_t(tg.faces.size() / 3);
-  auto welded = [&](CornerId c) { return L.welded_of[TgVertex(tg.faces[c])].value(); };
-  auto real_face = [&](FaceId f) {
-    return welded(3 * f) != kInvalidId && welded(3 * f + 1) != kInvalidId && welded(3 * f + 2) != kInvalidId;
-  };
+  auto welded = [&](CornerId c) { return cw.of[c]; };
+  auto real_face = [&](FaceId f) { return cw.real[f] != 0; };
   std::vector<uint8_t> face_done(num_faces, 0), vertex_done(L.num_welded, 0);
   std::vector<uint32_t> degree(L.num_welded, 0);
   std::vector<uint32_t> order;
@@ -142,8 +130,8 @@ std::vector<uint32_t> GeometryOrder(const TgConnectivity& tg, const Layout& L) {
 // prediction and the neighbours' residual activity.
 struct Candidates {
   int n = 0;
-  int32_t par[kMaxCandidates][3];
-  int32_t fallback[3];
+  int32_t par[kMaxCandidates][3] = {};
+  int32_t fallback[3] = {};
   int activity = 0;
 };
 
@@ -151,20 +139,45 @@ struct Candidates {
 // vertices already decoded.
 class Predictor {
  public:
-  Predictor(const TgConnectivity& tg, const Layout& L, int bits)
-      : tg_(tg), L_(L), index_(tg, L), max_q_((1 << bits) - 1), res_len_(size_t(L.num_welded) * 3, 0),
-        done_(L.num_welded, 0) {
-    // Welded vertex -> its TG vertices (the master and glued copies).
-    copies_start_.assign(size_t(L.num_welded) + 1, 0);
+  Predictor(const TgConnectivity& tg, const Layout& L, const CornerWelded& cw, int bits)
+      : max_q_((1 << bits) - 1), res_len_(size_t(L.num_welded) * 3, 0), done_(L.num_welded, 0) {
+    // Per welded vertex, the corners of real faces at each of its TG
+    // vertices (the master and glued copies, in TG order; each one's
+    // corners in corner order) as (next, prev, opposite) welded vertices.
+    std::vector<uint32_t> copies_start(size_t(L.num_welded) + 1, 0), corners_start(size_t(tg.num_vertices) + 1, 0);
     for (VertexId d = 0; d < tg.num_vertices; ++d) {
-      if (L.welded_of[TgVertex(d)].value() != kInvalidId) ++copies_start_[L.welded_of[TgVertex(d)].value() + 1];
+      if (L.welded_of[TgVertex(d)].value() != kInvalidId) ++copies_start[L.welded_of[TgVertex(d)].value() + 1];
     }
-    for (size_t w = 0; w < L.num_welded; ++w) copies_start_[w + 1] += copies_start_[w];
-    copies_.resize(copies_start_.back());
-    std::vector<uint32_t> fill(copies_start_.begin(), copies_start_.end() - 1);
+    for (size_t w = 0; w < L.num_welded; ++w) copies_start[w + 1] += copies_start[w];
+    std::vector<VertexId> copies(copies_start.back());
+    std::vector<uint32_t> fill(copies_start.begin(), copies_start.end() - 1);
     for (VertexId d = 0; d < tg.num_vertices; ++d) {
-      if (L.welded_of[TgVertex(d)].value() != kInvalidId) copies_[fill[L.welded_of[TgVertex(d)].value()]++] = d;
+      if (L.welded_of[TgVertex(d)].value() != kInvalidId) copies[fill[L.welded_of[TgVertex(d)].value()]++] = d;
     }
+    const size_t n = tg.faces.size();
+    for (CornerId c = 0; c < n; ++c) {
+      if (cw.real[FaceOf(c)]) ++corners_start[tg.faces[c] + 1];
+    }
+    for (size_t v = 0; v < tg.num_vertices; ++v) corners_start[v + 1] += corners_start[v];
+    std::vector<CornerId> corners(corners_start.back());
+    fill.assign(corners_start.begin(), corners_start.end() - 1);
+    for (CornerId c = 0; c < n; ++c) {
+      if (cw.real[FaceOf(c)]) corners[fill[tg.faces[c]]++] = c;
+    }
+    fan_start_.resize(size_t(L.num_welded) + 1);
+    fan_.reserve(corners.size());
+    for (uint32_t w = 0; w < L.num_welded; ++w) {
+      fan_start_[w] = uint32_t(fan_.size());
+      for (uint32_t i = copies_start[w]; i < copies_start[w + 1]; ++i) {
+        const VertexId d = copies[i];
+        for (uint32_t j = corners_start[d]; j < corners_start[d + 1]; ++j) {
+          const CornerId c = corners[j];
+          const CornerId o = tg.opposite[c];
+          fan_.push_back(Corner{cw.of[NextCorner(c)], cw.of[PrevCorner(c)], o == kInvalidId ? kInvalidId : cw.of[o]});
+        }
+      }
+    }
+    fan_start_[L.num_welded] = uint32_t(fan_.size());
   }
 
   void Gather(uint32_t w, const std::vector<int32_t>& q, Candidates* out) const {
@@ -173,7 +186,8 @@ class Predictor {
     int64_t nsum[3] = {0, 0, 0};
     int nnb = 0;
     int act_sum = 0;
-    ForEachCorner(w, [&](CornerId c, uint32_t wa, uint32_t wb) {
+    for (uint32_t i = fan_start_[w]; i < fan_start_[w + 1]; ++i) {
+      const uint32_t wa = fan_[i].next, wb = fan_[i].prev, wo = fan_[i].opposite;
       // Neighbours through this corner's outgoing edge (each edge is seen
       // once from each side, so count the `a` end only).
       if (IsDone(wa)) {
@@ -181,11 +195,10 @@ class Predictor {
         act_sum += res_len_[3 * wa] + res_len_[3 * wa + 1] + res_len_[3 * wa + 2];
         ++nnb;
       }
-      const uint32_t wo = Opposite(c);
-      if (cd.n == kMaxCandidates || !IsDone(wa) || !IsDone(wb) || !IsDone(wo)) return;
+      if (cd.n == kMaxCandidates || !IsDone(wa) || !IsDone(wb) || !IsDone(wo)) continue;
       for (int k = 0; k < 3; ++k) cd.par[cd.n][k] = q[3 * wa + k] + q[3 * wb + k] - q[3 * wo + k];
       ++cd.n;
-    });
+    }
     if (nnb > 0) {
       for (int k = 0; k < 3; ++k) cd.fallback[k] = Clamp(RoundDiv(nsum[k], nnb));
       cd.activity = std::min(kActivityBuckets - 1, (2 * act_sum + 3 * nnb / 2) / (3 * nnb));
@@ -222,31 +235,20 @@ class Predictor {
 
  private:
   bool IsDone(uint32_t w) const { return w != kInvalidId && done_[w]; }
-  // Welded vertex across the edge opposite corner c, or kInvalidId.
-  uint32_t Opposite(CornerId c) const {
-    const CornerId o = tg_.opposite[c];
-    return o == kInvalidId ? kInvalidId : L_.welded_of[TgVertex(tg_.faces[o])].value();
-  }
-  template <typename F>
-  void ForEachCorner(uint32_t w, F&& f) const {
-    for (uint32_t i = copies_start_[w]; i < copies_start_[w + 1]; ++i) {
-      const VertexId d = copies_[i];
-      for (uint32_t j = index_.start[d]; j < index_.start[d + 1]; ++j) {
-        const CornerId c = index_.corners[j];
-        f(c, L_.welded_of[TgVertex(tg_.faces[NextCorner(c)])].value(), L_.welded_of[TgVertex(tg_.faces[PrevCorner(c)])].value());
-      }
-    }
-  }
+  // A corner at a welded vertex: the welded vertices at the next and the
+  // previous corner of its face, and across the edge opposite it (kInvalidId
+  // if there is none or it is a dummy).
+  struct Corner {
+    uint32_t next, prev, opposite;
+  };
   static int32_t RoundDiv(int64_t s, int n) { return int32_t(s >= 0 ? (s + n / 2) / n : -((-s + n / 2) / n)); }
   int32_t Clamp(int32_t v) const { return std::clamp<int32_t>(v, 0, max_q_); }
 
-  const TgConnectivity& tg_;
-  const Layout& L_;
-  CornerIndex index_;
   int32_t max_q_;
   std::vector<uint8_t> res_len_;
   std::vector<uint8_t> done_;
-  std::vector<uint32_t> copies_start_, copies_;
+  std::vector<uint32_t> fan_start_;  // per welded vertex + 1
+  std::vector<Corner> fan_;
   uint32_t last_ = kInvalidId;
 };
 
@@ -347,10 +349,11 @@ constexpr uint8_t kMantissaMask = 7 << kMantissaShift;
 // averages, chosen by the encoder for the cheapest residual (the idea of
 // Draco's constrained multi-parallelogram prediction).
 std::vector<uint8_t> CodeResiduals(const std::vector<int32_t>& q, bool select, int adaptive, int bits,
-                                   const TgConnectivity& tg, const Layout& layout, const std::vector<uint32_t>& order) {
+                                   const TgConnectivity& tg, const Layout& layout, const CornerWelded& cw,
+                                   const std::vector<uint32_t>& order) {
   RangeEncoder enc;
   auto models = std::make_unique<ResidualModels>();
-  Predictor pred(tg, layout, bits);
+  Predictor pred(tg, layout, cw, bits);
   Candidates cd;
   for (uint32_t w : order) {
     pred.Gather(w, q, &cd);
@@ -395,8 +398,9 @@ struct Quantizer {
 };
 
 // The coding order, restricted to the flagged vertices.
-std::vector<uint32_t> CodingOrder(const TgConnectivity& tg, const Layout& layout, const std::vector<uint8_t>* only) {
-  std::vector<uint32_t> order = GeometryOrder(tg, layout);
+std::vector<uint32_t> CodingOrder(const TgConnectivity& tg, const Layout& layout, const CornerWelded& cw,
+                                  const std::vector<uint8_t>* only) {
+  std::vector<uint32_t> order = GeometryOrder(tg, layout, cw);
   if (only != nullptr) {
     order.erase(std::remove_if(order.begin(), order.end(), [&](uint32_t w) { return !(*only)[w]; }), order.end());
   }
@@ -406,7 +410,7 @@ std::vector<uint32_t> CodingOrder(const TgConnectivity& tg, const Layout& layout
 }  // namespace
 
 std::vector<uint32_t> GeometryCodingOrder(const TgConnectivity& tg, const Layout& layout) {
-  return GeometryOrder(tg, layout);
+  return GeometryOrder(tg, layout, CornerWelded(tg, layout));
 }
 
 Status EncodeGeometryTg(const std::vector<float>& positions, int bits, const TgConnectivity& tg,
@@ -414,7 +418,8 @@ Status EncodeGeometryTg(const std::vector<float>& positions, int bits, const TgC
                         const std::vector<uint8_t>* only) {
   if (bits < 1 || bits > 16) return InvalidArgument("position bits must be in 1..16");
   const uint32_t n = layout.num_welded;
-  const std::vector<uint32_t> order = CodingOrder(tg, layout, only);
+  const CornerWelded cw(tg, layout);
+  const std::vector<uint32_t> order = CodingOrder(tg, layout, cw, only);
   Quantizer qz{{0, 0, 0}, 0, bits};
   if (!order.empty()) {
     float mx[3];
@@ -454,7 +459,7 @@ Status EncodeGeometryTg(const std::vector<float>& positions, int bits, const TgC
   uint8_t best_flags = 0;
   for (int select = 0; select <= 1; ++select) {
     for (int adaptive : {3, 5}) {
-      std::vector<uint8_t> coded = CodeResiduals(q, select != 0, adaptive, bits, tg, layout, order);
+      std::vector<uint8_t> coded = CodeResiduals(q, select != 0, adaptive, bits, tg, layout, cw, order);
       if (best.empty() || coded.size() < best.size()) {
         best = std::move(coded);
         best_flags = uint8_t((select ? kFlagSelection : 0) | (adaptive << kMantissaShift));
@@ -499,12 +504,13 @@ Status DecodeGeometryTg(ByteReader* in, const TgConnectivity& tg, const Layout& 
   SM_RETURN_IF_ERROR(in->GetBytes(payload, &bytes));
   RangeDecoder dec(bytes, payload);
   auto models = std::make_unique<ResidualModels>();
-  Predictor pred(tg, layout, bits);
+  const CornerWelded cw(tg, layout);
+  Predictor pred(tg, layout, cw, bits);
   const int32_t max_q = pred.max_q();
   std::vector<int32_t> q(size_t(n) * 3);
   Candidates cd;
   uint32_t count = 0;
-  const std::vector<uint32_t> order = CodingOrder(tg, layout, only);
+  const std::vector<uint32_t> order = CodingOrder(tg, layout, cw, only);
   for (uint32_t w : order) {
     pred.Gather(w, q, &cd);
     uint32_t mask = (1u << cd.n) - 1;
