@@ -88,8 +88,8 @@ gtest_discover_tests(metrics_test DISCOVERY_TIMEOUT 60)
 find_program(SPLINEMESH_NODE node)
 if(SPLINEMESH_NODE)
   add_test(NAME Web.DamageCorpus
-    COMMAND ${CMAKE_COMMAND} -E env SPLINEMESH_DAMAGE_CORPUS=${CMAKE_BINARY_DIR}/damage-corpus
-            $<TARGET_FILE:format_test> --gtest_filter=Robustness.*)
+    COMMAND sh -c "rm -rf \"$1\" && SPLINEMESH_DAMAGE_CORPUS=\"$1\" \"$2\" --gtest_filter='Robustness.*'"
+            sh ${CMAKE_BINARY_DIR}/damage-corpus $<TARGET_FILE:format_test>)
   set_tests_properties(Web.DamageCorpus PROPERTIES FIXTURES_SETUP damage_corpus)
   add_test(NAME Web.NodeDecoder
     COMMAND ${SPLINEMESH_NODE} ${PROJECT_SOURCE_DIR}/web/test/node_decode_test.js ${PROJECT_SOURCE_DIR}/web/dist

@@ -355,3 +355,68 @@ TEST(Golden, DecodeTimingsChangeNothing) {
 
 }  // namespace
 }  // namespace splinemesh
+
+namespace splinemesh {
+namespace {
+
+// DecodeCache: every layer prefix and layer count of the bspline golden
+// streams (one with refinement layers, one with surface-predicted
+// attributes), decoded with one cache, in an order that revisits streams,
+// gives the mesh (or the status) of a decode without it, and the cache is
+// hit once a stream's state is kept; so does a damaged copy (other bytes
+// before the control section).
+TEST(Golden, DecodeCacheChangesNothing) {
+  DecodeCache cache(2);
+  uint64_t decodes = 0;
+  for (int round = 0; round < 2; ++round) {
+    for (const char* name : {"refined_v1_2", "attributes_bspline_v1_5"}) {
+      SCOPED_TRACE(name);
+      std::ifstream f(Path(name, ".splm"), std::ios::binary);
+      ASSERT_TRUE(f) << "missing " << Path(name, ".splm");
+      const std::vector<uint8_t> bytes((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
+      auto info = Inspect(bytes.data(), bytes.size());
+      ASSERT_TRUE(info.ok()) << info.status().ToString();
+      std::vector<size_t> ends(info->bspline.layer_prefix.begin(), info->bspline.layer_prefix.end());
+      ASSERT_GE(ends.size(), 2u);
+      for (size_t k = 0; k <= ends.size(); ++k) {
+        for (int layers : {0, int(k)}) {
+          DecodeOptions plain_options;
+          plain_options.allow_prefix = k < ends.size();
+          plain_options.layers = layers;
+          const size_t n = k < ends.size() ? ends[k] : bytes.size();
+          auto plain = Decode(bytes.data(), n, plain_options);
+          DecodeOptions cached_options = plain_options;
+          cached_options.cache = &cache;
+          auto cached = Decode(bytes.data(), n, cached_options);
+          ++decodes;
+          ASSERT_EQ(plain.ok(), cached.ok()) << k << " " << layers;
+          if (!plain.ok()) {
+            EXPECT_EQ(plain.status().code(), cached.status().code());
+            continue;
+          }
+          EXPECT_EQ(Digest(*plain), Digest(*cached)) << "prefix " << k << ", " << layers << " layers";
+        }
+      }
+      // The header's vertex count changed: not the same stream.
+      std::vector<uint8_t> other = bytes;
+      other[8] ^= 1;
+      DecodeOptions o;
+      o.cache = &cache;
+      auto a = Decode(other.data(), other.size());
+      auto b = Decode(other.data(), other.size(), o);
+      ++decodes;
+      ASSERT_EQ(a.ok(), b.ok());
+      if (a.ok()) {
+        EXPECT_EQ(Digest(*a), Digest(*b));
+      } else {
+        EXPECT_EQ(a.status().code(), b.status().code());
+      }
+    }
+  }
+  // Every decode of the two streams but the first of each was a hit.
+  EXPECT_LE(cache.hits() + cache.misses(), decodes);
+  EXPECT_GE(cache.hits(), decodes / 2);
+}
+
+}  // namespace
+}  // namespace splinemesh

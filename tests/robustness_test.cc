@@ -5,9 +5,9 @@
 // never a crash or a hang. CI runs this suite under ASan and UBSan too.
 //
 // With SPLINEMESH_DAMAGE_CORPUS=DIR, the damaged streams the suite decodes
-// (DecodeAndRecord) are written to DIR/damage.bin, each with its decode
+// (DecodeAndRecord) are written to DIR/damage-PID.bin, each with its decode
 // options and the native decoder's outcome (status name, or the mesh's
-// digest) in DIR/damage.jsonl: the WebAssembly decoder's Node test
+// digest) in DIR/damage-PID.jsonl: the WebAssembly decoder's Node test
 // (web/test/node_decode_test.js) checks it gives the same for each.
 #include <gtest/gtest.h>
 
@@ -19,6 +19,8 @@
 #include <iterator>
 #include <random>
 #include <string>
+
+#include <unistd.h>
 
 #include "mesh_digest.h"
 #include "splinemesh/splinemesh.h"
@@ -34,9 +36,11 @@ Result<Mesh> DecodeAndRecord(const uint8_t* data, size_t size, const DecodeOptio
   static std::ofstream bin, index;
   static uint64_t offset = 0;
   if (!bin.is_open()) {
+    // One pair of files per process (ctest runs each test in its own).
     std::filesystem::create_directories(dir);
-    bin.open(std::string(dir) + "/damage.bin", std::ios::binary | std::ios::trunc);
-    index.open(std::string(dir) + "/damage.jsonl", std::ios::trunc);
+    const std::string name = std::string(dir) + "/damage-" + std::to_string(::getpid());
+    bin.open(name + ".bin", std::ios::binary | std::ios::trunc);
+    index.open(name + ".jsonl", std::ios::trunc);
   }
   bin.write(reinterpret_cast<const char*>(data), std::streamsize(size));
   char digest[17];

@@ -5,7 +5,9 @@
 // (importScripts) and in Node (require).
 //
 //   const decoder = await SplinemeshDecoder.createDecoder({warmUp: true});
-//   const mesh = decoder.decode(bytes, {layers: 0, prefixBytes: 0});
+//   const mesh = decoder.decode(bytes, {layers: 0, prefixBytes: 0, cache: false});
+//   // cache: true keeps what a bspline stream's layers share (connectivity,
+//   // patches, parameterization) for the next decode of a prefix of it
 //   // mesh.positions (Float32Array, xyz), mesh.indices (Uint32Array),
 //   // mesh.attributes [{kind, kindName, componentType, components,
 //   //                   normalized, bits, array}], mesh.mode, mesh.layers,
@@ -116,7 +118,7 @@
       let result = 0;
       try {
         M.HEAPU8.set(bytes.subarray(0, size), input);
-        result = M._sm_decode(input, size, layers, prefix ? 1 : 0);
+        result = M._sm_decode(input, size, layers, prefix ? 1 : 0, opts.cache ? 1 : 0);
         if (result === 0) throw new SplinemeshError('LIMIT_EXCEEDED', 'out of memory');
         const status = M._sm_status(result);
         if (status !== 0) {
@@ -169,7 +171,12 @@
     if (rounds > 0) {
       const t0 = Date.now();
       const streams = WARM_UP_STREAMS.map(fromBase64);
-      for (let i = 0; i < rounds; ++i) for (const s of streams) decode(s);
+      try {
+        for (let i = 0; i < rounds; ++i) for (const s of streams) decode(s);
+      } catch (e) {
+        // Best effort: streams of an older bitstream still warm what they reach.
+        decoder.warmUpError = e;
+      }
       decoder.warmUpMs = Date.now() - t0;
     }
     return decoder;

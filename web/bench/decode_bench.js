@@ -2,7 +2,8 @@
 //
 // WebAssembly decode time, under Node and in headless Chromium: splinemesh's
 // decoder on the first compressed primitive of each GLB (and on its first
-// layer, for a layered stream) against draco3d's decoder on a .drc of the
+// layer, and on its second with the decoder's cache, as a progressive load
+// decodes it, for a layered stream) against draco3d's decoder on a .drc of the
 // same mesh (make them at equal position error, e.g. draco_encoder -qp 14
 // -cl 7 next to splinemesh encode --mode tg --qp 14). Prints the median of
 // RUNS decodes of each, the ratio to draco3d, and the median time of each
@@ -41,6 +42,10 @@ function streamsOf() {
     if (first.layers.length > 1) {
       list.push({name: `${name} (layer 1 of ${first.layers.length})`, bytes: first.bytes.slice(0, first.layers[0]),
                  options: {prefixBytes: first.layers[0]}});
+      // A layer after the first of a progressive load: the decoder's cache
+      // holds what the layers share (the warm-up decode fills it).
+      list.push({name: `${name} (layer 2, cached)`, bytes: first.bytes.slice(0, first.layers[1]),
+                 options: {prefixBytes: first.layers[1], cache: true}});
     }
   }
   return list;

@@ -82,8 +82,12 @@ constexpr int kNumStages = int(sizeof(kStageNames) / sizeof(kStageNames[0]));
 extern "C" {
 
 // Decodes `size` bytes. `layers`: 0 all, else the first K (mode bspline);
-// `allow_prefix`: the bytes are a prefix of a stream (a progressive load).
-EMSCRIPTEN_KEEPALIVE SmResult* sm_decode(const uint8_t* data, uint32_t size, int layers, int allow_prefix) {
+// `allow_prefix`: the bytes are a prefix of a stream (a progressive load);
+// `use_cache`: keep and reuse what a stream's layers share (DecodeCache,
+// the module's three most recent bspline streams).
+EMSCRIPTEN_KEEPALIVE SmResult* sm_decode(const uint8_t* data, uint32_t size, int layers, int allow_prefix,
+                                         int use_cache) {
+  static splinemesh::DecodeCache cache(3);
   SmResult* r = new (std::nothrow) SmResult;
   if (r == nullptr) return nullptr;
   static const uint8_t kNone[1] = {0};
@@ -92,6 +96,7 @@ EMSCRIPTEN_KEEPALIVE SmResult* sm_decode(const uint8_t* data, uint32_t size, int
   options.layers = layers;
   options.allow_prefix = allow_prefix != 0;
   options.timings = &r->timings;
+  if (use_cache) options.cache = &cache;
   splinemesh::Result<splinemesh::Mesh> mesh = splinemesh::Decode(data, size, options);
   if (!mesh.ok()) {
     r->code = mesh.status().code();

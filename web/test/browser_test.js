@@ -71,6 +71,8 @@ function maxDifference(a, b) {
   encode(sample, 'tg.glb', ['--mode', 'tg', '--qp', '12']);
   encode(sample, 'bspline.glb', ['--mode', 'bspline', '--layers', '3']);
   encode(sample, 'refined.glb', ['--mode', 'bspline', '--refine-qp', '12']);
+  // A .gltf with its .bin, for the JSON path of the Range source.
+  execFileSync(cli, ['encode', '--no-check', sample, path.join(data, 'layers.gltf'), '-q', '--mode', 'bspline', '--layers', '3']);
   const bunny = path.join(source, '..', 'shared', 'meshes', 'stanford-bunny.obj');
   if (fs.existsSync(bunny)) encode(bunny, 'stanford-bunny.glb', ['--mode', 'bspline']);
   const shared = path.join(source, '..', 'shared', 'gltf');
@@ -168,6 +170,30 @@ function maxDifference(a, b) {
       check(native.covered > 0.01 && native.differing <= 0.002,
             `${name}: the render and the native decode's differ in ${(100 * native.differing).toFixed(3)}% of the pixels (largest ${native.largest})`);
     }
+    // A .gltf and its .bin by Range requests, and a server that ignores Range: the same layers.
+    const gltfWhole = await page.evaluate((u) => window.loadModel(u, true), `${url}/data/layers.gltf`);
+    const gltfRanges = await page.evaluate((u) => window.loadModel(u, true, {ranges: true, headBytes: 1024}), `${url}/data/layers.gltf`);
+    const sameAs = (a, b) => a.meshes.length === b.meshes.length && a.events.length === b.events.length &&
+      a.meshes.every((m, i) => maxDifference(m.positions, b.meshes[i].positions) === 0) &&
+      a.events.every((e, i) => maxDifference(e.positions, b.events[i].positions) === 0);
+    const bin = fs.readdirSync(data).find((f) => /^layers.*\.bin$/.test(f));
+    const gltfSize = fs.statSync(path.join(data, 'layers.gltf')).size + (bin ? fs.statSync(path.join(data, bin)).size : 0);
+    check(gltfWhole.events.length === 3 && sameAs(gltfRanges, gltfWhole) && gltfRanges.fetched.bytes <= gltfSize &&
+          gltfRanges.events[0].fetchedBytes < gltfSize,
+          `layers.gltf by Range requests: the same ${gltfRanges.events.length} layers, ${gltfRanges.fetched.bytes} of ${gltfSize} bytes, ` +
+          `the first layer after ${gltfRanges.events[0].fetchedBytes}`);
+    const plainServer = await start({data, ranges: false});
+    try {
+      const plainUrl = `http://127.0.0.1:${plainServer.address().port}`;
+      const wholeRef = await page.evaluate((u) => window.loadModel(u, true), `${url}/data/refined.glb`);
+      const noRanges = await page.evaluate((u) => window.loadModel(u, true, {ranges: true, headBytes: 1024}), `${plainUrl}/data/refined.glb`);
+      const size = fs.statSync(path.join(data, 'refined.glb')).size;
+      check(sameAs(noRanges, wholeRef) && noRanges.fetched.bytes === size && noRanges.fetched.requests === 1,
+            `refined.glb from a server without Range: the same ${noRanges.events.length} layers, ${noRanges.fetched.bytes} bytes in ${noRanges.fetched.requests} request`);
+    } finally {
+      plainServer.close();
+    }
+
     // A damaged stream: a rejected promise, and the page still works.
     const bad = await page.evaluate((u) => window.loadModel(u, false).then(() => 'loaded', (e) => 'rejected: ' + e.message),
                                     `${url}/data/damaged.glb`);

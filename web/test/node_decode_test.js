@@ -100,12 +100,18 @@ function digest(mesh) {
     }
   };
   if (damageDir) {
-    const bin = new Uint8Array(fs.readFileSync(path.join(damageDir, 'damage.bin')));
-    const cases = fs.readFileSync(path.join(damageDir, 'damage.jsonl'), 'utf8').trim().split('\n').map((l) => JSON.parse(l));
+    // damage-PID.bin and .jsonl, one pair per process that wrote them.
+    const cases = [];
+    for (const f of fs.readdirSync(damageDir).filter((f) => /^damage-\d+\.jsonl$/.test(f)).sort()) {
+      const bin = new Uint8Array(fs.readFileSync(path.join(damageDir, f.replace(/\.jsonl$/, '.bin'))));
+      for (const line of fs.readFileSync(path.join(damageDir, f), 'utf8').split('\n')) {
+        if (line) cases.push({...JSON.parse(line), bin});
+      }
+    }
     let differ = 0;
     const counts = {};
     for (const c of cases) {
-      const bytes = bin.subarray(c.offset, c.offset + c.size);
+      const bytes = c.bin.subarray(c.offset, c.offset + c.size);
       const got = outcome(bytes, c.prefix ? {layers: c.layers, prefixBytes: c.size} : {layers: c.layers});
       counts[c.status] = (counts[c.status] || 0) + 1;
       if (got.status !== c.status || got.digest !== c.digest) {
@@ -120,6 +126,7 @@ function digest(mesh) {
 
   // The warm-up streams.
   const warm = await createDecoder({warmUp: 1});
+  assert.ok(!warm.warmUpError, `the warm-up streams do not decode (node web/make-warmup-streams.js): ${warm.warmUpError}`);
   console.log(`ok   the warm-up streams decode (${warm.warmUpMs} ms)`);
 
   // The fuzz regressions: rejected, each in under 2 s.

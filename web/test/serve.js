@@ -2,7 +2,8 @@
 //
 // A small static server for the browser tests and the viewer: web/ at /, and
 // optionally a data folder at /data/. GET with Range requests (a progressive
-// loader fetches layer prefixes), nothing outside the two folders. With
+// loader fetches layer prefixes), nothing outside the two folders (symbolic
+// links included), to requests for 127.0.0.1 or localhost only. With
 // `throttle` (bytes per second) the data folder's files go out over one
 // simulated link of that rate, shared by all requests, each request first
 // waiting `latency` ms (a slow connection, for time-to-first-picture).
@@ -34,16 +35,21 @@ function sendThrottled(res, bytes, link, latency) {
   setTimeout(next, latency);
 }
 
-function start({port = 0, data = null, root = path.join(__dirname, '..'), throttle = 0, latency = 0} = {}) {
+// `ranges: false` answers every request with the whole file (a server
+// without Range support, for the tests).
+function start({port = 0, data = null, root = path.join(__dirname, '..'), throttle = 0, latency = 0, ranges = true} = {}) {
   const roots = [['/data/', data], ['/', root]].filter(([, dir]) => dir);
   const link = {rate: throttle, free: 0};
   const server = http.createServer((req, res) => {
+    // Only this machine's names (a page elsewhere cannot rebind a name to it).
+    if (!/^(127\.0\.0\.1|localhost)(:\d+)?$/.test(req.headers.host || '')) return res.writeHead(421).end();
     let url;
     try {
       url = decodeURIComponent(new URL(req.url, 'http://x').pathname);
     } catch (e) {
       return res.writeHead(400).end();
     }
+    if (url.includes('\0')) return res.writeHead(400).end();
     // draco3d's WebAssembly decoder under the names three.js's DRACOLoader asks for.
     const draco = {'/draco3d/draco_wasm_wrapper.js': 'draco_decoder_nodejs.js', '/draco3d/draco_decoder.wasm': 'draco_decoder.wasm'}[url];
     if (draco) url = '/node_modules/draco3d/' + draco;
@@ -57,17 +63,31 @@ function start({port = 0, data = null, root = path.join(__dirname, '..'), thrott
     const entry = roots.find(([prefix]) => url.startsWith(prefix));
     if (!entry) return res.writeHead(404).end();
     const send = (res, file, start, end) => {
-      if (!link.rate || entry[0] !== '/data/') return fs.createReadStream(file, {start, end}).pipe(res);
+      if (end < start) return res.end();  // an empty file
+      if (!link.rate || entry[0] !== '/data/') {
+        return fs.createReadStream(file, {start, end}).on('error', () => res.destroy()).pipe(res);
+      }
       fs.readFile(file, (err, all) => (err ? res.destroy() : sendThrottled(res, all.subarray(start, end + 1), link, latency)));
     };
+    const inside = (base, file) => file === base || file.startsWith(base + path.sep);
     const base = path.resolve(entry[1]);
     const file = path.resolve(base, '.' + url.slice(entry[0].length - 1) + (url.endsWith('/') ? 'index.html' : ''));
-    if (file !== base && !file.startsWith(base + path.sep)) return res.writeHead(403).end();
-    fs.stat(file, (err, st) => {
+    if (!inside(base, file)) return res.writeHead(403).end();
+    // Symbolic links are followed only when they stay inside.
+    let real;
+    try {
+      real = fs.realpathSync(file);
+      if (!inside(fs.realpathSync(base), real)) return res.writeHead(403).end();
+    } catch (e) {
+      return res.writeHead(404).end();
+    }
+    fs.stat(real, (err, st) => {
       if (err || !st.isFile()) return res.writeHead(404).end();
+      // Readable from pages of other origins (a viewer served elsewhere), Content-Range included.
       const headers = {'Content-Type': TYPES[path.extname(file)] || 'application/octet-stream', 'Accept-Ranges': 'bytes',
-                       'Cache-Control': 'no-store'};
-      const range = /^bytes=(\d+)-(\d*)$/.exec(req.headers.range || '');
+                       'Cache-Control': 'no-store', 'Access-Control-Allow-Origin': '*',
+                       'Access-Control-Expose-Headers': 'Content-Range, Content-Length'};
+      const range = ranges ? /^bytes=(\d+)-(\d*)$/.exec(req.headers.range || '') : null;
       if (range) {
         const start = Number(range[1]);
         const end = range[2] ? Math.min(Number(range[2]), st.size - 1) : st.size - 1;

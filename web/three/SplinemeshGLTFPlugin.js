@@ -70,6 +70,7 @@ export class SplinemeshDecoderPool {
     this.size = Math.max(1, options.workers || Math.min(4, threads));
     this.workers = [];
     this.pending = new Map();
+    this.affinity = new Map();
     this.next = 0;
     this.url = URL.createObjectURL(new Blob([WORKER_SOURCE], {type: 'application/javascript'}));
   }
@@ -110,11 +111,20 @@ export class SplinemeshDecoderPool {
     });
   }
 
-  async decode(bytes, options = {}) {
-    let best = this._worker(0);
-    for (let i = 1; i < this.size; ++i) {
-      const w = this.workers[i] || (best.load > 0 ? this._worker(i) : null);
-      if (w && w.load < best.load) best = w;
+  // `affinity`: decodes with the same key go to the same worker (its
+  // decoder keeps what a stream's layers share, with options.cache).
+  async decode(bytes, options = {}, affinity = undefined) {
+    let best = affinity !== undefined ? this.affinity.get(affinity) : undefined;
+    if (best === undefined || !this.workers.includes(best)) {
+      best = this._worker(0);
+      for (let i = 1; i < this.size; ++i) {
+        const w = this.workers[i] || (best.load > 0 ? this._worker(i) : null);
+        if (w && w.load < best.load) best = w;
+      }
+      if (affinity !== undefined) {
+        if (this.affinity.size > 64) this.affinity.clear();
+        this.affinity.set(affinity, best);
+      }
     }
     await best.ready;
     const copy = bytes.slice();  // transferred to the worker
@@ -136,6 +146,19 @@ export class SplinemeshDecoderPool {
 }
 
 const INDEX_ARRAYS = {5121: Uint8Array, 5123: Uint16Array, 5125: Uint32Array};
+let nextPluginId = 0;
+
+// The extension's layer ends, if they are usable: strictly increasing
+// integers within the buffer view (else none: the stream is decoded whole,
+// and the validator reports the table).
+function LayerEnds(ext, view) {
+  const layers = ext && Array.isArray(ext.layers) ? ext.layers : [];
+  const size = view ? view.byteLength : 0;
+  for (let i = 0; i < layers.length; ++i) {
+    if (!Number.isInteger(layers[i]) || layers[i] <= (i ? layers[i - 1] : 0) || layers[i] > size) return [];
+  }
+  return layers;
+}
 
 // Reads a .glb or .gltf file's buffers by HTTP Range requests, so that a
 // progressive load fetches only what it shows: the JSON first, then every
@@ -177,6 +200,7 @@ export class SplinemeshRangeSource {
     this.fetchedBytes += bytes.length;
     const file = this._file(url);
     if (response.status === 206) {
+      file.ranges = true;
       const total = /\/(\d+)$/.exec(response.headers.get('Content-Range') || '');
       if (total) file.size = Number(total[1]);
       const at = Number((/bytes (\d+)-/.exec(response.headers.get('Content-Range') || '') || [0, start])[1]);
@@ -189,7 +213,7 @@ export class SplinemeshRangeSource {
   }
 
   _file(url) {
-    if (!this.files.has(url)) this.files.set(url, {whole: null, chunks: [], inflight: [], size: undefined});
+    if (!this.files.has(url)) this.files.set(url, {whole: null, chunks: [], inflight: [], size: undefined, ranges: false});
     return this.files.get(url);
   }
 
@@ -217,8 +241,10 @@ export class SplinemeshRangeSource {
     const file = this._file(url);
     let hit = this._cached(file, start, end);
     if (hit) return hit;
-    // A request under way for part of the range comes first.
-    const overlapping = file.inflight.filter((f) => f.start < end && f.end > start);
+    // A request under way for part of the range comes first; every one, until
+    // the server has shown it answers Range requests (a server that ignores
+    // them sends the whole file each time).
+    const overlapping = file.inflight.filter((f) => !file.ranges || (f.start < end && f.end > start));
     if (overlapping.length) {
       await Promise.all(overlapping.map((f) => f.done));
       return this._read(url, start, end);
@@ -236,16 +262,18 @@ export class SplinemeshRangeSource {
     return hit;
   }
 
+  // The file's first bytes tell a GLB (magic "glTF") from glTF JSON.
   async _open() {
-    const glb = !/\.gltf([?#]|$)/i.test(this.url);
+    const file = await this._get(this.url, 0, this.headBytes);
+    const first = file.whole || (file.chunks.length && file.chunks[0].start === 0 ? file.chunks[0].bytes : new Uint8Array(0));
+    const glb = first.length >= 4 && first[0] === 0x67 && first[1] === 0x6c && first[2] === 0x54 && first[3] === 0x46;
     if (!glb) {
-      const file = await this._get(this.url);
-      this.json = new TextDecoder().decode(file.whole);
+      // JSON: all of it (the rest in one more request, unless the first had it all).
+      const all = file.whole || (file.size !== undefined ? await this._read(this.url, 0, file.size) : (await this._get(this.url)).whole);
+      this.json = new TextDecoder().decode(all);
     } else {
-      let file = await this._get(this.url, 0, this.headBytes);
-      let head = this._cached(file, 0, Math.min(20, file.whole ? file.whole.length : 20));
-      const dv = new DataView(head.buffer, head.byteOffset, head.byteLength);
-      if (head.length < 20 || dv.getUint32(0, true) !== 0x46546c67 || dv.getUint32(16, true) !== 0x4e4f534a) {
+      const dv = new DataView(first.buffer, first.byteOffset, first.byteLength);
+      if (first.length < 20 || dv.getUint32(16, true) !== 0x4e4f534a) {
         throw new Error(`SplinemeshRangeSource: ${this.url} is not a GLB whose first chunk is JSON`);
       }
       const jsonLength = dv.getUint32(12, true);
@@ -255,15 +283,21 @@ export class SplinemeshRangeSource {
     }
     const json = JSON.parse(this.json);
     this.buffers = (json.buffers || []).map((b, i) => {
-      if (b.uri === undefined && i === 0 && glb) return {url: this.url, offset: this.binOffset};
-      return {url: new URL(b.uri || '', this.resourcePath).href, offset: 0};
+      if (b.uri === undefined && i === 0 && glb) return {url: this.url, offset: this.binOffset, byteLength: b.byteLength};
+      // No uri (an EXT_meshopt_compression fallback buffer): no data to read.
+      return {url: b.uri === undefined ? null : new URL(b.uri, this.resourcePath).href, offset: 0, byteLength: b.byteLength};
     });
+  }
+
+  // Whether buffer `index` has bytes to read.
+  readable(index) {
+    return Number.isInteger(index) && this.buffers[index] !== undefined && this.buffers[index].url !== null;
   }
 
   // Bytes [start, end) of buffer `index` (a Uint8Array view; do not change it).
   read(index, start, end) {
+    if (!this.readable(index)) return Promise.reject(new Error(`SplinemeshRangeSource: buffer ${index} has no data to read`));
     const b = this.buffers[index];
-    if (!b) return Promise.reject(new Error(`SplinemeshRangeSource: no buffer ${index}`));
     return this._read(b.url, b.offset + start, b.offset + end);
   }
 
@@ -292,6 +326,18 @@ export class SplinemeshGLTFPlugin {
     this.pool = options.pool;
     this.progressive = !!options.progressive;
     this.source = options.source || null;
+    this.id = nextPluginId++;
+    this.cancelled = false;
+    if (this.source) {
+      // Whole buffers (EXT_meshopt_compression's views ask for them) through
+      // the source too: GLTFLoader has no plugin hook for buffers.
+      const source = this.source, loadBuffer = parser.loadBuffer.bind(parser);
+      parser.loadBuffer = (index) => {
+        const b = source.buffers[index];
+        if (!source.readable(index) || !(b.byteLength > 0)) return loadBuffer(index);
+        return source.read(index, 0, b.byteLength).then((bytes) => bytes.slice().buffer);
+      };
+    }
     this.onProgress = options.onProgress || null;
     this.slots = [];
     this.primitives = [];
@@ -329,17 +375,20 @@ export class SplinemeshGLTFPlugin {
     const streams = new Map(found.map((f) => [f.ext.bufferView, f.ext]));
     const ranges = [];
     (json.bufferViews || []).forEach((view, i) => {
+      // Views of no readable buffer fail when (if) they are used.
+      if (!this.source.readable(view.buffer) || !(view.byteLength > 0)) return;
       const start = view.byteOffset || 0;
       let length = view.byteLength;
       const ext = streams.get(i);
-      if (ext && this.progressive && Array.isArray(ext.layers) && ext.layers.length > 1) length = ext.layers[0];
+      const layers = ext ? LayerEnds(ext, view) : [];
+      if (this.progressive && layers.length > 1) length = layers[0];
       ranges.push({buffer: view.buffer, start, end: start + length});
     });
     return this.source.prefetch(ranges);
   }
 
   async _prepare(m, p, prim, ext) {
-    const layers = Array.isArray(ext.layers) ? ext.layers : [];
+    const layers = LayerEnds(ext, this.parser.json.bufferViews[ext.bufferView]);
     const partial = this.progressive && layers.length > 1;
     const record = {m, p, view: ext.bufferView, layers, layer: partial ? 1 : Math.max(1, layers.length)};
     if (this.source) {
@@ -350,18 +399,20 @@ export class SplinemeshGLTFPlugin {
     }
     const t0 = performance.now();
     const bytes = await this._streamBytes(record, partial ? layers[0] : record.totalBytes);
-    const mesh = await this.pool.decode(bytes, partial ? {prefixBytes: layers[0]} : {});
+    record.key = `${this.id}/${m}/${p}`;
+    const mesh = await this.pool.decode(bytes, partial ? {prefixBytes: layers[0], cache: true} : {}, record.key);
     record.vertexCount = mesh.vertexCount;
     this._fill(prim, ext, mesh, record);
     this.primitives.push(record);
-    this._report(record, mesh, performance.now() - t0);
+    this._report(record, mesh, performance.now() - t0, true);
   }
 
-  _report(record, mesh, ms) {
+  // `first`: the decode the first picture shows (before the scene is built).
+  _report(record, mesh, ms, first = false) {
     if (!this.onProgress) return;
     const n = Math.max(1, record.layers.length);
     this.onProgress({
-      mesh: record.m, primitive: record.p, layer: record.layer, layers: n,
+      first, mesh: record.m, primitive: record.p, layer: record.layer, layers: n,
       bytes: record.layers.length ? record.layers[record.layer - 1] : record.totalBytes,
       totalBytes: record.totalBytes, fetchedBytes: this.source ? this.source.fetchedBytes : undefined, decodeMs: mesh.decodeMs !== undefined ? mesh.decodeMs : ms,
       vertices: mesh.vertexCount, faces: mesh.faceCount, positions: mesh.positions,
@@ -407,7 +458,7 @@ export class SplinemeshGLTFPlugin {
     const view = this.parser.json.bufferViews[index];
     const e = view && view.extensions && view.extensions[NAME];
     if (e && e.decoded !== undefined) return Promise.resolve(this.slots[e.decoded]);
-    if (this.source && view) {
+    if (this.source && view && this.source.readable(view.buffer)) {
       const start = view.byteOffset || 0;
       return this.source.read(view.buffer, start, start + view.byteLength).then((bytes) => bytes.slice().buffer);
     }
@@ -422,7 +473,10 @@ export class SplinemeshGLTFPlugin {
   // `progressive`, gltf.userData.splinemeshRefined shows the layers one by one.
   afterRoot(result) {
     const targets = new Map();  // 'mesh/primitive' -> three.js meshes
-    result.scene.traverse((object) => {
+    const seen = new Set();
+    for (const scene of result.scenes || []) scene.traverse((object) => {
+      if (seen.has(object)) return;
+      seen.add(object);
       const a = this.parser.associations.get(object);
       if (object.isMesh && a && a.meshes !== undefined && a.primitives !== undefined) {
         const key = a.meshes + '/' + a.primitives;
@@ -432,16 +486,24 @@ export class SplinemeshGLTFPlugin {
     });
     const layered = this.primitives.filter((r) => r.layers.length > 1);
     let queue = Promise.resolve();
+    // One change at a time, in the order asked; a failed one does not stop the next.
+    const enqueue = (job) => {
+      const run = queue.catch(() => {}).then(job);
+      queue = run;
+      return run;
+    };
     const showLayer = (k) => {
-      // One change at a time, in the order asked.
-      queue = queue.then(() => Promise.all(layered.map((r) => this._show(r, Math.max(1, Math.min(k, r.layers.length)), targets))));
-      return queue;
+      k = Math.trunc(Number(k));
+      if (!(k >= 1)) return Promise.reject(new RangeError(`showLayer: layer ${k} is not 1 or more`));
+      return enqueue(() => Promise.all(layered.map((r) => this._show(r, Math.min(k, r.layers.length), targets))));
     };
     result.userData.splinemesh = {
       primitives: this.primitives,
       layers: layered.reduce((n, r) => Math.max(n, r.layers.length), 1),
       layer: () => layered.reduce((n, r) => Math.max(n, r.layer), 1),
       showLayer,
+      // Stops a progressive load after the layers under way (when a viewer moves on).
+      cancel: () => { this.cancelled = true; },
     };
     const pending = layered.filter((r) => r.layer < r.layers.length);
     if (!this.progressive || pending.length === 0) {
@@ -449,9 +511,9 @@ export class SplinemeshGLTFPlugin {
       return null;
     }
     const refine = async (record) => {
-      for (let k = record.layer + 1; k <= record.layers.length; ++k) await this._show(record, k, targets);
+      for (let k = record.layer + 1; k <= record.layers.length && !this.cancelled; ++k) await this._show(record, k, targets);
     };
-    result.userData.splinemeshRefined = queue = Promise.all(pending.map(refine));
+    result.userData.splinemeshRefined = enqueue(() => Promise.all(pending.map(refine)));
     return null;
   }
 
@@ -459,7 +521,7 @@ export class SplinemeshGLTFPlugin {
     if (record.layer === k) return;
     const t0 = performance.now();
     const bytes = await this._streamBytes(record, record.layers[k - 1]);
-    const mesh = await this.pool.decode(bytes, {prefixBytes: record.layers[k - 1]});
+    const mesh = await this.pool.decode(bytes, {prefixBytes: record.layers[k - 1], cache: true}, record.key);
     record.layer = k;
     const changed = [['position', mesh.positions]];
     for (const [semantic, name] of [['NORMAL', 'normal'], ['TANGENT', 'tangent']]) {

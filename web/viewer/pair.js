@@ -44,10 +44,15 @@ function pair(input, outDir, encodeArgs = [], tools = {}) {
   fs.mkdirSync(outDir, {recursive: true});
   const name = path.basename(input).replace(/\.[^.]+$/, '');
   const ours = path.join(outDir, name + '.glb');
-  run(splinemesh, ['encode', '-q', '--no-check', input, ours, ...encodeArgs]);
-  const target = fs.statSync(ours).size;
+  const theirs = path.join(outDir, name + '.draco.glb');
+  for (const out of [ours, theirs]) {
+    if (path.resolve(out) === path.resolve(input)) throw new Error(`${input} would be overwritten: choose another OUT_DIR`);
+  }
   const tmp = fs.mkdtempSync(path.join(os.tmpdir(), 'splinemesh-pair-'));
   try {
+    const oursTmp = path.join(tmp, 'splinemesh.glb');
+    run(splinemesh, ['encode', '-q', '--no-check', input, oursTmp, ...encodeArgs]);
+    const target = fs.statSync(oursTmp).size;
     let gltfInput = input;
     if (!/\.(glb|gltf)$/i.test(input)) {
       const tg = path.join(tmp, 'tg16.glb');
@@ -71,7 +76,7 @@ function pair(input, outDir, encodeArgs = [], tools = {}) {
       else hi = mid;
     }
     const bits = Math.abs(size(lo) - target) <= Math.abs(size(hi) - target) ? lo : hi;
-    const theirs = path.join(outDir, name + '.draco.glb');
+    fs.copyFileSync(oursTmp, ours);
     fs.copyFileSync(path.join(tmp, `draco${bits}.glb`), theirs);
     return {splinemesh: ours, draco: theirs, splinemeshBytes: target, dracoBytes: size(bits), positionBits: bits};
   } finally {

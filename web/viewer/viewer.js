@@ -28,8 +28,11 @@ const params = new URLSearchParams(location.search);
 const pool = new SplinemeshDecoderPool({decoderPath: new URL('../dist/', location.href).href});
 const dracoLoader = new DRACOLoader().setDecoderPath(new URL('../draco3d/', location.href).href);
 dracoLoader.setDecoderConfig({type: 'wasm'});
-// Both decoders start with the page (?preload=0: when the first file needs them).
-const preloaded = params.get('preload') === '0' ? Promise.resolve() : Promise.all([pool.preload(), dracoLoader.preload()]);
+// Both decoders start with the page (?preload=0: when the first file needs
+// them): the pool's workers compile and warm up; DRACOLoader.preload()
+// fetches Draco's decoder (its workers start with the first file).
+const preloaded = params.get('preload') === '0' ? Promise.resolve()
+  : Promise.all([pool.preload(), dracoLoader.preload().decoderPending]);
 
 const camera = new THREE.PerspectiveCamera(40, 1, 0.01, 1000);
 let framed = false;
@@ -227,7 +230,15 @@ async function load(view, input) {
   const generation = ++view.generation;
   const t0 = performance.now();
   view.clear();
-  const stats = view.stats = {name: input.name || decodeURIComponent(String(input.url).split('/').pop())};
+  let name = input.name || String(input.url).split(/[?#]/)[0].split('/').pop();
+  try {
+    name = decodeURIComponent(name);
+  } catch (e) {
+    // shown as it is
+  }
+  if (view.api) view.api.cancel();  // the previous file's layers stop
+  view.api = null;
+  const stats = view.stats = {name};
   view.showStats();
   const manager = new THREE.LoadingManager();
   const loader = new GLTFLoader(manager).setDRACOLoader(dracoLoader);
@@ -235,18 +246,19 @@ async function load(view, input) {
   let source = null;
   const stopAt = Number(params.get('layer')) || 0;
   const onProgress = (e) => {
+    if (generation !== view.generation) return;
     last.set(e.mesh + '/' + e.primitive, e);
+    // What the first picture needed: fetched by the last of its decodes.
+    if (e.first && source) stats.firstPictureBytes = Math.max(stats.firstPictureBytes || 0, e.fetchedBytes);
     stats.decodeTotalMs = (stats.decodeTotalMs || 0) + e.decodeMs;
     const events = [...last.values()];
     stats.layer = events.reduce((k, x) => Math.max(k, x.layer), 0);
     stats.layers = events.reduce((k, x) => Math.max(k, x.layers), 1);
     stats.decodeMs = events.reduce((t, x) => t + x.decodeMs, 0);
     if (source) stats.fetchedBytes = source.fetchedBytes;
-    if (generation === view.generation) {
-      view.showStats();
-      syncLayerSlider();
-      requestRender();
-    }
+    view.showStats();
+    syncLayerSlider();
+    requestRender();
   };
   const plugin = (options) => (parser) => new SplinemeshGLTFPlugin(parser, {pool, onProgress, ...options});
   let gltf;
@@ -282,17 +294,22 @@ async function load(view, input) {
       gltf = await loader.parseAsync(/\.gltf$/i.test(input.file.name) ? new TextDecoder().decode(buffer) : buffer, '');
     }
     stats.parsedMs = performance.now() - t0;
-    if (generation !== view.generation) return stats;
+    if (generation !== view.generation) {
+      if (gltf.userData.splinemesh) gltf.userData.splinemesh.cancel();
+      return stats;
+    }
+    view.api = gltf.userData.splinemesh || null;
     view.setModel(gltf);
     if (view === views.main || !framed) frame(view.model);
     await nextFrame();
     stats.firstPictureMs = performance.now() - t0;
-    stats.firstPictureBytes = source ? source.fetchedBytes : stats.fetchedBytes;
+    if (!source) stats.firstPictureBytes = stats.fetchedBytes;
     view.showStats();
     syncLayerSlider();
     await gltf.userData.splinemeshRefined;
     if (stopAt > 0 && gltf.userData.splinemesh) await gltf.userData.splinemesh.showLayer(stopAt);
     await nextFrame();
+    if (generation !== view.generation) return stats;
     if (source) stats.fetchedBytes = source.fetchedBytes;
     stats.allLayersMs = performance.now() - t0;
     view.showStats();
@@ -336,17 +353,18 @@ async function showLayer(k) {
 async function open(mainInput, dracoInput) {
   message('');
   document.querySelector('.hint').hidden = true;
-  const jobs = [];
-  if (mainInput) jobs.push(load(views.main, mainInput));
+  const main = mainInput ? load(views.main, mainInput) : null;
+  let draco = null;
   if (dracoInput) {
     views.draco.section.hidden = false;
     views.draco.resize();
-    jobs.push(load(views.draco, dracoInput));
+    draco = load(views.draco, dracoInput);
   }
-  const results = await Promise.allSettled(jobs);
+  // Each load's own stats (a later load replaces the view's).
+  const results = await Promise.allSettled([main, draco]);
   const failed = results.find((r) => r.status === 'rejected');
   if (failed) throw failed.reason;
-  return {main: {...views.main.stats}, draco: views.draco.section.hidden ? null : {...views.draco.stats}};
+  return {main: main ? {...results[0].value} : null, draco: draco ? {...results[1].value} : null};
 }
 
 function openFromQuery() {
@@ -417,7 +435,7 @@ fetch(new URL('../data/', location.href)).then((r) => (r.ok ? r.json() : [])).th
     const n = select.value;
     if (!n) return;
     const twin = n.replace(/\.(glb|gltf)$/i, '.draco.$1');
-    const url = '../data/' + n, draco = names.includes(twin) ? '../data/' + twin : null;
+    const url = '../data/' + encodeURIComponent(n), draco = names.includes(twin) ? '../data/' + encodeURIComponent(twin) : null;
     setQuery(url, draco);
     document.querySelector('.hint').hidden = true;
     open({url}, draco ? {url: draco} : null).catch((e) => console.error(e));

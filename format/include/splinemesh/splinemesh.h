@@ -210,19 +210,50 @@ struct EncodedMesh {
 struct DecodeTimings {
   double sections = 0;      // the framing and the header
   double connectivity = 0;  // TG connectivity and topology
-  double geometry_tg = 0;   // mode tg: the positions
+  double geometry_tg = 0;   // mode tg: the positions (and the output arrays)
   double patches = 0;       // mode bspline: the patches and control sections' headers
   double parameterize = 0;  // mode bspline: the patches' parameterization (Tutte, stretch steps)
   double image = 0;         // mode bspline: JPEG 2000 decoding of the control image
-  double surfaces = 0;      // mode bspline: surface evaluation at the vertices, and the surface frames
+  double surfaces = 0;      // mode bspline: surface evaluation at the vertices, the surface frames, the output arrays
   double refine = 0;        // mode bspline: refinement layers
   double attributes = 0;    // the attributes section
   double total = 0;         // all of Decode
 };
 
+// Successive decodes of prefixes of one mode-bspline stream (a progressive
+// load decodes layer after layer) share what does not depend on the layers:
+// the connectivity, the topology, the patches and their parameterization.
+// A decode given a cache (DecodeOptions::cache) reuses them when the
+// stream's bytes before its control section are those of an earlier
+// successful decode, byte for byte (and the options that shape them are
+// the same); the mesh is the one Decode gives without a cache. Holds the
+// `capacity` most recent streams. Not for several threads at once.
+class DecodeCache {
+ public:
+  explicit DecodeCache(size_t capacity = 4);
+  ~DecodeCache();
+  DecodeCache(const DecodeCache&) = delete;
+  DecodeCache& operator=(const DecodeCache&) = delete;
+  uint64_t hits() const { return hits_; }
+  uint64_t misses() const { return misses_; }
+  void Clear() { entries_.clear(); }
+
+  // For the decoder: the state of one stream, and its lookup.
+  struct Entry;
+  std::shared_ptr<Entry> Find(const uint8_t* key, size_t size, uint32_t flags);
+  void Insert(std::shared_ptr<Entry> entry);
+
+ private:
+  size_t capacity_;
+  std::vector<std::shared_ptr<Entry>> entries_;  // most recent first
+  uint64_t hits_ = 0, misses_ = 0;
+};
+
 struct DecodeOptions {
   // When set, Decode fills it (the results do not depend on it).
   DecodeTimings* timings = nullptr;
+  // When set, a mode-bspline decode reuses and keeps what DecodeCache says.
+  DecodeCache* cache = nullptr;
   // Mode bspline: layers to use, control layers first, then refinement
   // layers; 0 = all there are.
   int layers = 0;

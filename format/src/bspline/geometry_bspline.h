@@ -76,10 +76,23 @@ Status EncodeGeometryBspline(const std::vector<float>& positions, const TgConnec
 // attribute predictions read (bspline/reconstruct.h): the patches' maps and,
 // with frames->with_normals, the first control layer's surface normals.
 // With `clock`, times its stages.
+// With `prepared`, the patches section and the parameterization are taken
+// from it where it has them (`read`, `parameterized`), and put in it where
+// it has not (DecodeCache keeps it; the caller makes sure that it comes from
+// the same bytes and options).
+struct BsplinePrepared {
+  bool read = false;           // P, fixed, info: the patches section
+  bool parameterized = false;  // maps
+  Patches P;
+  std::vector<float> fixed;
+  PatchesInfo info;
+  PatchMaps maps;
+};
 Status DecodeGeometryBspline(ByteReader* patches, ByteReader* control, ByteReader* refine, int minor, bool truncated,
                              const TgConnectivity& tg, const Layout& layout, const DecodeOptions& options,
                              std::vector<float>* positions, BsplineStats* stats = nullptr,
-                             SurfaceFrames* frames = nullptr, StageClock* clock = nullptr);
+                             SurfaceFrames* frames = nullptr, StageClock* clock = nullptr,
+                             BsplinePrepared* prepared = nullptr);
 
 }  // namespace splinemesh
 

@@ -49,16 +49,21 @@ void PerturbBase(double fraction, std::vector<float>* positions) {
 Status DecodeGeometryBspline(ByteReader* pr, ByteReader* cr, ByteReader* rr, int minor, bool truncated_last,
                              const TgConnectivity& tg, const Layout& layout, const DecodeOptions& options,
                              std::vector<float>* positions, BsplineStats* stats, SurfaceFrames* frames,
-                             StageClock* clock) {
+                             StageClock* clock, BsplinePrepared* prepared) {
   StageClock none(nullptr);
   if (clock == nullptr) clock = &none;
+  BsplinePrepared local;
+  if (prepared == nullptr) prepared = &local;
   const int layers = options.layers;
   const bool truncated = truncated_last && rr == nullptr;  // the control section was cut
   // 1. The patches section (bspline/patches_section.h).
-  Patches P;
-  std::vector<float> fixed;
-  PatchesInfo info;
-  SM_RETURN_IF_ERROR(ReadPatchesSection(pr, tg, layout, &P, &fixed, &info));
+  if (!prepared->read) {
+    SM_RETURN_IF_ERROR(ReadPatchesSection(pr, tg, layout, &prepared->P, &prepared->fixed, &prepared->info));
+    prepared->read = true;
+  }
+  const Patches& P = prepared->P;
+  const std::vector<float>& fixed = prepared->fixed;
+  const PatchesInfo& info = prepared->info;
 
   // 2. The control section (bspline/control_section.h).
   ControlHeader h;
@@ -98,7 +103,7 @@ Status DecodeGeometryBspline(ByteReader* pr, ByteReader* cr, ByteReader* rr, int
 
   clock->Lap(&DecodeTimings::patches);
   // 3. Parameterization, control image and evaluation (bspline/reconstruct.h).
-  PatchMaps maps;
+  PatchMaps& maps = prepared->maps;
   if (P.num_patches == 0) {
     *positions = fixed;
     if (frames != nullptr) {
@@ -108,9 +113,12 @@ Status DecodeGeometryBspline(ByteReader* pr, ByteReader* cr, ByteReader* rr, int
   } else {
     const GridLayout g = MakeLayout(P.num_patches, P.grid);
     if (uint64_t(g.width()) * g.height() > (1u << 26)) return LimitExceeded("control: image too large");
-    SM_RETURN_IF_ERROR(ParameterizePatches(P, FacesByPatch(P.face_patch, P.num_patches), &maps, frames != nullptr,
-                                           options.second_solver_ordering ? SolverOrdering::kNatural
-                                                                          : SolverOrdering::kAmd));
+    if (!prepared->parameterized) {
+      SM_RETURN_IF_ERROR(ParameterizePatches(P, FacesByPatch(P.face_patch, P.num_patches), &maps, frames != nullptr,
+                                             options.second_solver_ordering ? SolverOrdering::kNatural
+                                                                            : SolverOrdering::kAmd));
+      prepared->parameterized = true;
+    }
     clock->Lap(&DecodeTimings::parameterize);
     const ImageShape shape{g.width(), g.height(), 3, kSampleBits};
     SM_ASSIGN_OR_RETURN(std::vector<int32_t> img, DecodeJ2k(codestream, h.layer_end[size_t(use) - 1], shape));
