@@ -71,6 +71,36 @@ function maxDifference(a, b) {
   encode(sample, 'tg.glb', ['--mode', 'tg', '--qp', '12']);
   encode(sample, 'bspline.glb', ['--mode', 'bspline', '--layers', '3']);
   encode(sample, 'refined.glb', ['--mode', 'bspline', '--refine-qp', '12']);
+  // An animated file whose samplers the converter stores with EXT_meshopt_compression
+  // (GLTFLoader's meshopt plugin reads whole buffers: through the Range source too).
+  {
+    const n = 4000, times = new Float32Array(n), rotations = new Float32Array(4 * n);
+    for (let i = 0; i < n; ++i) {
+      times[i] = i / 30;
+      const a = i * 0.01;
+      rotations.set([0, Math.sin(a / 2), 0, Math.cos(a / 2)], 4 * i);
+    }
+    const positions = new Float32Array([0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0, 1]);
+    const indices = new Uint16Array([0, 2, 1, 0, 1, 3, 0, 3, 2, 1, 2, 3]);
+    const bin = Buffer.concat([Buffer.from(positions.buffer), Buffer.from(indices.buffer), Buffer.from(times.buffer),
+                               Buffer.from(rotations.buffer)]);
+    const gltf = {
+      asset: {version: '2.0'}, scene: 0, scenes: [{nodes: [0]}], nodes: [{mesh: 0}],
+      meshes: [{primitives: [{attributes: {POSITION: 0}, indices: 1}]}],
+      buffers: [{byteLength: bin.length, uri: 'data:application/octet-stream;base64,' + bin.toString('base64')}],
+      bufferViews: [{buffer: 0, byteOffset: 0, byteLength: 48}, {buffer: 0, byteOffset: 48, byteLength: 24},
+                    {buffer: 0, byteOffset: 72, byteLength: 4 * n}, {buffer: 0, byteOffset: 72 + 4 * n, byteLength: 16 * n}],
+      accessors: [{bufferView: 0, componentType: 5126, count: 4, type: 'VEC3', min: [0, 0, 0], max: [1, 1, 1]},
+                  {bufferView: 1, componentType: 5123, count: 12, type: 'SCALAR'},
+                  {bufferView: 2, componentType: 5126, count: n, type: 'SCALAR', min: [0], max: [(n - 1) / 30]},
+                  {bufferView: 3, componentType: 5126, count: n, type: 'VEC4'}],
+      animations: [{samplers: [{input: 2, output: 3}], channels: [{sampler: 0, target: {node: 0, path: 'rotation'}}]}],
+    };
+    const input = path.join(data, 'animated-input.gltf');
+    fs.writeFileSync(input, JSON.stringify(gltf));
+    execFileSync(cli, ['encode', '--no-check', input, path.join(data, 'animated.glb'), '-q', '--compress-animation']);
+    fs.unlinkSync(input);
+  }
   // A .gltf with its .bin, for the JSON path of the Range source.
   execFileSync(cli, ['encode', '--no-check', sample, path.join(data, 'layers.gltf'), '-q', '--mode', 'bspline', '--layers', '3']);
   const bunny = path.join(source, '..', 'shared', 'meshes', 'stanford-bunny.obj');
@@ -182,6 +212,15 @@ function maxDifference(a, b) {
           gltfRanges.events[0].fetchedBytes < gltfSize,
           `layers.gltf by Range requests: the same ${gltfRanges.events.length} layers, ${gltfRanges.fetched.bytes} of ${gltfSize} bytes, ` +
           `the first layer after ${gltfRanges.events[0].fetchedBytes}`);
+    const animated = fs.readFileSync(path.join(data, 'animated.glb'));
+    const meshopt = JSON.parse(animated.subarray(20, 20 + animated.readUInt32LE(12)).toString()).extensionsUsed || [];
+    const animWhole = await page.evaluate((u) => window.loadModel(u, false), `${url}/data/animated.glb`);
+    const animRanges = await page.evaluate((u) => window.loadModel(u, false, {ranges: true, headBytes: 1024}), `${url}/data/animated.glb`);
+    const track = animWhole.animations[0] && animWhole.animations[0][0];
+    check(meshopt.includes('EXT_meshopt_compression') && track && track.times.length === 4000 &&
+          JSON.stringify(animRanges.animations) === JSON.stringify(animWhole.animations) && animRanges.fetched.bytes <= animated.length,
+          `animated.glb (${meshopt.join(', ')}): ${track ? track.times.length : 0} keyframes, the same by Range requests ` +
+          `(${animRanges.fetched ? animRanges.fetched.bytes : 0} of ${animated.length} bytes)`);
     const plainServer = await start({data, ranges: false});
     try {
       const plainUrl = `http://127.0.0.1:${plainServer.address().port}`;

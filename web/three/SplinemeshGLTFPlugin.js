@@ -249,14 +249,26 @@ export class SplinemeshRangeSource {
       await Promise.all(overlapping.map((f) => f.done));
       return this._read(url, start, end);
     }
-    // Fetch only what is missing after the cached bytes that start the range.
-    let from = start;
-    const head = file.chunks.find((c) => c.start <= start && c.start + c.bytes.length > start);
-    if (head) from = head.start + head.bytes.length;
-    const entry = {start: from, end};
-    entry.done = this._get(url, from, end).finally(() => { file.inflight.splice(file.inflight.indexOf(entry), 1); });
-    file.inflight.push(entry);
-    await entry.done;
+    // Fetch only the gaps between the cached chunks (the first one only,
+    // while the server's Range support is unknown).
+    const gaps = [];
+    let at = start;
+    for (const c of file.chunks) {
+      const cEnd = c.start + c.bytes.length;
+      if (cEnd <= at) continue;
+      if (c.start >= end) break;
+      if (c.start > at) gaps.push([at, c.start]);
+      at = Math.max(at, cEnd);
+    }
+    if (at < end) gaps.push([at, end]);
+    const requests = (file.ranges ? gaps : gaps.slice(0, 1)).map(([from, to]) => {
+      const entry = {start: from, end: to};
+      entry.done = this._get(url, from, to).finally(() => { file.inflight.splice(file.inflight.indexOf(entry), 1); });
+      file.inflight.push(entry);
+      return entry.done;
+    });
+    await Promise.all(requests);
+    if (!file.whole && gaps.length > requests.length) return this._read(url, start, end);
     hit = this._cached(file, start, end);
     if (!hit) throw new Error(`SplinemeshRangeSource: ${url}: bytes ${start}-${end} are past the end`);
     return hit;

@@ -21,6 +21,7 @@ import {GLTFLoader} from 'three/addons/loaders/GLTFLoader.js';
 import {DRACOLoader} from 'three/addons/loaders/DRACOLoader.js';
 import {OrbitControls} from 'three/addons/controls/OrbitControls.js';
 import {RoomEnvironment} from 'three/addons/environments/RoomEnvironment.js';
+import {MeshoptDecoder} from 'three/addons/libs/meshopt_decoder.module.js';
 import {SplinemeshDecoderPool, SplinemeshGLTFPlugin, SplinemeshRangeSource} from '../three/SplinemeshGLTFPlugin.js';
 
 const $ = (id) => document.getElementById(id);
@@ -241,7 +242,8 @@ async function load(view, input) {
   const stats = view.stats = {name};
   view.showStats();
   const manager = new THREE.LoadingManager();
-  const loader = new GLTFLoader(manager).setDRACOLoader(dracoLoader);
+  // Draco and meshopt files too (splinemesh encode --compress-animation writes EXT_meshopt_compression).
+  const loader = new GLTFLoader(manager).setDRACOLoader(dracoLoader).setMeshoptDecoder(MeshoptDecoder);
   const last = new Map();
   let source = null;
   const stopAt = Number(params.get('layer')) || 0;
