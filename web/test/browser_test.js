@@ -39,6 +39,10 @@ const {start} = require('./serve.js');
 const {compressedStreams} = require('./glb.js');
 const {createDecoder} = require(path.join(web, 'dist', 'splinemesh.js'));
 
+// glTF attribute semantics as GLTFLoader names them.
+const THREE_NAMES = {POSITION: 'position', NORMAL: 'normal', TANGENT: 'tangent', TEXCOORD_0: 'uv', TEXCOORD_1: 'uv1',
+                     TEXCOORD_2: 'uv2', TEXCOORD_3: 'uv3', COLOR_0: 'color', WEIGHTS_0: 'skinWeight', JOINTS_0: 'skinIndex'};
+
 function streams(file) {
   return compressedStreams(new Uint8Array(fs.readFileSync(file)));
 }
@@ -165,6 +169,17 @@ function maxDifference(a, b) {
           const d = maxDifference(got.positions, ref.positions) / diagonal(ref.positions);
           check(got.vertices === ref.vertexCount && got.indices === ref.indices.length && d <= 1e-6,
                 `${label}: ${got.vertices} vertices, ${got.indices / 3} faces, positions within ${d.toExponential(1)} of the diagonal`);
+          // Every compressed attribute: the decoder's values, under three.js's name.
+          const semantics = Object.entries(refs[0].st.attributes).filter(([k, id]) => k !== 'POSITION' && id > 0);
+          let same = 0;
+          for (const [semantic, id] of semantics) {
+            const a = ref.attributes[id - 1];
+            const values = got.values[THREE_NAMES[semantic] || semantic.toLowerCase()];
+            if (a && values && values.length === a.array.length && values.every((v, i) => v === a.array[i])) ++same;
+          }
+          if (semantics.length) {
+            check(same === semantics.length, `${label}: ${same} of ${semantics.length} attributes (${semantics.map(([k]) => k).join(', ')}) equal the decoder's`);
+          }
           if (progressive) {
             const layers = refs[0].st.layers;
             check(r.events.length === Math.max(1, layers.length), `${label}: ${r.events.length} progress events for ${layers.length} layers`);

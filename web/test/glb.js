@@ -1,8 +1,8 @@
 // Copyright 2026 The splinemesh Authors. Licensed under the Apache License 2.0.
 //
 // The EXT_bspline_mesh_compression streams of a GLB, for the tests and the
-// benchmark: [{bytes (a view into the file), fileOffset, layers}], in mesh
-// and primitive order.
+// benchmark: [{bytes (a view into the file), fileOffset, layers, attributes
+// (the extension's semantic -> id)}], in mesh and primitive order.
 'use strict';
 
 function compressedStreams(glb) {
@@ -19,7 +19,7 @@ function compressedStreams(glb) {
       const view = json.bufferViews[ext.bufferView];
       const start = view.byteOffset || 0;
       list.push({bytes: bin.subarray(start, start + view.byteLength), fileOffset: binOffset + start,
-                 layers: ext.layers || []});
+                 layers: ext.layers || [], attributes: ext.attributes || {}});
     }
   }
   return list;

@@ -250,10 +250,6 @@ class DecodeCache {
 };
 
 struct DecodeOptions {
-  // When set, Decode fills it (the results do not depend on it).
-  DecodeTimings* timings = nullptr;
-  // When set, a mode-bspline decode reuses and keeps what DecodeCache says.
-  DecodeCache* cache = nullptr;
   // Mode bspline: layers to use, control layers first, then refinement
   // layers; 0 = all there are.
   int layers = 0;
@@ -271,6 +267,10 @@ struct DecodeOptions {
   // fraction of the base's bounding-box diagonal, as the base of another
   // decoder may differ ("Numerical accuracy"). 0: none.
   double base_perturbation = 0;
+  // When set, Decode fills it (the results do not depend on it).
+  DecodeTimings* timings = nullptr;
+  // When set, a mode-bspline decode reuses and keeps what DecodeCache says.
+  DecodeCache* cache = nullptr;
 };
 
 // Fails with kInvalidArgument on an index out of range, a non-finite position,
