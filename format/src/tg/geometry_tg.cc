@@ -135,15 +135,21 @@ struct Candidates {
   int activity = 0;
 };
 
-// Shared by encoder and decoder: predictions of a welded vertex from the
-// vertices already decoded.
-class Predictor {
- public:
-  Predictor(const TgConnectivity& tg, const Layout& L, const CornerWelded& cw, int bits)
-      : max_q_((1 << bits) - 1), res_len_(size_t(L.num_welded) * 3, 0), done_(L.num_welded, 0) {
-    // Per welded vertex, the corners of real faces at each of its TG
-    // vertices (the master and glued copies, in TG order; each one's
-    // corners in corner order) as (next, prev, opposite) welded vertices.
+// Per welded vertex, the corners of real faces at each of its TG vertices
+// (the master and glued copies, in TG order; each one's corners in corner
+// order) as (next, prev, opposite) welded vertices: what the predictor reads
+// around a vertex, built once per stream.
+struct VertexFans {
+  // A corner at a welded vertex: the welded vertices at the next and the
+  // previous corner of its face, and across the edge opposite it (kInvalidId
+  // if there is none or it is a dummy).
+  struct Corner {
+    uint32_t next, prev, opposite;
+  };
+  std::vector<uint32_t> start;  // per welded vertex + 1
+  std::vector<Corner> corners;
+
+  VertexFans(const TgConnectivity& tg, const Layout& L, const CornerWelded& cw) {
     std::vector<uint32_t> copies_start(size_t(L.num_welded) + 1, 0), corners_start(size_t(tg.num_vertices) + 1, 0);
     for (VertexId d = 0; d < tg.num_vertices; ++d) {
       if (L.welded_of[TgVertex(d)].value() != kInvalidId) ++copies_start[L.welded_of[TgVertex(d)].value() + 1];
@@ -159,26 +165,34 @@ class Predictor {
       if (cw.real[FaceOf(c)]) ++corners_start[tg.faces[c] + 1];
     }
     for (size_t v = 0; v < tg.num_vertices; ++v) corners_start[v + 1] += corners_start[v];
-    std::vector<CornerId> corners(corners_start.back());
+    std::vector<CornerId> by_vertex(corners_start.back());
     fill.assign(corners_start.begin(), corners_start.end() - 1);
     for (CornerId c = 0; c < n; ++c) {
-      if (cw.real[FaceOf(c)]) corners[fill[tg.faces[c]]++] = c;
+      if (cw.real[FaceOf(c)]) by_vertex[fill[tg.faces[c]]++] = c;
     }
-    fan_start_.resize(size_t(L.num_welded) + 1);
-    fan_.reserve(corners.size());
+    start.resize(size_t(L.num_welded) + 1);
+    corners.reserve(by_vertex.size());
     for (uint32_t w = 0; w < L.num_welded; ++w) {
-      fan_start_[w] = uint32_t(fan_.size());
+      start[w] = uint32_t(corners.size());
       for (uint32_t i = copies_start[w]; i < copies_start[w + 1]; ++i) {
         const VertexId d = copies[i];
         for (uint32_t j = corners_start[d]; j < corners_start[d + 1]; ++j) {
-          const CornerId c = corners[j];
+          const CornerId c = by_vertex[j];
           const CornerId o = tg.opposite[c];
-          fan_.push_back(Corner{cw.of[NextCorner(c)], cw.of[PrevCorner(c)], o == kInvalidId ? kInvalidId : cw.of[o]});
+          corners.push_back(Corner{cw.of[NextCorner(c)], cw.of[PrevCorner(c)], o == kInvalidId ? kInvalidId : cw.of[o]});
         }
       }
     }
-    fan_start_[L.num_welded] = uint32_t(fan_.size());
+    start[L.num_welded] = uint32_t(corners.size());
   }
+};
+
+// Shared by encoder and decoder: predictions of a welded vertex from the
+// vertices already decoded.
+class Predictor {
+ public:
+  Predictor(const VertexFans& fans, uint32_t num_welded, int bits)
+      : fans_(fans), max_q_((1 << bits) - 1), res_len_(size_t(num_welded) * 3, 0), done_(num_welded, 0) {}
 
   void Gather(uint32_t w, const std::vector<int32_t>& q, Candidates* out) const {
     Candidates& cd = *out;
@@ -186,8 +200,8 @@ class Predictor {
     int64_t nsum[3] = {0, 0, 0};
     int nnb = 0;
     int act_sum = 0;
-    for (uint32_t i = fan_start_[w]; i < fan_start_[w + 1]; ++i) {
-      const uint32_t wa = fan_[i].next, wb = fan_[i].prev, wo = fan_[i].opposite;
+    for (uint32_t i = fans_.start[w]; i < fans_.start[w + 1]; ++i) {
+      const uint32_t wa = fans_.corners[i].next, wb = fans_.corners[i].prev, wo = fans_.corners[i].opposite;
       // Neighbours through this corner's outgoing edge (each edge is seen
       // once from each side, so count the `a` end only).
       if (IsDone(wa)) {
@@ -235,20 +249,13 @@ class Predictor {
 
  private:
   bool IsDone(uint32_t w) const { return w != kInvalidId && done_[w]; }
-  // A corner at a welded vertex: the welded vertices at the next and the
-  // previous corner of its face, and across the edge opposite it (kInvalidId
-  // if there is none or it is a dummy).
-  struct Corner {
-    uint32_t next, prev, opposite;
-  };
   static int32_t RoundDiv(int64_t s, int n) { return int32_t(s >= 0 ? (s + n / 2) / n : -((-s + n / 2) / n)); }
   int32_t Clamp(int32_t v) const { return std::clamp<int32_t>(v, 0, max_q_); }
 
+  const VertexFans& fans_;
   int32_t max_q_;
   std::vector<uint8_t> res_len_;
   std::vector<uint8_t> done_;
-  std::vector<uint32_t> fan_start_;  // per welded vertex + 1
-  std::vector<Corner> fan_;
   uint32_t last_ = kInvalidId;
 };
 
@@ -349,11 +356,10 @@ constexpr uint8_t kMantissaMask = 7 << kMantissaShift;
 // averages, chosen by the encoder for the cheapest residual (the idea of
 // Draco's constrained multi-parallelogram prediction).
 std::vector<uint8_t> CodeResiduals(const std::vector<int32_t>& q, bool select, int adaptive, int bits,
-                                   const TgConnectivity& tg, const Layout& layout, const CornerWelded& cw,
-                                   const std::vector<uint32_t>& order) {
+                                   const VertexFans& fans, uint32_t num_welded, const std::vector<uint32_t>& order) {
   RangeEncoder enc;
   auto models = std::make_unique<ResidualModels>();
-  Predictor pred(tg, layout, cw, bits);
+  Predictor pred(fans, num_welded, bits);
   Candidates cd;
   for (uint32_t w : order) {
     pred.Gather(w, q, &cd);
@@ -455,11 +461,12 @@ Status EncodeGeometryTg(const std::vector<float>& positions, int bits, const TgC
   // Code with and without parallelogram selection, with 3 or 5 adaptive
   // mantissa bits (5 pays on coarse meshes with large residuals); keep the
   // smallest.
+  const VertexFans fans(tg, layout, cw);
   std::vector<uint8_t> best;
   uint8_t best_flags = 0;
   for (int select = 0; select <= 1; ++select) {
     for (int adaptive : {3, 5}) {
-      std::vector<uint8_t> coded = CodeResiduals(q, select != 0, adaptive, bits, tg, layout, cw, order);
+      std::vector<uint8_t> coded = CodeResiduals(q, select != 0, adaptive, bits, fans, n, order);
       if (best.empty() || coded.size() < best.size()) {
         best = std::move(coded);
         best_flags = uint8_t((select ? kFlagSelection : 0) | (adaptive << kMantissaShift));
@@ -505,7 +512,8 @@ Status DecodeGeometryTg(ByteReader* in, const TgConnectivity& tg, const Layout& 
   RangeDecoder dec(bytes, payload);
   auto models = std::make_unique<ResidualModels>();
   const CornerWelded cw(tg, layout);
-  Predictor pred(tg, layout, cw, bits);
+  const VertexFans fans(tg, layout, cw);
+  Predictor pred(fans, n, bits);
   const int32_t max_q = pred.max_q();
   std::vector<int32_t> q(size_t(n) * 3);
   Candidates cd;
