@@ -96,6 +96,12 @@ std::string Path(const std::string& name, const char* ext) {
   return test::SourceDir() + "/tests/golden/" + name + ext;
 }
 
+// The bytes of golden stream `name` (empty when it is missing).
+std::vector<uint8_t> ReadGolden(const std::string& name) {
+  std::ifstream f(Path(name, ".splm"), std::ios::binary);
+  return std::vector<uint8_t>((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
+}
+
 // Version 1.0 streams, and (attributes_q11) a version 1.4 stream of mode tg
 // with an attributes section.
 TEST(Golden, StreamsOfVersion1_0) {
@@ -114,9 +120,8 @@ TEST(Golden, StreamsOfVersion1_0) {
       std::ofstream(Path(g.name, ".digest")) << std::hex << Digest(*dec) << "\n";
       continue;
     }
-    std::ifstream f(Path(g.name, ".splm"), std::ios::binary);
-    ASSERT_TRUE(f) << "missing " << Path(g.name, ".splm");
-    std::vector<uint8_t> golden((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
+    std::vector<uint8_t> golden = ReadGolden(g.name);
+    ASSERT_FALSE(golden.empty()) << "missing " << Path(g.name, ".splm");
     uint64_t digest = 0;
     std::ifstream(Path(g.name, ".digest")) >> std::hex >> digest;
     // Old files keep decoding to the same mesh.
@@ -132,9 +137,8 @@ TEST(Golden, StreamsOfVersion1_0) {
 // tangent before the texture coordinates, so without tangent prediction,
 // and every other kind): it keeps decoding to the same mesh and attributes.
 TEST(Golden, AttributesStreamOfVersion1_3) {
-  std::ifstream f(Path("attributes_v1_3", ".splm"), std::ios::binary);
-  ASSERT_TRUE(f) << "missing " << Path("attributes_v1_3", ".splm");
-  std::vector<uint8_t> golden((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
+  std::vector<uint8_t> golden = ReadGolden("attributes_v1_3");
+  ASSERT_FALSE(golden.empty()) << "missing " << Path("attributes_v1_3", ".splm");
   ASSERT_GT(golden.size(), 6u);
   EXPECT_EQ(golden[5], 3) << "a version 1.3 stream";
   uint64_t digest = 0;
@@ -148,9 +152,8 @@ TEST(Golden, AttributesStreamOfVersion1_3) {
 // The 1.4 golden stream uses the tangent-from-normal prediction; the same
 // section in a stream that says 1.3 is corrupt.
 TEST(Golden, TangentFromNormalNeedsVersion1_4) {
-  std::ifstream f(Path("attributes_q11", ".splm"), std::ios::binary);
-  ASSERT_TRUE(f);
-  std::vector<uint8_t> golden((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
+  std::vector<uint8_t> golden = ReadGolden("attributes_q11");
+  ASSERT_FALSE(golden.empty()) << "missing " << Path("attributes_q11", ".splm");
   ASSERT_GT(golden.size(), 6u);
   EXPECT_EQ(golden[5], 4);
   auto info = Inspect(golden.data(), golden.size());
@@ -192,9 +195,8 @@ TEST(Golden, SurfacePredictionsOfVersion1_5) {
     std::ofstream(Path(name, ".digest")) << std::hex << Digest(*dec) << "\n";
     return;
   }
-  std::ifstream f(Path(name, ".splm"), std::ios::binary);
-  ASSERT_TRUE(f) << "missing " << Path(name, ".splm");
-  std::vector<uint8_t> golden((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
+  std::vector<uint8_t> golden = ReadGolden(name);
+  ASSERT_FALSE(golden.empty()) << "missing " << Path(name, ".splm");
   ASSERT_GT(golden.size(), 6u);
   EXPECT_EQ(golden[5], 5) << "a version 1.5 stream";
   auto info = Inspect(golden.data(), golden.size());
@@ -251,9 +253,8 @@ TEST(Golden, RefinedStreamOfVersion1_2) {
         .write(reinterpret_cast<const char*>(dec->positions.data()), std::streamsize(dec->positions.size() * 4));
     return;
   }
-  std::ifstream f(Path(name, ".splm"), std::ios::binary);
-  ASSERT_TRUE(f) << "missing " << Path(name, ".splm");
-  std::vector<uint8_t> golden((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
+  std::vector<uint8_t> golden = ReadGolden(name);
+  ASSERT_FALSE(golden.empty()) << "missing " << Path(name, ".splm");
   ASSERT_GT(golden.size(), 6u);
   EXPECT_EQ(golden[5], 2) << "a version 1.2 stream";
   uint64_t digest = 0;
@@ -289,9 +290,8 @@ TEST(Golden, RefinedStreamOfVersion1_2) {
 // exercises) fail cleanly or decode to valid meshes (CI runs this under
 // ASan and UBSan).
 TEST(Golden, DamagedRefinedStreamOfVersion1_2) {
-  std::ifstream f(Path("refined_v1_2", ".splm"), std::ios::binary);
-  ASSERT_TRUE(f);
-  std::vector<uint8_t> golden((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
+  std::vector<uint8_t> golden = ReadGolden("refined_v1_2");
+  ASSERT_FALSE(golden.empty()) << "missing " << Path("refined_v1_2", ".splm");
   auto info = Inspect(golden.data(), golden.size());
   ASSERT_TRUE(info.ok());
   EXPECT_GE(info->bspline.refine_layers, 3u);
@@ -307,21 +307,14 @@ TEST(Golden, DamagedRefinedStreamOfVersion1_2) {
   }
 }
 
-}  // namespace
-}  // namespace splinemesh
-
-namespace splinemesh {
-namespace {
-
 // DecodeOptions::timings: each stage of the stream's mode is timed, the
 // others stay 0, the laps add up to no more than the total, and the mesh is
 // the one decoded without it.
 TEST(Golden, DecodeTimingsChangeNothing) {
   for (const char* name : {"icosphere2_q12", "refined_v1_2", "attributes_v1_3"}) {
     SCOPED_TRACE(name);
-    std::ifstream f(Path(name, ".splm"), std::ios::binary);
-    ASSERT_TRUE(f) << "missing " << Path(name, ".splm");
-    const std::vector<uint8_t> bytes((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
+    const std::vector<uint8_t> bytes = ReadGolden(name);
+    ASSERT_FALSE(bytes.empty()) << "missing " << Path(name, ".splm");
     auto plain = Decode(bytes.data(), bytes.size());
     ASSERT_TRUE(plain.ok()) << plain.status().ToString();
     DecodeTimings t;
@@ -353,12 +346,6 @@ TEST(Golden, DecodeTimingsChangeNothing) {
   }
 }
 
-}  // namespace
-}  // namespace splinemesh
-
-namespace splinemesh {
-namespace {
-
 // DecodeCache: every layer prefix and layer count of the bspline golden
 // streams (one with refinement layers, one with surface-predicted
 // attributes), decoded with one cache, in an order that revisits streams,
@@ -371,9 +358,8 @@ TEST(Golden, DecodeCacheChangesNothing) {
   for (int round = 0; round < 2; ++round) {
     for (const char* name : {"refined_v1_2", "attributes_bspline_v1_5"}) {
       SCOPED_TRACE(name);
-      std::ifstream f(Path(name, ".splm"), std::ios::binary);
-      ASSERT_TRUE(f) << "missing " << Path(name, ".splm");
-      const std::vector<uint8_t> bytes((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
+      const std::vector<uint8_t> bytes = ReadGolden(name);
+      ASSERT_FALSE(bytes.empty()) << "missing " << Path(name, ".splm");
       auto info = Inspect(bytes.data(), bytes.size());
       ASSERT_TRUE(info.ok()) << info.status().ToString();
       std::vector<size_t> ends(info->bspline.layer_prefix.begin(), info->bspline.layer_prefix.end());
