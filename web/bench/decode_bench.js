@@ -58,7 +58,7 @@ async function inNode(streams, drc) {
 }
 
 async function inChromium(streams, drc) {
-  const puppeteer = require(path.join(web, 'node_modules', 'puppeteer-core'));
+  const {launch} = require(path.join(web, 'test', 'chromium.js'));
   const {start} = require(path.join(web, 'test', 'serve.js'));
   const data = fs.mkdtempSync(path.join(os.tmpdir(), 'splinemesh-decode-bench-'));
   const list = streams.map((s, i) => {
@@ -67,8 +67,7 @@ async function inChromium(streams, drc) {
   });
   fs.writeFileSync(path.join(data, 'mesh.drc'), drc);
   const server = await start({data});
-  const browser = await puppeteer.launch({executablePath: process.env.CHROMIUM || '/usr/bin/chromium', headless: true,
-                                          args: ['--no-sandbox']});
+  const browser = await launch();
   try {
     const page = await browser.newPage();
     await page.goto(`http://127.0.0.1:${server.address().port}/bench/decode_bench.html`);

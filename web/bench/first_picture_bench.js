@@ -37,7 +37,7 @@ if (!ours || !draco) {
   process.exit(2);
 }
 const web = path.join(__dirname, '..');
-const puppeteer = require(path.join(web, 'node_modules', 'puppeteer-core'));
+const {launch} = require(path.join(web, 'test', 'chromium.js'));
 const {start} = require(path.join(web, 'test', 'serve.js'));
 
 const median = (xs) => xs.slice().sort((a, b) => a - b)[Math.floor(xs.length / 2)];
@@ -48,10 +48,7 @@ const median = (xs) => xs.slice().sort((a, b) => a - b)[Math.floor(xs.length / 2
   fs.copyFileSync(draco, path.join(data, 'a.draco.glb'));
   const server = await start({data, throttle: rate, latency});
   const url = `http://127.0.0.1:${server.address().port}`;
-  const browser = await puppeteer.launch({
-    executablePath: process.env.CHROMIUM || '/usr/bin/chromium', headless: true,
-    args: ['--no-sandbox', '--use-angle=swiftshader', '--enable-unsafe-swiftshader', '--ignore-gpu-blocklist'],
-  });
+  const browser = await launch();
   const results = {splinemesh: {preloaded: [], cold: []}, draco: {preloaded: [], cold: []}};
   try {
     for (let run = 0; run < runs; ++run) {

@@ -34,7 +34,7 @@ require('./requirements.js').require([
 const out = outArg || fs.mkdtempSync(path.join(os.tmpdir(), 'splinemesh-browser-'));
 fs.mkdirSync(out, {recursive: true});
 const data = fs.mkdtempSync(path.join(os.tmpdir(), 'splinemesh-browser-data-'));
-const puppeteer = require(path.join(web, 'node_modules', 'puppeteer-core'));
+const {launch} = require('./chromium.js');
 const {start} = require('./serve.js');
 const {compressedStreams} = require('./glb.js');
 const {createDecoder} = require(path.join(web, 'dist', 'splinemesh.js'));
@@ -61,6 +61,14 @@ function maxDifference(a, b) {
   let m = 0;
   for (let i = 0; i < a.length; ++i) m = Math.max(m, Math.abs(a[i] - b[i]));
   return m;
+}
+
+// Two loads of a file gave the same meshes and the same progress events,
+// positions for positions.
+function sameLoad(a, b) {
+  return a.meshes.length === b.meshes.length && a.events.length === b.events.length &&
+         a.meshes.every((m, i) => maxDifference(m.positions, b.meshes[i].positions) === 0) &&
+         a.events.every((e, i) => maxDifference(e.positions, b.events[i].positions) === 0);
 }
 
 (async () => {
@@ -140,11 +148,7 @@ function maxDifference(a, b) {
   const decoder = await createDecoder();
   const server = await start({data});
   const url = `http://127.0.0.1:${server.address().port}`;
-  const browser = await puppeteer.launch({
-    executablePath: process.env.CHROMIUM || '/usr/bin/chromium',
-    headless: true,
-    args: ['--no-sandbox', '--use-angle=swiftshader', '--enable-unsafe-swiftshader', '--ignore-gpu-blocklist'],
-  });
+  const browser = await launch();
   let failures = 0;
   const check = (ok, what) => {
     console.log(`${ok ? 'ok  ' : 'FAIL'} ${what}`);
@@ -198,11 +202,7 @@ function maxDifference(a, b) {
       const size = fs.statSync(path.join(data, name)).size;
       const r = await page.evaluate((u) => window.loadModel(u, true, {ranges: true, headBytes: 1024}), `${url}/data/${name}`);
       const whole = await page.evaluate((u) => window.loadModel(u, true), `${url}/data/${name}`);
-      const same = r.meshes.length === whole.meshes.length &&
-                   r.meshes.every((m, i) => maxDifference(m.positions, whole.meshes[i].positions) === 0) &&
-                   r.events.length === whole.events.length &&
-                   r.events.every((e, i) => maxDifference(e.positions, whole.events[i].positions) === 0);
-      check(same && r.fetched.size === size && r.fetched.bytes <= size,
+      check(sameLoad(r, whole) && r.fetched.size === size && r.fetched.bytes <= size,
             `${name} by Range requests: the same ${r.events.length} layers, ${r.fetched.bytes} of ${size} bytes in ${r.fetched.requests} requests`);
       const layered = refs.length === 1 && refs[0].st.layers.length > 1;
       if (layered) {
@@ -218,12 +218,9 @@ function maxDifference(a, b) {
     // A .gltf and its .bin by Range requests, and a server that ignores Range: the same layers.
     const gltfWhole = await page.evaluate((u) => window.loadModel(u, true), `${url}/data/layers.gltf`);
     const gltfRanges = await page.evaluate((u) => window.loadModel(u, true, {ranges: true, headBytes: 1024}), `${url}/data/layers.gltf`);
-    const sameAs = (a, b) => a.meshes.length === b.meshes.length && a.events.length === b.events.length &&
-      a.meshes.every((m, i) => maxDifference(m.positions, b.meshes[i].positions) === 0) &&
-      a.events.every((e, i) => maxDifference(e.positions, b.events[i].positions) === 0);
     const bin = fs.readdirSync(data).find((f) => /^layers.*\.bin$/.test(f));
     const gltfSize = fs.statSync(path.join(data, 'layers.gltf')).size + (bin ? fs.statSync(path.join(data, bin)).size : 0);
-    check(gltfWhole.events.length === 3 && sameAs(gltfRanges, gltfWhole) && gltfRanges.fetched.bytes <= gltfSize &&
+    check(gltfWhole.events.length === 3 && sameLoad(gltfRanges, gltfWhole) && gltfRanges.fetched.bytes <= gltfSize &&
           gltfRanges.events[0].fetchedBytes < gltfSize,
           `layers.gltf by Range requests: the same ${gltfRanges.events.length} layers, ${gltfRanges.fetched.bytes} of ${gltfSize} bytes, ` +
           `the first layer after ${gltfRanges.events[0].fetchedBytes}`);
@@ -242,7 +239,7 @@ function maxDifference(a, b) {
       const wholeRef = await page.evaluate((u) => window.loadModel(u, true), `${url}/data/refined.glb`);
       const noRanges = await page.evaluate((u) => window.loadModel(u, true, {ranges: true, headBytes: 1024}), `${plainUrl}/data/refined.glb`);
       const size = fs.statSync(path.join(data, 'refined.glb')).size;
-      check(sameAs(noRanges, wholeRef) && noRanges.fetched.bytes === size && noRanges.fetched.requests === 1,
+      check(sameLoad(noRanges, wholeRef) && noRanges.fetched.bytes === size && noRanges.fetched.requests === 1,
             `refined.glb from a server without Range: the same ${noRanges.events.length} layers, ${noRanges.fetched.bytes} bytes in ${noRanges.fetched.requests} request`);
     } finally {
       plainServer.close();

@@ -148,6 +148,12 @@ export class SplinemeshDecoderPool {
 const INDEX_ARRAYS = {5121: Uint8Array, 5123: Uint16Array, 5125: Uint32Array};
 let nextPluginId = 0;
 
+// The values of attribute `id` of a decoded mesh (the extension's ids count
+// from 1), or null when the mesh has no such attribute.
+function attributeArray(mesh, id) {
+  return id > 0 && id <= mesh.attributes.length ? mesh.attributes[id - 1].array : null;
+}
+
 // The extension's layer ends, if they are usable: strictly increasing
 // integers within the buffer view (else none: the stream is decoded whole,
 // and the validator reports the table).
@@ -171,7 +177,8 @@ function LayerEnds(ext, view) {
 //   loader.register((parser) => new SplinemeshGLTFPlugin(parser, {pool, progressive: true, source}));
 //   const gltf = await loader.parseAsync(source.json, source.resourcePath);
 //
-// source.fetchedBytes counts the bytes received, source.requests the requests.
+// source.fetchedBytes counts the bytes received, source.requests the
+// requests, source.fileBytes the files' sizes.
 export class SplinemeshRangeSource {
   static async open(url, options = {}) {
     const source = new SplinemeshRangeSource(url, options);
@@ -299,6 +306,13 @@ export class SplinemeshRangeSource {
       // No uri (an EXT_meshopt_compression fallback buffer): no data to read.
       return {url: b.uri === undefined ? null : new URL(b.uri, this.resourcePath).href, offset: 0, byteLength: b.byteLength};
     });
+  }
+
+  // The size of every file read (as its server said), in bytes.
+  get fileBytes() {
+    let n = 0;
+    for (const f of this.files.values()) n += f.size || 0;
+    return n;
   }
 
   // Whether buffer `index` has bytes to read.
@@ -435,11 +449,7 @@ export class SplinemeshGLTFPlugin {
   _fill(prim, ext, mesh, record) {
     const json = this.parser.json;
     const ids = ext.attributes || {};
-    const data = (semantic, ids) => {
-      if (semantic === 'POSITION') return mesh.positions;
-      const id = ids[semantic];
-      return id > 0 && id <= mesh.attributes.length ? mesh.attributes[id - 1].array : null;
-    };
+    const data = (semantic, ids) => (semantic === 'POSITION' ? mesh.positions : attributeArray(mesh, ids[semantic]));
     const give = (accessorIndex, array) => {
       const accessor = json.accessors[accessorIndex];
       if (!accessor || accessor.bufferView !== undefined || !array) return;
@@ -453,10 +463,7 @@ export class SplinemeshGLTFPlugin {
     }
     (prim.targets || []).forEach((target, t) => {
       const targetIds = (ext.targets && ext.targets[t]) || {};
-      for (const [semantic, accessorIndex] of Object.entries(target)) {
-        const id = targetIds[semantic];
-        give(accessorIndex, id > 0 && id <= mesh.attributes.length ? mesh.attributes[id - 1].array : null);
-      }
+      for (const [semantic, accessorIndex] of Object.entries(target)) give(accessorIndex, attributeArray(mesh, targetIds[semantic]));
     });
     if (prim.indices !== undefined) {
       const accessor = json.accessors[prim.indices];
@@ -537,8 +544,8 @@ export class SplinemeshGLTFPlugin {
     record.layer = k;
     const changed = [['position', mesh.positions]];
     for (const [semantic, name] of [['NORMAL', 'normal'], ['TANGENT', 'tangent']]) {
-      const id = record.ids[semantic];
-      if (id > 0 && id <= mesh.attributes.length) changed.push([name, mesh.attributes[id - 1].array]);
+      const array = attributeArray(mesh, record.ids[semantic]);
+      if (array) changed.push([name, array]);
     }
     const done = new Set();
     for (const object of targets.get(record.m + '/' + record.p) || []) {

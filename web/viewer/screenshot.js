@@ -8,7 +8,7 @@
 'use strict';
 const path = require('path');
 const web = path.join(__dirname, '..');
-const puppeteer = require(path.join(web, 'node_modules', 'puppeteer-core'));
+const {launch} = require(path.join(web, 'test', 'chromium.js'));
 const {start} = require(path.join(web, 'test', 'serve.js'));
 
 (async () => {
@@ -18,10 +18,7 @@ const {start} = require(path.join(web, 'test', 'serve.js'));
     process.exit(2);
   }
   const server = await start({data});
-  const browser = await puppeteer.launch({
-    executablePath: process.env.CHROMIUM || '/usr/bin/chromium', headless: true,
-    args: ['--no-sandbox', '--use-angle=swiftshader', '--enable-unsafe-swiftshader', '--ignore-gpu-blocklist'],
-  });
+  const browser = await launch();
   try {
     const page = await browser.newPage();
     await page.setViewport({width: 1280, height: 640});

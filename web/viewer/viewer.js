@@ -270,8 +270,7 @@ async function load(view, input) {
       source = await SplinemeshRangeSource.open(input.url);
       loader.register(plugin({progressive: true, source}));
       gltf = await loader.parseAsync(source.json, source.resourcePath);
-      const files = [...source.files.values()];
-      stats.fileBytes = files.reduce((n, f) => n + (f.size || 0), 0) || undefined;
+      stats.fileBytes = source.fileBytes || undefined;
       stats.fetchedBytes = source.fetchedBytes;
     } else if (input.url) {
       // As a three.js application loads a file: all of it, then parse.
