@@ -4,7 +4,7 @@
 // edgebreaker, -cl 10) on every mesh of a directory.
 //
 //   splinemesh_bench tg [--meshes DIR] [--qp 8,10,12,14] [--repeat N] [--json FILE]
-//   splinemesh_bench bspline [--meshes DIR] [--names a,b,...] [--bpv 2,2.5,3,4,6,8] [--json FILE]
+//   splinemesh_bench bspline [--meshes DIR] [--names a,b,...] [--bpv 2,2.5,3,4,6,8] [--stretch S] [--json FILE]
 //   splinemesh_bench refine [--meshes DIR] [--names ...] [--qp ...] [--splits ...] [--control ...]
 //                           [--sparse T] [--patches N] [--grid N]
 //   splinemesh_bench nearlossless [--meshes DIR] [--names ...] [--qp 8,10,12]
@@ -12,6 +12,9 @@
 //   splinemesh_bench compare [--meshes DIR] [--out DIR] [--jobs N]
 //   splinemesh_bench assets [--gltf DIR] [--tools DIR]   (assets.cc)
 //   splinemesh_bench normals [--meshes DIR] [--qp 14] [--qn 10] [FILE ...]
+//   splinemesh_bench errors [--meshes DIR] [--names a,b] [--bpv 2,3,4,6] [--out DIR]  (errors.cc)
+//   splinemesh_bench paper [--meshes DIR] [--names a,b] [--out docs/paper] [--jobs N]   (paper.cc)
+//   splinemesh_bench stages MESH [--mode tg|bspline] [--qp 12] [--bpv 3] [--repeat 3]
 //
 // The bspline bench encodes each mesh at every total rate (--bpv), decodes
 // it, and measures the symmetric Hausdorff and RMS surface distance to the
@@ -38,15 +41,17 @@
 
 #include "assets.h"
 #include "baselines.h"
+#include "bench_util.h"
 #include "compare.h"
 #include "distortion.h"
+#include "errors.h"
 #include "geometry_choice.h"
 #include "mesh_io.h"
+#include "paper.h"
 #include "splinemesh/splinemesh.h"
 
 namespace splinemesh {
 namespace {
-
 
 double BestMs(int repeat, const std::function<void()>& f) {
   double best = 1e30;
@@ -57,77 +62,6 @@ double BestMs(int repeat, const std::function<void()>& f) {
     best = std::min(best, std::chrono::duration<double, std::milli>(t1 - t0).count());
   }
   return best;
-}
-
-// "a,b,c" -> {"a", "b", "c"}; "" -> {""}.
-std::vector<std::string> SplitCommas(const std::string& s) {
-  std::vector<std::string> out;
-  for (size_t start = 0;;) {
-    const size_t comma = s.find(',', start);
-    out.push_back(s.substr(start, comma == std::string::npos ? std::string::npos : comma - start));
-    if (comma == std::string::npos) break;
-    start = comma + 1;
-  }
-  return out;
-}
-
-std::vector<int> ParseList(const std::string& s) {
-  std::vector<int> out;
-  for (const std::string& x : SplitCommas(s)) {
-    if (!x.empty()) out.push_back(std::stoi(x));
-  }
-  return out;
-}
-
-std::vector<double> ParseDoubles(const std::string& s) {
-  std::vector<double> out;
-  for (const std::string& x : SplitCommas(s)) {
-    if (!x.empty()) out.push_back(std::stod(x));
-  }
-  return out;
-}
-
-// The .obj, .ply and .stl files of `dir`, sorted; prints why when there
-// are none.
-std::vector<std::string> MeshFiles(const std::string& dir) {
-  std::vector<std::string> files;
-  std::error_code ec;
-  for (const auto& e : std::filesystem::directory_iterator(dir, ec)) {
-    const std::string ext = LowercaseExtension(e.path().string());
-    if (ext == ".obj" || ext == ".ply" || ext == ".stl") files.push_back(e.path().string());
-  }
-  if (ec || files.empty()) {
-    std::fprintf(stderr, "no meshes in %s\n", dir.c_str());
-    return {};
-  }
-  std::sort(files.begin(), files.end());
-  return files;
-}
-
-// The welded mesh of file `path`; prints why not and returns false when it
-// cannot be read.
-bool LoadWelded(const std::string& path, Mesh* mesh) {
-  auto data = ReadMeshFile(path);
-  if (!data.ok()) {
-    std::fprintf(stderr, "%s: %s\n", path.c_str(), data.status().ToString().c_str());
-    return false;
-  }
-  *mesh = WeldedMesh(*data);
-  return true;
-}
-
-// The welded mesh `name` (.obj, .ply or .stl) of `dir`; prints why not and
-// returns false when it cannot be read.
-bool LoadNamedMesh(const std::string& dir, const std::string& name, Mesh* mesh) {
-  std::string path;
-  for (const char* ext : {".obj", ".ply", ".stl"}) {
-    if (std::filesystem::exists(dir + "/" + name + ext)) path = dir + "/" + name + ext;
-  }
-  if (path.empty()) {
-    std::fprintf(stderr, "%s: not found in %s\n", name.c_str(), dir.c_str());
-    return false;
-  }
-  return LoadWelded(path, mesh);
 }
 
 int RunTg(int argc, char** argv) {
@@ -258,6 +192,7 @@ int RunBspline(int argc, char** argv) {
     else if (a == "--json" && i + 1 < argc) json_path = argv[++i];
     else if (a == "--patches" && i + 1 < argc) base.patches = uint32_t(std::stoi(argv[++i]));
     else if (a == "--grid" && i + 1 < argc) base.grid = std::stoi(argv[++i]);
+    else if (a == "--stretch" && i + 1 < argc) base.stretch_steps = std::stoi(argv[++i]);
     else if (a == "--corner-bits" && i + 1 < argc) base.corner_bits = std::stoi(argv[++i]);
     else if (a == "--layers" && i + 1 < argc) base.layers = std::stoi(argv[++i]);
     else if (a == "--resampled-fit") base.resampled_fit = true;
@@ -634,17 +569,8 @@ int RunCompareBench(int argc, char** argv) {
       return 2;
     }
   }
-  std::vector<std::string> files;
-  std::error_code ec;
-  for (const auto& e : std::filesystem::directory_iterator(dir, ec)) {
-    const std::string x = e.path().extension().string();
-    if (x == ".obj" || x == ".ply" || x == ".stl") files.push_back(e.path().string());
-  }
-  if (ec || files.empty()) {
-    std::fprintf(stderr, "no meshes in %s\n", dir.c_str());
-    return 1;
-  }
-  std::sort(files.begin(), files.end());
+  const std::vector<std::string> files = MeshFiles(dir);
+  if (files.empty()) return 1;
   struct Range {
     double lo, hi;
   };
@@ -939,6 +865,69 @@ int RunLocal(int argc, char** argv) {
   return 0;
 }
 
+// The decoder's stages (DecodeTimings), best of --repeat decodes of one
+// mesh in one mode: where the decode time goes.
+int RunStages(int argc, char** argv) {
+  if (argc < 1) {
+    std::fprintf(stderr, "usage: splinemesh_bench stages MESH [--mode tg|bspline] [--qp 12] [--bpv 3] [--repeat 3]\n");
+    return 2;
+  }
+  const std::string path = argv[0];
+  EncodeOptions o;
+  o.mode = GeometryMode::kBspline;
+  o.target_bpv = 3;
+  int repeat = 3;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (a == "--mode" && i + 1 < argc) {
+      const std::string m = argv[++i];
+      if (m != "tg" && m != "bspline") {
+        std::fprintf(stderr, "--mode: tg or bspline\n");
+        return 2;
+      }
+      o.mode = m == "tg" ? GeometryMode::kTg : GeometryMode::kBspline;
+    } else if (a == "--qp" && i + 1 < argc) o.position_bits = std::stoi(argv[++i]);
+    else if (a == "--bpv" && i + 1 < argc) o.target_bpv = std::stod(argv[++i]);
+    else if (a == "--repeat" && i + 1 < argc) repeat = std::max(1, std::stoi(argv[++i]));
+    else {
+      std::fprintf(stderr, "unknown argument %s\n", a.c_str());
+      return 2;
+    }
+  }
+  if (o.mode == GeometryMode::kTg) o.target_bpv = 0;
+  Mesh mesh;
+  if (!LoadWelded(path, &mesh)) return 1;
+  auto enc = Encode(mesh, o);
+  if (!enc.ok()) {
+    std::fprintf(stderr, "%s: %s\n", path.c_str(), enc.status().ToString().c_str());
+    return 1;
+  }
+  DecodeTimings best;
+  best.total = 1e30;
+  for (int r = 0; r < repeat; ++r) {
+    DecodeTimings t;
+    DecodeOptions d;
+    d.timings = &t;
+    auto dec = Decode(enc->bytes.data(), enc->bytes.size(), d);
+    if (!dec.ok()) {
+      std::fprintf(stderr, "%s: %s\n", path.c_str(), dec.status().ToString().c_str());
+      return 1;
+    }
+    if (t.total < best.total) best = t;
+  }
+  std::printf("%s: %u vertices, %zu bytes, best of %d decodes (ms)\n\n| stage | ms | share |\n|---|---|---|\n",
+              path.c_str(), unsigned(mesh.num_vertices()), enc->bytes.size(), repeat);
+  const std::pair<const char*, double> rows[] = {
+      {"sections", best.sections},         {"connectivity", best.connectivity}, {"geometry tg", best.geometry_tg},
+      {"patches", best.patches},           {"parameterize", best.parameterize}, {"image", best.image},
+      {"surfaces", best.surfaces},         {"refine", best.refine},             {"attributes", best.attributes}};
+  for (const auto& [name, ms] : rows) {
+    if (ms > 0) std::printf("| %s | %.1f | %.0f%% |\n", name, ms, 100 * ms / best.total);
+  }
+  std::printf("| total | %.1f | |\n", best.total);
+  return 0;
+}
+
 }  // namespace
 }  // namespace splinemesh
 
@@ -951,10 +940,13 @@ int main(int argc, char** argv) {
   if (argc >= 2 && std::strcmp(argv[1], "compare") == 0) return splinemesh::RunCompareBench(argc - 2, argv + 2);
   if (argc >= 2 && std::strcmp(argv[1], "assets") == 0) return splinemesh::RunAssets(argc - 2, argv + 2);
   if (argc >= 2 && std::strcmp(argv[1], "normals") == 0) return splinemesh::RunNormals(argc - 2, argv + 2);
+  if (argc >= 2 && std::strcmp(argv[1], "errors") == 0) return splinemesh::RunErrors(argc - 2, argv + 2);
+  if (argc >= 2 && std::strcmp(argv[1], "paper") == 0) return splinemesh::RunPaper(argc - 2, argv + 2);
+  if (argc >= 2 && std::strcmp(argv[1], "stages") == 0) return splinemesh::RunStages(argc - 2, argv + 2);
   if (argc >= 2 && std::strcmp(argv[1], "local") == 0) return splinemesh::RunLocal(argc - 2, argv + 2);
   std::fprintf(stderr,
                "usage: splinemesh_bench tg [--meshes DIR] [--qp 8,10,12,14] [--repeat N] [--json FILE]\n"
-               "       splinemesh_bench bspline [--meshes DIR] [--names a,b] [--bpv 2,3,4] [--patches N] [--grid N]"
+               "       splinemesh_bench bspline [--meshes DIR] [--names a,b] [--bpv 2,3,4] [--patches N] [--grid N] [--stretch S]"
                " [--json FILE]\n"
                "       splinemesh_bench refine [--names a,b] [--qp 8,10] [--splits 0,2] [--control 0.25,1]"
                " [--sparse T] [--patches N] [--grid N]\n"
@@ -963,6 +955,9 @@ int main(int argc, char** argv) {
                "       splinemesh_bench compare [--meshes DIR] [--out DIR] [--jobs N]\n"
                "       splinemesh_bench assets [--gltf DIR] [--tools DIR]\n"
                "       splinemesh_bench normals [--meshes DIR] [--qp 14] [--qn 10] [FILE ...]\n"
-               "       splinemesh_bench local [--meshes DIR] [--ratios 1,1.5,2,3]\n");
+               "       splinemesh_bench local [--meshes DIR] [--ratios 1,1.5,2,3]\n"
+               "       splinemesh_bench errors [--meshes DIR] [--names a,b] [--bpv 2,3,4,6] [--out DIR]\n"
+               "       splinemesh_bench paper [--meshes DIR] [--names a,b] [--out docs/paper] [--jobs N] [--rates 2,3,4]\n"
+               "       splinemesh_bench stages MESH [--mode tg|bspline] [--qp 12] [--bpv 3] [--repeat 3]\n");
   return 2;
 }

@@ -301,7 +301,8 @@ int main(int argc, char** argv) {
       ->delimiter(',')
       ->check(CLI::Range(0.01, 1000.0));
   compare->add_option("--codecs", cmp.codecs,
-                      "Comma-separated subset of splinemesh,bspline,tg,draco,meshopt,meshopt+zstd,spectral (default: all)")
+                      "Comma-separated codecs: splinemesh,bspline,tg,draco,meshopt,meshopt+zstd,spectral (the default), "
+                      "and paper (mode bspline in the paper's setting: 50 patches of 24x24, no refinement)")
       ->delimiter(',');
   compare->add_option("--jobs", cmp.jobs, "Runs at once (timings are cleanest with 1)")->check(CLI::Range(1, 64));
   compare->add_flag("-q,--quiet", cmp.quiet, "Print nothing on success");
@@ -369,7 +370,7 @@ int main(int argc, char** argv) {
     if (!splinemesh::IsGltfPath(cmp.input) && !splinemesh::IsMeshPath(cmp.input)) {
       return Usage("compare: input must be .gltf, .glb, .obj, .ply or .stl: " + cmp.input);
     }
-    const std::vector<std::string> known = splinemesh::AllCompareCodecs();
+    const std::vector<std::string> known = splinemesh::KnownCompareCodecs();
     for (const std::string& c : cmp.codecs) {
       if (std::find(known.begin(), known.end(), c) == known.end()) return Usage("compare: unknown codec '" + c + "'");
     }

@@ -87,6 +87,28 @@ Status RunJob(const Mesh& mesh, const Job& job, bool want_raw, bool want_zstd, s
       p.distortion = c.distortion.back();
       measured = true;
     }
+  } else if (job.codec == "paper") {
+    // The paper's setting (its section 3): 50 patches of 24 x 24 control
+    // points, degree 2, the control image's JPEG 2000 layers only.
+    EncodeOptions o;
+    o.mode = GeometryMode::kBspline;
+    o.patches = kPaperPatches;
+    o.grid = kPaperGrid;
+    o.degree = 2;
+    o.target_bpv = job.rate;
+    p.parameter = "bpv=" + Fmt("%g", job.rate);
+    const auto t0 = Clock::now();
+    SM_ASSIGN_OR_RETURN(EncodedMesh e, Encode(mesh, o));
+    const auto t1 = Clock::now();
+    SM_ASSIGN_OR_RETURN(p.decoded, Decode(e.bytes.data(), e.bytes.size()));
+    p.encode_ms = Ms(t0, t1);
+    p.decode_ms = Ms(t1, Clock::now());
+    p.bytes = e.bytes.size();
+    const double conn = SectionBits(e.stats, "connectivity") + SectionBits(e.stats, "topology");
+    p.connectivity_bpv = conn / nv;
+    p.geometry_bpv = (8.0 * double(p.bytes) - conn) / nv;
+    p.note = "bspline " + std::to_string(e.stats.bspline.patches) + "x" + std::to_string(e.stats.bspline.grid) + "^2";
+    map = std::move(e.vertex_map);
   } else if (job.codec == "tg") {
     EncodeOptions o;
     o.mode = GeometryMode::kTg;
@@ -234,7 +256,7 @@ std::vector<const ComparePoint*> Sweep(const CompareResult& r, const std::string
 
 std::vector<std::string> CodecsIn(const CompareResult& r) {
   std::vector<std::string> out;
-  for (const std::string& c : AllCompareCodecs()) {
+  for (const std::string& c : KnownCompareCodecs()) {
     if (!Sweep(r, c).empty()) out.push_back(c);
   }
   return out;
@@ -244,6 +266,12 @@ std::vector<std::string> CodecsIn(const CompareResult& r) {
 
 std::vector<std::string> AllCompareCodecs() {
   return {"splinemesh", "bspline", "tg", "draco", "meshopt", "meshopt+zstd", "spectral"};
+}
+
+std::vector<std::string> KnownCompareCodecs() {
+  std::vector<std::string> known = AllCompareCodecs();
+  known.insert(known.begin() + 2, "paper");
+  return known;
 }
 
 double BytesAtHausdorff(const std::vector<const ComparePoint*>& sweep, double hausdorff) {
@@ -280,11 +308,11 @@ double BytesAtError(const std::vector<const ComparePoint*>& sweep_in, double err
 
 Result<CompareResult> RunCompare(const Mesh& mesh, const CompareOptions& options) {
   if (mesh.num_faces() == 0) return InvalidArgument("compare: the mesh has no triangles");
-  const std::vector<std::string> all = AllCompareCodecs();
+  const std::vector<std::string> all = KnownCompareCodecs();
   for (const std::string& c : options.codecs) {
     if (std::find(all.begin(), all.end(), c) == all.end()) {
       return InvalidArgument("compare: unknown codec '" + c +
-                             "' (known: splinemesh, bspline, tg, draco, meshopt, meshopt+zstd, spectral)");
+                             "' (known: splinemesh, bspline, paper, tg, draco, meshopt, meshopt+zstd, spectral)");
     }
   }
   for (double r : options.rates) {
@@ -294,7 +322,7 @@ Result<CompareResult> RunCompare(const Mesh& mesh, const CompareOptions& options
     return std::find(options.codecs.begin(), options.codecs.end(), c) != options.codecs.end();
   };
   std::vector<Job> jobs;
-  for (const std::string& c : {std::string("splinemesh"), std::string("bspline")}) {
+  for (const std::string& c : {std::string("splinemesh"), std::string("bspline"), std::string("paper")}) {
     if (!wants(c)) continue;
     for (double r : options.rates) jobs.push_back({c, 0, r});
   }

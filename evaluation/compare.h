@@ -8,6 +8,9 @@
 // Codecs:
 //   splinemesh    the product: `encode` (mode auto) at each --rates bpv
 //   bspline       mode bspline at each --rates bpv
+//   paper         mode bspline in the paper's setting (50 patches of 24 x 24,
+//                 degree 2, JPEG 2000 layers, no refinement) at each --rates
+//                 bpv; not run unless asked for
 //   tg            mode tg, qp 3..16 (the MPEG-4 / Touma-Gotsman-style codec)
 //   draco         libdraco, edgebreaker, -cl 10, qp 3..16
 //   meshopt       meshoptimizer index + vertex codecs, position bits 4..16
@@ -28,7 +31,15 @@
 
 namespace splinemesh {
 
+// The codecs compare runs by default.
 std::vector<std::string> AllCompareCodecs();
+// Those and the ones it runs only when asked for ("paper"), in the order
+// its tables and plots list them.
+std::vector<std::string> KnownCompareCodecs();
+
+// The paper's layout (its section 3), the "paper" codec's.
+constexpr uint32_t kPaperPatches = 50;
+constexpr int kPaperGrid = 24;
 
 struct CompareOptions {
   std::vector<double> rates = {2, 3, 4, 6, 8, 12, 16};  // bits per vertex, for splinemesh and bspline

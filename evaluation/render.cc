@@ -79,8 +79,22 @@ Camera CameraFor(const Mesh& m) {
   return c;
 }
 
-Result<Image> RenderMesh(const Mesh& m, const Camera& cam, int width, int height) {
+void HeatColor(double t, float rgb[3]) {
+  // Piecewise linear through five stops (a "jet"-like map without its
+  // dark ends, so that the shading still reads).
+  static const float kStops[5][3] = {{0.15f, 0.25f, 0.85f}, {0.1f, 0.7f, 0.9f}, {0.3f, 0.8f, 0.3f},
+                                     {0.95f, 0.85f, 0.2f}, {0.9f, 0.15f, 0.1f}};
+  t = std::clamp(std::isfinite(t) ? t : 1.0, 0.0, 1.0) * 4;
+  const int i = std::min(3, int(t));
+  const float f = float(t - i);
+  for (int k = 0; k < 3; ++k) rgb[k] = kStops[i][k] + f * (kStops[i + 1][k] - kStops[i][k]);
+}
+
+Result<Image> RenderMesh(const Mesh& m, const Camera& cam, int width, int height, const std::vector<float>* vertex_rgb) {
   if (width <= 0 || height <= 0 || width > 8192 || height > 8192) return InvalidArgument("render: bad image size");
+  if (vertex_rgb != nullptr && vertex_rgb->size() != size_t(m.num_vertices()) * 3) {
+    return InvalidArgument("render: vertex colours do not match the vertices");
+  }
   Image img;
   img.width = width;
   img.height = height;
@@ -149,7 +163,15 @@ Result<Image> RenderMesh(const Mesh& m, const Camera& cam, int width, int height
       const double diffuse = 0.75 * std::max(0.0, Dot(n, key)) + 0.25 * std::max(0.0, Dot(n, fill));
       const V h = Normalized(Sub(key, d));
       const double spec = 0.25 * std::pow(std::max(0.0, Dot(n, h)), 40);
-      const double base[3] = {0.78, 0.80, 0.86};
+      double base[3] = {0.78, 0.80, 0.86};
+      if (vertex_rgb != nullptr) {
+        const size_t f = rh.hit.primID;
+        const double w[3] = {1.0 - rh.hit.u - rh.hit.v, rh.hit.u, rh.hit.v};
+        for (int k = 0; k < 3; ++k) {
+          base[k] = 0;
+          for (int j = 0; j < 3; ++j) base[k] += w[j] * (*vertex_rgb)[3 * size_t(m.indices[3 * f + j]) + k];
+        }
+      }
       for (int k = 0; k < 3; ++k) {
         const double c = 0.12 + base[k] * diffuse + spec;
         px[k] = uint8_t(std::clamp(c, 0.0, 1.0) * 255 + 0.5);

@@ -30,7 +30,13 @@ struct Camera {
 };
 Camera CameraFor(const Mesh& reference);
 
-Result<Image> RenderMesh(const Mesh& mesh, const Camera& camera, int width, int height);
+// With vertex_rgb (3 values in [0, 1] per vertex), the surface takes those
+// colours, interpolated across each face, instead of its grey.
+Result<Image> RenderMesh(const Mesh& mesh, const Camera& camera, int width, int height,
+                         const std::vector<float>* vertex_rgb = nullptr);
+// A colour map for errors: t in [0, 1] from dark blue through green and
+// yellow to red (values outside are clamped), 3 values in [0, 1].
+void HeatColor(double t, float rgb[3]);
 // Images of the same height next to each other, 4-pixel white gaps.
 Image SideBySide(const std::vector<Image>& images);
 Status WritePng(const std::string& path, const Image& image);

@@ -196,6 +196,34 @@ TEST_P(BsplineGenerated, InspectReportsThePatches) {
 INSTANTIATE_TEST_SUITE_P(Generated, BsplineGenerated, ::testing::ValuesIn(BsplineMeshes()),
                          [](const auto& info) { return info.param.first; });
 
+// The encoder's per-vertex wedge counts (BsplineStats::vertex_wedges) on
+// closed meshes: one per decoded vertex, none zero (every vertex is on a
+// patch), and the vertices on seams (two or more wedges) account for every
+// wedge of every patch's boundary loop (patch_boundary, what the stream
+// says) but the tips of the cut paths that end inside a patch (one wedge,
+// on its loop once).
+TEST(Bspline, VertexWedgesAccountForTheBoundaryLoops) {
+  for (const Mesh& mesh : {test::Torus(40, 20), test::UvSphere(30, 16)}) {
+    auto enc = Encode(mesh, Bspline(6, 6));
+    ASSERT_TRUE(enc.ok()) << enc.status().ToString();
+    const BsplineStats& b = enc->stats.bspline;
+    ASSERT_EQ(b.vertex_wedges.size(), enc->vertex_map.size());
+    uint64_t seam_wedges = 0, seams = 0;
+    for (uint8_t w : b.vertex_wedges) {
+      EXPECT_GT(w, 0);
+      if (w >= 2) {
+        seam_wedges += w;
+        ++seams;
+      }
+    }
+    uint64_t loops = 0;
+    for (uint32_t l : b.patch_boundary) loops += l;
+    EXPECT_GT(seams, 0u);
+    EXPECT_LE(seam_wedges, loops);
+    EXPECT_LE(loops - seam_wedges, b.cut_paths);
+  }
+}
+
 // Degree-2 B-splines reproduce affine maps, so both fitters must recover
 // x = u, y = v, z = 2u - 3v + 1 from a regular triangulated grid of samples.
 TEST(Bspline, BothFittersReproduceAnAffineMap) {

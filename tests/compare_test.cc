@@ -9,6 +9,7 @@
 #include <unistd.h>
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
@@ -221,6 +222,64 @@ TEST_F(CompareTest, RendersAreNonEmptyImagesOfTheRightSize) {
   }
   EXPECT_GT(object, size_t(320 * 320 / 10));
   EXPECT_GT(hi - lo, 60) << "shading varies across the surface";
+}
+
+// Vertex colours replace the grey: a mesh coloured red renders red where
+// it is hit (but in the shadows and highlights), the grey one nowhere, and
+// colours that do not match the vertices are refused.
+TEST_F(CompareTest, RendersVertexColours) {
+  std::vector<float> red(size_t(mesh_->num_vertices()) * 3, 0.0f);
+  for (size_t i = 0; i < red.size(); i += 3) red[i] = 1.0f;
+  for (const std::vector<float>* colours : {&red, static_cast<std::vector<float>*>(nullptr)}) {
+    auto img = RenderMesh(*mesh_, CameraFor(*mesh_), 160, 160, colours);
+    ASSERT_TRUE(img.ok()) << img.status().ToString();
+    size_t object = 0, reddish = 0;
+    for (size_t i = 0; i < img->rgb.size(); i += 3) {
+      const int r = img->rgb[i], g = img->rgb[i + 1], b = img->rgb[i + 2];
+      if (r == g && g == b && r >= 235) continue;  // background
+      ++object;
+      if (r > g + 40 && r > b + 40) ++reddish;
+    }
+    EXPECT_GT(object, size_t(160 * 160 / 10));
+    if (colours != nullptr) EXPECT_GT(reddish, object * 3 / 4);
+    else EXPECT_EQ(reddish, 0u);
+  }
+  red.pop_back();
+  EXPECT_EQ(RenderMesh(*mesh_, CameraFor(*mesh_), 16, 16, &red).status().code(), StatusCode::kInvalidArgument);
+  // The heat scale runs from blue to red and clamps.
+  float lo[3], hi[3], over[3];
+  HeatColor(0, lo);
+  HeatColor(1, hi);
+  HeatColor(7, over);
+  EXPECT_GT(lo[2], lo[0]);
+  EXPECT_GT(hi[0], hi[2]);
+  for (int k = 0; k < 3; ++k) EXPECT_EQ(over[k], hi[k]);
+}
+
+// The paper's setting is a codec compare runs only when asked for: 50
+// patches of 24 x 24 (more where the segmentation splits), no refinement.
+TEST(Compare, PaperSettingOnlyWhenAskedFor) {
+  const std::vector<std::string> defaults = AllCompareCodecs(), known = KnownCompareCodecs();
+  EXPECT_EQ(std::count(defaults.begin(), defaults.end(), "paper"), 0);
+  EXPECT_EQ(std::count(known.begin(), known.end(), "paper"), 1);
+  const Mesh m = test::Torus(120, 60);
+  CompareOptions o;
+  o.codecs = {"paper", "tg"};
+  o.rates = {40};
+  auto r = RunCompare(m, o);
+  ASSERT_TRUE(r.ok()) << r.status().ToString();
+  size_t paper = 0;
+  for (const ComparePoint& p : r->points) {
+    if (p.codec != "paper") continue;
+    ASSERT_GT(p.bytes, 0u) << p.note;
+    ++paper;
+    EXPECT_NEAR(p.bpv, 40, 40 * 0.05);
+    EXPECT_EQ(p.note.rfind("bspline ", 0), 0u) << p.note;
+    EXPECT_NE(p.note.find("x24^2"), std::string::npos) << p.note;
+    EXPECT_GE(std::stoi(p.note.substr(8)), 50) << p.note;
+    EXPECT_GT(p.distortion.hausdorff, 0);
+  }
+  EXPECT_EQ(paper, 1u);
 }
 
 // With normals, texture coordinates and colours, compare runs each codec

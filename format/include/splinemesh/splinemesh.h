@@ -150,6 +150,11 @@ struct BsplineStats {
   // Per patch: the largest distance of a vertex from the fitted surface at
   // its (u, v), before the control points are quantized (input units).
   std::vector<double> patch_fit_max_error;
+  // Per decoded vertex (encoder only): the patch wedges whose surface
+  // points the decoder averages at it, saturating at 255. 0: on no patch (a
+  // tg component or a loose vertex); 1: inside a patch or on the mesh's
+  // boundary; 2 or more: on a seam between patches.
+  std::vector<uint8_t> vertex_wedges;
   uint32_t cut_paths = 0, cut_edges = 0;
   uint32_t tg_components = 0, tg_vertices = 0;  // components too small for patches, coded in mode tg
   std::vector<uint32_t> layer_bytes;     // codestream bytes up to each layer

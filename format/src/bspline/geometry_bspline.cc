@@ -186,6 +186,13 @@ Status AnalyzeBspline(const std::vector<float>& positions, const TgConnectivity&
     st.patch_boundary.push_back(A->maps.boundary[p]);
     st.patch_fit_max_error.push_back(fit_max[p]);
   }
+  st.vertex_wedges.assign(layout.num_welded, 0);  // in welded order here, in decoded order in EncodedMesh::stats
+  for (const auto& ww : A->maps.wedge_welded) {
+    for (WeldedVertex w : ww) {
+      uint8_t& n = st.vertex_wedges[w.value()];
+      if (n < 255) ++n;
+    }
+  }
   for (const auto& paths : seg.cut_paths) {
     st.cut_paths += uint32_t(paths.size());
     for (const auto& path : paths) st.cut_edges += uint32_t(path.size() - 1);
