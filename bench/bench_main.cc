@@ -4,7 +4,7 @@
 // edgebreaker, -cl 10) on every mesh of a directory.
 //
 //   splinemesh_bench tg [--meshes DIR] [--qp 8,10,12,14] [--repeat N] [--json FILE]
-//   splinemesh_bench bspline [--meshes DIR] [--names a,b,...] [--bpv 2,2.5,3,4,6,8] [--stretch S] [--json FILE]
+//   splinemesh_bench bspline [--meshes DIR] [--names a,b,...] [--bpv 2,2.5,3,4,6,8] [--stretch S] [--smoothing X] [--json FILE]
 //   splinemesh_bench refine [--meshes DIR] [--names ...] [--qp ...] [--splits ...] [--control ...]
 //                           [--sparse T] [--patches N] [--grid N]
 //   splinemesh_bench nearlossless [--meshes DIR] [--names ...] [--qp 8,10,12]
@@ -193,6 +193,7 @@ int RunBspline(int argc, char** argv) {
     else if (a == "--patches" && i + 1 < argc) base.patches = uint32_t(std::stoi(argv[++i]));
     else if (a == "--grid" && i + 1 < argc) base.grid = std::stoi(argv[++i]);
     else if (a == "--stretch" && i + 1 < argc) base.stretch_steps = std::stoi(argv[++i]);
+    else if (a == "--smoothing" && i + 1 < argc) base.smoothing = std::stod(argv[++i]);
     else if (a == "--corner-bits" && i + 1 < argc) base.corner_bits = std::stoi(argv[++i]);
     else if (a == "--layers" && i + 1 < argc) base.layers = std::stoi(argv[++i]);
     else if (a == "--resampled-fit") base.resampled_fit = true;
@@ -946,7 +947,7 @@ int main(int argc, char** argv) {
   if (argc >= 2 && std::strcmp(argv[1], "local") == 0) return splinemesh::RunLocal(argc - 2, argv + 2);
   std::fprintf(stderr,
                "usage: splinemesh_bench tg [--meshes DIR] [--qp 8,10,12,14] [--repeat N] [--json FILE]\n"
-               "       splinemesh_bench bspline [--meshes DIR] [--names a,b] [--bpv 2,3,4] [--patches N] [--grid N] [--stretch S]"
+               "       splinemesh_bench bspline [--meshes DIR] [--names a,b] [--bpv 2,3,4] [--patches N] [--grid N] [--stretch S] [--smoothing X]"
                " [--json FILE]\n"
                "       splinemesh_bench refine [--names a,b] [--qp 8,10] [--splits 0,2] [--control 0.25,1]"
                " [--sparse T] [--patches N] [--grid N]\n"

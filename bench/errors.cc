@@ -158,7 +158,12 @@ int RunErrors(int argc, char** argv) {
   if (!out.empty()) fs::create_directories(out);
   std::string floors =
       "### Fit floors (control points at full precision), Hausdorff % (RMS %)\n\n"
-      "| mesh | vertices | layout | floor | grid x1.5 | grid x2 | patches x4 |\n|---|---|---|---|---|---|---|\n";
+      "The fit's error at the vertices (RMS and largest, % of the diagonal, control points unquantized) on the "
+      "format's map, which sees the connectivity only, and on a map whose stretch steps see the input's triangles "
+      "(`EncodeOptions::measure_geometric_map`; no decoder could recompute it); then the surface floors of the "
+      "automatic layout and of finer grids and more patches.\n\n"
+      "| mesh | vertices | layout | fit at the vertices | on the geometric map | floor | grid x1.5 | grid x2 | "
+      "patches x4 |\n|---|---|---|---|---|---|---|---|---|\n";
   std::string rows =
       "### At each rate: the coding's share and the vertex error's parts\n\n"
       "Hausdorff and RMS surface distance (%); `coding`: the share of the squared RMS that the control points' "
@@ -189,6 +194,7 @@ int RunErrors(int argc, char** argv) {
       EncodeOptions o = base;
       o.control_bytes = 1u << 24;
       o.layers = 1;
+      o.measure_geometric_map = true;
       const Status s = EncodeAndMeasure(mesh, o, &floor);
       if (!s.ok()) return fail(s);
     }
@@ -197,8 +203,13 @@ int RunErrors(int argc, char** argv) {
     auto cell = [](const Distortion& d) {
       return Fmt("%.3f", 100 * d.hausdorff) + " (" + Fmt("%.4f", 100 * d.rms) + ")";
     };
+    const BsplineStats& fs = floor.enc.stats.bspline;
+    auto fit = [&](double rms, double max) {
+      return Fmt("%.4f", 100 * rms / diagonal) + " / " + Fmt("%.3f", 100 * max / diagonal);
+    };
     floors += "| " + name + " | " + std::to_string(mesh.num_vertices()) + " | " + std::to_string(patches) + " x " +
-              std::to_string(grid) + "² | " + cell(floor.distortion) + " |";
+              std::to_string(grid) + "² | " + fit(fs.fit_rms_error, fs.fit_max_error) + " | " +
+              fit(fs.geometric_fit_rms_error, fs.geometric_fit_max_error) + " | " + cell(floor.distortion) + " |";
     for (const auto& [p, g] : {std::pair<uint32_t, int>{patches, (grid * 3 + 1) / 2}, {patches, 2 * grid},
                                {4 * patches, grid}}) {
       EncodeOptions o = base;

@@ -5,6 +5,7 @@
 // layers, discs, determinism, rate targets, damaged streams.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdio>
@@ -222,6 +223,30 @@ TEST(Bspline, VertexWedgesAccountForTheBoundaryLoops) {
     EXPECT_LE(seam_wedges, loops);
     EXPECT_LE(loops - seam_wedges, b.cut_paths);
   }
+}
+
+// EncodeOptions::measure_geometric_map only measures: the stream is byte
+// for byte the same, the fit's errors are reported either way, and the
+// geometric map's only when asked for.
+TEST(Bspline, GeometricMapMeasuresWithoutChangingTheStream) {
+  const Mesh mesh = test::Torus(40, 20);
+  EncodeOptions o = Bspline(6, 6);
+  auto plain = Encode(mesh, o);
+  o.measure_geometric_map = true;
+  auto measured = Encode(mesh, o);
+  ASSERT_TRUE(plain.ok() && measured.ok());
+  EXPECT_EQ(plain->bytes, measured->bytes);
+  const BsplineStats &a = plain->stats.bspline, &b = measured->stats.bspline;
+  EXPECT_GT(a.fit_rms_error, 0);
+  EXPECT_LE(a.fit_rms_error, a.fit_max_error);
+  EXPECT_EQ(a.fit_max_error, *std::max_element(a.patch_fit_max_error.begin(), a.patch_fit_max_error.end()));
+  EXPECT_EQ(a.geometric_fit_rms_error, -1);
+  EXPECT_EQ(b.fit_rms_error, a.fit_rms_error);
+  EXPECT_GT(b.geometric_fit_rms_error, 0);
+  EXPECT_LE(b.geometric_fit_rms_error, b.geometric_fit_max_error);
+  // A torus's triangles are far from equilateral (long around the tube):
+  // the geometric map is another map, so its fit errs differently.
+  EXPECT_NE(b.geometric_fit_rms_error, b.fit_rms_error);
 }
 
 // Degree-2 B-splines reproduce affine maps, so both fitters must recover

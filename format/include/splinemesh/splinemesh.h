@@ -118,6 +118,11 @@ struct EncodeOptions {
   bool resampled_fit = false;
   double cap_cut_curvature = 1.0;     // radians; < 0 disables the cap cuts
   int stretch_steps = 2;              // stretch-reducing steps after Tutte
+  // Analysis (splinemesh_bench errors): also fit every patch on a map whose
+  // stretch steps see the input's triangles (which no decoder can
+  // recompute) and report that fit's error in BsplineStats::geometric_fit_*;
+  // the stream is the same.
+  bool measure_geometric_map = false;
   int corner_bits = 8;                // patch corner control points: bits on their box (1..16)
   // Refinement layers (mode bspline; stream 1.3): after the control layers,
   // per-vertex corrections on a lattice in world axes (a cells layer, then
@@ -150,6 +155,11 @@ struct BsplineStats {
   // Per patch: the largest distance of a vertex from the fitted surface at
   // its (u, v), before the control points are quantized (input units).
   std::vector<double> patch_fit_max_error;
+  // The same over every patch wedge: the RMS and the largest (input
+  // units); and, with EncodeOptions::measure_geometric_map, those of the
+  // fit on the geometric map (else -1).
+  double fit_rms_error = 0, fit_max_error = 0;
+  double geometric_fit_rms_error = -1, geometric_fit_max_error = -1;
   // Per decoded vertex (encoder only): the patch wedges whose surface
   // points the decoder averages at it, saturating at 255. 0: on no patch (a
   // tg component or a loose vertex); 1: inside a patch or on the mesh's

@@ -15,6 +15,7 @@
 #include "bspline/control_image.h"
 #include "bspline/control_section.h"
 #include "bspline/j2k.h"
+#include "bspline/patch_disc.h"
 #include "bspline/parameterization.h"
 #include "bspline/patches_section.h"
 #include "bspline/reconstruct.h"
@@ -146,7 +147,10 @@ Status AnalyzeBspline(const std::vector<float>& positions, const TgConnectivity&
   // 4. Fit (bspline/surface_fit.h), patches in parallel.
   const BSplineBasis basis{int(P.grid), P.degree};
   std::vector<std::vector<double>> control(P.num_patches);
-  std::vector<double> fit_ms(P.num_patches, 0.0), fit_max(P.num_patches, 0.0);
+  std::vector<double> fit_ms(P.num_patches, 0.0), fit_max(P.num_patches, 0.0), fit_sum2(P.num_patches, 0.0);
+  std::vector<double> geo_max(P.num_patches, 0.0), geo_sum2(P.num_patches, 0.0);
+  const std::vector<uint32_t> local_faces =
+      options.measure_geometric_map ? LocalFaceIndex(faces, P.face_patch.size()) : std::vector<uint32_t>();
   SM_RETURN_IF_ERROR(ParallelFor(P.num_patches, 0, [&](uint32_t p) -> Status {
     const std::vector<double>& uv = A->maps.uv[p];
     const IndexMap<Wedge, WeldedVertex>& welded = A->maps.wedge_welded[p];
@@ -164,15 +168,36 @@ Status AnalyzeBspline(const std::vector<float>& positions, const TgConnectivity&
     }
     fit_ms[p] = Ms(b, Clock::now());
     // The fit's own error (control points unquantized) at the vertices.
-    double worst2 = 0;
+    double worst2 = 0, sum2 = 0;
     for (size_t w = 0; w < welded.size(); ++w) {
       double at[3];
       EvaluateSurface(basis, control[p].data(), uv[2 * w], uv[2 * w + 1], at);
       double d2 = 0;
       for (int k = 0; k < 3; ++k) d2 += (at[k] - xyz[3 * w + k]) * (at[k] - xyz[3 * w + k]);
       worst2 = std::max(worst2, d2);
+      sum2 += d2;
     }
     fit_max[p] = std::sqrt(worst2);
+    fit_sum2[p] = sum2;
+    if (options.measure_geometric_map) {
+      // The same fit on the map whose stretch steps see the input's faces.
+      const PatchDisc d = BuildPatchDisc(P.surface, P.face_patch, p, faces[p], P.cut, &local_faces);
+      std::vector<double> guv, gcontrol;
+      SM_RETURN_IF_ERROR(Parameterize(d, P.stretch_steps, &guv, SolverOrdering::kAmd, &xyz));
+      const double smoothing = options.smoothing * double(welded.size()) / double(P.grid * P.grid);
+      SM_RETURN_IF_ERROR(FitSurface(basis, guv, xyz, smoothing, &gcontrol));
+      double gworst2 = 0, gsum2 = 0;
+      for (size_t w = 0; w < welded.size(); ++w) {
+        double at[3];
+        EvaluateSurface(basis, gcontrol.data(), guv[2 * w], guv[2 * w + 1], at);
+        double d2 = 0;
+        for (int k = 0; k < 3; ++k) d2 += (at[k] - xyz[3 * w + k]) * (at[k] - xyz[3 * w + k]);
+        gworst2 = std::max(gworst2, d2);
+        gsum2 += d2;
+      }
+      geo_max[p] = std::sqrt(gworst2);
+      geo_sum2[p] = gsum2;
+    }
     return Status::Ok();
   }));
   A->maps.triangles.clear();
@@ -186,6 +211,17 @@ Status AnalyzeBspline(const std::vector<float>& positions, const TgConnectivity&
     st.patch_boundary.push_back(A->maps.boundary[p]);
     st.patch_fit_max_error.push_back(fit_max[p]);
   }
+  double sum2 = 0, gsum2 = 0;
+  size_t wedges = 0;
+  for (uint32_t p = 0; p < P.num_patches; ++p) {
+    sum2 += fit_sum2[p];
+    gsum2 += geo_sum2[p];
+    wedges += A->maps.wedge_welded[p].size();
+    st.fit_max_error = std::max(st.fit_max_error, fit_max[p]);
+    if (options.measure_geometric_map) st.geometric_fit_max_error = std::max(st.geometric_fit_max_error, geo_max[p]);
+  }
+  st.fit_rms_error = wedges ? std::sqrt(sum2 / double(wedges)) : 0;
+  if (options.measure_geometric_map) st.geometric_fit_rms_error = wedges ? std::sqrt(gsum2 / double(wedges)) : 0;
   st.vertex_wedges.assign(layout.num_welded, 0);  // in welded order here, in decoded order in EncodedMesh::stats
   for (const auto& ww : A->maps.wedge_welded) {
     for (WeldedVertex w : ww) {

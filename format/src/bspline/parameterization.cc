@@ -15,7 +15,7 @@ namespace {
 // whose fill-reducing ordering is its template argument: the ordering
 // changes the rounding, not the exact solution).
 template <typename Solver>
-Status Solve(const PatchDisc& d, int stretch_steps, std::vector<double>* uv_out) {
+Status Solve(const PatchDisc& d, int stretch_steps, const std::vector<double>* wedge_xyz, std::vector<double>* uv_out) {
   const uint32_t nw = d.num_wedges();
   const uint32_t nf = uint32_t(d.faces.size());
   std::vector<double> uv(size_t(nw) * 2, 0.0);
@@ -106,8 +106,25 @@ Status Solve(const PatchDisc& d, int stretch_steps, std::vector<double>* uv_out)
   }
   std::vector<double> weight(edges.size(), 1.0);
 
-  // The reference triangle every face is assumed to be in 3D.
-  const double kRef[3][2] = {{0, 0}, {1, 0}, {0.5, 0.8660254037844386}};
+  // The reference triangle every face is assumed to be in 3D; with
+  // wedge_xyz, each face's own triangle, laid flat (analysis only).
+  const double kEquilateral[3][2] = {{0, 0}, {1, 0}, {0.5, 0.8660254037844386}};
+  auto reference = [&](uint32_t f, double ref[3][2]) {
+    std::copy(&kEquilateral[0][0], &kEquilateral[0][0] + 6, &ref[0][0]);
+    if (wedge_xyz == nullptr) return;
+    const double* a = &(*wedge_xyz)[3 * size_t(d.corner_wedge[3 * f])];
+    const double* b = &(*wedge_xyz)[3 * size_t(d.corner_wedge[3 * f + 1])];
+    const double* c = &(*wedge_xyz)[3 * size_t(d.corner_wedge[3 * f + 2])];
+    const double e[3] = {b[0] - a[0], b[1] - a[1], b[2] - a[2]}, g[3] = {c[0] - a[0], c[1] - a[1], c[2] - a[2]};
+    const double len = std::sqrt(e[0] * e[0] + e[1] * e[1] + e[2] * e[2]);
+    const double x[3] = {e[1] * g[2] - e[2] * g[1], e[2] * g[0] - e[0] * g[2], e[0] * g[1] - e[1] * g[0]};
+    const double height = std::sqrt(x[0] * x[0] + x[1] * x[1] + x[2] * x[2]);
+    if (!(len > 0) || !(height > 0)) return;  // degenerate in 3D: the equilateral one
+    ref[1][0] = len;
+    ref[1][1] = 0;
+    ref[2][0] = (e[0] * g[0] + e[1] * g[1] + e[2] * g[2]) / len;
+    ref[2][1] = height / len;
+  };
   std::vector<double> face_stretch2(nf), vertex_stretch(nw);
   std::vector<uint32_t> vertex_faces(nw);
 
@@ -131,13 +148,15 @@ Status Solve(const PatchDisc& d, int stretch_steps, std::vector<double>* uv_out)
         const double s3 = uv[2 * w2], t3 = uv[2 * w2 + 1];
         const double area2 = (s2 - s1) * (t3 - t1) - (s3 - s1) * (t2 - t1);
         double sigma2;
+        double ref[3][2];
+        reference(f, ref);
         if (area2 <= kDegenerateArea2) {
           sigma2 = 1e12;  // folded or degenerate: as stretched as it gets
         } else {
           double ss[2], st[2];
           for (int c = 0; c < 2; ++c) {
-            ss[c] = (kRef[0][c] * (t2 - t3) + kRef[1][c] * (t3 - t1) + kRef[2][c] * (t1 - t2)) / area2;
-            st[c] = (kRef[0][c] * (s3 - s2) + kRef[1][c] * (s1 - s3) + kRef[2][c] * (s2 - s1)) / area2;
+            ss[c] = (ref[0][c] * (t2 - t3) + ref[1][c] * (t3 - t1) + ref[2][c] * (t1 - t2)) / area2;
+            st[c] = (ref[0][c] * (s3 - s2) + ref[1][c] * (s1 - s3) + ref[2][c] * (s2 - s1)) / area2;
           }
           sigma2 = 0.5 * (ss[0] * ss[0] + ss[1] * ss[1] + st[0] * st[0] + st[1] * st[1]);
         }
@@ -211,13 +230,18 @@ Status Solve(const PatchDisc& d, int stretch_steps, std::vector<double>* uv_out)
 
 }  // namespace
 
-Status Parameterize(const PatchDisc& d, int stretch_steps, std::vector<double>* uv, SolverOrdering ordering) {
+Status Parameterize(const PatchDisc& d, int stretch_steps, std::vector<double>* uv, SolverOrdering ordering,
+                    const std::vector<double>* wedge_xyz) {
   if (!d.is_disc()) return Internal("parameterization: patch is not a disc");
+  if (wedge_xyz != nullptr && wedge_xyz->size() != size_t(d.num_wedges()) * 3) {
+    return Internal("parameterization: wedge positions do not match the disc");
+  }
   using Matrix = Eigen::SparseMatrix<double>;
   if (ordering == SolverOrdering::kNatural) {
-    return Solve<Eigen::SimplicialLDLT<Matrix, Eigen::Lower, Eigen::NaturalOrdering<int>>>(d, stretch_steps, uv);
+    return Solve<Eigen::SimplicialLDLT<Matrix, Eigen::Lower, Eigen::NaturalOrdering<int>>>(d, stretch_steps, wedge_xyz,
+                                                                                             uv);
   }
-  return Solve<Eigen::SimplicialLDLT<Matrix>>(d, stretch_steps, uv);
+  return Solve<Eigen::SimplicialLDLT<Matrix>>(d, stretch_steps, wedge_xyz, uv);
 }
 
 }  // namespace splinemesh

@@ -43,9 +43,12 @@ constexpr double kDegenerateArea2 = 1e-12;
 enum class SolverOrdering { kAmd, kNatural };
 
 // (u, v) per wedge of a disc, 2 values each, in [0, 1]^2. Fails on a patch
-// that is not a disc.
+// that is not a disc. With `wedge_xyz` (3 per wedge), the stretch steps
+// measure each face against its own 3D triangle instead of the equilateral
+// one: not the format's map (a decoder has no geometry), for measuring what
+// the connectivity-only map costs (EncodeOptions::measure_geometric_map).
 Status Parameterize(const PatchDisc& disc, int stretch_steps, std::vector<double>* uv,
-                    SolverOrdering ordering = SolverOrdering::kAmd);
+                    SolverOrdering ordering = SolverOrdering::kAmd, const std::vector<double>* wedge_xyz = nullptr);
 
 }  // namespace splinemesh
 
