@@ -323,12 +323,21 @@ int RunErrors(int argc, char** argv) {
         const std::vector<float> ours_rgb =
             ErrorColors(per_decoded(ve.total, &e.enc.vertex_map, e.decoded.num_vertices()), scale);
         const std::vector<float> spectral_rgb = ErrorColors(per_decoded(se.total, nullptr, sm.num_vertices()), scale);
+        const double sbpv = 8.0 * double((*spectral)[size_t(sp)].bytes) / mesh.num_vertices();
+        const std::vector<std::string> labels[4] = {
+            {"mode bspline, " + Fmt("%.2f", bpv) + " bpv", "Hausdorff " + Fmt("%.3f", 100 * e.distortion.hausdorff) + "%"},
+            {"mode bspline: vertex error", "blue 0 to red " + Fmt("%.3f", 100 * scale) + "%"},
+            {"spectral, " + Fmt("%.2f", sbpv) + " bpv", "Hausdorff " + Fmt("%.3f", 100 * spectral_d[size_t(sp)].hausdorff) + "%"},
+            {"spectral: vertex error", "blue 0 to red " + Fmt("%.3f", 100 * scale) + "%"}};
+        int k = 0;
         for (const auto& [m, rgb] : {std::pair<const Mesh*, const std::vector<float>*>{&e.decoded, nullptr},
                                      {&e.decoded, &ours_rgb},
                                      {&sm, nullptr},
                                      {&sm, &spectral_rgb}}) {
           auto img = RenderMesh(*m, cam, kSize, kSize, rgb);
           if (!img.ok()) return fail(img.status());
+          const Status l = DrawLabel(&*img, labels[k++]);
+          if (!l.ok()) return fail(l);
           row.push_back(std::move(*img));
         }
         const std::string file = "errors_" + name + "_" + Fmt("%g", figure_bpv) + "bpv.png";

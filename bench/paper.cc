@@ -139,12 +139,16 @@ Status WriteRenders(const Mesh& mesh, const MeshRun& run, double bpv, const std:
   constexpr int kSize = 600;
   std::vector<Image> row;
   SM_ASSIGN_OR_RETURN(Image original, RenderMesh(mesh, cam, kSize, kSize));
+  SM_RETURN_IF_ERROR(DrawLabel(&original, {run.name + ", original", std::to_string(run.vertices) + " vertices"}));
   row.push_back(std::move(original));
   *caption = "original";
   for (int c = 0; c < 5; ++c) {
     const ComparePoint* p = NearestPoint(SweepOf(run.result, kCodecs[c]), bpv);
     if (p == nullptr) continue;
     SM_ASSIGN_OR_RETURN(Image img, RenderMesh(p->decoded, cam, kSize, kSize));
+    SM_RETURN_IF_ERROR(DrawLabel(&img, {kLabels[c], Fmt("%.2f", p->bpv) + " bpv",
+                                        "Hausdorff " + Fmt("%.3f", 100 * p->distortion.hausdorff) + "%",
+                                        "normal deviation " + Fmt("%.1f", p->distortion.normal_deviation) + "°"}));
     row.push_back(std::move(img));
     *caption += std::string(", ") + kLabels[c] + " at " + Fmt("%.2f", p->bpv) + " bpv (Hausdorff " +
                 Fmt("%.3f", 100 * p->distortion.hausdorff) + "%, normal deviation " +

@@ -656,14 +656,18 @@ Status WriteCompareOutputs(const CompareResult& r, const Mesh& mesh, const std::
   constexpr int kSize = 800;
   constexpr double kZoom = 4;
   zoom.fov_degrees = cam.fov_degrees / kZoom;
-  auto render_pair = [&](const Mesh& m, const std::string& stem, Image* whole) -> Status {
+  auto render_pair = [&](const Mesh& m, const std::string& stem, const std::vector<std::string>& label,
+                         Image* whole) -> Status {
     SM_ASSIGN_OR_RETURN(*whole, RenderMesh(m, cam, kSize, kSize));
+    SM_RETURN_IF_ERROR(DrawLabel(whole, label));
     SM_RETURN_IF_ERROR(WritePng((fs::path(dir) / "renders" / (stem + ".png")).string(), *whole));
     SM_ASSIGN_OR_RETURN(Image detail, RenderMesh(m, zoom, kSize / 2, kSize / 2));
     return WritePng((fs::path(dir) / "renders" / (stem + "_detail.png")).string(), detail);
   };
   Image original;
-  SM_RETURN_IF_ERROR(render_pair(mesh, "original", &original));
+  SM_RETURN_IF_ERROR(render_pair(
+      mesh, "original", {"original", std::to_string(r.vertices) + " vertices, " + std::to_string(r.faces) + " triangles"},
+      &original));
   auto figure = [](const std::string& stem, const std::string& caption) {
     return "<figure><img src='renders/" + stem + ".png' width=400><br><img src='renders/" + stem +
            "_detail.png' width=200 alt='detail'><figcaption>" + caption + "</figcaption></figure>\n";
@@ -675,7 +679,13 @@ Status WriteCompareOutputs(const CompareResult& r, const Mesh& mesh, const std::
     std::vector<Image> row = {original};
     for (const ComparePoint* p : set) {
       row.emplace_back();
-      SM_RETURN_IF_ERROR(render_pair(p->decoded, Slug(*p), &row.back()));
+      SM_RETURN_IF_ERROR(render_pair(p->decoded, Slug(*p),
+                                     {p->codec + " " + p->parameter + (p->note.empty() ? "" : " (" + p->note + ")"),
+                                      std::to_string(p->bytes) + " B, " + Fmt("%.2f", p->bpv) + " bpv",
+                                      "Hausdorff " + Fmt("%.3f", 100 * p->distortion.hausdorff) + "%, RMS " +
+                                          Fmt("%.4f", 100 * p->distortion.rms) + "%",
+                                      "normal deviation " + Fmt("%.2f", p->distortion.normal_deviation) + "°"},
+                                     &row.back()));
       figures << figure(Slug(*p), HtmlEscape(p->codec) + " " + HtmlEscape(p->parameter) + "<br>" +
                                       std::to_string(p->bytes) + " B, " + Fmt("%.2f", p->bpv) + " bpv<br>Hausdorff " +
                                       Fmt("%.3f", 100 * p->distortion.hausdorff) + "%, RMS " +

@@ -1,6 +1,7 @@
 // Copyright 2026 The splinemesh Authors. Licensed under the Apache License 2.0.
 #include "render.h"
 
+#include <cairo.h>
 #include <embree3/rtcore.h>
 #include <png.h>
 
@@ -28,6 +29,58 @@ V Normalized(V a) {
 
 }  // namespace
 
+int UpAxis(const Mesh& m) {
+  double lo[3] = {1e300, 1e300, 1e300}, hi[3] = {-1e300, -1e300, -1e300};
+  for (uint32_t i : m.indices) {
+    for (int k = 0; k < 3; ++k) {
+      lo[k] = std::min(lo[k], double(m.positions[3 * size_t(i) + k]));
+      hi[k] = std::max(hi[k], double(m.positions[3 * size_t(i) + k]));
+    }
+  }
+  // support[2k]: faces facing -axis k near the box's low side; [2k + 1]:
+  // facing +axis k near its high side.
+  double support[6] = {0, 0, 0, 0, 0, 0}, total = 0;
+  const double cos_max = std::cos(25 * 3.14159265358979 / 180);
+  for (size_t f = 0; f + 2 < m.indices.size(); f += 3) {
+    const float* a = &m.positions[3 * size_t(m.indices[f])];
+    const float* b = &m.positions[3 * size_t(m.indices[f + 1])];
+    const float* c = &m.positions[3 * size_t(m.indices[f + 2])];
+    const V n = Cross({double(b[0]) - a[0], double(b[1]) - a[1], double(b[2]) - a[2]},
+                      {double(c[0]) - a[0], double(c[1]) - a[1], double(c[2]) - a[2]});
+    const double area2 = std::sqrt(Dot(n, n));
+    if (!(area2 > 0)) continue;
+    total += area2;
+    const double nn[3] = {n.x / area2, n.y / area2, n.z / area2};
+    for (int k = 0; k < 3; ++k) {
+      const double centroid = (double(a[k]) + b[k] + c[k]) / 3, margin = 0.02 * (hi[k] - lo[k]);
+      if (nn[k] < -cos_max && centroid <= lo[k] + margin) support[2 * k] += area2;
+      if (nn[k] > cos_max && centroid >= hi[k] - margin) support[2 * k + 1] += area2;
+    }
+  }
+  // Only the two conventions models come in, +Y (glTF's) and +Z; never
+  // along an axis the model is flat in, whose one side is all of it.
+  const double largest = std::max({hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2]});
+  int best = -1;
+  double second = 0;
+  for (int d : {2, 4}) {
+    if (hi[d / 2] - lo[d / 2] < 0.1 * largest) continue;
+    if (best < 0 || support[d] > support[best]) {
+      if (best >= 0) second = std::max(second, support[best]);
+      best = d;
+    } else {
+      second = std::max(second, support[d]);
+    }
+  }
+  // A clear base, else glTF's +Y. Standing on the low side of axis k
+  // (support[2k]) is up +k, code 2k.
+  // Measured on the shared meshes (all +Y) and on copies turned to +Z: 2%
+  // and 3 times keep all eleven at +Y (a car body's flat back faces -Z on
+  // 1.2% of its area) and find +Z on four of five copies (the fifth, a cow
+  // on thin legs, keeps +Y).
+  if (best < 0 || best == 2 || !(support[best] > 0.02 * total) || !(support[best] > 3 * second)) return 2;
+  return best;
+}
+
 Camera CameraFor(const Mesh& m) {
   double lo[3] = {0, 0, 0}, hi[3] = {0, 0, 0};
   bool first = true;
@@ -43,13 +96,21 @@ Camera CameraFor(const Mesh& m) {
   const V center = {(lo[0] + hi[0]) / 2, (lo[1] + hi[1]) / 2, (lo[2] + hi[2]) / 2};
   const double radius = 0.5 * std::sqrt((hi[0] - lo[0]) * (hi[0] - lo[0]) + (hi[1] - lo[1]) * (hi[1] - lo[1]) +
                                         (hi[2] - lo[2]) * (hi[2] - lo[2]));
+  // Up: the axis the model stands on (UpAxis).
+  const int up_axis = UpAxis(m) / 2;
   // Towards the box's largest face, turned a third of the way onto a
-  // diagonal so that depth shows.
-  const double ex = hi[0] - lo[0], ey = hi[1] - lo[1], ez = hi[2] - lo[2];
-  V face = Normalized({ey * ez + 1e-12, ex * ez + 1e-12, ex * ey + 1e-12});
-  if (face.z >= face.x && face.z >= face.y) face = Normalized({0.0, 0.0, 1.0});
-  else if (face.x >= face.y) face = Normalized({1.0, 0.0, 0.0});
-  else face = Normalized({0.0, 1.0, 0.0});
+  // diagonal so that depth shows; a side face, not the top, unless the
+  // model is flat along the up axis.
+  const double extent[3] = {hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2]};
+  const bool flat = extent[up_axis] < 0.25 * std::max({extent[0], extent[1], extent[2]});
+  int face_axis = -1;
+  double face_area = -1;
+  for (int k = 0; k < 3; ++k) {
+    if (k == up_axis && !flat) continue;
+    const double area = extent[(k + 1) % 3] * extent[(k + 2) % 3] + 1e-12;
+    if (area > face_area) face_area = area, face_axis = k;
+  }
+  V face = {face_axis == 0 ? 1.0 : 0.0, face_axis == 1 ? 1.0 : 0.0, face_axis == 2 ? 1.0 : 0.0};
   // Of the two sides, the one whose visible faces turn most (a flat back
   // shows nothing).
   auto detail = [&](V d) {
@@ -67,7 +128,11 @@ Camera CameraFor(const Mesh& m) {
     }
     return score;
   };
-  const V diagonal = Normalized({0.6, 0.5, 0.6});
+  // The diagonal rises along the up axis.
+  double up[3] = {0, 0, 0}, diag[3] = {0.6, 0.6, 0.6};
+  up[up_axis] = 1;
+  diag[up_axis] = 0.5;
+  const V diagonal = Normalized({diag[0], diag[1], diag[2]});
   V dir = Normalized(Add(Mul(face, 2.0), diagonal));
   const V other = Normalized(Add(Mul(face, -2.0), diagonal));
   if (detail(other) > detail(dir)) dir = other;
@@ -75,7 +140,7 @@ Camera CameraFor(const Mesh& m) {
   const V eye = Add(center, Mul(dir, dist));
   c.eye[0] = eye.x, c.eye[1] = eye.y, c.eye[2] = eye.z;
   c.target[0] = center.x, c.target[1] = center.y, c.target[2] = center.z;
-  c.up[0] = 0, c.up[1] = 1, c.up[2] = 0;
+  c.up[0] = up[0], c.up[1] = up[1], c.up[2] = up[2];
   return c;
 }
 
@@ -179,6 +244,58 @@ Result<Image> RenderMesh(const Mesh& m, const Camera& cam, int width, int height
     }
   }
   return img;
+}
+
+Status DrawLabel(Image* img, const std::vector<std::string>& lines) {
+  if (lines.empty()) return Status::Ok();
+  if (img->width <= 0 || img->height <= 0 || img->rgb.size() != size_t(img->width) * img->height * 3) {
+    return InvalidArgument("label: bad image");
+  }
+  std::unique_ptr<cairo_surface_t, void (*)(cairo_surface_t*)> surface(
+      cairo_image_surface_create(CAIRO_FORMAT_RGB24, img->width, img->height), cairo_surface_destroy);
+  if (cairo_surface_status(surface.get()) != CAIRO_STATUS_SUCCESS) return Internal("label: cairo surface");
+  // RGB24: a native-endian 32-bit word per pixel, 0x00RRGGBB.
+  auto pixel = [&](int x, int y) {
+    return reinterpret_cast<uint32_t*>(cairo_image_surface_get_data(surface.get()) +
+                                       size_t(y) * size_t(cairo_image_surface_get_stride(surface.get()))) +
+           x;
+  };
+  cairo_surface_flush(surface.get());
+  for (int y = 0; y < img->height; ++y) {
+    for (int x = 0; x < img->width; ++x) {
+      const uint8_t* p = &img->rgb[(size_t(y) * img->width + x) * 3];
+      *pixel(x, y) = (uint32_t(p[0]) << 16) | (uint32_t(p[1]) << 8) | p[2];
+    }
+  }
+  cairo_surface_mark_dirty(surface.get());
+  std::unique_ptr<cairo_t, void (*)(cairo_t*)> cr(cairo_create(surface.get()), cairo_destroy);
+  cairo_select_font_face(cr.get(), "DejaVu Sans", CAIRO_FONT_SLANT_NORMAL, CAIRO_FONT_WEIGHT_NORMAL);
+  constexpr double kSize = 18, kLine = 22, kPad = 6;
+  cairo_set_font_size(cr.get(), kSize);
+  double width = 0;
+  for (const std::string& l : lines) {
+    cairo_text_extents_t e;
+    cairo_text_extents(cr.get(), l.c_str(), &e);
+    width = std::max(width, e.x_advance);
+  }
+  cairo_set_source_rgba(cr.get(), 1, 1, 1, 0.8);
+  cairo_rectangle(cr.get(), 0, 0, width + 2 * kPad, kLine * double(lines.size()) + 2 * kPad);
+  cairo_fill(cr.get());
+  cairo_set_source_rgb(cr.get(), 0.1, 0.1, 0.12);
+  for (size_t i = 0; i < lines.size(); ++i) {
+    cairo_move_to(cr.get(), kPad, kPad + kLine * double(i) + kSize);
+    cairo_show_text(cr.get(), lines[i].c_str());
+  }
+  cairo_surface_flush(surface.get());
+  if (cairo_status(cr.get()) != CAIRO_STATUS_SUCCESS) return Internal("label: cairo drawing");
+  for (int y = 0; y < img->height; ++y) {
+    for (int x = 0; x < img->width; ++x) {
+      const uint32_t v = *pixel(x, y);
+      uint8_t* p = &img->rgb[(size_t(y) * img->width + x) * 3];
+      p[0] = uint8_t(v >> 16), p[1] = uint8_t(v >> 8), p[2] = uint8_t(v);
+    }
+  }
+  return Status::Ok();
 }
 
 Image SideBySide(const std::vector<Image>& images) {

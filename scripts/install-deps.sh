@@ -26,7 +26,7 @@ PACKAGES=(
   libdraco-dev draco
   libopenjp2-7-dev libeigen3-dev libmetis-dev libmeshoptimizer-dev libembree-dev
   libgtest-dev libgmock-dev libbenchmark-dev
-  libpng-dev libzstd-dev gnuplot-nox
+  libpng-dev libcairo2-dev fonts-dejavu-core libzstd-dev gnuplot-nox
   meshlab xvfb xauth libgl1-mesa-dri
   clang libclang-rt-14-dev
 )

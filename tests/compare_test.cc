@@ -256,6 +256,47 @@ TEST_F(CompareTest, RendersVertexColours) {
   for (int k = 0; k < 3; ++k) EXPECT_EQ(over[k], hi[k]);
 }
 
+// A square pyramid on its base: up is +Z when the base faces -Z, +Y when
+// it faces -Y (the axes swapped), and +Y for a flat square (no base).
+TEST(Render, UpAxisStandsTheModelOnItsBase) {
+  Mesh pyramid;
+  pyramid.positions = {0, 0, 0, 1, 0, 0, 1, 1, 0, 0, 1, 0, 0.5f, 0.5f, 1};
+  pyramid.indices = {0, 2, 1, 0, 3, 2, 0, 1, 4, 1, 2, 4, 2, 3, 4, 3, 0, 4};
+  EXPECT_EQ(UpAxis(pyramid), 4);
+  Mesh turned = pyramid;
+  for (size_t i = 0; i < turned.positions.size(); i += 3) std::swap(turned.positions[i + 1], turned.positions[i + 2]);
+  for (size_t f = 0; f < turned.indices.size(); f += 3) std::swap(turned.indices[f + 1], turned.indices[f + 2]);
+  EXPECT_EQ(UpAxis(turned), 2);
+  Mesh flat;
+  flat.positions = {0, 0, 0, 1, 0, 0, 1, 1, 0, 0, 1, 0};
+  flat.indices = {0, 1, 2, 0, 2, 3};
+  EXPECT_EQ(UpAxis(flat), 2);
+  // The camera's up follows.
+  EXPECT_EQ(CameraFor(pyramid).up[2], 1);
+  EXPECT_EQ(CameraFor(turned).up[1], 1);
+}
+
+// A label darkens the image's top left corner and nothing far from it.
+TEST(Render, LabelsAreDrawnIntoTheImage) {
+  Image img;
+  img.width = img.height = 200;
+  img.rgb.assign(200 * 200 * 3, 240);
+  const std::vector<uint8_t> before = img.rgb;
+  ASSERT_TRUE(DrawLabel(&img, {"draco qp=11", "Hausdorff 0.120%, 40°"}).ok());
+  size_t dark_corner = 0, changed_far = 0;
+  for (int y = 0; y < 200; ++y) {
+    for (int x = 0; x < 200; ++x) {
+      const size_t i = (size_t(y) * 200 + x) * 3;
+      if (y < 50 && x < 180 && img.rgb[i] < 128) ++dark_corner;
+      if (y >= 60 && img.rgb[i] != before[i]) ++changed_far;
+    }
+  }
+  EXPECT_GT(dark_corner, 100u);
+  EXPECT_EQ(changed_far, 0u);
+  Image bad;
+  EXPECT_EQ(DrawLabel(&bad, {"x"}).code(), StatusCode::kInvalidArgument);
+}
+
 // The paper's setting is a codec compare runs only when asked for: 50
 // patches of 24 x 24 (more where the segmentation splits), no refinement.
 TEST(Compare, PaperSettingOnlyWhenAskedFor) {
