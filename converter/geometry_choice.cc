@@ -202,6 +202,7 @@ EncodeOptions WithoutTargets(EncodeOptions o) {
   o.target_bpv = 0;
   o.control_bytes = 0;
   o.layer_bytes.clear();
+  o.layer_bpv.clear();
   o.refine_step = 0;
   o.refine_sparse = 0;
   return o;
@@ -1111,8 +1112,15 @@ Result<ChosenGeometry> ChooseAndEncodeAtGoal(const Mesh& mesh, const EncodeOptio
     return InvalidArgument("refinement layers are a bspline feature: add --mode bspline");
   }
   if (goal.vertex_bound && !(goal.max_error > 0)) return InvalidArgument("a vertex bound needs --max-error");
+  const bool explicit_layers = !options.layer_bpv.empty();
+  if (explicit_layers && (rate > 0 || goal.max_error > 0)) {
+    return InvalidArgument("--layer-bpv sets the size (its last layer): leave out --bytes, --bpv and --max-error");
+  }
+  if (explicit_layers && (goal.auto_mode || options.mode != GeometryMode::kBspline)) {
+    return InvalidArgument("--layer-bpv places the layers of mode bspline: add --mode bspline");
+  }
   const MeshScale scale = ScaleOf(mesh);
-  if (explicit_refine) {
+  if (explicit_refine || explicit_layers) {
     EncodeOptions o = options;
     if (goal.refine_qp > 0) o.refine_step = scale.side / double((1 << goal.refine_qp) - 1);
     if (goal.refine_sparse > 0) o.refine_sparse = goal.refine_sparse * scale.diagonal;

@@ -146,8 +146,16 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   encode->add_option("--degree", enc.options.degree, "bspline: B-spline degree")->check(CLI::Range(1, 5))
       ->capture_default_str();
-  encode->add_option("--layers", enc.options.layers, "bspline: JPEG 2000 quality layers")->check(CLI::Range(1, 16))
-      ->capture_default_str();
+  auto* layers_opt =
+      encode->add_option("--layers", enc.options.layers, "bspline: JPEG 2000 quality layers")->check(CLI::Range(1, 16))
+          ->capture_default_str();
+  auto* layer_bpv_opt =
+      encode
+          ->add_option("--layer-bpv", enc.options.layer_bpv,
+                       "bspline: where each control layer ends, as whole-stream bits per vertex (comma-separated, "
+                       "increasing: the prefixes a progressive loader shows; sets --layers and the size)")
+          ->delimiter(',')
+          ->check(CLI::Range(0.01, 1e6));
   auto* bytes_opt = encode->add_option("--bytes", enc.options.target_bytes,
                                        "Stream bytes per primitive to aim at (tg: the largest qp that fits)")
                         ->check(CLI::PositiveNumber);
@@ -159,7 +167,9 @@ int main(int argc, char** argv) {
                                      "(0.001 = 0.1%): the smallest stream within it")
                       ->check(CLI::Range(1e-9, 1.0));
   bytes_opt->excludes(bpv_opt);
+  layer_bpv_opt->excludes(layers_opt)->excludes(bytes_opt)->excludes(bpv_opt);
   err_opt->excludes(bytes_opt)->excludes(bpv_opt);
+  layer_bpv_opt->excludes(err_opt);
   encode->add_option("--qp", enc.options.position_bits, "Position bits on the largest side of the bounding box")
       ->check(CLI::Range(1, 16))
       ->capture_default_str();
@@ -185,7 +195,7 @@ int main(int argc, char** argv) {
                                     "Every vertex within the error of N-bit quantization (half a qp-N cell's "
                                     "diagonal): the smallest stream that guarantees it")
                       ->check(CLI::Range(1, 16));
-  nl_opt->excludes(err_opt)->excludes(bytes_opt)->excludes(bpv_opt);
+  nl_opt->excludes(err_opt)->excludes(bytes_opt)->excludes(bpv_opt)->excludes(layer_bpv_opt);
   for (auto* o : {rqp_opt, rsp_opt}) o->excludes(err_opt)->excludes(bytes_opt)->excludes(bpv_opt)->excludes(nl_opt);
   encode->add_flag("--no-refine", enc.goal.no_refine, "bspline: no refinement layers, even where rate control would add them");
   encode->add_flag("--progressive", enc.goal.progressive,
@@ -344,6 +354,9 @@ int main(int argc, char** argv) {
     }
     if (enc.goal.progressive && mode == "tg") {
       return Usage("encode: --progressive asks for an embedded stream, which mode tg is not: use --mode auto or bspline");
+    }
+    if (!enc.options.layer_bpv.empty() && mode != "bspline") {
+      return Usage("encode: --layer-bpv places the layers of mode bspline: add --mode bspline");
     }
     if ((enc.goal.refine_qp > 0 || enc.goal.refine_sparse > 0) && mode != "bspline") {
       return Usage("encode: --refine-qp and --refine-sparse add refinement layers to mode bspline: add --mode bspline");

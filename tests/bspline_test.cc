@@ -505,6 +505,38 @@ TEST(Bspline, ByteTargetsAreMetWithinThreePercent) {
   EXPECT_NE(r.status().message().find("too small"), std::string::npos);
 }
 
+// EncodeOptions::layer_bpv places each control layer: as many layers, each
+// prefix within 3% below its rate (the whole stream is the last), and
+// rates that cannot be met are clear errors.
+TEST(Bspline, LayerRatesPlaceTheLayers) {
+  const Mesh mesh = test::Concat({test::Icosphere(5), test::Torus(80, 40)});
+  EncodeOptions o = Bspline(30, 16);
+  o.layer_bpv = {3, 4.5, 6, 9};
+  auto enc = Encode(mesh, o);
+  ASSERT_TRUE(enc.ok()) << enc.status().ToString();
+  ASSERT_EQ(enc->layer_prefix.size(), o.layer_bpv.size());
+  EXPECT_EQ(enc->layer_prefix.back(), enc->bytes.size());
+  for (size_t k = 0; k < o.layer_bpv.size(); ++k) {
+    const double target = o.layer_bpv[k] * mesh.num_vertices() / 8.0;
+    EXPECT_LE(double(enc->layer_prefix[k]), target) << k;
+    EXPECT_GE(double(enc->layer_prefix[k]), 0.97 * target) << k;
+  }
+  auto fails = [&](EncodeOptions bad, const char* message) {
+    auto r = Encode(mesh, bad);
+    ASSERT_FALSE(r.ok()) << message;
+    EXPECT_EQ(r.status().code(), StatusCode::kInvalidArgument);
+    EXPECT_NE(r.status().message().find(message), std::string::npos) << r.status().message();
+  };
+  EncodeOptions bad = o;
+  bad.layer_bpv = {4, 3};
+  fails(bad, "must increase");
+  bad.layer_bpv = {0.1, 4};
+  fails(bad, "too small");
+  bad = o;
+  bad.target_bpv = 9;
+  fails(bad, "give no layer_bytes");
+}
+
 // Decoders that follow the spec agree: a second fill-reducing ordering of
 // the parameterization's solves (other rounding) decodes every stream to
 // within the spec's bound of the reference, here on generated meshes with

@@ -68,6 +68,10 @@ TEST_F(Cli, HelpAndUsage) {
   EXPECT_EQ(RunCli("encode " + dir_ + "/torus.obj " + dir_ + "/x.glb --bytes 900 --max-error 0.01"), 2);
   EXPECT_EQ(RunCli("encode " + dir_ + "/torus.obj " + dir_ + "/x.glb --bytes 900 --bpv 3"), 2);
   EXPECT_EQ(RunCli("encode " + dir_ + "/torus.obj " + dir_ + "/x.glb --max-error 2"), 2);
+  // --layer-bpv places mode bspline's layers and sets the size itself.
+  EXPECT_EQ(RunCli("encode " + dir_ + "/torus.obj " + dir_ + "/x.glb --layer-bpv 4,8"), 2);  // mode auto
+  EXPECT_EQ(RunCli("encode " + dir_ + "/torus.obj " + dir_ + "/x.glb --mode bspline --layer-bpv 4,8 --bpv 8"), 2);
+  EXPECT_EQ(RunCli("encode " + dir_ + "/torus.obj " + dir_ + "/x.glb --mode bspline --layer-bpv 4,8 --layers 2"), 2);
 }
 
 TEST_F(Cli, Compare) {

@@ -163,6 +163,7 @@ Result<EncodedMesh> EncoderSession::Encode(const EncodeOptions& rate) const {
   options.tangent_ratio = rate.tangent_ratio;
   options.layers = rate.layers;
   options.layer_bytes = rate.layer_bytes;
+  options.layer_bpv = rate.layer_bpv;
   options.control_bytes = rate.control_bytes;
   options.target_bytes = rate.target_bytes;
   options.target_bpv = rate.target_bpv;
@@ -195,7 +196,7 @@ Result<EncodedMesh> EncoderSession::Encode(const EncodeOptions& rate) const {
     // topology sections.
     const size_t fixed = kPreambleBytes + SectionBytes(StreamHeader::kPayloadBound) +
                          SectionBytes(connectivity.size()) + SectionBytes(topology.size());
-    const bool targets = options.target_bytes > 0 || options.target_bpv > 0;
+    const bool targets = options.target_bytes > 0 || options.target_bpv > 0 || !options.layer_bpv.empty();
     State::ControlKey key{options.layers, options.layer_bytes, options.control_bytes};
     std::shared_ptr<const BsplineEncoding> cached;
     if (!targets) {

@@ -106,6 +106,12 @@ struct EncodeOptions {
   int layers = 4;             // JPEG 2000 quality layers
   std::vector<uint32_t> layer_bytes;  // cumulative codestream bytes per layer; empty: from control_bytes
   uint32_t control_bytes = 0;         // codestream bytes of the last layer; 0: see target_*
+  // Whole-stream bits per decoded vertex at which each control layer ends
+  // (cumulative, increasing: the prefixes a progressive loader shows); sets
+  // the layers and their bytes from the same estimate of the other bytes as
+  // target_bpv (met from below, about 3%). Not with layer_bytes,
+  // control_bytes or a target_*. A rate field.
+  std::vector<double> layer_bpv;
   uint64_t target_bytes = 0;          // whole stream; sets control_bytes (met from below, about 3%)
   double target_bpv = 0;              // whole stream, bits per decoded vertex; same
   double smoothing = 1e-3;            // fit regularization (relative)

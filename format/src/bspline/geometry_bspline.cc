@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <memory>
 #include <string>
 
@@ -297,12 +298,40 @@ Status EncodeBsplineControl(const BsplineAnalysis& A, const EncodeOptions& optio
   if (total > 0 && refine) {
     return InvalidArgument("with refinement layers give control_bytes or layer_bytes, not a stream target");
   }
+  // Everything but the codestream: the stream so far, the patches section,
+  // the control header and both sections' framing.
+  auto fixed_for = [&](size_t layers) -> uint64_t {
+    return fixed_bytes + out->patches.size() + ControlHeader::MaxBytes(A.corner_coded.size(), layers) +
+           2 * kMaxSectionFramingBytes;
+  };
+  if (!options.layer_bpv.empty()) {
+    if (!targets.empty() || control_bytes > 0 || total > 0) {
+      return InvalidArgument("layer_bpv sets every layer's size: give no layer_bytes, control_bytes or stream target "
+                             "with it");
+    }
+    if (options.layer_bpv.size() > kMaxLayers) return InvalidArgument("at most 16 layers");
+    const uint64_t fixed = fixed_for(options.layer_bpv.size());
+    for (size_t k = 0; k < options.layer_bpv.size(); ++k) {
+      const double bpv = options.layer_bpv[k];
+      if (!(bpv > 0) || bpv > 1e6) return InvalidArgument("layer_bpv: each rate must be positive bits per vertex");
+      const uint64_t bytes = uint64_t(std::llround(bpv * num_vertices / 8.0));
+      char what[160];
+      std::snprintf(what, sizeof what, "layer %zu at %g bits/vertex (%llu bytes)", k + 1, bpv,
+                    (unsigned long long)bytes);
+      if (bytes < fixed + 64) {
+        return InvalidArgument(std::string(what) + " is too small for mode bspline here: connectivity and patches " +
+                               "alone take " + std::to_string(fixed) + " bytes; ask for at least " +
+                               std::to_string(fixed + 64));
+      }
+      const uint32_t t = uint32_t(std::min<uint64_t>(bytes - fixed, 1u << 30));
+      if (!targets.empty() && t <= targets.back()) {
+        return InvalidArgument(std::string(what) + " does not come after the layer before it: layer_bpv must increase");
+      }
+      targets.push_back(t);
+    }
+  }
   if (total > 0) {
-    // Everything but the codestream: the stream so far, the patches
-    // section, the control header and both sections' framing.
-    const uint64_t fixed = fixed_bytes + out->patches.size() +
-                           ControlHeader::MaxBytes(A.corner_coded.size(), size_t(options.layers)) +
-                           2 * kMaxSectionFramingBytes;
+    const uint64_t fixed = fixed_for(size_t(options.layers));
     if (total < fixed + 64) {
       return InvalidArgument("a " + std::to_string(total) + "-byte stream is too small for mode bspline here: " +
                              "connectivity and patches alone take " + std::to_string(fixed) +
