@@ -9,6 +9,12 @@
 
 namespace splinemesh {
 
+std::string Fmt(const char* format, double x) {
+  char b[64];
+  std::snprintf(b, sizeof b, format, x);
+  return b;
+}
+
 // "a,b,c" -> {"a", "b", "c"}; "" -> {""}.
 std::vector<std::string> SplitCommas(const std::string& s) {
   std::vector<std::string> out;

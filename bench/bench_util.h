@@ -11,6 +11,8 @@
 
 namespace splinemesh {
 
+// printf of one number, as a string.
+std::string Fmt(const char* format, double x);
 // "a,b,c" -> {"a", "b", "c"}; "" -> {""}.
 std::vector<std::string> SplitCommas(const std::string& s);
 // "1,2,3" -> {1, 2, 3}; empty items are skipped.

@@ -36,12 +36,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-std::string Fmt(const char* f, double x) {
-  char b[64];
-  std::snprintf(b, sizeof b, f, x);
-  return b;
-}
-
 double Diagonal(const Mesh& m) {
   double lo[3] = {1e300, 1e300, 1e300}, hi[3] = {-1e300, -1e300, -1e300};
   for (size_t i = 0; i < m.positions.size(); ++i) {

@@ -39,12 +39,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-std::string Fmt(const char* f, double x) {
-  char b[64];
-  std::snprintf(b, sizeof b, f, x);
-  return b;
-}
-
 // Our codecs (the paper's setting, the project's best), then the ones the
 // paper compared with; the order of the tables, plots and renders.
 const char* const kOurs[] = {"paper", "splinemesh"};

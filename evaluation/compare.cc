@@ -52,6 +52,25 @@ double SectionBits(const StreamStats& s, const std::string& prefix) {
   return b;
 }
 
+// One Encode and Decode with `o` into p (times, bytes, the bits per vertex
+// of connectivity and geometry, the decoded mesh) and its vertex map.
+Result<StreamStats> EncodeAndDecode(const Mesh& mesh, const EncodeOptions& o, ComparePoint* p,
+                                    std::vector<uint32_t>* map) {
+  const double nv = std::max<uint32_t>(1, mesh.num_vertices());
+  const auto t0 = Clock::now();
+  SM_ASSIGN_OR_RETURN(EncodedMesh e, Encode(mesh, o));
+  const auto t1 = Clock::now();
+  SM_ASSIGN_OR_RETURN(p->decoded, Decode(e.bytes.data(), e.bytes.size()));
+  p->encode_ms = Ms(t0, t1);
+  p->decode_ms = Ms(t1, Clock::now());
+  p->bytes = e.bytes.size();
+  const double conn = SectionBits(e.stats, "connectivity") + SectionBits(e.stats, "topology");
+  p->connectivity_bpv = conn / nv;
+  p->geometry_bpv = (8.0 * double(p->bytes) - conn) / nv;
+  *map = std::move(e.vertex_map);
+  return std::move(e.stats);
+}
+
 Status RunJob(const Mesh& mesh, const Job& job, bool want_raw, bool want_zstd, std::vector<ComparePoint>* out) {
   const double nv = std::max<uint32_t>(1, mesh.num_vertices());
   ComparePoint p;
@@ -97,34 +116,14 @@ Status RunJob(const Mesh& mesh, const Job& job, bool want_raw, bool want_zstd, s
     o.degree = 2;
     o.target_bpv = job.rate;
     p.parameter = "bpv=" + Fmt("%g", job.rate);
-    const auto t0 = Clock::now();
-    SM_ASSIGN_OR_RETURN(EncodedMesh e, Encode(mesh, o));
-    const auto t1 = Clock::now();
-    SM_ASSIGN_OR_RETURN(p.decoded, Decode(e.bytes.data(), e.bytes.size()));
-    p.encode_ms = Ms(t0, t1);
-    p.decode_ms = Ms(t1, Clock::now());
-    p.bytes = e.bytes.size();
-    const double conn = SectionBits(e.stats, "connectivity") + SectionBits(e.stats, "topology");
-    p.connectivity_bpv = conn / nv;
-    p.geometry_bpv = (8.0 * double(p.bytes) - conn) / nv;
-    p.note = "bspline " + std::to_string(e.stats.bspline.patches) + "x" + std::to_string(e.stats.bspline.grid) + "^2";
-    map = std::move(e.vertex_map);
+    SM_ASSIGN_OR_RETURN(const StreamStats stats, EncodeAndDecode(mesh, o, &p, &map));
+    p.note = "bspline " + std::to_string(stats.bspline.patches) + "x" + std::to_string(stats.bspline.grid) + "^2";
   } else if (job.codec == "tg") {
     EncodeOptions o;
     o.mode = GeometryMode::kTg;
     o.position_bits = job.parameter;
     p.parameter = "qp=" + std::to_string(job.parameter);
-    const auto t0 = Clock::now();
-    SM_ASSIGN_OR_RETURN(EncodedMesh e, Encode(mesh, o));
-    const auto t1 = Clock::now();
-    SM_ASSIGN_OR_RETURN(p.decoded, Decode(e.bytes.data(), e.bytes.size()));
-    p.encode_ms = Ms(t0, t1);
-    p.decode_ms = Ms(t1, Clock::now());
-    p.bytes = e.bytes.size();
-    const double conn = SectionBits(e.stats, "connectivity") + SectionBits(e.stats, "topology");
-    p.connectivity_bpv = conn / nv;
-    p.geometry_bpv = (8.0 * double(p.bytes) - conn) / nv;
-    map = std::move(e.vertex_map);
+    SM_RETURN_IF_ERROR(EncodeAndDecode(mesh, o, &p, &map).status());
   } else if (job.codec == "draco") {
     p.parameter = "qp=" + std::to_string(job.parameter);
     const auto t0 = Clock::now();

@@ -26,6 +26,14 @@ V Normalized(V a) {
   const double l = std::sqrt(Dot(a, a));
   return l > 0 ? Mul(a, 1 / l) : a;
 }
+// Face f's (corners 3f..3f+2) cross product: its normal, twice its area long.
+V FaceCross(const Mesh& m, size_t f) {
+  const float* a = &m.positions[3 * size_t(m.indices[3 * f])];
+  const float* b = &m.positions[3 * size_t(m.indices[3 * f + 1])];
+  const float* c = &m.positions[3 * size_t(m.indices[3 * f + 2])];
+  return Cross({double(b[0]) - a[0], double(b[1]) - a[1], double(b[2]) - a[2]},
+               {double(c[0]) - a[0], double(c[1]) - a[1], double(c[2]) - a[2]});
+}
 
 }  // namespace
 
@@ -41,12 +49,11 @@ int UpAxis(const Mesh& m) {
   // facing +axis k near its high side.
   double support[6] = {0, 0, 0, 0, 0, 0}, total = 0;
   const double cos_max = std::cos(25 * 3.14159265358979 / 180);
-  for (size_t f = 0; f + 2 < m.indices.size(); f += 3) {
-    const float* a = &m.positions[3 * size_t(m.indices[f])];
-    const float* b = &m.positions[3 * size_t(m.indices[f + 1])];
-    const float* c = &m.positions[3 * size_t(m.indices[f + 2])];
-    const V n = Cross({double(b[0]) - a[0], double(b[1]) - a[1], double(b[2]) - a[2]},
-                      {double(c[0]) - a[0], double(c[1]) - a[1], double(c[2]) - a[2]});
+  for (size_t f = 0; 3 * f + 2 < m.indices.size(); ++f) {
+    const float* a = &m.positions[3 * size_t(m.indices[3 * f])];
+    const float* b = &m.positions[3 * size_t(m.indices[3 * f + 1])];
+    const float* c = &m.positions[3 * size_t(m.indices[3 * f + 2])];
+    const V n = FaceCross(m, f);
     const double area2 = std::sqrt(Dot(n, n));
     if (!(area2 > 0)) continue;
     total += area2;
@@ -115,12 +122,8 @@ Camera CameraFor(const Mesh& m) {
   // shows nothing).
   auto detail = [&](V d) {
     double score = 0;
-    for (size_t f = 0; f + 2 < m.indices.size(); f += 3) {
-      const float* a = &m.positions[3 * size_t(m.indices[f])];
-      const float* b = &m.positions[3 * size_t(m.indices[f + 1])];
-      const float* c = &m.positions[3 * size_t(m.indices[f + 2])];
-      const V n = Cross({double(b[0]) - a[0], double(b[1]) - a[1], double(b[2]) - a[2]},
-                        {double(c[0]) - a[0], double(c[1]) - a[1], double(c[2]) - a[2]});
+    for (size_t f = 0; 3 * f + 2 < m.indices.size(); ++f) {
+      const V n = FaceCross(m, f);
       const double area = std::sqrt(Dot(n, n));
       if (!(area > 0)) continue;
       const double facing = Dot(n, d) / area;  // > 0: towards the eye, for outward normals

@@ -168,18 +168,22 @@ Status AnalyzeBspline(const std::vector<float>& positions, const TgConnectivity&
       SM_RETURN_IF_ERROR(FitSurface(basis, uv, xyz, smoothing, &control[p]));
     }
     fit_ms[p] = Ms(b, Clock::now());
-    // The fit's own error (control points unquantized) at the vertices.
-    double worst2 = 0, sum2 = 0;
-    for (size_t w = 0; w < welded.size(); ++w) {
-      double at[3];
-      EvaluateSurface(basis, control[p].data(), uv[2 * w], uv[2 * w + 1], at);
-      double d2 = 0;
-      for (int k = 0; k < 3; ++k) d2 += (at[k] - xyz[3 * w + k]) * (at[k] - xyz[3 * w + k]);
-      worst2 = std::max(worst2, d2);
-      sum2 += d2;
-    }
-    fit_max[p] = std::sqrt(worst2);
-    fit_sum2[p] = sum2;
+    // The fit's own error (control points unquantized) at the vertices:
+    // the largest distance and the sum of squares.
+    auto fit_error = [&](const std::vector<double>& c, const std::vector<double>& at_uv, double* max, double* sum2) {
+      double worst2 = 0;
+      *sum2 = 0;
+      for (size_t w = 0; w < welded.size(); ++w) {
+        double at[3];
+        EvaluateSurface(basis, c.data(), at_uv[2 * w], at_uv[2 * w + 1], at);
+        double d2 = 0;
+        for (int k = 0; k < 3; ++k) d2 += (at[k] - xyz[3 * w + k]) * (at[k] - xyz[3 * w + k]);
+        worst2 = std::max(worst2, d2);
+        *sum2 += d2;
+      }
+      *max = std::sqrt(worst2);
+    };
+    fit_error(control[p], uv, &fit_max[p], &fit_sum2[p]);
     if (options.measure_geometric_map) {
       // The same fit on the map whose stretch steps see the input's faces.
       const PatchDisc d = BuildPatchDisc(P.surface, P.face_patch, p, faces[p], P.cut, &local_faces);
@@ -187,17 +191,7 @@ Status AnalyzeBspline(const std::vector<float>& positions, const TgConnectivity&
       SM_RETURN_IF_ERROR(Parameterize(d, P.stretch_steps, &guv, SolverOrdering::kAmd, &xyz));
       const double smoothing = options.smoothing * double(welded.size()) / double(P.grid * P.grid);
       SM_RETURN_IF_ERROR(FitSurface(basis, guv, xyz, smoothing, &gcontrol));
-      double gworst2 = 0, gsum2 = 0;
-      for (size_t w = 0; w < welded.size(); ++w) {
-        double at[3];
-        EvaluateSurface(basis, gcontrol.data(), guv[2 * w], guv[2 * w + 1], at);
-        double d2 = 0;
-        for (int k = 0; k < 3; ++k) d2 += (at[k] - xyz[3 * w + k]) * (at[k] - xyz[3 * w + k]);
-        gworst2 = std::max(gworst2, d2);
-        gsum2 += d2;
-      }
-      geo_max[p] = std::sqrt(gworst2);
-      geo_sum2[p] = gsum2;
+      fit_error(gcontrol, guv, &geo_max[p], &geo_sum2[p]);
     }
     return Status::Ok();
   }));
