@@ -163,7 +163,8 @@ int RunErrors(int argc, char** argv) {
       "Hausdorff and RMS surface distance (%); `coding`: the share of the squared RMS that the control points' "
       "coding adds to the floor's; vertex error RMS (% of the diagonal) along the input normal and across it "
       "(tangential); seams: vertex RMS on the seams between patches and inside them, and the seams' share of the "
-      "vertices and of the 1% largest vertex errors; spectral coding at no more bytes.\n\n"
+      "vertices and of the 1% largest vertex errors (of the vertices on patches); spectral coding: its point of "
+      "smallest Hausdorff error at no more bytes.\n\n"
       "| mesh | bpv | connectivity + patches + control bpv | Hausdorff | RMS | coding | normal | tangential | seam RMS "
       "| inside RMS | seam vertices | seam share of worst 1% | spectral: connectivity + coefficients bpv | "
       "Hausdorff | RMS | normal | tangential |\n"
@@ -253,6 +254,7 @@ int RunErrors(int argc, char** argv) {
       size_t seam_n = 0, inside_n = 0;
       std::vector<std::pair<double, bool>> worst;
       for (uint32_t i = 0; i < e.decoded.num_vertices() && i < wedges.size(); ++i) {
+        if (wedges[i] == 0) continue;  // on no patch (a tg component or a loose vertex)
         const double x = ve.total[e.enc.vertex_map[i]];
         const bool seam = wedges[i] >= 2;
         (seam ? seam2 : inside2) += x * x;

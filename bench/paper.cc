@@ -92,7 +92,8 @@ struct Range {
   const char* name;
 };
 // The paper's claim is about 4 to 10 bpv; below and above it, the rest.
-const Range kRanges[] = {{0, 3.99, "below 4"}, {4, 10, "4-10"}, {10.01, 1000, "above 10"}};
+// Half-open: [lo, hi).
+const Range kRanges[] = {{0, 4, "below 4"}, {4, 10.001, "4-10"}, {10.001, 1e9, "above 10"}};
 constexpr int kNumRanges = 3;
 
 struct MeshRun {
@@ -102,29 +103,35 @@ struct MeshRun {
 };
 
 // Mean saving of `ours` against `baseline` at equal error over every
-// mesh's rates in range k; "n/a" where no baseline point reaches our error.
+// mesh's rates in the range, with the points ahead out of those counted;
+// points whose error lies above the baseline's whole sweep (every point of
+// it more accurate, though maybe larger) have no size to read off and are
+// counted apart; "n/a" where the baseline's sweep does not reach our error.
 std::string SavingCell(const std::vector<MeshRun>& runs, const std::string& ours, const std::string& baseline,
                        const Range& range, ErrorMetric metric) {
   double sum = 0;
-  int n = 0, ahead = 0, missing = 0;
+  int n = 0, ahead = 0, missing = 0, beaten = 0;
   for (const MeshRun& m : runs) {
     const auto base = SweepOf(m.result, baseline);
     for (const ComparePoint* p : SweepOf(m.result, ours)) {
       const double rate = std::stod(p->parameter.substr(p->parameter.find('=') + 1));
-      if (rate < range.lo || rate > range.hi) continue;
+      if (rate < range.lo || rate >= range.hi) continue;
       const double b = BytesAtError(base, ErrorOf(*p, metric), metric);
       if (b > 0) {
         const double s = 1.0 - double(p->bytes) / b;
         sum += s;
         ++n;
         if (s > 0) ++ahead;
+      } else if (b == -2) {
+        ++beaten;  // our error lies above the baseline's whole sweep
       } else {
-        ++missing;  // the baseline's sweep does not reach our error (or beats it everywhere)
+        ++missing;  // the baseline's sweep does not reach our error
       }
     }
   }
-  if (n == 0) return missing > 0 ? "n/a" : "-";
-  return Fmt("%+.0f%%", 100 * sum / n) + " (" + std::to_string(ahead) + "/" + std::to_string(n) + ")";
+  const std::string more = beaten > 0 ? "; " + std::to_string(beaten) + " above its sweep" : "";
+  if (n == 0) return beaten > 0 ? std::to_string(beaten) + " above its sweep" : missing > 0 ? "n/a" : "-";
+  return Fmt("%+.0f%%", 100 * sum / n) + " (" + std::to_string(ahead) + "/" + std::to_string(n) + more + ")";
 }
 
 Status WriteRenders(const Mesh& mesh, const MeshRun& run, double bpv, const std::string& path,
@@ -277,7 +284,9 @@ int RunPaper(int argc, char** argv) {
   }
   md << "\n## Summary\n\nMean bit saving at equal symmetric Hausdorff error (equal RMS below it), over every "
         "mesh's rates in the range; in parentheses, the (mesh, rate) pairs where the saving is positive, out of "
-        "those where the baseline reaches the error. Negative: the baseline needs fewer bits.\n\n";
+        "those where the baseline's sweep crosses our error; then the pairs where our error lies above the "
+        "baseline's whole sweep (every point of it more accurate, though perhaps larger: no size to read off). "
+        "Negative: the baseline needs fewer bits.\n\n";
   for (int metric = 0; metric < 2; ++metric) {
     const ErrorMetric em = metric == 0 ? ErrorMetric::kHausdorff : ErrorMetric::kRms;
     md << "**At equal " << (metric == 0 ? "Hausdorff" : "RMS") << " error**\n\n| codec | against |";

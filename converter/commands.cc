@@ -424,6 +424,19 @@ Status RunEncode(const EncodeJob& job, std::ostream& log) {
 
 Status RunDecode(const DecodeJob& job, std::ostream& log) {
   SM_ASSIGN_OR_RETURN(LoadedModel in, LoadGltf(job.input, job.resources));
+  if (job.before_decode) {
+    uint64_t vertices = 0;
+    for (const tinygltf::Mesh& mesh : in.model.meshes) {
+      for (const tinygltf::Primitive& p : mesh.primitives) {
+        if (p.extensions.count(kExtensionName) == 0) continue;
+        const auto pos = p.attributes.find("POSITION");
+        if (pos != p.attributes.end() && pos->second >= 0 && size_t(pos->second) < in.model.accessors.size()) {
+          vertices += in.model.accessors[size_t(pos->second)].count;
+        }
+      }
+    }
+    job.before_decode(vertices);
+  }
   TranscodeReport report;
   SM_ASSIGN_OR_RETURN(tinygltf::Model out, DecodeModel(in.model, &report, job.layers, job.prefix_bytes));
   std::vector<std::string> notes = in.notes;

@@ -52,6 +52,11 @@ struct DecodeJob {
   size_t prefix_bytes = 0;  // bspline: decode from the first N stream bytes only (prefix mode); 0: all
   bool quiet = false;
   ResourcePolicy resources;  // --resource-root, --keep-external
+  // Called once the input is read, before anything is decoded or printed,
+  // with the vertices its compressed primitives declare (their POSITION
+  // accessors' counts); the command line may run itself again from there
+  // (converter/main.cc).
+  std::function<void(uint64_t)> before_decode;
 };
 Status RunDecode(const DecodeJob& job, std::ostream& log);
 

@@ -805,16 +805,19 @@ Status EncodePrimitive(const tinygltf::Model& in, tinygltf::Model* out, int mi, 
   EncodeOptions point_options = options;
   GeometryGoal point_goal = model_options.goal;
   if (points) {
-    // No faces, no patches: mode tg.
+    // No faces, no patches: mode tg, without bspline's layers and refinement.
     point_options.mode = GeometryMode::kTg;
+    point_options.layer_bpv.clear();
     point_goal.auto_mode = false;
+    point_goal.refine_qp = 0;
+    point_goal.refine_sparse = 0;
   }
   Result<ChosenGeometry> chosen = ChooseAndEncode(mesh, points ? point_options : options,
                                                   points ? point_goal : model_options.goal);
   const auto t1 = Clock::now();
   if (!chosen.ok()) {
     const bool goal = TargetBytes(options, mesh.num_vertices()) > 0 || model_options.goal.max_error > 0 ||
-                      model_options.goal.near_lossless_qp > 0;
+                      model_options.goal.near_lossless_qp > 0 || !options.layer_bpv.empty();
     if (goal && chosen.status().code() == StatusCode::kInvalidArgument) {
       return InvalidArgument(PrimName(mi, pi) + " (" + std::to_string(mesh.num_vertices()) +
                              " vertices): cannot meet the target: " + chosen.status().message());

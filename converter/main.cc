@@ -10,6 +10,7 @@
 
 #include <algorithm>
 #include <cctype>
+#include <cstdlib>
 #include <iostream>
 #include <string>
 
@@ -118,6 +119,38 @@ void UseHeapOnHugePages() {
   if (end > begin) madvise(reinterpret_cast<void*>(begin), end - begin, MADV_HUGEPAGE);
 }
 
+// glibc puts what its heap grows to and what it maps on transparent huge
+// pages itself, but only when the process starts with the tunable
+// glibc.malloc.hugetlb=1 (glibc 2.35 and later), read from the environment
+// before main. UseHeapOnHugePages advises only the heap's first 64 MiB; a
+// 1M-vertex bspline decode touches hundreds of MiB more. So a decode of
+// more than kHugeDecodeVertices runs the command again, once, with the
+// tunable added, before it decodes or prints anything. The exec costs
+// about 11 ms (this binary's start: 40.9 -> 53.0 ms for the bunny in mode
+// tg, perf stat -r 20), so smaller decodes do not. Whole-process decode of
+// homer split to 1M vertices, to PLY (perf stat -r 5): bspline 3.22 ->
+// 2.66 s (74,262 -> 1,843 page faults), tg 0.63 -> 0.53 s. A GLIBC_TUNABLES
+// that names the tunable is left as it is; SPLINEMESH_NO_REEXEC=1 turns
+// this off; where the exec fails, the run goes on as it was.
+constexpr uint64_t kHugeDecodeVertices = 200000;
+void RunAgainWithHugePageMalloc(char** argv) {
+#if defined(__linux__) && defined(__GLIBC__)
+  if (std::getenv("SPLINEMESH_NO_REEXEC") != nullptr) return;
+  const char* old = std::getenv("GLIBC_TUNABLES");
+  const std::string before = old != nullptr ? old : "";
+  if (before.find("glibc.malloc.hugetlb") != std::string::npos) return;
+  const std::string tunables = before + (before.empty() ? "" : ":") + "glibc.malloc.hugetlb=1";
+  if (setenv("GLIBC_TUNABLES", tunables.c_str(), 1) != 0 || setenv("SPLINEMESH_NO_REEXEC", "1", 1) != 0) return;
+  execv("/proc/self/exe", argv);
+  // Still here: no exec. Leave the environment as it was.
+  if (old != nullptr) setenv("GLIBC_TUNABLES", before.c_str(), 1);
+  else unsetenv("GLIBC_TUNABLES");
+  unsetenv("SPLINEMESH_NO_REEXEC");
+#else
+  (void)argv;
+#endif
+}
+
 int main(int argc, char** argv) {
   UseHeapOnHugePages();
   CLI::App app{"splinemesh: glTF mesh compression with EXT_bspline_mesh_compression"};
@@ -196,7 +229,9 @@ int main(int argc, char** argv) {
                                     "diagonal): the smallest stream that guarantees it")
                       ->check(CLI::Range(1, 16));
   nl_opt->excludes(err_opt)->excludes(bytes_opt)->excludes(bpv_opt)->excludes(layer_bpv_opt);
-  for (auto* o : {rqp_opt, rsp_opt}) o->excludes(err_opt)->excludes(bytes_opt)->excludes(bpv_opt)->excludes(nl_opt);
+  for (auto* o : {rqp_opt, rsp_opt}) {
+    o->excludes(err_opt)->excludes(bytes_opt)->excludes(bpv_opt)->excludes(nl_opt)->excludes(layer_bpv_opt);
+  }
   encode->add_flag("--no-refine", enc.goal.no_refine, "bspline: no refinement layers, even where rate control would add them");
   encode->add_flag("--progressive", enc.goal.progressive,
                    "auto: only embedded streams (mode bspline, whose layers a loader shows one after another)");
@@ -358,6 +393,7 @@ int main(int argc, char** argv) {
     if (!enc.options.layer_bpv.empty() && mode != "bspline") {
       return Usage("encode: --layer-bpv places the layers of mode bspline: add --mode bspline");
     }
+    if (!enc.options.layer_bpv.empty()) enc.options.layers = int(enc.options.layer_bpv.size());
     if ((enc.goal.refine_qp > 0 || enc.goal.refine_sparse > 0) && mode != "bspline") {
       return Usage("encode: --refine-qp and --refine-sparse add refinement layers to mode bspline: add --mode bspline");
     }
@@ -371,6 +407,9 @@ int main(int argc, char** argv) {
     if (!splinemesh::IsGltfPath(dec.output) && e != ".obj" && e != ".ply") {
       return Usage("decode: output must be .glb, .gltf, .obj or .ply: " + dec.output);
     }
+    dec.before_decode = [argv](uint64_t vertices) {
+      if (vertices > kHugeDecodeVertices) RunAgainWithHugePageMalloc(argv);
+    };
     const splinemesh::Status s = splinemesh::RunDecode(dec, std::cout);
     return s.ok() ? kExitOk : Fail(s);
   }

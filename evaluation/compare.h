@@ -10,7 +10,7 @@
 //   bspline       mode bspline at each --rates bpv
 //   paper         mode bspline in the paper's setting (50 patches of 24 x 24,
 //                 degree 2, JPEG 2000 layers, no refinement) at each --rates
-//                 bpv; not run unless asked for
+//                 bpv; not run unless asked for, and a baseline in the savings
 //   tg            mode tg, qp 3..16 (the MPEG-4 / Touma-Gotsman-style codec)
 //   draco         libdraco, edgebreaker, -cl 10, qp 3..16
 //   meshopt       meshoptimizer index + vertex codecs, position bits 4..16

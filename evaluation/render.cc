@@ -68,16 +68,12 @@ int UpAxis(const Mesh& m) {
   // along an axis the model is flat in, whose one side is all of it.
   const double largest = std::max({hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2]});
   int best = -1;
-  double second = 0;
   for (int d : {2, 4}) {
     if (hi[d / 2] - lo[d / 2] < 0.1 * largest) continue;
-    if (best < 0 || support[d] > support[best]) {
-      if (best >= 0) second = std::max(second, support[best]);
-      best = d;
-    } else {
-      second = std::max(second, support[d]);
-    }
+    if (best < 0 || support[d] > support[best]) best = d;
   }
+  // The other's base counts even where its axis is too flat to be chosen.
+  const double second = best == 4 ? support[2] : support[4];
   // A clear base, else glTF's +Y. Standing on the low side of axis k
   // (support[2k]) is up +k, code 2k.
   // Measured on the shared meshes (all +Y) and on copies turned to +Z: 2%

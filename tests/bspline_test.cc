@@ -247,6 +247,15 @@ TEST(Bspline, GeometricMapMeasuresWithoutChangingTheStream) {
   // A torus's triangles are far from equilateral (long around the tube):
   // the geometric map is another map, so its fit errs differently.
   EXPECT_NE(b.geometric_fit_rms_error, b.fit_rms_error);
+  // The geometric map does not depend on the model's scale (1024: exact in
+  // binary32): both errors scale with it.
+  Mesh big = mesh;
+  for (float& x : big.positions) x *= 1024;
+  auto scaled = Encode(big, o);
+  ASSERT_TRUE(scaled.ok());
+  const BsplineStats& c = scaled->stats.bspline;
+  EXPECT_NEAR(c.fit_rms_error / 1024, b.fit_rms_error, 1e-6 * b.fit_rms_error);
+  EXPECT_NEAR(c.geometric_fit_rms_error / 1024, b.geometric_fit_rms_error, 1e-6 * b.geometric_fit_rms_error);
 }
 
 // Degree-2 B-splines reproduce affine maps, so both fitters must recover

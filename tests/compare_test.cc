@@ -271,6 +271,13 @@ TEST(Render, UpAxisStandsTheModelOnItsBase) {
   flat.positions = {0, 0, 0, 1, 0, 0, 1, 1, 0, 0, 1, 0};
   flat.indices = {0, 1, 2, 0, 2, 3};
   EXPECT_EQ(UpAxis(flat), 2);
+  // A slab lying in XZ, too thin along Y to stand on Y: its broad -Y side
+  // still outweighs the narrow -Z rim, so up stays +Y.
+  Mesh slab;
+  slab.positions = {0, 0, 0, 1, 0, 0, 1, 0, 1, 0, 0, 1, 0, 0.05f, 0, 1, 0.05f, 0, 1, 0.05f, 1, 0, 0.05f, 1};
+  slab.indices = {0, 1, 2, 0, 2, 3,  4, 6, 5, 4, 7, 6,  0, 5, 1, 0, 4, 5,  3, 2, 6, 3, 6, 7,
+                  0, 3, 7, 0, 7, 4,  1, 5, 6, 1, 6, 2};
+  EXPECT_EQ(UpAxis(slab), 2);
   // The camera's up follows.
   EXPECT_EQ(CameraFor(pyramid).up[2], 1);
   EXPECT_EQ(CameraFor(turned).up[1], 1);

@@ -163,7 +163,7 @@ struct BsplineStats {
   std::vector<double> patch_fit_max_error;
   // The same over every patch wedge: the RMS and the largest (input
   // units); and, with EncodeOptions::measure_geometric_map, those of the
-  // fit on the geometric map (else -1).
+  // fit on the geometric map (else -1, and with resampled_fit or no patch).
   double fit_rms_error = 0, fit_max_error = 0;
   double geometric_fit_rms_error = -1, geometric_fit_max_error = -1;
   // Per decoded vertex (encoder only): the patch wedges whose surface

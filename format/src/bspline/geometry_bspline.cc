@@ -150,8 +150,11 @@ Status AnalyzeBspline(const std::vector<float>& positions, const TgConnectivity&
   std::vector<std::vector<double>> control(P.num_patches);
   std::vector<double> fit_ms(P.num_patches, 0.0), fit_max(P.num_patches, 0.0), fit_sum2(P.num_patches, 0.0);
   std::vector<double> geo_max(P.num_patches, 0.0), geo_sum2(P.num_patches, 0.0);
+  // The geometric map's fit is the default fitter's: not measured beside the
+  // resampled one.
+  const bool measure_geometric = options.measure_geometric_map && !options.resampled_fit;
   const std::vector<uint32_t> local_faces =
-      options.measure_geometric_map ? LocalFaceIndex(faces, P.face_patch.size()) : std::vector<uint32_t>();
+      measure_geometric ? LocalFaceIndex(faces, P.face_patch.size()) : std::vector<uint32_t>();
   SM_RETURN_IF_ERROR(ParallelFor(P.num_patches, 0, [&](uint32_t p) -> Status {
     const std::vector<double>& uv = A->maps.uv[p];
     const IndexMap<Wedge, WeldedVertex>& welded = A->maps.wedge_welded[p];
@@ -184,7 +187,7 @@ Status AnalyzeBspline(const std::vector<float>& positions, const TgConnectivity&
       *max = std::sqrt(worst2);
     };
     fit_error(control[p], uv, &fit_max[p], &fit_sum2[p]);
-    if (options.measure_geometric_map) {
+    if (measure_geometric) {
       // The same fit on the map whose stretch steps see the input's faces.
       const PatchDisc d = BuildPatchDisc(P.surface, P.face_patch, p, faces[p], P.cut, &local_faces);
       std::vector<double> guv, gcontrol;
@@ -213,10 +216,10 @@ Status AnalyzeBspline(const std::vector<float>& positions, const TgConnectivity&
     gsum2 += geo_sum2[p];
     wedges += A->maps.wedge_welded[p].size();
     st.fit_max_error = std::max(st.fit_max_error, fit_max[p]);
-    if (options.measure_geometric_map) st.geometric_fit_max_error = std::max(st.geometric_fit_max_error, geo_max[p]);
+    if (measure_geometric) st.geometric_fit_max_error = std::max(st.geometric_fit_max_error, geo_max[p]);
   }
   st.fit_rms_error = wedges ? std::sqrt(sum2 / double(wedges)) : 0;
-  if (options.measure_geometric_map) st.geometric_fit_rms_error = wedges ? std::sqrt(gsum2 / double(wedges)) : 0;
+  if (measure_geometric && wedges > 0) st.geometric_fit_rms_error = std::sqrt(gsum2 / double(wedges));
   st.vertex_wedges.assign(layout.num_welded, 0);  // in welded order here, in decoded order in EncodedMesh::stats
   for (const auto& ww : A->maps.wedge_welded) {
     for (WeldedVertex w : ww) {

@@ -107,8 +107,22 @@ Status Solve(const PatchDisc& d, int stretch_steps, const std::vector<double>* w
   std::vector<double> weight(edges.size(), 1.0);
 
   // The reference triangle every face is assumed to be in 3D; with
-  // wedge_xyz, each face's own triangle, laid flat (analysis only).
+  // wedge_xyz, each face's own triangle, laid flat and scaled so that the
+  // patch's mean edge is 1 as the equilateral one's (the stretch's clamps
+  // and the folded faces' value are absolute; analysis only).
   const double kEquilateral[3][2] = {{0, 0}, {1, 0}, {0.5, 0.8660254037844386}};
+  double ref_scale = 1;
+  if (wedge_xyz != nullptr && nf > 0) {
+    double sum = 0;
+    for (uint32_t f = 0; f < nf; ++f) {
+      for (int k = 0; k < 3; ++k) {
+        const double* a = &(*wedge_xyz)[3 * size_t(d.corner_wedge[3 * f + k])];
+        const double* b = &(*wedge_xyz)[3 * size_t(d.corner_wedge[3 * f + (k + 1) % 3])];
+        sum += std::sqrt((b[0] - a[0]) * (b[0] - a[0]) + (b[1] - a[1]) * (b[1] - a[1]) + (b[2] - a[2]) * (b[2] - a[2]));
+      }
+    }
+    if (sum > 0) ref_scale = 3.0 * nf / sum;
+  }
   auto reference = [&](uint32_t f, double ref[3][2]) {
     std::copy(&kEquilateral[0][0], &kEquilateral[0][0] + 6, &ref[0][0]);
     if (wedge_xyz == nullptr) return;
@@ -120,10 +134,10 @@ Status Solve(const PatchDisc& d, int stretch_steps, const std::vector<double>* w
     const double x[3] = {e[1] * g[2] - e[2] * g[1], e[2] * g[0] - e[0] * g[2], e[0] * g[1] - e[1] * g[0]};
     const double height = std::sqrt(x[0] * x[0] + x[1] * x[1] + x[2] * x[2]);
     if (!(len > 0) || !(height > 0)) return;  // degenerate in 3D: the equilateral one
-    ref[1][0] = len;
+    ref[1][0] = ref_scale * len;
     ref[1][1] = 0;
-    ref[2][0] = (e[0] * g[0] + e[1] * g[1] + e[2] * g[2]) / len;
-    ref[2][1] = height / len;
+    ref[2][0] = ref_scale * (e[0] * g[0] + e[1] * g[1] + e[2] * g[2]) / len;
+    ref[2][1] = ref_scale * height / len;
   };
   std::vector<double> face_stretch2(nf), vertex_stretch(nw);
   std::vector<uint32_t> vertex_faces(nw);
