@@ -199,7 +199,8 @@ int RunErrors(int argc, char** argv) {
       return Fmt("%.3f", 100 * d.hausdorff) + " (" + Fmt("%.4f", 100 * d.rms) + ")";
     };
     const BsplineStats& fs = floor.enc.stats.bspline;
-    auto fit = [&](double rms, double max) {
+    auto fit = [&](double rms, double max) -> std::string {
+      if (rms < 0 || max < 0) return "n/a";
       return Fmt("%.4f", 100 * rms / diagonal) + " / " + Fmt("%.3f", 100 * max / diagonal);
     };
     floors += "| " + name + " | " + std::to_string(mesh.num_vertices()) + " | " + std::to_string(patches) + " x " +

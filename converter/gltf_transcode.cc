@@ -816,8 +816,9 @@ Status EncodePrimitive(const tinygltf::Model& in, tinygltf::Model* out, int mi, 
                                                   points ? point_goal : model_options.goal);
   const auto t1 = Clock::now();
   if (!chosen.ok()) {
-    const bool goal = TargetBytes(options, mesh.num_vertices()) > 0 || model_options.goal.max_error > 0 ||
-                      model_options.goal.near_lossless_qp > 0 || !options.layer_bpv.empty();
+    const EncodeOptions& used = points ? point_options : options;
+    const bool goal = TargetBytes(used, mesh.num_vertices()) > 0 || model_options.goal.max_error > 0 ||
+                      model_options.goal.near_lossless_qp > 0 || !used.layer_bpv.empty();
     if (goal && chosen.status().code() == StatusCode::kInvalidArgument) {
       return InvalidArgument(PrimName(mi, pi) + " (" + std::to_string(mesh.num_vertices()) +
                              " vertices): cannot meet the target: " + chosen.status().message());

@@ -4,13 +4,17 @@
 // library; exit status 0 on success, 1 on bad input, 2 on bad usage.
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
+#include <gnu/libc-version.h>
 #include <malloc.h>
+#include <sys/stat.h>
 #include <sys/mman.h>
 #include <unistd.h>
 
 #include <algorithm>
 #include <cctype>
+#include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <iostream>
 #include <string>
 
@@ -129,13 +133,37 @@ void UseHeapOnHugePages() {
 // about 11 ms (this binary's start: 40.9 -> 53.0 ms for the bunny in mode
 // tg, perf stat -r 20), so smaller decodes do not. Whole-process decode of
 // homer split to 1M vertices, to PLY (perf stat -r 5): bspline 3.22 ->
-// 2.66 s (74,262 -> 1,843 page faults), tg 0.63 -> 0.53 s. A GLIBC_TUNABLES
-// that names the tunable is left as it is; SPLINEMESH_NO_REEXEC=1 turns
-// this off; where the exec fails, the run goes on as it was.
+// 2.66 s (74,262 -> 1,843 page faults), tg 0.63 -> 0.53 s. It does not
+// run again: when SPLINEMESH_NO_REEXEC is set (to anything); when
+// GLIBC_TUNABLES already names the tunable; before glibc 2.35, which
+// ignores it; under AddressSanitizer, whose allocator replaces glibc's;
+// when the input is not a regular file (a second process could not read a
+// pipe again); or when /proc/self/exe is not the program argv[0] names
+// (the dynamic loader run by hand, an emulator). Where the exec fails, the
+// run goes on as it was. (Valgrind without --trace-children checks only
+// the first process.)
 constexpr uint64_t kHugeDecodeVertices = 200000;
-void RunAgainWithHugePageMalloc(char** argv) {
-#if defined(__linux__) && defined(__GLIBC__)
+#if defined(__SANITIZE_ADDRESS__)
+#define SPLINEMESH_ASAN 1
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+#define SPLINEMESH_ASAN 1
+#endif
+#endif
+void RunAgainWithHugePageMalloc(char** argv, const std::string& input) {
+#if defined(__linux__) && defined(__GLIBC__) && !defined(SPLINEMESH_ASAN)
   if (std::getenv("SPLINEMESH_NO_REEXEC") != nullptr) return;
+  int major = 0, minor = 0;
+  if (std::sscanf(gnu_get_libc_version(), "%d.%d", &major, &minor) != 2 || major < 2 || (major == 2 && minor < 35)) {
+    return;
+  }
+  struct stat in {}, self {}, named {};
+  if (stat(input.c_str(), &in) != 0 || !S_ISREG(in.st_mode)) return;
+  if (stat("/proc/self/exe", &self) != 0) return;
+  if (std::strchr(argv[0], '/') != nullptr &&
+      (stat(argv[0], &named) != 0 || named.st_dev != self.st_dev || named.st_ino != self.st_ino)) {
+    return;
+  }
   const char* old = std::getenv("GLIBC_TUNABLES");
   const std::string before = old != nullptr ? old : "";
   if (before.find("glibc.malloc.hugetlb") != std::string::npos) return;
@@ -148,6 +176,7 @@ void RunAgainWithHugePageMalloc(char** argv) {
   unsetenv("SPLINEMESH_NO_REEXEC");
 #else
   (void)argv;
+  (void)input;
 #endif
 }
 
@@ -393,6 +422,7 @@ int main(int argc, char** argv) {
     if (!enc.options.layer_bpv.empty() && mode != "bspline") {
       return Usage("encode: --layer-bpv places the layers of mode bspline: add --mode bspline");
     }
+    if (enc.options.layer_bpv.size() > 16) return Usage("encode: --layer-bpv: at most 16 layers");
     if (!enc.options.layer_bpv.empty()) enc.options.layers = int(enc.options.layer_bpv.size());
     if ((enc.goal.refine_qp > 0 || enc.goal.refine_sparse > 0) && mode != "bspline") {
       return Usage("encode: --refine-qp and --refine-sparse add refinement layers to mode bspline: add --mode bspline");
@@ -407,8 +437,8 @@ int main(int argc, char** argv) {
     if (!splinemesh::IsGltfPath(dec.output) && e != ".obj" && e != ".ply") {
       return Usage("decode: output must be .glb, .gltf, .obj or .ply: " + dec.output);
     }
-    dec.before_decode = [argv](uint64_t vertices) {
-      if (vertices > kHugeDecodeVertices) RunAgainWithHugePageMalloc(argv);
+    dec.before_decode = [argv, &dec](uint64_t vertices) {
+      if (vertices > kHugeDecodeVertices) RunAgainWithHugePageMalloc(argv, dec.input);
     };
     const splinemesh::Status s = splinemesh::RunDecode(dec, std::cout);
     return s.ok() ? kExitOk : Fail(s);

@@ -74,6 +74,34 @@ TEST_F(Cli, HelpAndUsage) {
   EXPECT_EQ(RunCli("encode " + dir_ + "/torus.obj " + dir_ + "/x.glb --mode bspline --layer-bpv 4,8 --layers 2"), 2);
 }
 
+// A decode of more than 200,000 vertices runs the command again with
+// glibc's huge-page tunable (converter/main.cc): it prints its report once
+// and writes the same file as a run that may not run again.
+TEST_F(Cli, LargeDecodeRunsOnceAndWritesTheSame) {
+  MeshData m;
+  const Mesh t = test::Torus(500, 420);  // 210,000 vertices
+  m.positions = t.positions;
+  m.indices = t.indices;
+  ASSERT_TRUE(WriteMeshFile(dir_ + "/big.obj", m).ok());
+  ASSERT_EQ(RunCli("encode " + dir_ + "/big.obj " + dir_ + "/big.glb --mode tg --no-check -q"), 0);
+  const std::string log = dir_ + "/log.txt";
+  ASSERT_EQ(RunCliTo("decode " + dir_ + "/big.glb " + dir_ + "/again.ply", log), 0);
+  const std::string once = "SPLINEMESH_NO_REEXEC=1 " + std::string(SPLINEMESH_CLI) + " decode " + dir_ +
+                           "/big.glb " + dir_ + "/once.ply > /dev/null 2>&1";
+  ASSERT_EQ(std::system(once.c_str()), 0);
+  std::ifstream a(dir_ + "/again.ply", std::ios::binary), b(dir_ + "/once.ply", std::ios::binary);
+  const std::string sa((std::istreambuf_iterator<char>(a)), {}), sb((std::istreambuf_iterator<char>(b)), {});
+  EXPECT_FALSE(sa.empty());
+  EXPECT_EQ(sa, sb);
+  std::ifstream l(log);
+  const std::string text((std::istreambuf_iterator<char>(l)), {});
+  size_t reports = 0;
+  for (size_t at = text.find("splinemesh decode:"); at != std::string::npos; at = text.find("splinemesh decode:", at + 1)) {
+    ++reports;
+  }
+  EXPECT_EQ(reports, 1u) << text;
+}
+
 TEST_F(Cli, Compare) {
   const std::string in = dir_ + "/torus.obj", out = dir_ + "/cmp";
   ASSERT_EQ(RunCli("compare " + in + " --out " + out + " --rates 3,6 --codecs splinemesh,tg,draco --jobs 1 -q"), 0);
