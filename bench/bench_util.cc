@@ -60,6 +60,16 @@ std::vector<std::string> MeshFiles(const std::string& dir) {
   return files;
 }
 
+std::vector<std::string> MeshFiles(const std::string& dir, const std::vector<std::string>& names) {
+  std::vector<std::string> files;
+  for (const std::string& f : MeshFiles(dir)) {
+    const std::string stem = std::filesystem::path(f).stem().string();
+    if (names.empty() || std::find(names.begin(), names.end(), stem) != names.end()) files.push_back(f);
+  }
+  if (files.empty() && !names.empty()) std::fprintf(stderr, "none of the named meshes in %s\n", dir.c_str());
+  return files;
+}
+
 // The welded mesh of file `path`; prints why not and returns false when it
 // cannot be read.
 bool LoadWelded(const std::string& path, Mesh* mesh) {

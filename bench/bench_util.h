@@ -21,6 +21,9 @@ std::vector<double> ParseDoubles(const std::string& s);
 // The .obj, .ply and .stl files of `dir`, sorted; prints why when there
 // are none.
 std::vector<std::string> MeshFiles(const std::string& dir);
+// Those whose names without extension are in `names` (all when empty);
+// prints why when there are none.
+std::vector<std::string> MeshFiles(const std::string& dir, const std::vector<std::string>& names);
 // The welded mesh of file `path` (positions welded, unused vertices
 // dropped, as every codec gets it); prints why not and returns false when
 // it cannot be read.

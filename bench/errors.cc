@@ -28,6 +28,7 @@
 #include "bench_util.h"
 #include "distortion.h"
 #include "render.h"
+#include "scale.h"
 #include "spectral.h"
 #include "splinemesh/splinemesh.h"
 
@@ -35,37 +36,6 @@ namespace splinemesh {
 namespace {
 
 namespace fs = std::filesystem;
-
-double Diagonal(const Mesh& m) {
-  double lo[3] = {1e300, 1e300, 1e300}, hi[3] = {-1e300, -1e300, -1e300};
-  for (size_t i = 0; i < m.positions.size(); ++i) {
-    lo[i % 3] = std::min(lo[i % 3], double(m.positions[i]));
-    hi[i % 3] = std::max(hi[i % 3], double(m.positions[i]));
-  }
-  return std::sqrt((hi[0] - lo[0]) * (hi[0] - lo[0]) + (hi[1] - lo[1]) * (hi[1] - lo[1]) +
-                   (hi[2] - lo[2]) * (hi[2] - lo[2]));
-}
-
-// Area-weighted unit vertex normals.
-std::vector<double> VertexNormals(const Mesh& m) {
-  std::vector<double> n(m.positions.size(), 0.0);
-  for (size_t f = 0; f + 2 < m.indices.size(); f += 3) {
-    const float* a = &m.positions[3 * size_t(m.indices[f])];
-    const float* b = &m.positions[3 * size_t(m.indices[f + 1])];
-    const float* c = &m.positions[3 * size_t(m.indices[f + 2])];
-    const double u[3] = {double(b[0]) - a[0], double(b[1]) - a[1], double(b[2]) - a[2]};
-    const double v[3] = {double(c[0]) - a[0], double(c[1]) - a[1], double(c[2]) - a[2]};
-    const double x[3] = {u[1] * v[2] - u[2] * v[1], u[2] * v[0] - u[0] * v[2], u[0] * v[1] - u[1] * v[0]};
-    for (int k = 0; k < 3; ++k) {
-      for (int j = 0; j < 3; ++j) n[3 * size_t(m.indices[f + k]) + j] += x[j];
-    }
-  }
-  for (size_t i = 0; i < n.size(); i += 3) {
-    const double l = std::sqrt(n[i] * n[i] + n[i + 1] * n[i + 1] + n[i + 2] * n[i + 2]);
-    for (int j = 0; j < 3; ++j) n[i + j] = l > 0 ? n[i + j] / l : 0;
-  }
-  return n;
-}
 
 // Per-vertex errors of a decoded mesh against the input (decoded vertex i
 // is input vertex map[i], or i without a map), relative to the diagonal.
@@ -147,7 +117,7 @@ int RunErrors(int argc, char** argv) {
       return 2;
     }
   }
-  std::vector<std::string> files = MeshFiles(dir);
+  const std::vector<std::string> files = MeshFiles(dir, names);
   if (files.empty()) return 1;
   if (!out.empty()) fs::create_directories(out);
   std::string floors =
@@ -172,11 +142,10 @@ int RunErrors(int argc, char** argv) {
   std::string captions;
   for (const std::string& path : files) {
     const std::string name = fs::path(path).stem().string();
-    if (!names.empty() && std::find(names.begin(), names.end(), name) == names.end()) continue;
     Mesh mesh;
     if (!LoadWelded(path, &mesh)) return 1;
-    const double diagonal = Diagonal(mesh);
-    const std::vector<double> normals = VertexNormals(mesh);
+    const double diagonal = UsedScale(mesh).diagonal;  // the metrics' (Distortion::diagonal)
+    const std::vector<double> normals = AreaWeightedUnitNormals(mesh);
     auto fail = [&](const Status& s) {
       std::fprintf(stderr, "%s: %s\n", name.c_str(), s.ToString().c_str());
       return 1;

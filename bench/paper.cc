@@ -47,15 +47,6 @@ const char* const kCodecs[] = {"paper", "splinemesh", "spectral", "tg", "draco"}
 const char* const kLabels[] = {"B-spline, paper's setting", "splinemesh (auto)", "spectral (Karni-Gotsman)",
                                "TG (mode tg)", "Draco -cl 10 (for MPEG-4)"};
 
-std::vector<const ComparePoint*> SweepOf(const CompareResult& r, const std::string& codec) {
-  std::vector<const ComparePoint*> s;
-  for (const ComparePoint& p : r.points) {
-    if (p.codec == codec && p.bytes > 0) s.push_back(&p);
-  }
-  std::sort(s.begin(), s.end(), [](const ComparePoint* a, const ComparePoint* b) { return a->bytes < b->bytes; });
-  return s;
-}
-
 double ErrorOf(const ComparePoint& p, ErrorMetric metric) {
   return metric == ErrorMetric::kRms ? p.distortion.rms : p.distortion.hausdorff;
 }
@@ -112,8 +103,8 @@ std::string SavingCell(const std::vector<MeshRun>& runs, const std::string& ours
   double sum = 0;
   int n = 0, ahead = 0, missing = 0, beaten = 0;
   for (const MeshRun& m : runs) {
-    const auto base = SweepOf(m.result, baseline);
-    for (const ComparePoint* p : SweepOf(m.result, ours)) {
+    const auto base = MeasuredSweep(m.result, baseline);
+    for (const ComparePoint* p : MeasuredSweep(m.result, ours)) {
       const double rate = std::stod(p->parameter.substr(p->parameter.find('=') + 1));
       if (rate < range.lo || rate >= range.hi) continue;
       const double b = BytesAtError(base, ErrorOf(*p, metric), metric);
@@ -144,7 +135,7 @@ Status WriteRenders(const Mesh& mesh, const MeshRun& run, double bpv, const std:
   row.push_back(std::move(original));
   *caption = "original";
   for (int c = 0; c < 5; ++c) {
-    const ComparePoint* p = NearestPoint(SweepOf(run.result, kCodecs[c]), bpv);
+    const ComparePoint* p = NearestPoint(MeasuredSweep(run.result, kCodecs[c]), bpv);
     if (p == nullptr) continue;
     SM_ASSIGN_OR_RETURN(Image img, RenderMesh(p->decoded, cam, kSize, kSize));
     SM_RETURN_IF_ERROR(DrawLabel(&img, {kLabels[c], Fmt("%.2f", p->bpv) + " bpv",
@@ -180,15 +171,8 @@ int RunPaper(int argc, char** argv) {
       return 2;
     }
   }
-  std::vector<std::string> files = MeshFiles(dir);
+  const std::vector<std::string> files = MeshFiles(dir, names);
   if (files.empty()) return 1;
-  if (!names.empty()) {
-    std::vector<std::string> kept;
-    for (const std::string& f : files) {
-      if (std::find(names.begin(), names.end(), fs::path(f).stem().string()) != names.end()) kept.push_back(f);
-    }
-    files = kept;
-  }
   std::error_code ec;
   fs::create_directories(fs::path(out) / "data", ec);
   if (ec) {
@@ -228,7 +212,7 @@ int RunPaper(int argc, char** argv) {
     for (const char* c : kCodecs) {
       std::ofstream d(fs::path(out) / "data" / (run.name + "_" + c + ".dat"));
       d << "# bpv hausdorff% rms%\n";
-      for (const ComparePoint* p : SweepOf(run.result, c)) {
+      for (const ComparePoint* p : MeasuredSweep(run.result, c)) {
         d << p->bpv << " " << 100 * p->distortion.hausdorff << " " << 100 * p->distortion.rms << "\n";
       }
     }
@@ -314,7 +298,7 @@ int RunPaper(int argc, char** argv) {
     for (double rate : options.rates) {
       md << "| " << m.name << " | " << Fmt("%g", rate) << " |";
       for (const char* c : kCodecs) {
-        const double e = ErrorAtBpv(SweepOf(m.result, c), rate, ErrorMetric::kHausdorff);
+        const double e = ErrorAtBpv(MeasuredSweep(m.result, c), rate, ErrorMetric::kHausdorff);
         md << " " << (std::isfinite(e) ? Fmt("%.3f", 100 * e) : "") << " |";
       }
       md << "\n";

@@ -253,6 +253,19 @@ std::vector<const ComparePoint*> Sweep(const CompareResult& r, const std::string
   return s;
 }
 
+}  // namespace
+
+std::vector<const ComparePoint*> MeasuredSweep(const CompareResult& r, const std::string& codec) {
+  std::vector<const ComparePoint*> s;
+  for (const ComparePoint* p : Sweep(r, codec)) {
+    if (p->bytes > 0) s.push_back(p);
+  }
+  std::stable_sort(s.begin(), s.end(), [](const ComparePoint* a, const ComparePoint* b) { return a->bytes < b->bytes; });
+  return s;
+}
+
+namespace {
+
 std::vector<std::string> CodecsIn(const CompareResult& r) {
   std::vector<std::string> out;
   for (const std::string& c : KnownCompareCodecs()) {
@@ -400,10 +413,7 @@ Result<CompareResult> RunCompare(const Mesh& mesh, const CompareOptions& options
       s.ours_normal_deviation = mine->distortion.normal_deviation;
       for (const std::string& c : CodecsIn(r)) {
         if (c == ours || c == "bspline" || c == "splinemesh") continue;
-        std::vector<const ComparePoint*> sweep;
-        for (const ComparePoint* p : Sweep(r, c)) {
-          if (p->bytes > 0) sweep.push_back(p);
-        }
+        const std::vector<const ComparePoint*> sweep = MeasuredSweep(r, c);
         const double b = BytesAtHausdorff(sweep, s.ours_hausdorff);
         s.codecs.push_back(c);
         s.baseline_bytes.push_back(b);
@@ -494,8 +504,7 @@ std::vector<std::pair<double, std::vector<const ComparePoint*>>> RenderSets(cons
     for (const std::string& c : CodecsIn(r)) {
       if (c == ours) continue;
       const ComparePoint* best = nullptr;
-      for (const ComparePoint* p : Sweep(r, c)) {
-        if (p->bytes == 0) continue;
+      for (const ComparePoint* p : MeasuredSweep(r, c)) {
         const double d = std::abs(std::log(double(p->bytes) / double(mine->bytes)));
         if (best == nullptr || d < std::abs(std::log(double(best->bytes) / double(mine->bytes)))) best = p;
       }
@@ -617,11 +626,9 @@ Status WriteCompareOutputs(const CompareResult& r, const Mesh& mesh, const std::
     for (const std::string& c : codecs) {
       std::ofstream d(fs::path(dir) / ("rd_" + c + ".dat"));
       d << "# bpv hausdorff% rms% normal_deviation_degrees\n";
-      for (const ComparePoint* p : Sweep(r, c)) {
-        if (p->bytes > 0) {
-          d << p->bpv << " " << 100 * p->distortion.hausdorff << " " << 100 * p->distortion.rms << " "
-            << p->distortion.normal_deviation << "\n";
-        }
+      for (const ComparePoint* p : MeasuredSweep(r, c)) {
+        d << p->bpv << " " << 100 * p->distortion.hausdorff << " " << 100 * p->distortion.rms << " "
+          << p->distortion.normal_deviation << "\n";
       }
     }
     auto plots = [&](int column) {

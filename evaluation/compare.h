@@ -94,6 +94,10 @@ struct CompareResult {
 };
 
 // The bytes a codec's sweep needs for `hausdorff` (see CompareSaving).
+// The measured points (bytes > 0) of one codec of a RunCompare result, in
+// order of size.
+std::vector<const ComparePoint*> MeasuredSweep(const CompareResult& result, const std::string& codec);
+
 double BytesAtHausdorff(const std::vector<const ComparePoint*>& sweep, double hausdorff);
 enum class ErrorMetric { kHausdorff, kRms, kNormalDeviation };
 // ... for an error in one of the metrics.

@@ -26,6 +26,19 @@ V Normalized(V a) {
   const double l = std::sqrt(Dot(a, a));
   return l > 0 ? Mul(a, 1 / l) : a;
 }
+// The box of the vertices the triangles use (0 for none).
+void UsedBox(const Mesh& m, double lo[3], double hi[3]) {
+  bool first = true;
+  for (int k = 0; k < 3; ++k) lo[k] = hi[k] = 0;
+  for (uint32_t i : m.indices) {
+    for (int k = 0; k < 3; ++k) {
+      const double x = m.positions[3 * size_t(i) + k];
+      lo[k] = first ? x : std::min(lo[k], x);
+      hi[k] = first ? x : std::max(hi[k], x);
+    }
+    first = false;
+  }
+}
 // Face f's (corners 3f..3f+2) cross product: its normal, twice its area long.
 V FaceCross(const Mesh& m, size_t f) {
   const float* a = &m.positions[3 * size_t(m.indices[3 * f])];
@@ -38,63 +51,42 @@ V FaceCross(const Mesh& m, size_t f) {
 }  // namespace
 
 int UpAxis(const Mesh& m) {
-  double lo[3] = {1e300, 1e300, 1e300}, hi[3] = {-1e300, -1e300, -1e300};
-  for (uint32_t i : m.indices) {
-    for (int k = 0; k < 3; ++k) {
-      lo[k] = std::min(lo[k], double(m.positions[3 * size_t(i) + k]));
-      hi[k] = std::max(hi[k], double(m.positions[3 * size_t(i) + k]));
-    }
-  }
-  // support[2k]: faces facing -axis k near the box's low side; [2k + 1]:
-  // facing +axis k near its high side.
-  double support[6] = {0, 0, 0, 0, 0, 0}, total = 0;
+  double lo[3], hi[3];
+  UsedBox(m, lo, hi);
+  // support[k]: the area of the faces that face -axis k near the box's low
+  // side (k = 1, 2: Y and Z).
+  double support[3] = {0, 0, 0}, total = 0;
   const double cos_max = std::cos(25 * 3.14159265358979 / 180);
   for (size_t f = 0; 3 * f + 2 < m.indices.size(); ++f) {
-    const float* a = &m.positions[3 * size_t(m.indices[3 * f])];
-    const float* b = &m.positions[3 * size_t(m.indices[3 * f + 1])];
-    const float* c = &m.positions[3 * size_t(m.indices[3 * f + 2])];
     const V n = FaceCross(m, f);
     const double area2 = std::sqrt(Dot(n, n));
     if (!(area2 > 0)) continue;
     total += area2;
     const double nn[3] = {n.x / area2, n.y / area2, n.z / area2};
-    for (int k = 0; k < 3; ++k) {
-      const double centroid = (double(a[k]) + b[k] + c[k]) / 3, margin = 0.02 * (hi[k] - lo[k]);
-      if (nn[k] < -cos_max && centroid <= lo[k] + margin) support[2 * k] += area2;
-      if (nn[k] > cos_max && centroid >= hi[k] - margin) support[2 * k + 1] += area2;
+    for (int k = 1; k < 3; ++k) {
+      double centroid = 0;
+      for (int j = 0; j < 3; ++j) centroid += m.positions[3 * size_t(m.indices[3 * f + j]) + k];
+      if (nn[k] < -cos_max && centroid / 3 <= lo[k] + 0.02 * (hi[k] - lo[k])) support[k] += area2;
     }
   }
   // Only the two conventions models come in, +Y (glTF's) and +Z; never
-  // along an axis the model is flat in, whose one side is all of it.
-  const double largest = std::max({hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2]});
-  int best = -1;
-  for (int d : {2, 4}) {
-    if (hi[d / 2] - lo[d / 2] < 0.1 * largest) continue;
-    if (best < 0 || support[d] > support[best]) best = d;
-  }
-  // The other's base counts even where its axis is too flat to be chosen.
-  const double second = best == 4 ? support[2] : support[4];
-  // A clear base, else glTF's +Y. Standing on the low side of axis k
-  // (support[2k]) is up +k, code 2k.
+  // along an axis the model is flat in, whose low side is all of it. +Z
+  // needs a clear base, else glTF's +Y; Y's base counts against it even
+  // where Y is too flat to stand on.
   // Measured on the shared meshes (all +Y) and on copies turned to +Z: 2%
   // and 3 times keep all eleven at +Y (a car body's flat back faces -Z on
   // 1.2% of its area) and find +Z on four of five copies (the fifth, a cow
   // on thin legs, keeps +Y).
-  if (best < 0 || best == 2 || !(support[best] > 0.02 * total) || !(support[best] > 3 * second)) return 2;
-  return best;
+  const double largest = std::max({hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2]});
+  const bool y_flat = hi[1] - lo[1] < 0.1 * largest, z_flat = hi[2] - lo[2] < 0.1 * largest;
+  const bool z_up = !z_flat && (y_flat || support[2] > support[1]) && support[2] > 0.02 * total &&
+                    support[2] > 3 * support[1];
+  return z_up ? 4 : 2;
 }
 
 Camera CameraFor(const Mesh& m) {
-  double lo[3] = {0, 0, 0}, hi[3] = {0, 0, 0};
-  bool first = true;
-  for (uint32_t i : m.indices) {
-    for (int k = 0; k < 3; ++k) {
-      const double x = m.positions[3 * size_t(i) + k];
-      lo[k] = first ? x : std::min(lo[k], x);
-      hi[k] = first ? x : std::max(hi[k], x);
-    }
-    first = false;
-  }
+  double lo[3], hi[3];
+  UsedBox(m, lo, hi);
   Camera c;
   const V center = {(lo[0] + hi[0]) / 2, (lo[1] + hi[1]) / 2, (lo[2] + hi[2]) / 2};
   const double radius = 0.5 * std::sqrt((hi[0] - lo[0]) * (hi[0] - lo[0]) + (hi[1] - lo[1]) * (hi[1] - lo[1]) +

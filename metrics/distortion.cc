@@ -305,6 +305,13 @@ OneSided Measure(const std::vector<Sample>& samples, const Surface& from, const 
 
 }  // namespace
 
+std::vector<double> AreaWeightedUnitNormals(const Mesh& mesh) {
+  std::vector<double> out;
+  out.reserve(size_t(mesh.num_vertices()) * 3);
+  for (const V3& n : UnitVertexNormals(mesh)) out.insert(out.end(), {n.x, n.y, n.z});
+  return out;
+}
+
 double PointTriangleDistance(const double p[3], const double a[3], const double b[3], const double c[3]) {
   const V3 q = ClosestOnTriangle({p[0], p[1], p[2]}, {a[0], a[1], a[2]}, {b[0], b[1], b[2]}, {c[0], c[1], c[2]});
   const V3 d = Sub(q, {p[0], p[1], p[2]});

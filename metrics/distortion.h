@@ -62,6 +62,11 @@ struct Distortion {
 Result<Distortion> MeasureDistortion(const Mesh& reference, const Mesh& test,
                                      const DistortionOptions& options = DistortionOptions());
 
+// Area-weighted vertex normals, normalized (3 per vertex; zero where a
+// vertex is on no face of nonzero area): the normals the metric's shading
+// and normal angle use.
+std::vector<double> AreaWeightedUnitNormals(const Mesh& mesh);
+
 // Distance from a point to a triangle (exact, double precision).
 double PointTriangleDistance(const double p[3], const double a[3], const double b[3], const double c[3]);
 

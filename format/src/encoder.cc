@@ -264,13 +264,7 @@ Result<EncodedMesh> EncoderSession::Encode(const EncodeOptions& rate) const {
     stats.bspline = bspline.stats;
     stats.bspline.layer_prefix = result.layer_prefix;
     // Per welded vertex from the analysis; per decoded vertex here.
-    std::vector<uint8_t> wedges(num_vertices, 0);
-    for (WeldedVertex w(0); w < WeldedVertex(layout.num_welded); ++w) {
-      for (OutputVertex v = layout.first_copy(w); v < layout.end_copy(w); ++v) {
-        wedges[v.value()] = bspline.stats.vertex_wedges[w.value()];
-      }
-    }
-    stats.bspline.vertex_wedges = std::move(wedges);
+    stats.bspline.vertex_wedges = OutputVertexBytes(layout, bspline.stats.vertex_wedges, num_vertices);
   }
 
   stats.num_vertices = num_vertices;

@@ -163,11 +163,11 @@ Status AnalyzeBspline(const std::vector<float>& positions, const TgConnectivity&
       for (int k = 0; k < 3; ++k) xyz[3 * size_t(w.value()) + k] = positions[3 * size_t(welded[w].value()) + k];
     }
     const auto b = Clock::now();
+    const double smoothing = options.smoothing * double(welded.size()) / double(P.grid * P.grid);
     if (options.resampled_fit) {
       const int m = std::max(2 * int(P.grid), int(std::ceil(1.5 * std::sqrt(double(welded.size())))));
       SM_RETURN_IF_ERROR(FitSurfaceResampled(basis, uv, xyz, A->maps.triangles[p], m, &control[p]));
     } else {
-      const double smoothing = options.smoothing * double(welded.size()) / double(P.grid * P.grid);
       SM_RETURN_IF_ERROR(FitSurface(basis, uv, xyz, smoothing, &control[p]));
     }
     fit_ms[p] = Ms(b, Clock::now());
@@ -192,7 +192,6 @@ Status AnalyzeBspline(const std::vector<float>& positions, const TgConnectivity&
       const PatchDisc d = BuildPatchDisc(P.surface, P.face_patch, p, faces[p], P.cut, &local_faces);
       std::vector<double> guv, gcontrol;
       SM_RETURN_IF_ERROR(Parameterize(d, P.stretch_steps, &guv, SolverOrdering::kAmd, &xyz));
-      const double smoothing = options.smoothing * double(welded.size()) / double(P.grid * P.grid);
       SM_RETURN_IF_ERROR(FitSurface(basis, guv, xyz, smoothing, &gcontrol));
       fit_error(gcontrol, guv, &geo_max[p], &geo_sum2[p]);
     }
@@ -202,16 +201,14 @@ Status AnalyzeBspline(const std::vector<float>& positions, const TgConnectivity&
   BsplineStats& st = A->stats;
   st.patches = P.num_patches;
   st.grid = P.grid;
+  double sum2 = 0, gsum2 = 0;
+  size_t wedges = 0;
   for (uint32_t p = 0; p < P.num_patches; ++p) {
     st.parameterize_ms += A->maps.ms[p];  // summed over patches (CPU time, not wall time)
     st.fit_ms += fit_ms[p];
     st.patch_faces.push_back(uint32_t(faces[p].size()));
     st.patch_boundary.push_back(A->maps.boundary[p]);
     st.patch_fit_max_error.push_back(fit_max[p]);
-  }
-  double sum2 = 0, gsum2 = 0;
-  size_t wedges = 0;
-  for (uint32_t p = 0; p < P.num_patches; ++p) {
     sum2 += fit_sum2[p];
     gsum2 += geo_sum2[p];
     wedges += A->maps.wedge_welded[p].size();

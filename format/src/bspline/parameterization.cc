@@ -5,6 +5,7 @@
 #include <Eigen/SparseCholesky>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 
 namespace splinemesh {
@@ -111,7 +112,7 @@ Status Solve(const PatchDisc& d, int stretch_steps, const std::vector<double>* w
   // patch's mean edge is 1 as the equilateral one's (the stretch's clamps
   // and the folded faces' value are absolute; analysis only).
   const double kEquilateral[3][2] = {{0, 0}, {1, 0}, {0.5, 0.8660254037844386}};
-  double ref_scale = 1;
+  std::vector<std::array<double, 6>> face_ref;  // with wedge_xyz: per face, (x, y) of its 3 corners
   if (wedge_xyz != nullptr && nf > 0) {
     double sum = 0;
     for (uint32_t f = 0; f < nf; ++f) {
@@ -121,24 +122,25 @@ Status Solve(const PatchDisc& d, int stretch_steps, const std::vector<double>* w
         sum += std::sqrt((b[0] - a[0]) * (b[0] - a[0]) + (b[1] - a[1]) * (b[1] - a[1]) + (b[2] - a[2]) * (b[2] - a[2]));
       }
     }
-    if (sum > 0) ref_scale = 3.0 * nf / sum;
+    const double ref_scale = sum > 0 ? 3.0 * nf / sum : 1.0;
+    face_ref.resize(nf);
+    for (uint32_t f = 0; f < nf; ++f) {
+      std::array<double, 6>& r = face_ref[f];
+      std::copy(&kEquilateral[0][0], &kEquilateral[0][0] + 6, r.begin());
+      const double* a = &(*wedge_xyz)[3 * size_t(d.corner_wedge[3 * f])];
+      const double* b = &(*wedge_xyz)[3 * size_t(d.corner_wedge[3 * f + 1])];
+      const double* c = &(*wedge_xyz)[3 * size_t(d.corner_wedge[3 * f + 2])];
+      const double e[3] = {b[0] - a[0], b[1] - a[1], b[2] - a[2]}, g[3] = {c[0] - a[0], c[1] - a[1], c[2] - a[2]};
+      const double len = std::sqrt(e[0] * e[0] + e[1] * e[1] + e[2] * e[2]);
+      const double x[3] = {e[1] * g[2] - e[2] * g[1], e[2] * g[0] - e[0] * g[2], e[0] * g[1] - e[1] * g[0]};
+      const double height = std::sqrt(x[0] * x[0] + x[1] * x[1] + x[2] * x[2]);
+      if (!(len > 0) || !(height > 0)) continue;  // degenerate in 3D: the equilateral one
+      r[2] = ref_scale * len;
+      r[3] = 0;
+      r[4] = ref_scale * (e[0] * g[0] + e[1] * g[1] + e[2] * g[2]) / len;
+      r[5] = ref_scale * height / len;
+    }
   }
-  auto reference = [&](uint32_t f, double ref[3][2]) {
-    std::copy(&kEquilateral[0][0], &kEquilateral[0][0] + 6, &ref[0][0]);
-    if (wedge_xyz == nullptr) return;
-    const double* a = &(*wedge_xyz)[3 * size_t(d.corner_wedge[3 * f])];
-    const double* b = &(*wedge_xyz)[3 * size_t(d.corner_wedge[3 * f + 1])];
-    const double* c = &(*wedge_xyz)[3 * size_t(d.corner_wedge[3 * f + 2])];
-    const double e[3] = {b[0] - a[0], b[1] - a[1], b[2] - a[2]}, g[3] = {c[0] - a[0], c[1] - a[1], c[2] - a[2]};
-    const double len = std::sqrt(e[0] * e[0] + e[1] * e[1] + e[2] * e[2]);
-    const double x[3] = {e[1] * g[2] - e[2] * g[1], e[2] * g[0] - e[0] * g[2], e[0] * g[1] - e[1] * g[0]};
-    const double height = std::sqrt(x[0] * x[0] + x[1] * x[1] + x[2] * x[2]);
-    if (!(len > 0) || !(height > 0)) return;  // degenerate in 3D: the equilateral one
-    ref[1][0] = ref_scale * len;
-    ref[1][1] = 0;
-    ref[2][0] = ref_scale * (e[0] * g[0] + e[1] * g[1] + e[2] * g[2]) / len;
-    ref[2][1] = ref_scale * height / len;
-  };
   std::vector<double> face_stretch2(nf), vertex_stretch(nw);
   std::vector<uint32_t> vertex_faces(nw);
 
@@ -162,15 +164,15 @@ Status Solve(const PatchDisc& d, int stretch_steps, const std::vector<double>* w
         const double s3 = uv[2 * w2], t3 = uv[2 * w2 + 1];
         const double area2 = (s2 - s1) * (t3 - t1) - (s3 - s1) * (t2 - t1);
         double sigma2;
-        double ref[3][2];
-        reference(f, ref);
+        // Corner i of the reference triangle is (ref[2i], ref[2i + 1]).
+        const double* ref = face_ref.empty() ? &kEquilateral[0][0] : face_ref[f].data();
         if (area2 <= kDegenerateArea2) {
           sigma2 = 1e12;  // folded or degenerate: as stretched as it gets
         } else {
           double ss[2], st[2];
           for (int c = 0; c < 2; ++c) {
-            ss[c] = (ref[0][c] * (t2 - t3) + ref[1][c] * (t3 - t1) + ref[2][c] * (t1 - t2)) / area2;
-            st[c] = (ref[0][c] * (s3 - s2) + ref[1][c] * (s1 - s3) + ref[2][c] * (s2 - s1)) / area2;
+            ss[c] = (ref[c] * (t2 - t3) + ref[2 + c] * (t3 - t1) + ref[4 + c] * (t1 - t2)) / area2;
+            st[c] = (ref[c] * (s3 - s2) + ref[2 + c] * (s1 - s3) + ref[4 + c] * (s2 - s1)) / area2;
           }
           sigma2 = 0.5 * (ss[0] * ss[0] + ss[1] * ss[1] + st[0] * st[0] + st[1] * st[1]);
         }

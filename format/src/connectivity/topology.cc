@@ -229,14 +229,14 @@ Status EncodeTopology(const TopologyEncoderInput& in, ByteWriter* out, Layout* l
 
 namespace {
 
-// Three values per welded vertex -> three per output vertex (every copy).
-template <typename T>
+// N values per welded vertex -> N per output vertex (every copy).
+template <int N, typename T>
 std::vector<T> PerOutputVertex(const Layout& layout, const std::vector<T>& welded, uint32_t num_output) {
   std::vector<T> out;
-  AssignHuge(&out, size_t(num_output) * 3, T(0));
+  AssignHuge(&out, size_t(num_output) * N, T(0));
   for (WeldedVertex w(0); w < WeldedVertex(layout.num_welded); ++w) {
     for (OutputVertex v = layout.first_copy(w); v < layout.end_copy(w); ++v) {
-      for (int k = 0; k < 3; ++k) out[3 * size_t(v.value()) + k] = welded[3 * size_t(w.value()) + k];
+      for (int k = 0; k < N; ++k) out[N * size_t(v.value()) + k] = welded[N * size_t(w.value()) + k];
     }
   }
   return out;
@@ -245,11 +245,15 @@ std::vector<T> PerOutputVertex(const Layout& layout, const std::vector<T>& welde
 }  // namespace
 
 std::vector<float> OutputPositions(const Layout& layout, const std::vector<float>& welded, uint32_t num_output) {
-  return PerOutputVertex(layout, welded, num_output);
+  return PerOutputVertex<3>(layout, welded, num_output);
+}
+
+std::vector<uint8_t> OutputVertexBytes(const Layout& layout, const std::vector<uint8_t>& welded, uint32_t num_output) {
+  return PerOutputVertex<1>(layout, welded, num_output);
 }
 
 std::vector<double> OutputNormals(const Layout& layout, const std::vector<double>& welded) {
-  return PerOutputVertex(layout, welded, layout.num_output_vertices());
+  return PerOutputVertex<3>(layout, welded, layout.num_output_vertices());
 }
 
 std::vector<uint8_t> LaterCopies(const Layout& layout) {

@@ -75,6 +75,8 @@ Status EncodeTopology(const TopologyEncoderInput& in, ByteWriter* out, Layout* l
 std::vector<float> OutputPositions(const Layout& layout, const std::vector<float>& welded, uint32_t num_output);
 // The same for 3 doubles per welded vertex (the surfaces' normals).
 std::vector<double> OutputNormals(const Layout& layout, const std::vector<double>& welded);
+// The same for one byte per welded vertex (BsplineStats::vertex_wedges).
+std::vector<uint8_t> OutputVertexBytes(const Layout& layout, const std::vector<uint8_t>& welded, uint32_t num_output);
 // Per output vertex: 1 if it is not the first copy of its welded vertex.
 std::vector<uint8_t> LaterCopies(const Layout& layout);
 
