@@ -113,6 +113,7 @@ json StatsJson(const StreamStats& s, bool from_encoder) {
                     {"refine_layers", b.refine_layers}};
     if (from_encoder) {
       j["bspline"]["patch_fit_max_error"] = b.patch_fit_max_error;
+      j["bspline"]["merged_layers"] = b.merged_layers;
       j["bspline"]["times_ms"] = {{"segment", b.segment_ms},
                                   {"parameterize_cpu", b.parameterize_ms},
                                   {"fit_cpu", b.fit_ms},
@@ -356,6 +357,11 @@ Status RunEncode(const EncodeJob& job, std::ostream& log) {
         if (p.layer_prefix.size() > 1) {
           log << "\n    progressive: " << p.layer_prefix.size() << " layers, the first after " << p.layer_prefix[0]
               << " bytes";
+          const uint32_t merged = p.stats.bspline.merged_layers;
+          if (merged > 0) {
+            log << " (" << merged << " control layer" << (merged > 1 ? "s" : "")
+                << " merged into the next: the vertex error would have risen)";
+          }
         } else {
           log << "\n    single-rate (not progressive" << (job.goal.auto_mode ? "; --progressive keeps auto to embedded streams" : "")
               << ")";
@@ -366,6 +372,9 @@ Status RunEncode(const EncodeJob& job, std::ostream& log) {
               << Fixed(8.0 * double(p.layer_prefix[k]) / nv, 2) << " bits/vertex), vertex error max "
               << Fixed(100 * p.layer_max_error[k], 3) << "% rms " << Fixed(100 * p.layer_rms_error[k], 4)
               << "% of the diagonal";
+          if (k > 0 && p.layer_max_error[k] > p.layer_max_error[k - 1]) {
+            log << " (max above the layer before's: placed as asked)";
+          }
           if (p.distortion.size() == p.layer_prefix.size()) {
             log << "; surface Hausdorff " << Fixed(100 * p.distortion[k].hausdorff, 4) << "% rms "
                 << Fixed(100 * p.distortion[k].rms, 5) << "%";

@@ -15,6 +15,7 @@
 #include <string>
 #include <thread>
 
+#include "bspline/geometry_bspline.h"
 #include "bspline/parameterization.h"
 #include "bspline/patch_disc.h"
 #include "bspline/segmentation.h"
@@ -460,6 +461,7 @@ TEST(Bspline, ErrorFallsWithEveryLayer) {
   EncodeOptions o = Bspline(20, 12);
   o.layers = 5;
   o.control_bytes = 6000;
+  o.monotone_layers = false;  // every JPEG 2000 layer, as asked (its largest error may rise: see below)
   auto enc = Encode(mesh, o);
   ASSERT_TRUE(enc.ok()) << enc.status().ToString();
   ASSERT_EQ(enc->layer_positions.size(), 5u);
@@ -471,6 +473,56 @@ TEST(Bspline, ErrorFallsWithEveryLayer) {
   }
   // The last layer is a close fit of a sphere.
   EXPECT_LT(prev / Diagonal(mesh), 0.002);
+}
+
+TEST(Bspline, NonRisingLayersKeepsTheLastAndDropsLayersBelowALaterOne) {
+  using V = std::vector<size_t>;
+  EXPECT_EQ(NonRisingLayers({}), V{});
+  EXPECT_EQ(NonRisingLayers({1.0}), V{0});
+  EXPECT_EQ(NonRisingLayers({3, 2, 1}), (V{0, 1, 2}));
+  EXPECT_EQ(NonRisingLayers({2, 2}), (V{0, 1}));            // equal is not a rise
+  EXPECT_EQ(NonRisingLayers({5, 3, 4, 2}), (V{0, 2, 3}));   // 3 then 4: the 3 goes
+  EXPECT_EQ(NonRisingLayers({1, 2, 3}), (V{2}));            // only the last is left
+  EXPECT_EQ(NonRisingLayers({9, 4, 6, 5, 7, 1}), (V{0, 4, 5}));
+}
+
+// Layers the encoder places: the largest vertex error falls or stays from
+// each layer to the next, the layers merged for it are counted, and without
+// the rule the same layers do rise (so the rule is what keeps them
+// falling). Layers the caller places stay where they are asked for
+// (LayerRatesPlaceTheLayers).
+TEST(Bspline, VertexErrorNeverRisesFromLayerToLayer) {
+  const Mesh mesh = test::Icosphere(4);
+  EncodeOptions o = Bspline(20, 12);
+  o.layers = 12;
+  o.control_bytes = 6000;
+  auto max_errors = [&](const EncodedMesh& e) {
+    std::vector<double> r;
+    for (const std::vector<float>& pos : e.layer_positions) r.push_back(MaxVertexError(mesh, pos, e.vertex_map));
+    return r;
+  };
+  EncodeOptions free_layers = o;
+  free_layers.monotone_layers = false;
+  auto unruled = Encode(mesh, free_layers);
+  ASSERT_TRUE(unruled.ok()) << unruled.status().ToString();
+  ASSERT_EQ(unruled->layer_positions.size(), 12u);
+  EXPECT_EQ(unruled->stats.bspline.merged_layers, 0u);
+  const std::vector<double> before = max_errors(*unruled);
+  const size_t rises = 12 - NonRisingLayers(before).size();
+  EXPECT_GT(rises, 0u) << "the layers do not rise here: the test checks nothing";
+
+  auto enc = Encode(mesh, o);
+  ASSERT_TRUE(enc.ok()) << enc.status().ToString();
+  const std::vector<double> after = max_errors(*enc);
+  EXPECT_EQ(after.size() + enc->stats.bspline.merged_layers, 12u);
+  EXPECT_LT(after.size(), 12u);
+  for (size_t k = 1; k < after.size(); ++k) EXPECT_LE(after[k], after[k - 1]) << "layer " << k + 1;
+  // The last layer keeps its size and so its error, near enough.
+  EXPECT_NEAR(after.back(), before.back(), 0.1 * before.back());
+  EXPECT_LE(enc->bytes.size(), unruled->bytes.size());
+  auto dec = Decode(enc->bytes.data(), enc->bytes.size());
+  ASSERT_TRUE(dec.ok()) << dec.status().ToString();
+  EXPECT_EQ(dec->positions, enc->layer_positions.back());
 }
 
 TEST(Bspline, EveryPatchIsADiscOnSharedMeshes) {

@@ -49,8 +49,9 @@ class RefineGenerated : public ::testing::TestWithParam<std::pair<std::string, M
 
 // Control layers, a sparse layer, a cells layer and two split layers: each
 // prefix (by layer count and by bytes) gives the encoder's positions, the
-// input's connectivity, no cracks; the error never rises over the
-// refinement layers and the last one meets its bound at every vertex.
+// input's connectivity, no cracks; the largest vertex error never rises
+// (the encoder merges control layers for it), the RMS error never rises over
+// the refinement layers, and the last one meets its bound at every vertex.
 TEST_P(RefineGenerated, EveryLayerPrefixDecodesAndErrorFalls) {
   const Mesh& input = GetParam().second;
   const EncodeOptions o = Refined(input, 10, 2, 0.01);
@@ -58,7 +59,9 @@ TEST_P(RefineGenerated, EveryLayerPrefixDecodesAndErrorFalls) {
   ASSERT_TRUE(enc.ok()) << enc.status().ToString();
   const uint32_t refine = enc->stats.bspline.refine_layers;
   ASSERT_EQ(refine, 4u);  // sparse, cells, two splits
-  ASSERT_EQ(enc->layer_prefix.size(), 3u + refine);
+  const size_t control = enc->stats.bspline.layer_bytes.size();
+  ASSERT_EQ(control + enc->stats.bspline.merged_layers, 3u);
+  ASSERT_EQ(enc->layer_prefix.size(), control + refine);
   ASSERT_EQ(enc->layer_positions.size(), enc->layer_prefix.size());
   EXPECT_EQ(enc->layer_prefix.back(), enc->bytes.size());
   // 1.3, or 1.7 when a split layer predicts in integers.
@@ -93,16 +96,16 @@ TEST_P(RefineGenerated, EveryLayerPrefixDecodesAndErrorFalls) {
       EXPECT_EQ(c->positions, enc->layer_positions[k]);
       // A prefix is not a stream, except the one that ends with the control
       // section: a whole stream without its (optional) refine section.
-      EXPECT_EQ(Decode(enc->bytes.data(), enc->layer_prefix[k]).ok(), k == 2);
+      EXPECT_EQ(Decode(enc->bytes.data(), enc->layer_prefix[k]).ok(), k + 1 == control);
     }
     ExpectNoCracks(input, enc->layer_positions[k], enc->vertex_map);
     const double mx = MaxVertexError(input, enc->layer_positions[k], enc->vertex_map);
     const double rms = RmsVertexError(input, enc->layer_positions[k], enc->vertex_map);
-    if (k >= 3) {  // refinement layers
-      EXPECT_LE(mx, prev_max * (1 + 1e-9));
+    EXPECT_LE(mx, prev_max * (1 + 1e-9));
+    if (k >= control) {  // refinement layers
       EXPECT_LE(rms, prev_rms * (1 + 1e-9));
     }
-    if (k == 3) {  // the sparse layer leaves no vertex farther than its threshold
+    if (k == control) {  // the sparse layer leaves no vertex farther than its threshold
       EXPECT_LE(mx, o.refine_sparse * (1 + 1e-6));
     }
     prev_max = mx;

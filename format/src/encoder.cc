@@ -77,8 +77,10 @@ struct EncoderSession::State {
     int layers = 0;
     std::vector<uint32_t> layer_bytes;
     uint32_t control_bytes = 0;
+    bool monotone_layers = true;
     bool operator==(const ControlKey& o) const {
-      return layers == o.layers && layer_bytes == o.layer_bytes && control_bytes == o.control_bytes;
+      return layers == o.layers && layer_bytes == o.layer_bytes && control_bytes == o.control_bytes &&
+             monotone_layers == o.monotone_layers;
     }
   };
   mutable std::mutex cache_mutex;
@@ -164,6 +166,7 @@ Result<EncodedMesh> EncoderSession::Encode(const EncodeOptions& rate) const {
   options.layers = rate.layers;
   options.layer_bytes = rate.layer_bytes;
   options.layer_bpv = rate.layer_bpv;
+  options.monotone_layers = rate.monotone_layers;
   options.control_bytes = rate.control_bytes;
   options.target_bytes = rate.target_bytes;
   options.target_bpv = rate.target_bpv;
@@ -197,7 +200,7 @@ Result<EncodedMesh> EncoderSession::Encode(const EncodeOptions& rate) const {
     const size_t fixed = kPreambleBytes + SectionBytes(StreamHeader::kPayloadBound) +
                          SectionBytes(connectivity.size()) + SectionBytes(topology.size());
     const bool targets = options.target_bytes > 0 || options.target_bpv > 0 || !options.layer_bpv.empty();
-    State::ControlKey key{options.layers, options.layer_bytes, options.control_bytes};
+    State::ControlKey key{options.layers, options.layer_bytes, options.control_bytes, options.monotone_layers};
     std::shared_ptr<const BsplineEncoding> cached;
     if (!targets) {
       std::lock_guard<std::mutex> lock(S.cache_mutex);

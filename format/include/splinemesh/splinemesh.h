@@ -112,6 +112,12 @@ struct EncodeOptions {
   // target_bpv (met from below, about 3%). Not with layer_bytes,
   // control_bytes or a target_*. A rate field.
   std::vector<double> layer_bpv;
+  // Where the encoder places the control layers (no layer_bytes or
+  // layer_bpv), the error never rises from one layer to the next: a layer
+  // whose largest vertex error is below a later layer's is merged into the
+  // next one (BsplineStats::merged_layers counts them). Layers the caller
+  // places stay as asked. A rate field.
+  bool monotone_layers = true;
   uint64_t target_bytes = 0;          // whole stream; sets control_bytes (met from below, about 3%)
   double target_bpv = 0;              // whole stream, bits per decoded vertex; same
   double smoothing = 1e-3;            // fit regularization (relative)
@@ -174,6 +180,7 @@ struct BsplineStats {
   uint32_t cut_paths = 0, cut_edges = 0;
   uint32_t tg_components = 0, tg_vertices = 0;  // components too small for patches, coded in mode tg
   std::vector<uint32_t> layer_bytes;     // codestream bytes up to each layer
+  uint32_t merged_layers = 0;            // control layers merged into the next so that the error does not rise
   std::vector<size_t> layer_prefix;      // stream bytes up to each layer, control then refinement (what a loader fetches)
   uint32_t refine_layers = 0;            // of which refinement layers (the last ones)
   // Wall times, except parameterize and fit: CPU time summed over the

@@ -274,10 +274,37 @@ Status AnalyzeBspline(const std::vector<float>& positions, const TgConnectivity&
   return Status::Ok();
 }
 
+std::vector<size_t> NonRisingLayers(const std::vector<double>& error) {
+  std::vector<size_t> keep;
+  if (error.empty()) return keep;
+  // From the last layer back: keep a layer if its error is at least that of
+  // the next layer kept.
+  keep.push_back(error.size() - 1);
+  for (size_t k = error.size() - 1; k-- > 0;) {
+    if (error[k] >= error[keep.back()]) keep.push_back(k);
+  }
+  std::reverse(keep.begin(), keep.end());
+  return keep;
+}
+
+namespace {
+
+// The largest distance between two sets of welded positions.
+double MaxWeldedError(const std::vector<float>& a, const std::vector<float>& b) {
+  double worst2 = 0;
+  for (size_t v = 0; v + 2 < std::min(a.size(), b.size()); v += 3) {
+    double d2 = 0;
+    for (int k = 0; k < 3; ++k) d2 += (double(a[v + k]) - b[v + k]) * (double(a[v + k]) - b[v + k]);
+    worst2 = std::max(worst2, d2);
+  }
+  return std::sqrt(worst2);
+}
+
+}  // namespace
+
 Status EncodeBsplineControl(const BsplineAnalysis& A, const EncodeOptions& options, size_t fixed_bytes,
                             uint32_t num_vertices, BsplineEncoding* out) {
   if (options.layers < 1 || options.layers > int(kMaxLayers)) return InvalidArgument("layers must be in 1..16");
-  const auto t2 = Clock::now();
   const Patches& P = A.P;
   const GridLayout g = MakeLayout(P.num_patches, P.grid);
   out->patches = A.patches;
@@ -346,8 +373,42 @@ Status EncodeBsplineControl(const BsplineAnalysis& A, const EncodeOptions& optio
   if (targets.size() > kMaxLayers) return InvalidArgument("at most 16 layers");
   const ImageShape shape{g.width(), g.height(), 3, kSampleBits};
   J2kStream j2k;  // empty when there is no patch
-  if (P.num_patches > 0) {
+  // What the decoder reconstructs at every layer count (bspline/reconstruct.h).
+  auto code = [&]() -> Status {
+    j2k = J2kStream{};
+    out->decoded.clear();
+    if (P.num_patches == 0) return Status::Ok();
+    const auto t_code = Clock::now();
     SM_ASSIGN_OR_RETURN(j2k, EncodeJ2k(A.image, shape, targets, 5));
+    const auto t_decode = Clock::now();
+    st.image_ms += Ms(t_code, t_decode);
+    for (size_t k = 0; k < j2k.layer_end.size(); ++k) {
+      SM_ASSIGN_OR_RETURN(std::vector<int32_t> img, DecodeJ2k(j2k.bytes.data(), j2k.layer_end[k], shape));
+      std::vector<float> pos;
+      SM_RETURN_IF_ERROR(Reconstruct(P, A.maps, img, A.cq.corner_d, A.cq.rbox, A.fixed, &pos));
+      out->decoded.push_back(std::move(pos));
+    }
+    st.verify_ms += Ms(t_decode, Clock::now());
+    return Status::Ok();
+  };
+  SM_RETURN_IF_ERROR(code());
+  st.merged_layers = 0;
+  if (options.monotone_layers && options.layer_bytes.empty() && options.layer_bpv.empty()) {
+    // The error never rises from one layer to the next: a layer whose
+    // largest vertex error is below a later layer's is merged into the next
+    // one (its bytes go to it), and the rest coded again; the last layer
+    // keeps its size. Each pass drops at least one layer.
+    for (;;) {
+      std::vector<double> error(out->decoded.size());
+      for (size_t k = 0; k < error.size(); ++k) error[k] = MaxWeldedError(out->decoded[k], A.base_positions);
+      const std::vector<size_t> keep = NonRisingLayers(error);
+      if (keep.size() == error.size()) break;
+      std::vector<uint32_t> kept;
+      for (size_t k : keep) kept.push_back(targets[k]);
+      st.merged_layers += uint32_t(targets.size() - kept.size());
+      targets = std::move(kept);
+      SM_RETURN_IF_ERROR(code());
+    }
   }
   ControlHeader h;
   h.box = A.cq.box;
@@ -361,18 +422,6 @@ Status EncodeBsplineControl(const BsplineAnalysis& A, const EncodeOptions& optio
   out->control = cw.Take();
   out->layer_end = j2k.layer_end;
   st.layer_bytes = j2k.layer_end;
-  const auto t3 = Clock::now();
-
-  // What the decoder reconstructs at every layer count (bspline/reconstruct.h).
-  out->decoded.clear();
-  for (size_t k = 0; k < j2k.layer_end.size(); ++k) {
-    SM_ASSIGN_OR_RETURN(std::vector<int32_t> img, DecodeJ2k(j2k.bytes.data(), j2k.layer_end[k], shape));
-    std::vector<float> pos;
-    SM_RETURN_IF_ERROR(Reconstruct(P, A.maps, img, A.cq.corner_d, A.cq.rbox, A.fixed, &pos));
-    out->decoded.push_back(std::move(pos));
-  }
-  st.image_ms += Ms(t2, t3);
-  st.verify_ms = Ms(t3, Clock::now());
   out->control_layers = out->decoded.size();
   return EncodeBsplineRefine(A, options, out);
 }

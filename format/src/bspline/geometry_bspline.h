@@ -56,6 +56,12 @@ Status AnalyzeBspline(const std::vector<float>& positions, const TgConnectivity&
 Status EncodeBsplineControl(const BsplineAnalysis& analysis, const EncodeOptions& options, size_t fixed_bytes,
                             uint32_t num_vertices, BsplineEncoding* out);
 
+// The layers to keep so that the error never rises from one layer to the
+// next: indices into `error` (each layer's largest vertex error), always
+// with the last; a layer is dropped when its error is below that of a
+// later layer kept (its bytes then go to the next layer).
+std::vector<size_t> NonRisingLayers(const std::vector<double>& error);
+
 // Replaces the refinement of `out` (an EncodeBsplineControl result) with
 // the one options.refine_* ask for (none when they are 0).
 Status EncodeBsplineRefine(const BsplineAnalysis& analysis, const EncodeOptions& options, BsplineEncoding* out);
