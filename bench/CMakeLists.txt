@@ -1,5 +1,5 @@
 find_package(nlohmann_json 3 REQUIRED)
-add_executable(splinemesh_bench bench_main.cc assets.cc bench_util.cc errors.cc paper.cc)
+add_executable(splinemesh_bench bench_main.cc assets.cc bench_util.cc embedded.cc errors.cc paper.cc)
 # Not draco::draco directly: libdraco.so exports its own, different copy of
 # tinygltf, and whichever library the dynamic linker meets first provides
 # every tinygltf symbol; through the libraries, libtinygltf comes first

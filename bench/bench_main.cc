@@ -15,6 +15,7 @@
 //   splinemesh_bench errors [--meshes DIR] [--names a,b] [--bpv 2,3,4,6] [--out DIR]  (errors.cc)
 //   splinemesh_bench paper [--meshes DIR] [--names a,b] [--out docs/paper] [--jobs N]   (paper.cc)
 //   splinemesh_bench stages MESH [--mode tg|bspline] [--qp 12] [--bpv 3] [--repeat 3]
+//   splinemesh_bench embedded [--meshes DIR] [--names a,b] [--bpv 4,6,8,12] [--from 1]   (embedded.cc)
 //
 // The bspline bench encodes each mesh at every total rate (--bpv), decodes
 // it, and measures the symmetric Hausdorff and RMS surface distance to the
@@ -44,6 +45,7 @@
 #include "bench_util.h"
 #include "compare.h"
 #include "distortion.h"
+#include "embedded.h"
 #include "errors.h"
 #include "geometry_choice.h"
 #include "mesh_io.h"
@@ -945,6 +947,7 @@ int main(int argc, char** argv) {
   if (argc >= 2 && std::strcmp(argv[1], "paper") == 0) return splinemesh::RunPaper(argc - 2, argv + 2);
   if (argc >= 2 && std::strcmp(argv[1], "stages") == 0) return splinemesh::RunStages(argc - 2, argv + 2);
   if (argc >= 2 && std::strcmp(argv[1], "local") == 0) return splinemesh::RunLocal(argc - 2, argv + 2);
+  if (argc >= 2 && std::strcmp(argv[1], "embedded") == 0) return splinemesh::RunEmbedded(argc - 2, argv + 2);
   std::fprintf(stderr,
                "usage: splinemesh_bench tg [--meshes DIR] [--qp 8,10,12,14] [--repeat N] [--json FILE]\n"
                "       splinemesh_bench bspline [--meshes DIR] [--names a,b] [--bpv 2,3,4] [--patches N] [--grid N] [--stretch S] [--smoothing X]"
@@ -959,6 +962,7 @@ int main(int argc, char** argv) {
                "       splinemesh_bench local [--meshes DIR] [--ratios 1,1.5,2,3]\n"
                "       splinemesh_bench errors [--meshes DIR] [--names a,b] [--bpv 2,3,4,6] [--out DIR]\n"
                "       splinemesh_bench paper [--meshes DIR] [--names a,b] [--out docs/paper] [--jobs N] [--rates 2,3,4]\n"
-               "       splinemesh_bench stages MESH [--mode tg|bspline] [--qp 12] [--bpv 3] [--repeat 3]\n");
+               "       splinemesh_bench stages MESH [--mode tg|bspline] [--qp 12] [--bpv 3] [--repeat 3]\n"
+               "       splinemesh_bench embedded [--meshes DIR] [--names a,b] [--bpv 4,6,8,12] [--from 1]\n");
   return 2;
 }
