@@ -15,7 +15,7 @@
 //   splinemesh_bench errors [--meshes DIR] [--names a,b] [--bpv 2,3,4,6] [--out DIR]  (errors.cc)
 //   splinemesh_bench paper [--meshes DIR] [--names a,b] [--out docs/paper] [--jobs N]   (paper.cc)
 //   splinemesh_bench stages MESH [--mode tg|bspline] [--qp 12] [--bpv 3] [--repeat 3]
-//   splinemesh_bench embedded [--meshes DIR] [--names a,b] [--bpv 4,6,8,12] [--from 1]   (embedded.cc)
+//   splinemesh_bench embedded [--meshes DIR] [--names a,b] [--bpv 4,6,8,12] [--from 1] [--splits 0]   (embedded.cc)
 //
 // The bspline bench encodes each mesh at every total rate (--bpv), decodes
 // it, and measures the symmetric Hausdorff and RMS surface distance to the
@@ -963,6 +963,6 @@ int main(int argc, char** argv) {
                "       splinemesh_bench errors [--meshes DIR] [--names a,b] [--bpv 2,3,4,6] [--out DIR]\n"
                "       splinemesh_bench paper [--meshes DIR] [--names a,b] [--out docs/paper] [--jobs N] [--rates 2,3,4]\n"
                "       splinemesh_bench stages MESH [--mode tg|bspline] [--qp 12] [--bpv 3] [--repeat 3]\n"
-               "       splinemesh_bench embedded [--meshes DIR] [--names a,b] [--bpv 4,6,8,12] [--from 1]\n");
+               "       splinemesh_bench embedded [--meshes DIR] [--names a,b] [--bpv 4,6,8,12] [--from 1] [--splits 0]\n");
   return 2;
 }

@@ -5,7 +5,9 @@
 // from --from bits per vertex up (1 by default), the symmetric Hausdorff
 // error of what a progressive loader shows there, next to that of the best
 // single-rate stream the encoder makes of the prefix's size (`auto` at
-// --bytes, tg and bspline with their rate control). The target is a ratio
+// --bytes, tg and bspline with their rate control). --splits asks mode
+// bspline for that many split layers after the cells layer of its refined
+// candidates (--refine-splits). The target is a ratio
 // of at most 1.25 at every prefix; the table gives each ratio, the summary
 // how many prefixes meet it and the worst.
 #include "embedded.h"
@@ -27,12 +29,14 @@ int RunEmbedded(int argc, char** argv) {
   std::vector<std::string> names;
   std::vector<double> rates = {4, 6, 8, 12};
   double from = 1;
+  int splits = 0;
   for (int i = 0; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "--meshes" && i + 1 < argc) dir = argv[++i];
     else if (a == "--names" && i + 1 < argc) names = SplitCommas(argv[++i]);
     else if (a == "--bpv" && i + 1 < argc) rates = ParseDoubles(argv[++i]);
     else if (a == "--from" && i + 1 < argc) from = std::atof(argv[++i]);
+    else if (a == "--splits" && i + 1 < argc) splits = std::atoi(argv[++i]);
     else {
       std::fprintf(stderr, "unknown argument %s\n", a.c_str());
       return 2;
@@ -41,9 +45,9 @@ int RunEmbedded(int argc, char** argv) {
   const std::vector<std::string> files = MeshFiles(dir, names);
   if (files.empty()) return 1;
   constexpr double kTarget = 1.25;
-  std::printf("Mode bspline at --bpv R: each listed prefix from %g bits/vertex against the best single-rate stream "
-              "(auto) of its size, symmetric Hausdorff %% of the diagonal\n\n",
-              from);
+  std::printf("Mode bspline at --bpv R (--refine-splits %d): each listed prefix from %g bits/vertex against the best "
+              "single-rate stream (auto) of its size, symmetric Hausdorff %% of the diagonal\n\n",
+              splits, from);
   std::printf("| mesh | R | layer | prefix bpv | prefix Hausdorff | single-rate Hausdorff (mode) | ratio |\n");
   std::printf("|---|---|---|---|---|---|---|\n");
   struct Tally {
@@ -61,6 +65,7 @@ int RunEmbedded(int argc, char** argv) {
       EncodeOptions o;
       o.mode = GeometryMode::kBspline;
       o.target_bpv = rates[r];
+      o.refine_splits = splits;
       GeometryGoal goal;
       goal.measure = true;
       auto stream = ChooseAndEncode(mesh, o, goal);
