@@ -360,8 +360,11 @@ Status RunEncode(const EncodeJob& job, std::ostream& log) {
           const uint32_t merged = p.stats.bspline.merged_layers;
           if (merged > 0) {
             log << " (" << merged << " control layer" << (merged > 1 ? "s" : "")
-                << " merged into the next: the vertex error would have risen)";
+                << " merged into the next: its vertex error was not above a later layer's)";
           }
+        } else if (p.stats.bspline.merged_layers > 0) {
+          log << "\n    one layer: the encoder merged the other " << p.stats.bspline.merged_layers
+              << " into it (their vertex error was not above its)";
         } else {
           log << "\n    single-rate (not progressive" << (job.goal.auto_mode ? "; --progressive keeps auto to embedded streams" : "")
               << ")";
@@ -373,7 +376,10 @@ Status RunEncode(const EncodeJob& job, std::ostream& log) {
               << Fixed(100 * p.layer_max_error[k], 3) << "% rms " << Fixed(100 * p.layer_rms_error[k], 4)
               << "% of the diagonal";
           if (k > 0 && p.layer_max_error[k] > p.layer_max_error[k - 1]) {
-            log << " (max above the layer before's: placed as asked)";
+            // The encoder merges control layers whose error would rise
+            // unless the user placed them (--layer-bpv).
+            const bool placed = !refine && !job.options.layer_bpv.empty();
+            log << " (max above the layer before's" << (placed ? ": placed by --layer-bpv" : "") << ")";
           }
           if (p.distortion.size() == p.layer_prefix.size()) {
             log << "; surface Hausdorff " << Fixed(100 * p.distortion[k].hausdorff, 4) << "% rms "

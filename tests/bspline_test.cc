@@ -477,13 +477,22 @@ TEST(Bspline, ErrorFallsWithEveryLayer) {
 
 TEST(Bspline, NonRisingLayersKeepsTheLastAndDropsLayersBelowALaterOne) {
   using V = std::vector<size_t>;
-  EXPECT_EQ(NonRisingLayers({}), V{});
-  EXPECT_EQ(NonRisingLayers({1.0}), V{0});
-  EXPECT_EQ(NonRisingLayers({3, 2, 1}), (V{0, 1, 2}));
-  EXPECT_EQ(NonRisingLayers({2, 2}), (V{0, 1}));            // equal is not a rise
-  EXPECT_EQ(NonRisingLayers({5, 3, 4, 2}), (V{0, 2, 3}));   // 3 then 4: the 3 goes
-  EXPECT_EQ(NonRisingLayers({1, 2, 3}), (V{2}));            // only the last is left
-  EXPECT_EQ(NonRisingLayers({9, 4, 6, 5, 7, 1}), (V{0, 4, 5}));
+  auto keep = [](std::vector<double> max, std::vector<double> rms = {}) {
+    std::vector<LayerError> e;
+    for (size_t k = 0; k < max.size(); ++k) e.push_back({max[k], rms.empty() ? 1.0 : rms[k]});
+    return NonRisingLayers(e);
+  };
+  EXPECT_EQ(keep({}), V{});
+  EXPECT_EQ(keep({1.0}), V{0});
+  EXPECT_EQ(keep({3, 2, 1}), (V{0, 1, 2}));
+  EXPECT_EQ(keep({5, 3, 4, 2}), (V{0, 2, 3}));   // 3 then 4: the 3 goes
+  EXPECT_EQ(keep({1, 2, 3}), (V{2}));            // only the last is left
+  EXPECT_EQ(keep({9, 4, 6, 5, 7, 1}), (V{0, 4, 5}));
+  // The same largest error: the RMS error decides; a layer with both the
+  // same shows nothing new and goes.
+  EXPECT_EQ(keep({2, 2}, {3, 1}), (V{0, 1}));
+  EXPECT_EQ(keep({2, 2}, {1, 1}), (V{1}));
+  EXPECT_EQ(keep({2, 2}, {1, 3}), (V{1}));
 }
 
 // Layers the encoder places: the largest vertex error falls or stays from
@@ -496,9 +505,11 @@ TEST(Bspline, VertexErrorNeverRisesFromLayerToLayer) {
   EncodeOptions o = Bspline(20, 12);
   o.layers = 12;
   o.control_bytes = 6000;
-  auto max_errors = [&](const EncodedMesh& e) {
-    std::vector<double> r;
-    for (const std::vector<float>& pos : e.layer_positions) r.push_back(MaxVertexError(mesh, pos, e.vertex_map));
+  auto errors = [&](const EncodedMesh& e) {
+    std::vector<LayerError> r;
+    for (const std::vector<float>& pos : e.layer_positions) {
+      r.push_back({MaxVertexError(mesh, pos, e.vertex_map), RmsVertexError(mesh, pos, e.vertex_map)});
+    }
     return r;
   };
   EncodeOptions free_layers = o;
@@ -507,18 +518,23 @@ TEST(Bspline, VertexErrorNeverRisesFromLayerToLayer) {
   ASSERT_TRUE(unruled.ok()) << unruled.status().ToString();
   ASSERT_EQ(unruled->layer_positions.size(), 12u);
   EXPECT_EQ(unruled->stats.bspline.merged_layers, 0u);
-  const std::vector<double> before = max_errors(*unruled);
+  const std::vector<LayerError> before = errors(*unruled);
   const size_t rises = 12 - NonRisingLayers(before).size();
   EXPECT_GT(rises, 0u) << "the layers do not rise here: the test checks nothing";
 
   auto enc = Encode(mesh, o);
   ASSERT_TRUE(enc.ok()) << enc.status().ToString();
-  const std::vector<double> after = max_errors(*enc);
+  const std::vector<LayerError> after = errors(*enc);
   EXPECT_EQ(after.size() + enc->stats.bspline.merged_layers, 12u);
   EXPECT_LT(after.size(), 12u);
-  for (size_t k = 1; k < after.size(); ++k) EXPECT_LE(after[k], after[k - 1]) << "layer " << k + 1;
+  for (size_t k = 1; k < after.size(); ++k) {
+    EXPECT_LE(after[k].max, after[k - 1].max) << "layer " << k + 1;
+    if (after[k].max == after[k - 1].max) {
+      EXPECT_LT(after[k].rms, after[k - 1].rms) << "layer " << k + 1;
+    }
+  }
   // The last layer keeps its size and so its error, near enough.
-  EXPECT_NEAR(after.back(), before.back(), 0.1 * before.back());
+  EXPECT_NEAR(after.back().max, before.back().max, 0.1 * before.back().max);
   EXPECT_LE(enc->bytes.size(), unruled->bytes.size());
   auto dec = Decode(enc->bytes.data(), enc->bytes.size());
   ASSERT_TRUE(dec.ok()) << dec.status().ToString();

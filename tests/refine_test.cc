@@ -273,7 +273,7 @@ TEST(Refine, DamagedRefineSectionsNeverCrash) {
   auto enc = Encode(mesh, Refined(mesh, 10, 2, 0.01));
   ASSERT_TRUE(enc.ok());
   const std::vector<uint8_t>& bytes = enc->bytes;
-  const size_t refine_start = enc->layer_prefix[2];  // the end of the control layers
+  const size_t refine_start = enc->layer_prefix[enc->stats.bspline.layer_bytes.size() - 1];  // the end of the control layers
   for (size_t n = refine_start + 1; n < bytes.size(); ++n) {
     EXPECT_FALSE(Decode(bytes.data(), n).ok());
     DecodeOptions p;

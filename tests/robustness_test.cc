@@ -214,7 +214,7 @@ TEST(Robustness, RefinedBsplineStreams) {
   ASSERT_TRUE(e.ok()) << e.status().ToString();
   ASSERT_EQ(e->stats.bspline.refine_layers, 4u);
   const std::vector<uint8_t>& bytes = e->bytes;
-  const size_t control_end = e->layer_prefix[1];
+  const size_t control_end = e->layer_prefix[e->stats.bspline.layer_bytes.size() - 1];  // 2 layers, or 1 merged
   DecodeOptions prefix;
   prefix.allow_prefix = true;
   for (size_t n = 0; n < bytes.size(); ++n) {
@@ -272,7 +272,7 @@ TEST(Robustness, BsplineSectionsDamaged) {
   }
   ASSERT_EQ(at, bytes.size());
   const size_t codestream = e->layer_prefix[0] - e->stats.bspline.layer_bytes[0];
-  const size_t codestream_end = e->layer_prefix[o.layers - 1];
+  const size_t codestream_end = e->layer_prefix[e->stats.bspline.layer_bytes.size() - 1];
   std::pair<size_t, size_t> control{0, 0};
   for (auto& p : parts) {
     if (p.first == "control") control = p.second;

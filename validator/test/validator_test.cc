@@ -359,7 +359,9 @@ TEST(Layers, RefinementLayersAreListedAndChecked) {
   auto enc = Encode(Grid(20, 20), o.codec);
   ASSERT_TRUE(enc.ok()) << enc.status().ToString();
   ASSERT_EQ(enc->stats.bspline.refine_layers, 3u);
-  ASSERT_EQ(enc->layer_prefix.size(), 6u);
+  const size_t control_layers = enc->stats.bspline.layer_bytes.size();  // 3, less any the encoder merged
+  ASSERT_EQ(enc->layer_prefix.size(), control_layers + 3);
+  ASSERT_GE(control_layers, 2u);
   {
     Asset a = MakeAsset(Grid(20, 20), o);
     Ext(&a)["mode"] = "bspline";
@@ -370,7 +372,7 @@ TEST(Layers, RefinementLayersAreListedAndChecked) {
     // Only the control layers: the count does not match the stream's.
     Asset a = MakeAsset(Grid(20, 20), o);
     Ext(&a)["mode"] = "bspline";
-    std::vector<size_t> control(enc->layer_prefix.begin(), enc->layer_prefix.begin() + 3);
+    std::vector<size_t> control(enc->layer_prefix.begin(), enc->layer_prefix.begin() + std::ptrdiff_t(control_layers));
     control.push_back(enc->layer_prefix.back());
     Ext(&a)["layers"] = control;
     EXPECT_EQ(Issues(ValidateGltf(a)), Codes{"EXT_BSPLINE_INVALID_LAYERS@" + kExt + "/layers"});
@@ -380,9 +382,11 @@ TEST(Layers, RefinementLayersAreListedAndChecked) {
     Asset a = MakeAsset(Grid(20, 20), o);
     Ext(&a)["mode"] = "bspline";
     std::vector<size_t> ends = enc->layer_prefix;
-    ends[4] -= 1;
+    const size_t second_refinement = control_layers + 1;
+    ends[second_refinement] -= 1;
     Ext(&a)["layers"] = ends;
-    EXPECT_EQ(Issues(ValidateGltf(a)), Codes{"EXT_BSPLINE_LAYER_PREFIX_INVALID@" + kExt + "/layers/4"});
+    EXPECT_EQ(Issues(ValidateGltf(a)),
+              Codes{"EXT_BSPLINE_LAYER_PREFIX_INVALID@" + kExt + "/layers/" + std::to_string(second_refinement)});
   }
 }
 

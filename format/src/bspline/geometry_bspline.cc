@@ -274,14 +274,16 @@ Status AnalyzeBspline(const std::vector<float>& positions, const TgConnectivity&
   return Status::Ok();
 }
 
-std::vector<size_t> NonRisingLayers(const std::vector<double>& error) {
+std::vector<size_t> NonRisingLayers(const std::vector<LayerError>& error) {
   std::vector<size_t> keep;
   if (error.empty()) return keep;
-  // From the last layer back: keep a layer if its error is at least that of
-  // the next layer kept.
+  // From the last layer back: keep a layer if it is worse than the next
+  // layer kept (its largest error above, or the same and its RMS above).
   keep.push_back(error.size() - 1);
   for (size_t k = error.size() - 1; k-- > 0;) {
-    if (error[k] >= error[keep.back()]) keep.push_back(k);
+    const LayerError& a = error[k];
+    const LayerError& b = error[keep.back()];
+    if (a.max > b.max || (a.max == b.max && a.rms > b.rms)) keep.push_back(k);
   }
   std::reverse(keep.begin(), keep.end());
   return keep;
@@ -289,15 +291,20 @@ std::vector<size_t> NonRisingLayers(const std::vector<double>& error) {
 
 namespace {
 
-// The largest distance between two sets of welded positions.
-double MaxWeldedError(const std::vector<float>& a, const std::vector<float>& b) {
-  double worst2 = 0;
-  for (size_t v = 0; v + 2 < std::min(a.size(), b.size()); v += 3) {
+// The largest and the RMS distance between two sets of welded positions.
+LayerError WeldedError(const std::vector<float>& a, const std::vector<float>& b) {
+  double worst2 = 0, sum2 = 0;
+  const size_t n = std::min(a.size(), b.size()) / 3;
+  for (size_t v = 0; v < n; ++v) {
     double d2 = 0;
-    for (int k = 0; k < 3; ++k) d2 += (double(a[v + k]) - b[v + k]) * (double(a[v + k]) - b[v + k]);
+    for (int k = 0; k < 3; ++k) {
+      const double d = double(a[3 * v + k]) - b[3 * v + k];
+      d2 += d * d;
+    }
     worst2 = std::max(worst2, d2);
+    sum2 += d2;
   }
-  return std::sqrt(worst2);
+  return {std::sqrt(worst2), n > 0 ? std::sqrt(sum2 / double(n)) : 0.0};
 }
 
 }  // namespace
@@ -395,17 +402,21 @@ Status EncodeBsplineControl(const BsplineAnalysis& A, const EncodeOptions& optio
   st.merged_layers = 0;
   if (options.monotone_layers && options.layer_bytes.empty() && options.layer_bpv.empty()) {
     // The error never rises from one layer to the next: a layer whose
-    // largest vertex error is below a later layer's is merged into the next
-    // one (its bytes go to it), and the rest coded again; the last layer
-    // keeps its size. Each pass drops at least one layer.
+    // largest vertex error is below a later layer's (or the same, with no
+    // larger RMS error: a layer that shows nothing new) is merged into the
+    // next one (its bytes go to it), and the rest coded again; the last
+    // layer keeps its size. Each pass drops at least one layer.
     for (;;) {
-      std::vector<double> error(out->decoded.size());
-      for (size_t k = 0; k < error.size(); ++k) error[k] = MaxWeldedError(out->decoded[k], A.base_positions);
+      std::vector<LayerError> error(out->decoded.size());
+      for (size_t k = 0; k < error.size(); ++k) error[k] = WeldedError(out->decoded[k], A.base_positions);
       const std::vector<size_t> keep = NonRisingLayers(error);
       if (keep.size() == error.size()) break;
+      // Layer k of the codestream ends target j2k.layer_target[k] (JPEG 2000
+      // may have merged a target it could not match; the last layer ends
+      // the last target, so the size stays).
       std::vector<uint32_t> kept;
-      for (size_t k : keep) kept.push_back(targets[k]);
-      st.merged_layers += uint32_t(targets.size() - kept.size());
+      for (size_t k : keep) kept.push_back(targets[j2k.layer_target[k]]);
+      st.merged_layers += uint32_t(error.size() - kept.size());
       targets = std::move(kept);
       SM_RETURN_IF_ERROR(code());
     }

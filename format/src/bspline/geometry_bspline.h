@@ -57,10 +57,14 @@ Status EncodeBsplineControl(const BsplineAnalysis& analysis, const EncodeOptions
                             uint32_t num_vertices, BsplineEncoding* out);
 
 // The layers to keep so that the error never rises from one layer to the
-// next: indices into `error` (each layer's largest vertex error), always
-// with the last; a layer is dropped when its error is below that of a
-// later layer kept (its bytes then go to the next layer).
-std::vector<size_t> NonRisingLayers(const std::vector<double>& error);
+// next: indices into `error` (each layer's vertex errors), always with the
+// last; a layer is dropped when its largest error is below that of a later
+// layer kept, or the same with an RMS error no larger (it shows nothing
+// new); its bytes then go to the next layer.
+struct LayerError {
+  double max = 0, rms = 0;
+};
+std::vector<size_t> NonRisingLayers(const std::vector<LayerError>& error);
 
 // Replaces the refinement of `out` (an EncodeBsplineControl result) with
 // the one options.refine_* ask for (none when they are 0).

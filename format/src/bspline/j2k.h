@@ -23,6 +23,10 @@ struct ImageShape {
 struct J2kStream {
   std::vector<uint8_t> bytes;      // main header, SOT, packets; no EOC
   std::vector<uint32_t> layer_end; // bytes of the prefix holding layers 0..k
+  // Per layer end, the index of the byte target it ends: a target whose
+  // boundary could not be matched merges its layer into the next, so there
+  // may be fewer ends than targets; the last is always the last target.
+  std::vector<size_t> layer_target;
 };
 
 // `samples`: components planar, each width x height row-major, values in

@@ -103,6 +103,7 @@ Result<J2kStream> EncodeJ2k(const std::vector<int32_t>& samples, const ImageShap
   // matched merges the layer into the next.
   const size_t full_sot = FindSot(full);
   std::vector<uint32_t> ends;
+  std::vector<size_t> ended;  // the target of each end
   for (size_t k = 1; k < layer_bytes.size(); ++k) {
     for (int extra : {0, 1, 2, 3, -1, 4, 5, -2, 6, 8}) {
       SM_ASSIGN_OR_RETURN(std::vector<uint8_t> part, EncodeOnce(samples, shape, layer_bytes, k, resolutions, extra));
@@ -113,14 +114,22 @@ Result<J2kStream> EncodeJ2k(const std::vector<int32_t>& samples, const ImageShap
                       full.begin() + std::ptrdiff_t(sot + 12))) {
         continue;
       }
-      if (ends.empty() || len > ends.back()) ends.push_back(uint32_t(len));
+      if (ends.empty() || len > ends.back()) {
+        ends.push_back(uint32_t(len));
+        ended.push_back(k - 1);
+      }
       break;
     }
   }
   full.resize(full.size() - 2);  // drop EOC
-  while (!ends.empty() && ends.back() >= full.size()) ends.pop_back();
+  while (!ends.empty() && ends.back() >= full.size()) {
+    ends.pop_back();
+    ended.pop_back();
+  }
   out.layer_end = std::move(ends);
   out.layer_end.push_back(uint32_t(full.size()));
+  out.layer_target = std::move(ended);
+  out.layer_target.push_back(layer_bytes.size() - 1);
   const size_t sot = FindSot(full);
   if (sot == 0) return Internal("JPEG 2000: no tile-part");
   for (int i = 0; i < 4; ++i) full[sot + 6 + i] = 0;  // Psot = 0: until EOC
