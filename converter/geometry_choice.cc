@@ -351,11 +351,62 @@ std::vector<std::pair<uint32_t, int>> OtherLayouts(const EncodeOptions& options,
   return out;
 }
 
+// Layouts to fall back to, largest first, when the automatic one's
+// connectivity and patches section alone exceed the byte target: fewer
+// patches cost fewer patch labels and cut paths (bunny at 5,878 bytes: the
+// automatic 50 x 24^2 needs 7,043 bytes before its first control point, 6 x
+// 8^2 fits with 5.2% Hausdorff where tg's qp 1 has 40%).
+constexpr std::pair<uint32_t, int> kFallbackLayouts[] = {{12, 8}, {6, 8}, {3, 6}, {1, 4}};
+
+// bspline at a byte target on the automatic layout (or the options' one);
+// when that does not fit and both are automatic, the best of the smaller
+// kFallbackLayouts that fit.
+Result<Trial> FittingLayoutAtRate(Coder& coder, const EncodeOptions& o, uint64_t bytes, bool* fell_back) {
+  *fell_back = false;
+  Result<Trial> first = coder.Run(o);
+  if (first.ok() || first.status().code() != StatusCode::kInvalidArgument || o.patches != 0 || o.grid != 0) {
+    return first;
+  }
+  DistortionOptions sparse;
+  sparse.samples = std::max<size_t>(20000, 2 * size_t(coder.mesh().num_vertices()));
+  std::optional<Trial> best;
+  std::string note = "bspline: the automatic layout does not fit " + std::to_string(bytes) + " bytes; smaller:";
+  for (const auto& [patches, grid] : kFallbackLayouts) {
+    EncodeOptions c = o;
+    c.patches = patches;
+    c.grid = std::max(grid, o.degree + 1);
+    Result<Trial> t = coder.Run(c);
+    if (!t.ok()) {
+      if (t.status().code() != StatusCode::kInvalidArgument) return t.status();
+      note += " " + BaseName(c) + " does not fit either,";
+      coder.Drop(c);
+      continue;
+    }
+    SM_RETURN_IF_ERROR(Measure(coder.mesh(), &*t, sparse, true));
+    note += " " + LayoutName(*t) + " " + Percent(FinalHausdorff(*t)) + ",";
+    if (!best || FinalHausdorff(*t) < FinalHausdorff(*best)) {
+      if (best) coder.Drop(best->options);
+      best = std::move(*t);
+    } else {
+      coder.Drop(t->options);
+    }
+  }
+  if (!best) return first;
+  coder.Drop(o);  // the automatic layout's session (memory grows with the mesh)
+  note.pop_back();
+  best->note = note + " (kept " + LayoutName(*best) + ")";
+  best->distortion.clear();
+  *fell_back = true;
+  return std::move(*best);
+}
+
 Result<Trial> BsplineAtRate(Coder& coder, const EncodeOptions& options, uint64_t bytes, bool search) {
   EncodeOptions o = WithoutTargets(options);
   o.mode = GeometryMode::kBspline;
   o.target_bytes = bytes;
-  SM_ASSIGN_OR_RETURN(Trial best, coder.Run(o));
+  bool fell_back = false;
+  SM_ASSIGN_OR_RETURN(Trial best, FittingLayoutAtRate(coder, o, bytes, &fell_back));
+  if (fell_back) return best;  // the fallback layouts were the search
   const std::vector<std::pair<uint32_t, int>> others = search ? OtherLayouts(options, best) : decltype(others)();
   if (others.empty()) return best;
   // Ranking needs no dense sampling; callers measure the winner as they need.
@@ -981,11 +1032,15 @@ Result<Pick> CompareModes(const Mesh& mesh, Coder& coder, ModeSearcher& tg_searc
   }
   if (!bs.ok()) {
     SM_RETURN_IF_ERROR(Measure(mesh, &*tg));
-    return Pick{std::move(*tg), "auto: " + Describe(*tg) + " (bspline: " + bs.status().message() + ")"};
+    // The reason first: a braced list initializes in order, and the trial
+    // is moved from before a later clause would read it.
+    std::string why = "auto: " + Describe(*tg) + " (bspline: " + bs.status().message() + ")";
+    return Pick{std::move(*tg), std::move(why)};
   }
   if (!tg.ok()) {
     SM_RETURN_IF_ERROR(Measure(mesh, &*bs, DistortionOptions(), true));
-    return Pick{std::move(*bs), "auto: " + Describe(*bs) + " (tg: " + tg.status().message() + ")"};
+    std::string why = "auto: " + Describe(*bs) + " (tg: " + tg.status().message() + ")";
+    return Pick{std::move(*bs), std::move(why)};
   }
   {
     // Both at once (independent).

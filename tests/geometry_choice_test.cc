@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <string>
 
 #include "test_meshes.h"
 
@@ -101,6 +102,39 @@ TEST(GeometryChoice, LayoutSearchIsNeverWorseAtTheRate) {
   ASSERT_TRUE(c.ok());
   EXPECT_EQ(c->encoded.stats.bspline.patches, 4u);
   EXPECT_EQ(c->reason.find("layouts"), std::string::npos);
+}
+
+// Below the size at which the automatic layout's connectivity and patches
+// fit, mode bspline falls back to fewer, smaller patches instead of failing
+// (and auto then has a bspline stream to weigh against tg's).
+TEST(GeometryChoice, SmallerLayoutsWhereTheAutomaticOneDoesNotFit) {
+  const Mesh m = test::Torus(160, 80);  // 12,800 vertices: 21 automatic patches
+  EncodeOptions o;
+  o.mode = GeometryMode::kBspline;  // automatic patches and grid
+  o.target_bytes = 1;
+  auto none = Encode(m, o);  // the codec alone: no fallback
+  ASSERT_FALSE(none.ok());
+  const std::string& message = none.status().message();
+  const size_t at = message.find("at least ");
+  ASSERT_NE(at, std::string::npos) << message;
+  const uint64_t minimum = std::stoull(message.substr(at + 9));
+  o.target_bytes = minimum * 9 / 10;
+  GeometryGoal goal;
+  goal.measure = true;
+  auto c = ChooseAndEncode(m, o, goal);
+  ASSERT_TRUE(c.ok()) << c.status().ToString();
+  EXPECT_LE(c->encoded.bytes.size(), o.target_bytes);
+  EXPECT_LT(c->encoded.stats.bspline.patches, 21u);
+  EXPECT_NE(c->reason.find("does not fit"), std::string::npos) << c->reason;
+  // Auto weighs that stream against tg's, each described with its size.
+  EncodeOptions a;
+  a.target_bytes = o.target_bytes;
+  GeometryGoal auto_goal;
+  auto_goal.auto_mode = true;
+  auto both = ChooseAndEncode(m, a, auto_goal);
+  ASSERT_TRUE(both.ok()) << both.status().ToString();
+  EXPECT_NE(both->reason.find(" / bspline "), std::string::npos) << both->reason;
+  EXPECT_EQ(both->reason.find(" 0 bytes"), std::string::npos) << both->reason;
 }
 
 TEST(GeometryChoice, TgAtErrorTakesTheSmallestQpWithin) {
