@@ -638,6 +638,12 @@ Result<Probe> ProbeAtError(Coder& coder, const EncodeOptions& o, double max_erro
   Trial& t = r.trial;
   SM_RETURN_IF_ERROR(Measure(coder.mesh(), &t, sparse));
   const std::vector<uint32_t>& ends = t.encoded.stats.bspline.layer_bytes;
+  if (ends.size() != t.distortion.size()) {
+    // No patch (a layout whose grid is too large for every component codes
+    // them all in mode tg): no layers, nothing to bracket.
+    for (const Distortion& d : t.distortion) r.floor = std::min(r.floor, d.hausdorff);
+    return r;
+  }
   size_t first = t.distortion.size();
   for (size_t k = 0; k < t.distortion.size(); ++k) {
     r.floor = std::min(r.floor, t.distortion[k].hausdorff);
@@ -851,6 +857,63 @@ Result<Trial> BsplineBestAtRate(Coder& coder, const EncodeOptions& options, uint
   SM_ASSIGN_OR_RETURN(Trial best, RefinedAtRate(coder, layout, bytes, std::move(plain), ScaleOf(coder.mesh())));
   best.distortion.clear();  // sparse samples: callers measure as they need
   return best;
+}
+
+// bspline control layers ending at errors (GeometryGoal::layer_errors).
+Result<Trial> LayersAtErrors(Coder& coder, const EncodeOptions& options, const std::vector<double>& errors,
+                             bool search) {
+  Result<Trial> last = BsplineAtError(coder, options, errors.back(), search);
+  if (!last.ok()) {
+    return InvalidArgument("--layer-error: " + last.status().message() +
+                           " (the layers are control layers; refinement reaches lower errors with --max-error)");
+  }
+  EncodeOptions o = WithoutTargets(last->options);
+  o.mode = GeometryMode::kBspline;
+  const std::vector<uint32_t>& last_ends = last->encoded.stats.bspline.layer_bytes;
+  if (last_ends.empty()) return std::move(*last);  // no patch: nothing to place
+  std::vector<uint32_t> ends;
+  std::vector<double> bound;  // per layer of `ends`
+  std::string note = "layers by error:";
+  for (size_t k = 0; k + 1 < errors.size(); ++k) {
+    // Where the layout's probe curve crosses the bound (its estimate, as
+    // BsplineAtError starts from).
+    SM_ASSIGN_OR_RETURN(Probe p, ProbeAtError(coder, o, errors[k]));
+    const uint32_t at = p.reaches ? p.good : 64;
+    note += " " + Percent(errors[k]) + " at about " + std::to_string(at) + " codestream bytes,";
+    if (at + 64 > last_ends.back() || (!ends.empty() && at <= ends.back() + 16)) {
+      note += " (merged into the next: too close)";
+      continue;
+    }
+    ends.push_back(at);
+    bound.push_back(errors[k]);
+  }
+  ends.push_back(last_ends.back());
+  bound.push_back(errors.back());
+  o.layers = int(ends.size());
+  o.layer_bytes = ends;
+  SM_ASSIGN_OR_RETURN(Trial t, coder.Run(o));
+  // The probe's estimate comes from sparse samples and an interpolation: a
+  // layer still above its bound gets 15% more bytes, up to three times
+  // (while it stays before the next layer).
+  for (int pass = 0;; ++pass) {
+    SM_RETURN_IF_ERROR(Measure(coder.mesh(), &t));
+    if (pass == 3 || t.distortion.size() != ends.size()) break;
+    bool grown = false;
+    for (size_t k = 0; k + 1 < ends.size(); ++k) {
+      if (t.distortion[k].hausdorff <= bound[k]) continue;
+      const uint32_t more = std::min<uint32_t>(uint32_t(std::lround(1.15 * ends[k])), ends[k + 1] - 16);
+      if (more > ends[k] && (k == 0 || more > ends[k - 1] + 16)) {
+        ends[k] = more;
+        grown = true;
+      }
+    }
+    if (!grown) break;
+    o.layer_bytes = ends;
+    SM_ASSIGN_OR_RETURN(t, coder.Run(o));
+  }
+  t.note = note + " " + Percent(errors.back()) + " the smallest stream within it" +
+           (last->note.empty() ? "" : "; " + last->note);
+  return t;
 }
 
 // bspline within an error bound: the smaller of the plain stream and the
@@ -1173,6 +1236,27 @@ Result<ChosenGeometry> ChooseAndEncodeAtGoal(const Mesh& mesh, const EncodeOptio
   }
   if (explicit_layers && (goal.auto_mode || options.mode != GeometryMode::kBspline)) {
     return InvalidArgument("--layer-bpv places the layers of mode bspline: add --mode bspline");
+  }
+  if (!goal.layer_errors.empty()) {
+    if (rate > 0 || goal.max_error > 0 || explicit_refine || explicit_layers) {
+      return InvalidArgument("--layer-error sets the layers and the size (its last bound): leave out --bytes, --bpv, "
+                             "--max-error, --layer-bpv and refinement");
+    }
+    if (goal.auto_mode || options.mode != GeometryMode::kBspline) {
+      return InvalidArgument("--layer-error places the layers of mode bspline: add --mode bspline");
+    }
+    if (goal.layer_errors.size() > 16) return InvalidArgument("--layer-error: at most 16 layers");
+    for (size_t k = 0; k < goal.layer_errors.size(); ++k) {
+      const double e = goal.layer_errors[k];
+      if (!(e > 0 && e < 1)) return InvalidArgument("--layer-error: each bound must be in (0, 1) of the diagonal");
+      if (k > 0 && !(e < goal.layer_errors[k - 1])) return InvalidArgument("--layer-error: the bounds must decrease");
+    }
+    Coder coder(mesh, options);
+    const bool search = goal.search_layouts && mesh.num_vertices() <= goal.search_max_vertices;
+    // Every layer measured (LayersAtErrors): the log compares them with their bounds.
+    SM_ASSIGN_OR_RETURN(Trial t, LayersAtErrors(coder, options, goal.layer_errors, search));
+    std::string why = t.note;
+    return Finish(std::move(t), std::move(why));
   }
   const MeshScale scale = ScaleOf(mesh);
   if (explicit_refine || explicit_layers) {

@@ -50,6 +50,13 @@ struct GeometryGoal {
   // Auto mode: only embedded (progressive) streams, that is mode bspline,
   // whose layers a loader can show one after another.
   bool progressive = false;
+  // Mode bspline: where each control layer ends, by error: symmetric
+  // Hausdorff bounds relative to the diagonal, decreasing (--layer-error).
+  // The last layer is the smallest plain stream within the last bound (as
+  // --max-error without refinement); each earlier layer ends where the
+  // layout's measured curve of error against bytes crosses its bound. Not
+  // with a rate, max_error or refinement.
+  std::vector<double> layer_errors;
   // bspline with automatic patches and grid, at a rate or an error bound
   // the user gave (not at auto's default comparison at tg's size):
   // also try neighbouring layouts (patch count x 3/4 and x 3/2, grid - 4)

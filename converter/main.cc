@@ -218,6 +218,14 @@ int main(int argc, char** argv) {
                        "increasing: the prefixes a progressive loader shows; sets --layers and the size)")
           ->delimiter(',')
           ->check(CLI::Range(0.01, 1e6));
+  auto* layer_err_opt =
+      encode
+          ->add_option("--layer-error", enc.goal.layer_errors,
+                       "bspline: where each control layer ends, by error: symmetric Hausdorff bounds as fractions of "
+                       "the diagonal, decreasing (0.02,0.01,0.005); the last is the smallest stream within it, each "
+                       "earlier layer ends where the measured error crosses its bound")
+          ->delimiter(',')
+          ->check(CLI::Range(1e-9, 1.0));
   auto* bytes_opt = encode->add_option("--bytes", enc.options.target_bytes,
                                        "Stream bytes per primitive to aim at (tg: the largest qp that fits)")
                         ->check(CLI::PositiveNumber);
@@ -232,6 +240,7 @@ int main(int argc, char** argv) {
   layer_bpv_opt->excludes(layers_opt)->excludes(bytes_opt)->excludes(bpv_opt);
   err_opt->excludes(bytes_opt)->excludes(bpv_opt);
   layer_bpv_opt->excludes(err_opt);
+  layer_err_opt->excludes(layers_opt)->excludes(layer_bpv_opt)->excludes(bytes_opt)->excludes(bpv_opt)->excludes(err_opt);
   encode->add_option("--qp", enc.options.position_bits, "Position bits on the largest side of the bounding box")
       ->check(CLI::Range(1, 16))
       ->capture_default_str();
@@ -258,9 +267,10 @@ int main(int argc, char** argv) {
                                     "Every vertex within the error of N-bit quantization (half a qp-N cell's "
                                     "diagonal): the smallest stream that guarantees it")
                       ->check(CLI::Range(1, 16));
-  nl_opt->excludes(err_opt)->excludes(bytes_opt)->excludes(bpv_opt)->excludes(layer_bpv_opt);
+  nl_opt->excludes(err_opt)->excludes(bytes_opt)->excludes(bpv_opt)->excludes(layer_bpv_opt)->excludes(layer_err_opt);
   for (auto* o : {rqp_opt, rsp_opt}) {
-    o->excludes(err_opt)->excludes(bytes_opt)->excludes(bpv_opt)->excludes(nl_opt)->excludes(layer_bpv_opt);
+    o->excludes(err_opt)->excludes(bytes_opt)->excludes(bpv_opt)->excludes(nl_opt)->excludes(layer_bpv_opt)->excludes(
+        layer_err_opt);
   }
   encode->add_flag("--no-refine", enc.goal.no_refine, "bspline: no refinement layers, even where rate control would add them");
   encode->add_flag("--progressive", enc.goal.progressive,
@@ -424,6 +434,15 @@ int main(int argc, char** argv) {
       return Usage("encode: --layer-bpv places the layers of mode bspline: add --mode bspline");
     }
     if (enc.options.layer_bpv.size() > 16) return Usage("encode: --layer-bpv: at most 16 layers");
+    if (!enc.goal.layer_errors.empty() && mode != "bspline") {
+      return Usage("encode: --layer-error places the layers of mode bspline: add --mode bspline");
+    }
+    if (enc.goal.layer_errors.size() > 16) return Usage("encode: --layer-error: at most 16 layers");
+    for (size_t k = 1; k < enc.goal.layer_errors.size(); ++k) {
+      if (!(enc.goal.layer_errors[k] < enc.goal.layer_errors[k - 1])) {
+        return Usage("encode: --layer-error: the bounds must decrease (the first layer is the coarsest)");
+      }
+    }
     if (!enc.options.layer_bpv.empty()) enc.options.layers = int(enc.options.layer_bpv.size());
     if ((enc.goal.refine_qp > 0 || enc.goal.refine_sparse > 0) && mode != "bspline") {
       return Usage("encode: --refine-qp and --refine-sparse add refinement layers to mode bspline: add --mode bspline");

@@ -72,6 +72,12 @@ TEST_F(Cli, HelpAndUsage) {
   EXPECT_EQ(RunCli("encode " + dir_ + "/torus.obj " + dir_ + "/x.glb --layer-bpv 4,8"), 2);  // mode auto
   EXPECT_EQ(RunCli("encode " + dir_ + "/torus.obj " + dir_ + "/x.glb --mode bspline --layer-bpv 4,8 --bpv 8"), 2);
   EXPECT_EQ(RunCli("encode " + dir_ + "/torus.obj " + dir_ + "/x.glb --mode bspline --layer-bpv 4,8 --layers 2"), 2);
+  // --layer-error places them by error (mode bspline), alone.
+  EXPECT_EQ(RunCli("encode " + dir_ + "/torus.obj " + dir_ + "/x.glb --layer-error 0.04,0.02"), 2);  // mode auto
+  EXPECT_EQ(RunCli("encode " + dir_ + "/torus.obj " + dir_ + "/x.glb --mode bspline --layer-error 0.04,0.02 --bpv 8"), 2);
+  EXPECT_EQ(RunCli("encode " + dir_ + "/torus.obj " + dir_ + "/x.glb --mode bspline --layer-error 0.04,0.02 --layer-bpv 4,8"), 2);
+  EXPECT_EQ(RunCli("encode " + dir_ + "/torus.obj " + dir_ + "/x.glb --mode bspline --layer-error 0.02,0.04"), 2);  // rising
+  EXPECT_EQ(RunCli("encode " + dir_ + "/torus.obj " + dir_ + "/x.glb --mode bspline --layer-error 0.04,0.02 -q"), 0);
 }
 
 // A decode of more than 200,000 vertices runs the command again with

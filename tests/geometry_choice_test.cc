@@ -137,6 +137,66 @@ TEST(GeometryChoice, SmallerLayoutsWhereTheAutomaticOneDoesNotFit) {
   EXPECT_EQ(both->reason.find(" 0 bytes"), std::string::npos) << both->reason;
 }
 
+// --layer-error: each control layer ends where its error bound is met (the
+// last the smallest stream within its bound), and bad requests say why.
+TEST(GeometryChoice, LayersEndAtTheirErrorBounds) {
+  const Mesh m = TestMesh();
+  EncodeOptions o;
+  o.mode = GeometryMode::kBspline;
+  GeometryGoal goal;
+  goal.layer_errors = {0.03, 0.012, 0.005};
+  auto c = ChooseAndEncode(m, o, goal);
+  ASSERT_TRUE(c.ok()) << c.status().ToString();
+  ASSERT_EQ(c->encoded.layer_prefix.size(), 3u) << c->reason;
+  ASSERT_EQ(c->distortion.size(), 3u);
+  for (size_t k = 0; k < 3; ++k) {
+    EXPECT_LE(c->distortion[k].hausdorff, goal.layer_errors[k]) << "layer " << k + 1 << ": " << c->reason;
+    if (k > 0) {
+      EXPECT_GT(c->encoded.layer_prefix[k], c->encoded.layer_prefix[k - 1]);
+    }
+  }
+  EXPECT_NE(c->reason.find("layers by error"), std::string::npos) << c->reason;
+  // Each layer is no larger than it needs: the same layout's smallest
+  // stream within the last bound is the whole stream.
+  GeometryGoal within;
+  within.max_error = 0.005;
+  within.no_refine = true;
+  auto w = ChooseAndEncode(m, o, within);
+  ASSERT_TRUE(w.ok()) << w.status().ToString();
+  EXPECT_LE(c->encoded.bytes.size(), w->encoded.bytes.size() + 64);
+  auto fails = [&](EncodeOptions bad_o, GeometryGoal bad_goal, const char* message) {
+    auto r = ChooseAndEncode(m, bad_o, bad_goal);
+    ASSERT_FALSE(r.ok()) << message;
+    EXPECT_EQ(r.status().code(), StatusCode::kInvalidArgument);
+    EXPECT_NE(r.status().message().find(message), std::string::npos) << r.status().message();
+  };
+  GeometryGoal rising = goal;
+  rising.layer_errors = {0.01, 0.02};
+  fails(o, rising, "must decrease");
+  EncodeOptions with_rate = o;
+  with_rate.target_bpv = 4;
+  fails(with_rate, goal, "leave out --bytes");
+  EncodeOptions tg = o;
+  tg.mode = GeometryMode::kTg;
+  fails(tg, goal, "add --mode bspline");
+}
+
+// A layout the error search probes may have no patch at all (the paper's
+// 24 x 24 grid on a 288-vertex torus: every component goes to mode tg); its
+// probe has no layers to bracket and is passed over (it read past the end
+// of its layer list before).
+TEST(GeometryChoice, ErrorSearchPassesOverLayoutsWithoutPatches) {
+  const Mesh m = test::Torus(24, 12);
+  EncodeOptions o;
+  o.mode = GeometryMode::kBspline;
+  GeometryGoal goal;
+  goal.max_error = 0.02;
+  auto c = ChooseAndEncode(m, o, goal);
+  ASSERT_TRUE(c.ok()) << c.status().ToString();
+  EXPECT_GT(c->encoded.stats.bspline.patches, 0u);
+  EXPECT_LE(Hausdorff(m, c->decoded), 0.02);
+}
+
 TEST(GeometryChoice, TgAtErrorTakesTheSmallestQpWithin) {
   const Mesh m = TestMesh();
   GeometryGoal goal;
