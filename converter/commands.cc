@@ -378,8 +378,8 @@ Status RunEncode(const EncodeJob& job, std::ostream& log) {
           if (k > 0 && p.layer_max_error[k] > p.layer_max_error[k - 1]) {
             // The encoder merges control layers whose error would rise
             // unless the user placed them (--layer-bpv).
-            const bool placed = !refine && !job.options.layer_bpv.empty();
-            log << " (max above the layer before's" << (placed ? ": placed by --layer-bpv" : "") << ")";
+            const bool placed = !refine && (!job.options.layer_bpv.empty() || !job.goal.layer_errors.empty());
+            log << " (max above the layer before's" << (placed ? ": placed as asked" : "") << ")";
           }
           if (p.distortion.size() == p.layer_prefix.size()) {
             log << "; surface Hausdorff " << Fixed(100 * p.distortion[k].hausdorff, 4) << "% rms "

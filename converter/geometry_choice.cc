@@ -376,8 +376,10 @@ Result<Trial> FittingLayoutAtRate(Coder& coder, const EncodeOptions& o, uint64_t
     c.patches = patches;
     c.grid = std::max(grid, o.degree + 1);
     Result<Trial> t = coder.Run(c);
-    if (!t.ok()) {
-      if (t.status().code() != StatusCode::kInvalidArgument) return t.status();
+    // The codec checks its fixed bytes, not the codestream's own headers:
+    // at these sizes a stream can end above the target.
+    if (!t.ok() || t->encoded.bytes.size() > bytes) {
+      if (!t.ok() && t.status().code() != StatusCode::kInvalidArgument) return t.status();
       note += " " + BaseName(c) + " does not fit either,";
       coder.Drop(c);
       continue;
@@ -864,6 +866,7 @@ Result<Trial> LayersAtErrors(Coder& coder, const EncodeOptions& options, const s
                              bool search) {
   Result<Trial> last = BsplineAtError(coder, options, errors.back(), search);
   if (!last.ok()) {
+    if (last.status().code() != StatusCode::kInvalidArgument) return last.status();
     return InvalidArgument("--layer-error: " + last.status().message() +
                            " (the layers are control layers; refinement reaches lower errors with --max-error)");
   }
@@ -878,9 +881,9 @@ Result<Trial> LayersAtErrors(Coder& coder, const EncodeOptions& options, const s
     // Where the layout's probe curve crosses the bound (its estimate, as
     // BsplineAtError starts from).
     SM_ASSIGN_OR_RETURN(Probe p, ProbeAtError(coder, o, errors[k]));
-    const uint32_t at = p.reaches ? p.good : 64;
+    const uint32_t at = p.good;
     note += " " + Percent(errors[k]) + " at about " + std::to_string(at) + " codestream bytes,";
-    if (at + 64 > last_ends.back() || (!ends.empty() && at <= ends.back() + 16)) {
+    if (!p.reaches || at + 64 > last_ends.back() || (!ends.empty() && at <= ends.back() + 16)) {
       note += " (merged into the next: too close)";
       continue;
     }
@@ -892,16 +895,19 @@ Result<Trial> LayersAtErrors(Coder& coder, const EncodeOptions& options, const s
   o.layers = int(ends.size());
   o.layer_bytes = ends;
   SM_ASSIGN_OR_RETURN(Trial t, coder.Run(o));
-  // The probe's estimate comes from sparse samples and an interpolation: a
-  // layer still above its bound gets 15% more bytes, up to three times
-  // (while it stays before the next layer).
+  // The probe's estimate comes from sparse samples and an interpolation,
+  // and the last layer's truncation shifts a little with the layer count: a
+  // layer still above its bound gets more bytes (an earlier one 15%, while
+  // it stays before the next layer; the last 2%), up to four times.
   for (int pass = 0;; ++pass) {
     SM_RETURN_IF_ERROR(Measure(coder.mesh(), &t));
-    if (pass == 3 || t.distortion.size() != ends.size()) break;
+    if (pass == 4 || t.distortion.size() != ends.size()) break;
     bool grown = false;
-    for (size_t k = 0; k + 1 < ends.size(); ++k) {
+    for (size_t k = 0; k < ends.size(); ++k) {
       if (t.distortion[k].hausdorff <= bound[k]) continue;
-      const uint32_t more = std::min<uint32_t>(uint32_t(std::lround(1.15 * ends[k])), ends[k + 1] - 16);
+      const bool last_layer = k + 1 == ends.size();
+      const uint32_t more = last_layer ? uint32_t(std::lround(1.02 * ends[k])) + 1
+                                       : std::min<uint32_t>(uint32_t(std::lround(1.15 * ends[k])), ends[k + 1] - 16);
       if (more > ends[k] && (k == 0 || more > ends[k - 1] + 16)) {
         ends[k] = more;
         grown = true;
@@ -910,6 +916,14 @@ Result<Trial> LayersAtErrors(Coder& coder, const EncodeOptions& options, const s
     if (!grown) break;
     o.layer_bytes = ends;
     SM_ASSIGN_OR_RETURN(t, coder.Run(o));
+  }
+  if (t.distortion.size() == ends.size()) {
+    for (size_t k = 0; k < ends.size(); ++k) {
+      if (t.distortion[k].hausdorff > bound[k]) {
+        note += " layer " + std::to_string(k + 1) + " stays at " + Percent(t.distortion[k].hausdorff) + ", above " +
+                Percent(bound[k]) + ",";
+      }
+    }
   }
   t.note = note + " " + Percent(errors.back()) + " the smallest stream within it" +
            (last->note.empty() ? "" : "; " + last->note);
@@ -1248,12 +1262,12 @@ Result<ChosenGeometry> ChooseAndEncodeAtGoal(const Mesh& mesh, const EncodeOptio
     if (goal.layer_errors.size() > 16) return InvalidArgument("--layer-error: at most 16 layers");
     for (size_t k = 0; k < goal.layer_errors.size(); ++k) {
       const double e = goal.layer_errors[k];
-      if (!(e > 0 && e < 1)) return InvalidArgument("--layer-error: each bound must be in (0, 1) of the diagonal");
+      if (!(e > 0 && e <= 1)) return InvalidArgument("--layer-error: each bound must be in (0, 1] of the diagonal");
       if (k > 0 && !(e < goal.layer_errors[k - 1])) return InvalidArgument("--layer-error: the bounds must decrease");
     }
     Coder coder(mesh, options);
     const bool search = goal.search_layouts && mesh.num_vertices() <= goal.search_max_vertices;
-    // Every layer measured (LayersAtErrors): the log compares them with their bounds.
+    // Every layer measured (LayersAtErrors): the log gives each layer's error.
     SM_ASSIGN_OR_RETURN(Trial t, LayersAtErrors(coder, options, goal.layer_errors, search));
     std::string why = t.note;
     return Finish(std::move(t), std::move(why));

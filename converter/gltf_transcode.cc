@@ -811,6 +811,7 @@ Status EncodePrimitive(const tinygltf::Model& in, tinygltf::Model* out, int mi, 
     point_goal.auto_mode = false;
     point_goal.refine_qp = 0;
     point_goal.refine_sparse = 0;
+    point_goal.layer_errors.clear();
   }
   Result<ChosenGeometry> chosen = ChooseAndEncode(mesh, points ? point_options : options,
                                                   points ? point_goal : model_options.goal);
@@ -818,7 +819,8 @@ Status EncodePrimitive(const tinygltf::Model& in, tinygltf::Model* out, int mi, 
   if (!chosen.ok()) {
     const EncodeOptions& used = points ? point_options : options;
     const bool goal = TargetBytes(used, mesh.num_vertices()) > 0 || model_options.goal.max_error > 0 ||
-                      model_options.goal.near_lossless_qp > 0 || !used.layer_bpv.empty();
+                      model_options.goal.near_lossless_qp > 0 || !used.layer_bpv.empty() ||
+                      (!points && !model_options.goal.layer_errors.empty());
     if (goal && chosen.status().code() == StatusCode::kInvalidArgument) {
       return InvalidArgument(PrimName(mi, pi) + " (" + std::to_string(mesh.num_vertices()) +
                              " vertices): cannot meet the target: " + chosen.status().message());

@@ -77,7 +77,13 @@ TEST_F(Cli, HelpAndUsage) {
   EXPECT_EQ(RunCli("encode " + dir_ + "/torus.obj " + dir_ + "/x.glb --mode bspline --layer-error 0.04,0.02 --bpv 8"), 2);
   EXPECT_EQ(RunCli("encode " + dir_ + "/torus.obj " + dir_ + "/x.glb --mode bspline --layer-error 0.04,0.02 --layer-bpv 4,8"), 2);
   EXPECT_EQ(RunCli("encode " + dir_ + "/torus.obj " + dir_ + "/x.glb --mode bspline --layer-error 0.02,0.04"), 2);  // rising
-  EXPECT_EQ(RunCli("encode " + dir_ + "/torus.obj " + dir_ + "/x.glb --mode bspline --layer-error 0.04,0.02 -q"), 0);
+  const std::string log = dir_ + "/layer_error.txt";
+  EXPECT_EQ(RunCliTo("encode " + dir_ + "/torus.obj " + dir_ + "/x.glb --mode bspline --layer-error 0.04,0.02", log), 0);
+  std::ifstream l(log);
+  const std::string text((std::istreambuf_iterator<char>(l)), {});
+  EXPECT_NE(text.find("layers by error"), std::string::npos) << text;  // compressed, not left as it was
+  // A bound no plain stream reaches is an error, not an uncompressed file.
+  EXPECT_EQ(RunCli("encode " + dir_ + "/torus.obj " + dir_ + "/x.glb --mode bspline --layer-error 0.5,0.0000001"), 1);
 }
 
 // A decode of more than 200,000 vertices runs the command again with

@@ -197,6 +197,23 @@ TEST(GeometryChoice, ErrorSearchPassesOverLayoutsWithoutPatches) {
   EXPECT_LE(Hausdorff(m, c->decoded), 0.02);
 }
 
+// When only tg fits, auto's reason describes the tg stream it kept (it
+// once read the trial after moving it: "0 bytes").
+TEST(GeometryChoice, AutoDescribesTheStreamItKeeps) {
+  const Mesh m = TestMesh();
+  EncodeOptions o;
+  o.target_bytes = 200;  // tg's qp 1 fits, no bspline layout does
+  GeometryGoal goal;
+  goal.auto_mode = true;
+  auto c = ChooseAndEncode(m, o, goal);
+  ASSERT_TRUE(c.ok()) << c.status().ToString();
+  ASSERT_EQ(c->options.mode, GeometryMode::kTg) << c->reason;
+  const std::string described = "tg qp " + std::to_string(c->options.position_bits) + " " +
+                                std::to_string(c->encoded.bytes.size()) + " bytes, ";
+  EXPECT_NE(c->reason.find(described), std::string::npos) << c->reason;
+  EXPECT_NE(c->reason.find("(bspline: "), std::string::npos) << c->reason;
+}
+
 TEST(GeometryChoice, TgAtErrorTakesTheSmallestQpWithin) {
   const Mesh m = TestMesh();
   GeometryGoal goal;
