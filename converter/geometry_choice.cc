@@ -138,6 +138,15 @@ class Coder {
 
 // Distortion of every layer (bspline; only the last with `last_only`) or of
 // the stream (tg).
+// Sampling for ranking candidates against each other (2 samples per
+// vertex, at least 20,000): sparser than a report's; callers measure the
+// winner as they need.
+DistortionOptions RankingSamples(const Mesh& mesh) {
+  DistortionOptions sparse;
+  sparse.samples = std::max<size_t>(20000, 2 * size_t(mesh.num_vertices()));
+  return sparse;
+}
+
 Status Measure(const Mesh& mesh, Trial* t, const DistortionOptions& dopt = DistortionOptions(),
                bool last_only = false) {
   t->distortion.clear();
@@ -367,8 +376,7 @@ Result<Trial> FittingLayoutAtRate(Coder& coder, const EncodeOptions& o, uint64_t
   if (first.ok() || first.status().code() != StatusCode::kInvalidArgument || o.patches != 0 || o.grid != 0) {
     return first;
   }
-  DistortionOptions sparse;
-  sparse.samples = std::max<size_t>(20000, 2 * size_t(coder.mesh().num_vertices()));
+  const DistortionOptions sparse = RankingSamples(coder.mesh());
   std::optional<Trial> best;
   std::string note = "bspline: the automatic layout does not fit " + std::to_string(bytes) + " bytes; smaller:";
   for (const auto& [patches, grid] : kFallbackLayouts) {
@@ -412,8 +420,7 @@ Result<Trial> BsplineAtRate(Coder& coder, const EncodeOptions& options, uint64_t
   const std::vector<std::pair<uint32_t, int>> others = search ? OtherLayouts(options, best) : decltype(others)();
   if (others.empty()) return best;
   // Ranking needs no dense sampling; callers measure the winner as they need.
-  DistortionOptions sparse;
-  sparse.samples = std::max<size_t>(20000, 2 * size_t(coder.mesh().num_vertices()));
+  const DistortionOptions sparse = RankingSamples(coder.mesh());
   SM_RETURN_IF_ERROR(Measure(coder.mesh(), &best, sparse, true));
   std::string note = "bspline layouts at " + std::to_string(bytes) + " bytes: " + LayoutName(best) + " " +
                      Percent(FinalHausdorff(best));
@@ -516,8 +523,7 @@ Result<std::optional<std::pair<Trial, double>>> FinestThatFits(Coder& coder, Enc
 // (sparse samples) wins; `plain` is the plain stream to beat (measured).
 Result<Trial> RefinedAtRate(Coder& coder, const EncodeOptions& layout, uint64_t bytes, Trial plain,
                             const MeshScale& sc) {
-  DistortionOptions sparse;
-  sparse.samples = std::max<size_t>(20000, 2 * size_t(coder.mesh().num_vertices()));
+  const DistortionOptions sparse = RankingSamples(coder.mesh());
   const double plain_error = FinalHausdorff(plain);
   Trial best = std::move(plain);
   std::string note;
@@ -624,7 +630,9 @@ struct Probe {
   uint32_t good = 0, bad = 0;  // codestream bytes: first layer within, and the one before (0: none)
 };
 
-Result<Probe> ProbeAtError(Coder& coder, const EncodeOptions& o, double max_error) {
+// The probe's encode at the layout of `o`, every layer measured (sparse
+// samples: the probe only brackets sizes).
+Result<Trial> RunProbe(Coder& coder, const EncodeOptions& o) {
   EncodeOptions probe = o;
   const double lo = 64, hi = std::max(8192.0, 3.0 * coder.mesh().num_vertices());
   constexpr int kProbeLayers = 12;
@@ -632,39 +640,46 @@ Result<Probe> ProbeAtError(Coder& coder, const EncodeOptions& o, double max_erro
   for (int k = 0; k < kProbeLayers; ++k) {
     probe.layer_bytes.push_back(uint32_t(std::lround(lo * std::pow(hi / lo, k / double(kProbeLayers - 1)))));
   }
-  Probe r;
-  SM_ASSIGN_OR_RETURN(r.trial, coder.Run(probe));
-  // The probe only brackets the size: sparser samples will do.
-  DistortionOptions sparse;
-  sparse.samples = std::max<size_t>(20000, 2 * size_t(coder.mesh().num_vertices()));
-  Trial& t = r.trial;
-  SM_RETURN_IF_ERROR(Measure(coder.mesh(), &t, sparse));
+  SM_ASSIGN_OR_RETURN(Trial t, coder.Run(probe));
+  SM_RETURN_IF_ERROR(Measure(coder.mesh(), &t, RankingSamples(coder.mesh())));
+  return t;
+}
+
+// Where the measured probe `t` crosses `max_error`: r's floor, reaches,
+// good and bad (not its trial).
+void BracketError(const Trial& t, double max_error, Probe* r) {
   const std::vector<uint32_t>& ends = t.encoded.stats.bspline.layer_bytes;
   if (ends.size() != t.distortion.size()) {
     // No patch (a layout whose grid is too large for every component codes
     // them all in mode tg): no layers, nothing to bracket.
-    for (const Distortion& d : t.distortion) r.floor = std::min(r.floor, d.hausdorff);
-    return r;
+    for (const Distortion& d : t.distortion) r->floor = std::min(r->floor, d.hausdorff);
+    return;
   }
   size_t first = t.distortion.size();
   for (size_t k = 0; k < t.distortion.size(); ++k) {
-    r.floor = std::min(r.floor, t.distortion[k].hausdorff);
+    r->floor = std::min(r->floor, t.distortion[k].hausdorff);
     if (first == t.distortion.size() && t.distortion[k].hausdorff <= max_error) first = k;
   }
-  if (first == t.distortion.size()) return r;
-  r.reaches = true;
-  r.good = ends[first];
-  r.bad = first > 0 ? ends[first - 1] : 0;
+  if (first == t.distortion.size()) return;
+  r->reaches = true;
+  r->good = ends[first];
+  r->bad = first > 0 ? ends[first - 1] : 0;
   if (first > 0) {
     // Start where the probe's curve, log error against log size, crosses
     // the bound: usually within a few percent of the answer.
     const double e0 = std::log(t.distortion[first - 1].hausdorff), e1 = std::log(t.distortion[first].hausdorff);
-    const double s0 = std::log(double(std::max<uint32_t>(r.bad, 1))), s1 = std::log(double(r.good));
+    const double s0 = std::log(double(std::max<uint32_t>(r->bad, 1))), s1 = std::log(double(r->good));
     if (e0 > e1) {
       const double x = s0 + (s1 - s0) * (e0 - std::log(max_error)) / (e0 - e1);
-      r.good = std::clamp(uint32_t(std::exp(x) * 1.03), r.bad + 1, r.good);
+      r->good = std::clamp(uint32_t(std::exp(x) * 1.03), r->bad + 1, r->good);
     }
   }
+}
+
+Result<Probe> ProbeAtError(Coder& coder, const EncodeOptions& o, double max_error) {
+  Probe r;
+  SM_ASSIGN_OR_RETURN(r.trial, RunProbe(coder, o));
+  BracketError(r.trial, max_error, &r);
   return r;
 }
 
@@ -852,8 +867,7 @@ Result<Trial> BsplineBestAtRate(Coder& coder, const EncodeOptions& options, uint
                  std::to_string(goal.search_max_vertices) + " vertices (--mode bspline --refine-qp N sets it)";
     return plain;
   }
-  DistortionOptions sparse;
-  sparse.samples = std::max<size_t>(20000, 2 * size_t(coder.mesh().num_vertices()));
+  const DistortionOptions sparse = RankingSamples(coder.mesh());
   SM_RETURN_IF_ERROR(Measure(coder.mesh(), &plain, sparse, true));
   const EncodeOptions layout = plain.options;
   SM_ASSIGN_OR_RETURN(Trial best, RefinedAtRate(coder, layout, bytes, std::move(plain), ScaleOf(coder.mesh())));
@@ -877,10 +891,12 @@ Result<Trial> LayersAtErrors(Coder& coder, const EncodeOptions& options, const s
   std::vector<uint32_t> ends;
   std::vector<double> bound;  // per layer of `ends`
   std::string note = "layers by error:";
+  // Where the layout's probe curve crosses each bound (its estimate, as
+  // BsplineAtError starts from): one probe for all of them.
+  SM_ASSIGN_OR_RETURN(const Trial probe, RunProbe(coder, o));
   for (size_t k = 0; k + 1 < errors.size(); ++k) {
-    // Where the layout's probe curve crosses the bound (its estimate, as
-    // BsplineAtError starts from).
-    SM_ASSIGN_OR_RETURN(Probe p, ProbeAtError(coder, o, errors[k]));
+    Probe p;
+    BracketError(probe, errors[k], &p);
     const uint32_t at = p.good;
     note += " " + Percent(errors[k]) + " at about " + std::to_string(at) + " codestream bytes,";
     if (!p.reaches || at + 64 > last_ends.back() || (!ends.empty() && at <= ends.back() + 16)) {
