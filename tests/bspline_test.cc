@@ -18,6 +18,7 @@
 #include "bspline/geometry_bspline.h"
 #include "bspline/parameterization.h"
 #include "bspline/patch_disc.h"
+#include "bspline/patches_section.h"
 #include "bspline/segmentation.h"
 #include "bspline/surface_fit.h"
 #include "connectivity/surface.h"
@@ -539,6 +540,103 @@ TEST(Bspline, VertexErrorNeverRisesFromLayerToLayer) {
   auto dec = Decode(enc->bytes.data(), enc->bytes.size());
   ASSERT_TRUE(dec.ok()) << dec.status().ToString();
   EXPECT_EQ(dec->positions, enc->layer_positions.back());
+}
+
+// Labels renumbered in order of their first face; `count` gets how many.
+std::vector<uint32_t> InFirstFaceOrder(const std::vector<uint32_t>& labels, uint32_t* count) {
+  std::map<uint32_t, uint32_t> renumber;
+  std::vector<uint32_t> out;
+  for (uint32_t l : labels) out.push_back(renumber.emplace(l, uint32_t(renumber.size())).first->second);
+  *count = uint32_t(renumber.size());
+  return out;
+}
+
+// Per face: the nearest of `seeds` points to its centroid (a segmentation
+// with straight-ish boundaries, like the encoder's).
+std::vector<uint32_t> NearestSeed(const Mesh& m, int seeds) {
+  std::vector<uint32_t> labels(m.num_faces());
+  for (uint32_t f = 0; f < m.num_faces(); ++f) {
+    double c[3] = {0, 0, 0};
+    for (int k = 0; k < 3; ++k) {
+      for (int a = 0; a < 3; ++a) c[a] += m.positions[3 * size_t(m.indices[3 * f + k]) + a];
+    }
+    double best = 1e300;
+    for (int i = 0; i < seeds; ++i) {
+      const double t = 2.399963 * i, z = 1 - 2 * (i + 0.5) / seeds, r = std::sqrt(1 - z * z);
+      const double d = std::pow(c[0] / 3 - r * std::cos(t), 2) + std::pow(c[1] / 3 - r * std::sin(t), 2) +
+                       std::pow(c[2] / 3 - z, 2);
+      if (d < best) best = d, labels[f] = uint32_t(i);
+    }
+  }
+  return labels;
+}
+
+// The patch labels of both codings (per face before 1.8, as boundaries from
+// 1.8) decode to exactly the labels coded, whatever their shape: one patch,
+// patches in many pieces (random labels: junctions everywhere), nearest-seed
+// regions, on closed and open surfaces, several components and a vertex
+// with two fans (the bowtie). Damaged 1.8 data decodes to an error or to
+// labels in range, never a crash.
+TEST(PatchLabels, BothCodingsRoundTripExactly) {
+  const std::vector<std::pair<std::string, Mesh>> meshes = {
+      {"icosphere", test::Icosphere(3)},
+      {"disc", test::Disc(6, 12)},
+      {"hole_plate", test::HolePlate(2, 6)},
+      {"components", test::Concat({test::Icosphere(2), test::Torus(16, 8), test::Disc(3, 8)})},
+      {"bowtie", test::Bowtie()},
+      {"grid", test::Grid(9, 7)}};
+  std::mt19937 rng(5);
+  for (const auto& [name, mesh] : meshes) {
+    const Surface s = test::SurfaceOf(mesh);
+    const uint32_t nf = s.num_faces();
+    std::vector<std::pair<std::string, std::vector<uint32_t>>> labelings;
+    labelings.emplace_back("one patch", std::vector<uint32_t>(nf, 0));
+    std::vector<uint32_t> random(nf), blocks(nf);
+    for (uint32_t f = 0; f < nf; ++f) random[f] = uint32_t(rng() % 5), blocks[f] = f / std::max(1u, nf / 7);
+    labelings.emplace_back("random", random);
+    labelings.emplace_back("blocks", blocks);
+    labelings.emplace_back("nearest seed", NearestSeed(mesh, 9));
+    for (const auto& [what, raw] : labelings) {
+      SCOPED_TRACE(name + ", " + what);
+      uint32_t count = 0;
+      const std::vector<uint32_t> labels = InFirstFaceOrder(raw, &count);
+      for (int minor : {7, 8}) {
+        std::vector<uint8_t> bytes;
+        ASSERT_TRUE(EncodePatchLabels(s, count, labels, minor, &bytes).ok());
+        std::vector<uint32_t> back;
+        const Status st = DecodePatchLabels(bytes.data(), bytes.size(), s, count, minor, &back);
+        ASSERT_TRUE(st.ok()) << minor << ": " << st.ToString();
+        EXPECT_EQ(back, labels) << "version 1." << minor;
+        if (minor != 8) continue;
+        for (int trial = 0; trial < 40 && !bytes.empty(); ++trial) {
+          std::vector<uint8_t> bad = bytes;
+          bad[rng() % bad.size()] ^= uint8_t(1u << (rng() % 8));
+          if (trial % 4 == 0) bad.resize(rng() % bad.size());
+          std::vector<uint32_t> got;
+          if (DecodePatchLabels(bad.data(), bad.size(), s, count, 8, &got).ok()) {
+            ASSERT_EQ(got.size(), nf);
+            for (uint32_t l : got) ASSERT_LT(l, count);
+          }
+        }
+      }
+    }
+  }
+}
+
+// Coded as boundaries (1.8), a segmentation like the encoder's costs well
+// under the per-face labels of 1.7 (homer's 15 patches: 253 -> 152 bytes).
+TEST(PatchLabels, BoundariesCostLessThanFaceLabels) {
+  const Mesh mesh = test::Icosphere(5);
+  const Surface s = test::SurfaceOf(mesh);
+  uint32_t count = 0;
+  const std::vector<uint32_t> labels = InFirstFaceOrder(NearestSeed(mesh, 24), &count);
+  ASSERT_EQ(count, 24u);
+  std::vector<uint8_t> faces, boundaries;
+  ASSERT_TRUE(EncodePatchLabels(s, count, labels, 7, &faces).ok());
+  ASSERT_TRUE(EncodePatchLabels(s, count, labels, 8, &boundaries).ok());
+  std::printf("24 patches on %u faces: face labels %zu bytes, boundaries %zu bytes\n", s.num_faces(), faces.size(),
+              boundaries.size());
+  EXPECT_LT(double(boundaries.size()), 0.75 * double(faces.size()));
 }
 
 TEST(Bspline, EveryPatchIsADiscOnSharedMeshes) {

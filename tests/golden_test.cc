@@ -225,50 +225,63 @@ TEST(Golden, TangentFromNormalNeedsVersion1_4) {
 // mode bspline, so the digest is the reference decoder's on the reference
 // toolchain (Debian's GCC, Eigen and
 // OpenJPEG, as CI builds it); the encoder must also still write the stream.
-TEST(Golden, SurfacePredictionsOfVersion1_5) {
-  const std::string name = "attributes_bspline_v1_5";
+TEST(Golden, SurfacePredictionsOfVersions1_5And1_8) {
   EncodeOptions o = SmallBspline(6, 8, 2, 500);
   o.attribute_predictors = {6, 7};
   auto enc = Encode(WithAttributes(), o);
   ASSERT_TRUE(enc.ok()) << enc.status().ToString();
-  if (std::getenv("SPLINEMESH_UPDATE_GOLDEN") != nullptr) {
-    WriteGolden(name, enc->bytes);
-    return;
+  struct Case {
+    const char* name;
+    int version;
+    bool written;  // by today's encoder (1.5 streams no longer are: 1.8 codes the patch boundaries)
+  };
+  for (const Case& c : {Case{"attributes_bspline_v1_5", 5, false}, Case{"attributes_bspline_v1_8", 8, true}}) {
+    SCOPED_TRACE(c.name);
+    if (std::getenv("SPLINEMESH_UPDATE_GOLDEN") != nullptr) {
+      if (c.written) WriteGolden(c.name, enc->bytes);
+      continue;
+    }
+    std::vector<uint8_t> golden = ReadGolden(c.name);
+    ASSERT_FALSE(golden.empty()) << "missing " << Path(c.name, ".splm");
+    ASSERT_GT(golden.size(), 6u);
+    EXPECT_EQ(golden[5], c.version);
+    auto info = Inspect(golden.data(), golden.size());
+    ASSERT_TRUE(info.ok()) << info.status().ToString();
+    int found = 0;
+    for (const AttributeStats& a : info->attributes) {
+      found += a.predictor.find("surface normal") != std::string::npos;
+      found += a.predictor.find("from (u, v)") != std::string::npos;
+    }
+    EXPECT_EQ(found, 2) << "the golden stream no longer covers predictors 6 and 7";
+    uint64_t digest = 0;
+    std::ifstream(Path(c.name, ".digest")) >> std::hex >> digest;
+    auto dec = Decode(golden.data(), golden.size());
+    ASSERT_TRUE(dec.ok()) << dec.status().ToString();
+    EXPECT_EQ(dec->attributes.size(), 8u);
+    EXPECT_EQ(Digest(*dec), digest) << "the decoder reads the surface predictions differently";
+    if (c.written) {
+      EXPECT_EQ(enc->bytes, golden) << "the encoder output changed; regenerate on purpose";
+    } else {
+      // The surface predictions need 1.5: the same stream saying 1.4 is
+      // corrupt (its patches section reads the same in 1.4 and 1.5).
+      std::vector<uint8_t> old = golden;
+      old[5] = 4;
+      auto bad = Decode(old.data(), old.size());
+      ASSERT_FALSE(bad.ok());
+      EXPECT_EQ(bad.status().code(), StatusCode::kCorrupt) << bad.status().ToString();
+    }
   }
-  std::vector<uint8_t> golden = ReadGolden(name);
-  ASSERT_FALSE(golden.empty()) << "missing " << Path(name, ".splm");
-  ASSERT_GT(golden.size(), 6u);
-  EXPECT_EQ(golden[5], 5) << "a version 1.5 stream";
-  auto info = Inspect(golden.data(), golden.size());
-  ASSERT_TRUE(info.ok()) << info.status().ToString();
-  int found = 0;
-  for (const AttributeStats& a : info->attributes) {
-    found += a.predictor.find("surface normal") != std::string::npos;
-    found += a.predictor.find("from (u, v)") != std::string::npos;
-  }
-  EXPECT_EQ(found, 2) << "the golden stream no longer covers predictors 6 and 7";
-  uint64_t digest = 0;
-  std::ifstream(Path(name, ".digest")) >> std::hex >> digest;
-  auto dec = Decode(golden.data(), golden.size());
-  ASSERT_TRUE(dec.ok()) << dec.status().ToString();
-  EXPECT_EQ(dec->attributes.size(), 8u);
-  EXPECT_EQ(Digest(*dec), digest) << "the decoder reads the 1.5 surface predictions differently";
-  EXPECT_EQ(enc->bytes, golden) << "the encoder output changed; regenerate on purpose";
-  std::vector<uint8_t> old = golden;
-  old[5] = 4;
-  auto bad = Decode(old.data(), old.size());
-  ASSERT_FALSE(bad.ok());
-  EXPECT_EQ(bad.status().code(), StatusCode::kCorrupt) << bad.status().ToString();
 }
 
-// Mode bspline as the encoder writes it today without attributes: version
-// 1.1 without refinement, 1.7 with refinement layers whose split layers
-// predict in integers; and refined_v1_3, the same refined stream as the 1.3
-// encoder wrote it (before the integer splits), kept to check that it still
-// decodes. Like every mode bspline decode the digests are the reference
+// Mode bspline as the encoder writes it today without attributes, version
+// 1.8 (the patch boundaries) without and with refinement layers whose split
+// layers predict in integers; and the same streams as earlier encoders
+// wrote them, kept to check that they still decode: bspline_v1_1 and
+// refined_v1_7 (patch labels per face), refined_v1_3 (before the integer
+// splits). Like every mode bspline decode the digests are the reference
 // decoder's on the reference toolchain; the refined ones end within half a
 // step of the input.
-TEST(Golden, BsplineStreamsOfVersions1_1To1_7) {
+TEST(Golden, BsplineStreamsOfVersions1_1To1_8) {
   const Mesh mesh = test::Concat({test::Icosphere(3), test::Torus(24, 12)});
   struct Case {
     const char* name;
@@ -276,8 +289,9 @@ TEST(Golden, BsplineStreamsOfVersions1_1To1_7) {
     int version;
     bool written;  // by today's encoder
   };
-  for (const Case& c : {Case{"bspline_v1_1", 0, 1, true}, Case{"refined_v1_3", 1.0 / 1023, 3, false},
-                        Case{"refined_v1_7", 1.0 / 1023, 7, true}}) {
+  for (const Case& c : {Case{"bspline_v1_1", 0, 1, false}, Case{"refined_v1_3", 1.0 / 1023, 3, false},
+                        Case{"refined_v1_7", 1.0 / 1023, 7, false}, Case{"bspline_v1_8", 0, 8, true},
+                        Case{"refined_v1_8", 1.0 / 1023, 8, true}}) {
     SCOPED_TRACE(c.name);
     EncodeOptions o = SmallBspline(12, 10, 3, 300);
     o.refine_step = c.refine_step;

@@ -19,6 +19,9 @@
 #include "scale.h"
 #include "mesh_io.h"
 #include "splinemesh/splinemesh.h"
+#include "container/byte_io.h"
+#include "container/stream_format.h"
+#include "refine/refine.h"
 #include "test_meshes.h"
 #include "test_paths.h"
 
@@ -64,8 +67,7 @@ TEST_P(RefineGenerated, EveryLayerPrefixDecodesAndErrorFalls) {
   ASSERT_EQ(enc->layer_prefix.size(), control + refine);
   ASSERT_EQ(enc->layer_positions.size(), enc->layer_prefix.size());
   EXPECT_EQ(enc->layer_prefix.back(), enc->bytes.size());
-  // 1.3, or 1.7 when a split layer predicts in integers.
-  EXPECT_TRUE(enc->bytes[5] == 3 || enc->bytes[5] == 7) << "refined streams are version 1.3 or 1.7";
+  EXPECT_EQ(enc->bytes[5], kStreamVersionMinor) << "mode bspline streams are version 1.8";
   auto dec = Decode(enc->bytes.data(), enc->bytes.size());
   ASSERT_TRUE(dec.ok()) << dec.status().ToString();
   EXPECT_EQ(test::CompareConnectivity(input, *dec, enc->vertex_map, enc->face_map), "");
@@ -132,7 +134,7 @@ TEST_P(RefineGenerated, DeterministicAndSessionLikeFresh) {
   auto p = (*session)->Encode(plain);
   ASSERT_TRUE(p.ok());
   EXPECT_EQ(p->stats.bspline.refine_layers, 0u);
-  EXPECT_EQ(p->bytes[5], 1) << "bspline without refinement stays version 1.1";
+  EXPECT_EQ(p->bytes[5], 8) << "bspline without refinement is version 1.8 too";
   auto s = (*session)->Encode(o);
   ASSERT_TRUE(s.ok());
   EXPECT_EQ(s->bytes, a->bytes);
@@ -218,24 +220,35 @@ TEST(Refine, BadOptionsAreErrors) {
 }
 
 // Split layers whose children are predicted in integers (stream 1.7, the
-// encoder's choice on a sphere): the stream says 1.7, decodes to the
-// encoder's positions, and the same section in a stream that says 1.6 is
-// corrupt.
+// encoder's choice on a sphere): the refine section names predictor 8 or 9,
+// the stream decodes to the encoder's positions, and the same section read
+// as a version 1.6 one is corrupt. (Since 1.8 every mode bspline stream
+// says 1.8, so the section is read on its own here; Golden.DamagedRefined-
+// Streams and Golden.BsplineStreamsOfVersions1_1To1_8 keep the 1.7 stream.)
 TEST(Refine, IntegerSplitLayersNeedVersion1_7) {
   const Mesh mesh = test::Icosphere(4);
   auto enc = Encode(mesh, Refined(mesh, 12, 2, 0));
   ASSERT_TRUE(enc.ok()) << enc.status().ToString();
   ASSERT_GT(enc->bytes.size(), 6u);
-  ASSERT_EQ(enc->bytes[5], 7) << "the encoder no longer picks an integer split predictor on a sphere";
+  ASSERT_EQ(enc->bytes[5], 8);
+  std::vector<Section> sections;
+  ASSERT_TRUE(ReadSections(enc->bytes.data(), enc->bytes.size(), &sections).ok());
+  const Section* rs = FindSection(sections, kSectionRefine);
+  ASSERT_NE(rs, nullptr);
+  RefineHeader h;
+  ByteReader r8(rs->data, rs->size, "refine");
+  ASSERT_TRUE(ReadRefineHeader(&r8, 8, &h).ok());
+  bool integer = false;
+  for (const RefineLayer& L : h.layers) integer |= L.predictor == kSplitLattice || L.predictor == kSplitLatticeAll;
+  ASSERT_TRUE(integer) << "the encoder no longer picks an integer split predictor on a sphere";
   auto dec = Decode(enc->bytes.data(), enc->bytes.size());
   ASSERT_TRUE(dec.ok()) << dec.status().ToString();
   EXPECT_EQ(dec->positions, enc->layer_positions.back());
-  std::vector<uint8_t> old = enc->bytes;
-  old[5] = 6;
-  auto r = Decode(old.data(), old.size());
-  ASSERT_FALSE(r.ok());
-  EXPECT_EQ(r.status().code(), StatusCode::kCorrupt) << r.status().ToString();
-  EXPECT_NE(r.status().message().find("split predictor"), std::string::npos) << r.status().ToString();
+  ByteReader r6(rs->data, rs->size, "refine");
+  const Status old = ReadRefineHeader(&r6, 6, &h);
+  ASSERT_FALSE(old.ok());
+  EXPECT_EQ(old.code(), StatusCode::kCorrupt) << old.ToString();
+  EXPECT_NE(old.message().find("split predictor"), std::string::npos) << old.ToString();
 }
 
 // A version 1.1 stream may not carry a refine section, and bytes after the

@@ -87,7 +87,7 @@ Result<StreamStats> Inspect(const uint8_t* data, size_t size, InspectDepth depth
       Patches P;
       std::vector<float> fixed;
       PatchesInfo info;
-      SM_RETURN_IF_ERROR(ReadPatchesSection(&pr, tg, layout, &P, &fixed, &info));
+      SM_RETURN_IF_ERROR(ReadPatchesSection(&pr, minor, tg, layout, &P, &fixed, &info));
       b.patches = P.num_patches;
       b.grid = P.grid;
       b.cut_paths = info.cut_paths;

@@ -58,7 +58,7 @@ Status DecodeGeometryBspline(ByteReader* pr, ByteReader* cr, ByteReader* rr, int
   const bool truncated = truncated_last && rr == nullptr;  // the control section was cut
   // 1. The patches section (bspline/patches_section.h).
   if (!prepared->read) {
-    SM_RETURN_IF_ERROR(ReadPatchesSection(pr, tg, layout, &prepared->P, &prepared->fixed, &prepared->info));
+    SM_RETURN_IF_ERROR(ReadPatchesSection(pr, minor, tg, layout, &prepared->P, &prepared->fixed, &prepared->info));
     prepared->read = true;
   }
   const Patches& P = prepared->P;

@@ -74,21 +74,14 @@ std::vector<VertexId> PatchNeighbours(const Surface& s, const std::vector<uint32
   return out;
 }
 
-// The range-coded part of the section, both directions: the patch label of
-// every surface face (ranked among its decoded neighbours' labels, or new,
-// or uniform among those seen), then each patch's cut paths (count, length,
-// first vertex uniform, each next vertex uniform among the patch neighbours
-// of the previous one). Encoding reads `face_patch` and `paths`; decoding
-// writes them and `cut`.
+// Version 1.7 and earlier: the patch label of every surface face, ranked
+// among its decoded neighbours' labels, or new, or uniform among those seen.
+// Encoding reads `face_patch`; decoding writes it.
 template <bool kEncode>
-Status CodePatchLabels(Io<kEncode>& io, const Surface& s, uint32_t num_patches, std::vector<uint32_t>* face_patch,
-                       std::vector<uint8_t>* cut, CutPaths* paths) {
+Status CodeFaceLabels(Io<kEncode>& io, const Surface& s, uint32_t num_patches, std::vector<uint32_t>* face_patch) {
   const uint32_t nf = s.num_faces();
   auto models = std::make_unique<LabelModels>();
-  if constexpr (!kEncode) {
-    face_patch->assign(nf, 0);
-    paths->assign(num_patches, {});
-  }
+  if constexpr (!kEncode) face_patch->assign(nf, 0);
   uint32_t used = 0;
   std::vector<uint32_t> cand;
   for (FaceId f = 0; f < nf; ++f) {
@@ -121,7 +114,248 @@ Status CodePatchLabels(Io<kEncode>& io, const Surface& s, uint32_t num_patches, 
   if (used != num_patches) {
     return kEncode ? Internal("bspline: a patch without faces") : Corrupt("patches: fewer patches than declared");
   }
-  if constexpr (!kEncode) cut->assign(s.corners.size(), 0);
+  return Status::Ok();
+}
+
+// Version 1.8: the patch boundaries as a graph on the surface's edges, walked
+// depth first from each of its components' first vertex. At each vertex the
+// new boundary edges (to vertices not visited yet) are coded by their count
+// and their turn from the edge the walk came in on, in the vertex's fan
+// order; boundaries run mostly straight, so a turn costs about 1.5 bits
+// where a face label cost about 3.5 bits per boundary edge. The faces are
+// then grouped into regions (connected without crossing a boundary), and
+// each region gets a label: new, or one seen before (a patch in several
+// pieces). Encoding reads `face_patch`; decoding writes it.
+struct BoundaryModels {
+  static constexpr uint32_t kMaxTreeFan = 16;  // fans up to this size code their turn with a bit tree
+  BitModel more_components;
+  UIntModel count[4];  // new boundary edges at a vertex, by the known ones (capped at 3)
+  BitTreeModel<4> turn[kMaxTreeFan + 1];  // first new edge after the incoming one, by fan size
+  UIntModel turn_far;                     // the same in larger fans
+  UIntModel first;                        // first new edge at a component's first vertex
+  UIntModel gap;                          // each further new edge after the one before
+  BitModel is_new;
+};
+
+// The corners of `v` in fan order: each next corner is the one across the
+// edge from v to the current corner's next vertex (Rotate). Open fans
+// first, from their first corner, in increasing corner order; then any
+// closed fan, from its lowest corner. `mark` is scratch, one per corner,
+// left all zero.
+CornerId Rotate(const Surface& s, VertexId v, CornerId c) {
+  const CornerId o = s.opposite[PrevCorner(c)];
+  if (o == kInvalidId) return kInvalidId;
+  const CornerId r = PrevCorner(o);
+  return s.corners[r] == v ? r : kInvalidId;
+}
+
+void FanOrder(const Surface& s, VertexId v, std::vector<uint8_t>* mark, std::vector<CornerId>* fan) {
+  fan->clear();
+  const uint32_t b = s.vertex_start[v], e = s.vertex_start[v + 1];
+  for (uint32_t i = b; i < e; ++i) {
+    const CornerId r = Rotate(s, v, s.vertex_corners[i]);
+    if (r != kInvalidId) (*mark)[r] |= 1;  // has a predecessor
+  }
+  auto walk = [&](CornerId c) {
+    while (c != kInvalidId && !((*mark)[c] & 2)) {
+      (*mark)[c] |= 2;
+      fan->push_back(c);
+      c = Rotate(s, v, c);
+    }
+  };
+  for (uint32_t i = b; i < e; ++i) {
+    const CornerId c = s.vertex_corners[i];
+    if (!((*mark)[c] & 1)) walk(c);
+  }
+  for (uint32_t i = b; i < e; ++i) walk(s.vertex_corners[i]);
+  for (uint32_t i = b; i < e; ++i) (*mark)[s.vertex_corners[i]] = 0;
+}
+
+template <bool kEncode>
+Status CodeBoundaryLabels(Io<kEncode>& io, const Surface& s, uint32_t num_patches, std::vector<uint32_t>* face_patch) {
+  const uint32_t nf = s.num_faces();
+  const size_t nc = s.corners.size();
+  auto models = std::make_unique<BoundaryModels>();
+  // Per corner: the edge opposite it is a boundary (both of its corners
+  // are set together); `truth` is the encoder's.
+  std::vector<uint8_t> bnd(nc, 0), truth;
+  if constexpr (kEncode) {
+    truth.assign(nc, 0);
+    for (CornerId c = 0; c < nc; ++c) {
+      const CornerId o = s.opposite[c];
+      truth[c] = o != kInvalidId && (*face_patch)[FaceOf(c)] != (*face_patch)[FaceOf(o)];
+    }
+  }
+  std::vector<uint8_t> visited(s.num_vertices, 0), mark(nc, 0);
+  std::vector<CornerId> fan, stack;
+  std::vector<uint32_t> cands;
+  uint64_t visits = 0;
+  // Visits v, entered on the edge of corner `in` (the corner of v whose
+  // previous corner is opposite that edge), or kInvalidId at a component's
+  // first vertex; pushes v's new boundary edges (as the corner opposite
+  // each, in v's faces).
+  auto visit = [&](VertexId v, CornerId in) -> Status {
+    visited[v] = 1;
+    FanOrder(s, v, &mark, &fan);
+    const uint32_t m = uint32_t(fan.size());
+    uint32_t ref = 0, known = 0;
+    cands.clear();
+    for (uint32_t i = 0; i < m; ++i) {
+      const CornerId c = fan[i];
+      if (c == in) ref = i;
+      const CornerId x = PrevCorner(c);
+      if (s.opposite[x] == kInvalidId) continue;
+      const VertexId w = s.corners[NextCorner(c)];
+      if (bnd[x]) {
+        ++known;
+      } else if (!visited[w]) {
+        cands.push_back(i);
+      } else if (kEncode && truth[x]) {
+        return Internal("bspline: a boundary edge to a visited vertex not known");
+      }
+    }
+    // The candidates' offsets after `ref` in cyclic fan order.
+    std::vector<uint32_t> offsets;
+    for (uint32_t i : cands) offsets.push_back((i + m - ref) % m);
+    std::sort(offsets.begin(), offsets.end());
+    uint32_t n = 0;
+    std::vector<uint32_t> chosen;
+    if constexpr (kEncode) {
+      for (uint32_t off : offsets) {
+        if (truth[PrevCorner(fan[(ref + off) % m])]) chosen.push_back(off);
+      }
+      n = uint32_t(chosen.size());
+    }
+    n = io.UInt(&models->count[std::min<uint32_t>(known, 3)], n);
+    if (n > offsets.size()) return Corrupt("patches: more boundary edges than a vertex has");
+    if constexpr (!kEncode) chosen.resize(n);
+    uint32_t last = 0;
+    for (uint32_t j = 0; j < n; ++j) {
+      uint32_t off = kEncode ? chosen[j] : 0;
+      if (j > 0) {
+        off = last + 1 + io.UInt(&models->gap, kEncode ? off - last - 1 : 0);
+      } else if (in == kInvalidId) {
+        off = io.UInt(&models->first, off);
+      } else if (m <= BoundaryModels::kMaxTreeFan) {
+        off = io.Tree(&models->turn[m], off);
+      } else {
+        off = 1 + io.UInt(&models->turn_far, kEncode ? off - 1 : 0);
+      }
+      if (off >= m || !std::binary_search(offsets.begin(), offsets.end(), off)) {
+        return Corrupt("patches: a boundary edge that is not a new edge of its vertex");
+      }
+      const CornerId x = PrevCorner(fan[(ref + off) % m]);
+      bnd[x] = bnd[s.opposite[x]] = 1;
+      stack.push_back(x);
+      last = off;
+      if constexpr (!kEncode) chosen[j] = off;
+    }
+    if ((++visits & 1023) == 0) SM_RETURN_IF_ERROR(io.Check("patches", false));
+    return Status::Ok();
+  };
+  VertexId next_start = 0;  // the encoder's: components start at their lowest vertex
+  for (uint64_t component = 0;; ++component) {
+    VertexId start = 0;
+    if constexpr (kEncode) {
+      while (next_start < s.num_vertices) {
+        bool has = false;
+        if (!visited[next_start]) {
+          for (uint32_t i = s.vertex_start[next_start]; i < s.vertex_start[next_start + 1] && !has; ++i) {
+            const CornerId c = s.vertex_corners[i];
+            has = truth[PrevCorner(c)] || truth[NextCorner(c)];
+          }
+        }
+        if (has) break;
+        ++next_start;
+      }
+      start = next_start;
+    }
+    if (!io.Bit(&models->more_components, kEncode ? start < s.num_vertices : 0)) break;
+    if (component >= s.num_vertices) return Corrupt("patches: more boundary components than vertices");
+    start = io.Uniform(start, s.num_vertices);
+    if (visited[start]) return Corrupt("patches: a boundary component starts at a visited vertex");
+    SM_RETURN_IF_ERROR(visit(start, kInvalidId));
+    while (!stack.empty()) {
+      const CornerId x = stack.back();
+      stack.pop_back();
+      const CornerId in = NextCorner(s.opposite[x]);
+      const VertexId w = s.corners[in];
+      if (w != s.corners[PrevCorner(x)]) return Corrupt("patches: inconsistent edge orientation");
+      if (!visited[w]) SM_RETURN_IF_ERROR(visit(w, in));
+    }
+    SM_RETURN_IF_ERROR(io.Check("patches", false));
+  }
+  if constexpr (kEncode) {
+    for (CornerId c = 0; c < nc; ++c) {
+      if (truth[c] != bnd[c]) return Internal("bspline: a patch boundary edge the walk does not reach");
+    }
+  }
+  // Regions: faces connected without crossing a boundary, numbered in order
+  // of their lowest face; each gets its label in that order.
+  std::vector<uint32_t> region(nf, kInvalidId);
+  std::vector<FaceId> faces;
+  if constexpr (!kEncode) face_patch->assign(nf, 0);
+  uint32_t used = 0;
+  for (FaceId f0 = 0; f0 < nf; ++f0) {
+    if (region[f0] != kInvalidId) continue;
+    const uint32_t label = kEncode ? (*face_patch)[f0] : 0;
+    uint32_t coded;
+    if (used == 0 || io.Bit(&models->is_new, label == used)) {
+      if (kEncode && label != used) return Internal("bspline: patch labels not in order of first face");
+      if (used >= num_patches) return Corrupt("patches: more patches than declared");
+      coded = used++;
+    } else {
+      if (kEncode && label > used) return Internal("bspline: patch labels not in order of first face");
+      coded = io.Uniform(label, used);
+    }
+    region[f0] = f0;
+    faces.assign(1, f0);
+    while (!faces.empty()) {
+      const FaceId f = faces.back();
+      faces.pop_back();
+      (*face_patch)[f] = coded;
+      for (int k = 0; k < 3; ++k) {
+        const CornerId o = s.opposite[3 * f + k];
+        if (o == kInvalidId || bnd[o] || region[FaceOf(o)] != kInvalidId) continue;
+        region[FaceOf(o)] = f0;
+        faces.push_back(FaceOf(o));
+      }
+    }
+    SM_RETURN_IF_ERROR(io.Check("patches", false));
+  }
+  if (used != num_patches) {
+    return kEncode ? Internal("bspline: a patch without faces") : Corrupt("patches: fewer patches than declared");
+  }
+  for (CornerId c = 0; c < nc; ++c) {
+    if (bnd[c] && (*face_patch)[FaceOf(c)] == (*face_patch)[FaceOf(s.opposite[c])]) {
+      return Corrupt("patches: a boundary between faces of the same patch");
+    }
+  }
+  return Status::Ok();
+}
+
+template <bool kEncode>
+Status CodeLabels(Io<kEncode>& io, const Surface& s, uint32_t num_patches, int minor,
+                  std::vector<uint32_t>* face_patch) {
+  if (minor >= kPatchBoundariesMinor && s.num_faces() > 0) return CodeBoundaryLabels(io, s, num_patches, face_patch);
+  return CodeFaceLabels(io, s, num_patches, face_patch);
+}
+
+// The range-coded part of the section, both directions: the patch labels
+// (CodeLabels), then each patch's
+// cut paths (count, length, first vertex uniform, each next vertex uniform
+// among the patch neighbours of the previous one). Encoding reads
+// `face_patch` and `paths`; decoding writes them and `cut`.
+template <bool kEncode>
+Status CodePatchLabels(Io<kEncode>& io, const Surface& s, uint32_t num_patches, int minor,
+                       std::vector<uint32_t>* face_patch, std::vector<uint8_t>* cut, CutPaths* paths) {
+  const uint32_t nf = s.num_faces();
+  SM_RETURN_IF_ERROR(CodeLabels(io, s, num_patches, minor, face_patch));
+  auto models = std::make_unique<LabelModels>();
+  if constexpr (!kEncode) {
+    paths->assign(num_patches, {});
+    cut->assign(s.corners.size(), 0);
+  }
   for (uint32_t p = 0; p < num_patches; ++p) {
     std::vector<std::vector<VertexId>>& patch_paths = (*paths)[p];
     const uint32_t count = io.UInt(&models->path_count, uint32_t(patch_paths.size()));
@@ -156,6 +390,27 @@ Status CodePatchLabels(Io<kEncode>& io, const Surface& s, uint32_t num_patches, 
 }
 
 }  // namespace
+
+Status EncodePatchLabels(const Surface& s, uint32_t num_patches, const std::vector<uint32_t>& face_patch, int minor,
+                         std::vector<uint8_t>* out) {
+  if (face_patch.size() != s.num_faces()) return InvalidArgument("patch labels: one label per face");
+  RangeEncoder enc;
+  Io<true> io;
+  io.e = &enc;
+  std::vector<uint32_t> labels = face_patch;
+  SM_RETURN_IF_ERROR(CodeLabels(io, s, num_patches, minor, &labels));
+  *out = enc.Finish();
+  return Status::Ok();
+}
+
+Status DecodePatchLabels(const uint8_t* data, size_t size, const Surface& s, uint32_t num_patches, int minor,
+                         std::vector<uint32_t>* face_patch) {
+  RangeDecoder dec(data, size);
+  Io<false> io;
+  io.d = &dec;
+  SM_RETURN_IF_ERROR(CodeLabels(io, s, num_patches, minor, face_patch));
+  return io.Check("patches", true);
+}
 
 void PatchesHeader::Write(ByteWriter* w) const {
   w->PutVarint(num_patches);
@@ -255,12 +510,13 @@ Status WritePatchesSection(const Patches& P, const CutPaths& paths, const std::v
   io.e = &enc;
   std::vector<uint32_t> face_patch = P.face_patch;  // encoding only reads these
   CutPaths coded_paths = paths;
-  SM_RETURN_IF_ERROR(CodePatchLabels(io, P.surface, P.num_patches, &face_patch, nullptr, &coded_paths));
+  SM_RETURN_IF_ERROR(
+      CodePatchLabels(io, P.surface, P.num_patches, kPatchBoundariesMinor, &face_patch, nullptr, &coded_paths));
   w->PutBytes(enc.Finish());
   return Status::Ok();
 }
 
-Status ReadPatchesSection(ByteReader* r, const TgConnectivity& tg, const Layout& layout, Patches* P,
+Status ReadPatchesSection(ByteReader* r, int minor, const TgConnectivity& tg, const Layout& layout, Patches* P,
                           std::vector<float>* fixed, PatchesInfo* info) {
   ComponentSplit& cs = P->split;
   cs = SplitComponents(tg, layout);
@@ -326,7 +582,7 @@ Status ReadPatchesSection(ByteReader* r, const TgConnectivity& tg, const Layout&
   Io<false> io;
   io.d = &dec;
   CutPaths paths;
-  SM_RETURN_IF_ERROR(CodePatchLabels(io, P->surface, P->num_patches, &P->face_patch, &P->cut, &paths));
+  SM_RETURN_IF_ERROR(CodePatchLabels(io, P->surface, P->num_patches, minor, &P->face_patch, &P->cut, &paths));
   for (const auto& patch_paths : paths) {
     info->cut_paths += uint32_t(patch_paths.size());
     for (const auto& path : patch_paths) info->cut_edges += uint32_t(path.size() - 1);

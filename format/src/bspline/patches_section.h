@@ -8,8 +8,10 @@
 //   header       PatchesHeader (patch count, degree, grid, stretch steps)
 //   loose        varint count; if > 0: Box (3 f32 min, f32 range), u16 x 3 each
 //   tg           varint count; varint id gaps; if > 0: varint size, geometry_tg payload
-//   labels       range coded to the end of the section: the patch of every
-//                surface face, then every patch's cut paths (CodePatchLabels)
+//   labels       range coded to the end of the section: the patch labels
+//                (1.8: the patch boundaries and a label per region; 1.7 and
+//                earlier: the patch of every surface face), then every
+//                patch's cut paths (CodePatchLabels)
 #ifndef SPLINEMESH_BSPLINE_PATCHES_SECTION_H_
 #define SPLINEMESH_BSPLINE_PATCHES_SECTION_H_
 
@@ -26,6 +28,9 @@ namespace splinemesh {
 
 constexpr uint32_t kMaxGrid = 64;        // control points per side
 constexpr int kMaxStretchSteps = 64;
+// The stream minor version from which the patch labels are coded as patch
+// boundaries (every bspline stream the encoder writes).
+constexpr int kPatchBoundariesMinor = 8;
 
 struct PatchesHeader {
   uint32_t num_patches = 0;
@@ -81,7 +86,7 @@ std::vector<uint32_t> LooseVertices(const Surface& full, uint32_t num_welded);
 // patch edges (as SegmentSurface gives them).
 using CutPaths = std::vector<std::vector<std::vector<VertexId>>>;
 
-// Writes the section. `positions`: welded positions (loose vertices are
+// Writes the section as version 1.8 codes it (kPatchBoundariesMinor). `positions`: welded positions (loose vertices are
 // quantized from them); `tg_payload`: geometry_tg of the tg components (when
 // there are some).
 Status WritePatchesSection(const Patches& P, const CutPaths& paths, const std::vector<float>& positions,
@@ -97,11 +102,21 @@ struct PatchesInfo {
   uint32_t tg_vertices = 0;
 };
 
-// Reads the section into `P` and the welded positions it gives (loose and
-// tg component vertices; 0 elsewhere) into `fixed`, 3 per welded vertex.
-// Safe on untrusted input.
-Status ReadPatchesSection(ByteReader* r, const TgConnectivity& tg, const Layout& layout, Patches* P,
+// Reads the section of a stream of version 1.`minor` into `P` and the
+// welded positions it gives (loose and tg component vertices; 0 elsewhere)
+// into `fixed`, 3 per welded vertex. Safe on untrusted input.
+Status ReadPatchesSection(ByteReader* r, int minor, const TgConnectivity& tg, const Layout& layout, Patches* P,
                           std::vector<float>* fixed, PatchesInfo* info = nullptr);
+
+// The patch labels alone, range coded as a stream of version 1.`minor`
+// codes them (face by face before 1.8, as boundaries from 1.8), for tests
+// and benches. `face_patch`: per face of `s`, labels numbered in order of
+// their first face, every one of 0 .. num_patches - 1 used.
+Status EncodePatchLabels(const Surface& s, uint32_t num_patches, const std::vector<uint32_t>& face_patch, int minor,
+                         std::vector<uint8_t>* out);
+// Decodes them; the data must be consumed exactly. Safe on untrusted input.
+Status DecodePatchLabels(const uint8_t* data, size_t size, const Surface& s, uint32_t num_patches, int minor,
+                         std::vector<uint32_t>* face_patch);
 
 }  // namespace splinemesh
 

@@ -28,7 +28,8 @@ int SectionRank(uint8_t id) {
 
 uint8_t StreamMinor(GeometryMode mode, bool refined, bool local_frames) {
   if (mode == GeometryMode::kTg) return local_frames ? 6 : 0;
-  return refined ? 3 : 1;
+  (void)refined;
+  return 8;  // the patch boundaries (bspline/patches_section.h); 1.3 refinement and 1.7 splits within
 }
 
 const char* GeometryModeName(GeometryMode mode) {

@@ -63,13 +63,12 @@ struct Section {
   bool truncated = false;  // a control or refine section cut short (prefix decoding)
 };
 
-// Version 1.0 for mode tg (so that 1.0 decoders read it), 1.1 for bspline,
-// 1.3 for bspline with refinement layers (1.2 streams, with layers in
-// normal frames, still decode).
+// Version 1.0 for mode tg (so that 1.0 decoders read it), 1.8 for bspline
+// (the patch boundaries; 1.1 to 1.7 streams still decode).
 void WriteStreamStart(ByteWriter* out, GeometryMode mode, bool refined = false, bool local_frames = false);
 // The minor version WriteStreamStart writes: mode tg 1.0, or 1.6 with local
-// frames; mode bspline 1.1, or 1.3 refined (the attributes section and
-// the refine section's integer split predictors, 1.7, may raise it).
+// frames; mode bspline 1.8, refined or not (`refined` is kept for the
+// callers; the attributes section no longer raises a bspline stream).
 uint8_t StreamMinor(GeometryMode mode, bool refined, bool local_frames = false);
 void WriteSection(ByteWriter* out, uint8_t id, const std::vector<uint8_t>& payload);
 void WriteHeader(const StreamHeader& h, ByteWriter* out);
