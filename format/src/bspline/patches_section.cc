@@ -188,7 +188,7 @@ Status CodeBoundaryLabels(Io<kEncode>& io, const Surface& s, uint32_t num_patche
   }
   std::vector<uint8_t> visited(s.num_vertices, 0), mark(nc, 0);
   std::vector<CornerId> fan, stack;
-  std::vector<uint32_t> cands;
+  std::vector<uint32_t> cands, offsets, chosen;
   uint64_t visits = 0;
   // Visits v, entered on the edge of corner `in` (the corner of v whose
   // previous corner is opposite that edge), or kInvalidId at a component's
@@ -215,11 +215,11 @@ Status CodeBoundaryLabels(Io<kEncode>& io, const Surface& s, uint32_t num_patche
       }
     }
     // The candidates' offsets after `ref` in cyclic fan order.
-    std::vector<uint32_t> offsets;
+    offsets.clear();
     for (uint32_t i : cands) offsets.push_back((i + m - ref) % m);
     std::sort(offsets.begin(), offsets.end());
     uint32_t n = 0;
-    std::vector<uint32_t> chosen;
+    chosen.clear();
     if constexpr (kEncode) {
       for (uint32_t off : offsets) {
         if (truth[PrevCorner(fan[(ref + off) % m])]) chosen.push_back(off);
@@ -228,27 +228,26 @@ Status CodeBoundaryLabels(Io<kEncode>& io, const Surface& s, uint32_t num_patche
     }
     n = io.UInt(&models->count[std::min<uint32_t>(known, 3)], n);
     if (n > offsets.size()) return Corrupt("patches: more boundary edges than a vertex has");
-    if constexpr (!kEncode) chosen.resize(n);
     uint32_t last = 0;
     for (uint32_t j = 0; j < n; ++j) {
-      uint32_t off = kEncode ? chosen[j] : 0;
+      const uint32_t want = kEncode ? chosen[j] : 0;
+      uint64_t off;  // on 64 bits: "UInt + constant" never wraps around
       if (j > 0) {
-        off = last + 1 + io.UInt(&models->gap, kEncode ? off - last - 1 : 0);
+        off = uint64_t(last) + 1 + io.UInt(&models->gap, kEncode ? want - last - 1 : 0);
       } else if (in == kInvalidId) {
-        off = io.UInt(&models->first, off);
+        off = io.UInt(&models->first, want);
       } else if (m <= BoundaryModels::kMaxTreeFan) {
-        off = io.Tree(&models->turn[m], off);
+        off = io.Tree(&models->turn[m], want);
       } else {
-        off = 1 + io.UInt(&models->turn_far, kEncode ? off - 1 : 0);
+        off = 1 + uint64_t(io.UInt(&models->turn_far, kEncode ? want - 1 : 0));
       }
-      if (off >= m || !std::binary_search(offsets.begin(), offsets.end(), off)) {
+      if (off >= m || !std::binary_search(offsets.begin(), offsets.end(), uint32_t(off))) {
         return Corrupt("patches: a boundary edge that is not a new edge of its vertex");
       }
       const CornerId x = PrevCorner(fan[(ref + off) % m]);
       bnd[x] = bnd[s.opposite[x]] = 1;
       stack.push_back(x);
-      last = off;
-      if constexpr (!kEncode) chosen[j] = off;
+      last = uint32_t(off);
     }
     if ((++visits & 1023) == 0) SM_RETURN_IF_ERROR(io.Check("patches", false));
     return Status::Ok();
