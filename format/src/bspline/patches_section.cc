@@ -21,6 +21,7 @@ struct LabelModels {
   BitModel rank[4][3][kRanks];  // [edge neighbours][distinct candidates - 1, capped][rank]
   BitModel is_new[2];
   UIntModel path_count, path_length;
+  BitModel on_border;  // 1.8: a cut path starts on its patch's border
 };
 
 // Candidate labels for face f: the labels of the faces before f around its
@@ -72,6 +73,29 @@ std::vector<VertexId> PatchNeighbours(const Surface& s, const std::vector<uint32
   std::sort(out.begin(), out.end());
   out.erase(std::unique(out.begin(), out.end()), out.end());
   return out;
+}
+
+// The vertices of patch p's faces on its border (1.8): at a corner of the
+// patch, an edge of its face at the vertex with no face across, a face of
+// another patch across, or already cut. Sorted, without repetition.
+void PatchBorder(const Surface& s, const std::vector<uint32_t>& face_patch, const std::vector<FaceId>& faces,
+                 const std::vector<uint8_t>& cut, std::vector<VertexId>* out) {
+  out->clear();
+  const uint32_t p = faces.empty() ? 0 : face_patch[faces[0]];
+  for (FaceId f : faces) {
+    for (int k = 0; k < 3; ++k) {
+      const CornerId c = 3 * f + k;
+      for (CornerId x : {NextCorner(c), PrevCorner(c)}) {
+        const CornerId o = s.opposite[x];
+        if (o == kInvalidId || face_patch[FaceOf(o)] != p || cut[x]) {
+          out->push_back(s.corners[c]);
+          break;
+        }
+      }
+    }
+  }
+  std::sort(out->begin(), out->end());
+  out->erase(std::unique(out->begin(), out->end()), out->end());
 }
 
 // Version 1.7 and earlier: the patch label of every surface face, ranked
@@ -351,10 +375,21 @@ Status CodePatchLabels(Io<kEncode>& io, const Surface& s, uint32_t num_patches, 
   const uint32_t nf = s.num_faces();
   SM_RETURN_IF_ERROR(CodeLabels(io, s, num_patches, minor, face_patch));
   auto models = std::make_unique<LabelModels>();
-  if constexpr (!kEncode) {
-    paths->assign(num_patches, {});
-    cut->assign(s.corners.size(), 0);
+  if constexpr (!kEncode) paths->assign(num_patches, {});
+  // From 1.8 a path's first vertex is coded among its patch's border
+  // vertices where it is one (it always is in the reference encoder's
+  // paths, which start on a boundary loop): the cut so far is kept on both
+  // sides.
+  const bool border_starts = minor >= kPatchBoundariesMinor;
+  std::vector<uint8_t> local_cut;
+  std::vector<uint8_t>* cuts = kEncode ? &local_cut : cut;
+  cuts->assign(s.corners.size(), 0);
+  std::vector<std::vector<FaceId>> patch_faces;
+  if (border_starts) {
+    patch_faces.resize(num_patches);
+    for (FaceId f = 0; f < nf; ++f) patch_faces[(*face_patch)[f]].push_back(f);
   }
+  std::vector<VertexId> border;
   for (uint32_t p = 0; p < num_patches; ++p) {
     std::vector<std::vector<VertexId>>& patch_paths = (*paths)[p];
     const uint32_t count = io.UInt(&models->path_count, uint32_t(patch_paths.size()));
@@ -364,7 +399,16 @@ Status CodePatchLabels(Io<kEncode>& io, const Surface& s, uint32_t num_patches, 
       std::vector<VertexId>& path = patch_paths[k];
       const uint64_t length = uint64_t(io.UInt(&models->path_length, kEncode ? uint32_t(path.size() - 2) : 0)) + 2;
       if (length > uint64_t(s.num_vertices) + 1) return Corrupt("patches: cut path too long");
-      const VertexId first = io.Uniform(kEncode ? path[0] : 0, s.num_vertices);
+      VertexId first = kEncode ? path[0] : 0;
+      bool on_border = false;
+      if (border_starts) {
+        PatchBorder(s, *face_patch, patch_faces[p], *cuts, &border);
+        const auto it = std::lower_bound(border.begin(), border.end(), first);
+        on_border = !border.empty() &&
+                    io.Bit(&models->on_border, kEncode && it != border.end() && *it == first);
+        if (on_border) first = border[io.Uniform(uint32_t(it - border.begin()), uint32_t(border.size()))];
+      }
+      if (!on_border) first = io.Uniform(first, s.num_vertices);
       if constexpr (!kEncode) path.push_back(first);
       for (uint64_t i = 1; i < length; ++i) {
         const std::vector<VertexId> nbrs = PatchNeighbours(s, *face_patch, p, path[i - 1]);
@@ -380,8 +424,8 @@ Status CodePatchLabels(Io<kEncode>& io, const Surface& s, uint32_t num_patches, 
         if constexpr (!kEncode) path.push_back(nbrs[at]);
       }
       SM_RETURN_IF_ERROR(io.Check("patches", false));
-      if constexpr (!kEncode) {
-        if (!CutPath(s, *face_patch, p, path, cut)) return Corrupt("patches: cut along a missing edge");
+      if (!CutPath(s, *face_patch, p, path, cuts)) {
+        return kEncode ? Internal("bspline: cut along a missing edge") : Corrupt("patches: cut along a missing edge");
       }
     }
   }
