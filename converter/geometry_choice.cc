@@ -245,13 +245,22 @@ struct RefineBase {
   EncodeOptions layout;
   double control_bpv;
 };
+// The user left the layout to the encoder (automatic patch count and grid).
+bool LayoutChosen(const EncodeOptions& o) { return o.patches == 0 && o.grid == 0; }
 constexpr uint32_t kSmallBasePatches = 6;
 constexpr int kSmallBaseGrid = 8;
 constexpr uint32_t kSmallBaseMinVertices = 2000;
 // Above GeometryGoal::search_max_vertices (`large`), only the small base:
-// each refined encode costs about 25 s per million vertices.
-std::vector<RefineBase> RefineBases(const EncodeOptions& layout, uint32_t num_vertices, bool large) {
+// each refined encode costs about 25 s per million vertices. `chosen`: the
+// layout is the encoder's (the user left patches and grid automatic); a
+// layout the user gave is kept, without the small base (above `large`, over
+// a quarter bit only).
+std::vector<RefineBase> RefineBases(const EncodeOptions& layout, uint32_t num_vertices, bool large, bool chosen) {
   std::vector<RefineBase> out;
+  if (!chosen) {
+    if (large) return {{layout, 0.25}};
+    return {{layout, 0.25}, {layout, 1.0}};
+  }
   if (!large) out = {{layout, 0.25}, {layout, 1.0}};
   if ((large || num_vertices >= kSmallBaseMinVertices) &&
       !(layout.patches == kSmallBasePatches && layout.grid == kSmallBaseGrid)) {
@@ -521,7 +530,7 @@ Result<std::optional<std::pair<Trial, double>>> FinestThatFits(Coder& coder, Enc
 // and a sparse layer over 60% of the plain stream's control bytes with the
 // smallest threshold that fits. The one with the lowest Hausdorff error
 // (sparse samples) wins; `plain` is the plain stream to beat (measured).
-Result<Trial> RefinedAtRate(Coder& coder, const EncodeOptions& layout, uint64_t bytes, Trial plain,
+Result<Trial> RefinedAtRate(Coder& coder, const EncodeOptions& layout, bool chosen, uint64_t bytes, Trial plain,
                             const MeshScale& sc) {
   const DistortionOptions sparse = RankingSamples(coder.mesh());
   const double plain_error = FinalHausdorff(plain);
@@ -544,7 +553,7 @@ Result<Trial> RefinedAtRate(Coder& coder, const EncodeOptions& layout, uint64_t 
   // independent: those of different layouts run at once (the streams do not
   // depend on it), those of one layout one after the other (its session
   // keeps one control encoding), then all are considered in order.
-  const std::vector<RefineBase> bases = RefineBases(layout, nv, false);
+  const std::vector<RefineBase> bases = RefineBases(layout, nv, false, chosen);
   using Fit = Result<std::optional<std::pair<Trial, double>>>;
   std::vector<EncodeOptions> base_options;
   std::vector<std::vector<size_t>> groups;  // indices into bases, by layout
@@ -767,8 +776,8 @@ Result<Trial> BsplineAtError(Coder& coder, const EncodeOptions& options, double 
 // stays within E; and a sparse layer (threshold 0.7 E) over half the control
 // bytes `plain` used, if there is a plain stream. The smallest stream within
 // the bound wins; kInvalidArgument if none is.
-Result<Trial> RefinedAtError(Coder& coder, const EncodeOptions& layout, double max_error, bool vertex_bound,
-                             const Trial* plain, const MeshScale& sc, bool large) {
+Result<Trial> RefinedAtError(Coder& coder, const EncodeOptions& layout, bool chosen, double max_error,
+                             bool vertex_bound, const Trial* plain, const MeshScale& sc, bool large) {
   std::optional<Trial> best;
   std::string note;
   char buf[160];
@@ -786,7 +795,7 @@ Result<Trial> RefinedAtError(Coder& coder, const EncodeOptions& layout, double m
   // less, for the float rounding of the output).
   const double bound_step = 2 * max_error * sc.diagonal / std::sqrt(3.0) * (1 - 1e-6);
   const int max_grow = vertex_bound ? 1 : large ? 2 : 5;
-  for (const RefineBase& base : RefineBases(layout, nv, large)) {
+  for (const RefineBase& base : RefineBases(layout, nv, large, chosen)) {
     const double cbpv = base.control_bpv;
     EncodeOptions o = WithoutTargets(base.layout);
     o.control_bytes = ControlBytesAt(cbpv, nv);
@@ -852,7 +861,7 @@ Result<Trial> BsplineBestAtRate(Coder& coder, const EncodeOptions& options, uint
   if (!search && !goal.no_refine && coder.mesh().num_vertices() <= goal.search_max_vertices) {
     EncodeOptions layout = WithoutTargets(options);
     layout.mode = GeometryMode::kBspline;
-    for (const RefineBase& base : RefineBases(layout, coder.mesh().num_vertices(), false)) {
+    for (const RefineBase& base : RefineBases(layout, coder.mesh().num_vertices(), false, LayoutChosen(options))) {
       if (base.layout.patches == layout.patches && base.layout.grid == layout.grid) continue;
       warm.push_back(std::async(std::launch::async, [&coder, o = base.layout] { return coder.Prepare(o); }));
     }
@@ -870,7 +879,8 @@ Result<Trial> BsplineBestAtRate(Coder& coder, const EncodeOptions& options, uint
   const DistortionOptions sparse = RankingSamples(coder.mesh());
   SM_RETURN_IF_ERROR(Measure(coder.mesh(), &plain, sparse, true));
   const EncodeOptions layout = plain.options;
-  SM_ASSIGN_OR_RETURN(Trial best, RefinedAtRate(coder, layout, bytes, std::move(plain), ScaleOf(coder.mesh())));
+  SM_ASSIGN_OR_RETURN(Trial best, RefinedAtRate(coder, layout, LayoutChosen(options), bytes, std::move(plain),
+                                                ScaleOf(coder.mesh())));
   best.distortion.clear();  // sparse samples: callers measure as they need
   return best;
 }
@@ -957,8 +967,8 @@ Result<Trial> BsplineBestAtError(Coder& coder, const EncodeOptions& options, dou
   EncodeOptions layout = WithoutTargets(plain.ok() ? plain->options : options);
   layout.mode = GeometryMode::kBspline;
   Result<Trial> refined =
-      RefinedAtError(coder, layout, max_error, goal.vertex_bound, plain.ok() ? &*plain : nullptr, ScaleOf(coder.mesh()),
-                     coder.mesh().num_vertices() > goal.search_max_vertices);
+      RefinedAtError(coder, layout, LayoutChosen(options), max_error, goal.vertex_bound, plain.ok() ? &*plain : nullptr,
+                     ScaleOf(coder.mesh()), coder.mesh().num_vertices() > goal.search_max_vertices);
   if (!refined.ok()) {
     if (plain.ok()) return plain;
     return goal.vertex_bound ? refined.status()

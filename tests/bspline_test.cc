@@ -574,13 +574,14 @@ std::vector<uint32_t> NearestSeed(const Mesh& m, int seeds) {
 // The patch labels of both codings (per face before 1.8, as boundaries from
 // 1.8) decode to exactly the labels coded, whatever their shape: one patch,
 // patches in many pieces (random labels: junctions everywhere), nearest-seed
-// regions, on closed and open surfaces, several components and a vertex
-// with two fans (the bowtie). Damaged 1.8 data decodes to an error or to
+// regions, on closed and open surfaces, several components, a vertex with
+// two fans (the bowtie) and one of 24 corners. Damaged 1.8 data decodes to an error or to
 // labels in range, never a crash.
 TEST(PatchLabels, BothCodingsRoundTripExactly) {
   const std::vector<std::pair<std::string, Mesh>> meshes = {
       {"icosphere", test::Icosphere(3)},
       {"disc", test::Disc(6, 12)},
+      {"wide fan", test::Disc(3, 24)},  // a centre of 24 corners: turns beyond the bit trees
       {"hole_plate", test::HolePlate(2, 6)},
       {"components", test::Concat({test::Icosphere(2), test::Torus(16, 8), test::Disc(3, 8)})},
       {"bowtie", test::Bowtie()},
@@ -621,6 +622,85 @@ TEST(PatchLabels, BothCodingsRoundTripExactly) {
       }
     }
   }
+}
+
+// Cut paths round-trip in both codings, whether they start on their patch's
+// border (1.8 codes that start among the border vertices) or inside it (a
+// bit, then uniform over all vertices): random walks along the edges inside
+// each patch of nearest-seed patches on a sphere and on an open grid, the
+// cut the same in both codings.
+TEST(PatchLabels, CutPathsRoundTripFromTheBorderAndInside) {
+  std::mt19937 rng(9);
+  int on_border = 0, inside = 0;
+  for (const Mesh& mesh : {test::Icosphere(3), test::Grid(12, 10)}) {
+    const Surface s = test::SurfaceOf(mesh);
+    uint32_t count = 0;
+    const std::vector<uint32_t> labels = InFirstFaceOrder(NearestSeed(mesh, 6), &count);
+    CutPaths paths(count);
+    // A walk from a random vertex of patch p, each step across an edge
+    // whose two faces are in p.
+    auto walk = [&](uint32_t p) {
+      std::vector<FaceId> faces;
+      for (FaceId f = 0; f < s.num_faces(); ++f) {
+        if (labels[f] == p) faces.push_back(f);
+      }
+      std::vector<VertexId> path = {s.corners[3 * faces[rng() % faces.size()] + rng() % 3]};
+      for (int step = 0; step < 6; ++step) {
+        const VertexId v = path.back();
+        std::vector<VertexId> next;
+        for (uint32_t i = s.vertex_start[v]; i < s.vertex_start[v + 1]; ++i) {
+          const CornerId c = s.vertex_corners[i];
+          const CornerId o = s.opposite[PrevCorner(c)];
+          if (labels[FaceOf(c)] == p && o != kInvalidId && labels[FaceOf(o)] == p) {
+            next.push_back(s.corners[NextCorner(c)]);
+          }
+        }
+        if (next.empty()) break;
+        path.push_back(next[rng() % next.size()]);
+      }
+      return path;
+    };
+    for (uint32_t p = 0; p < count; ++p) {
+      for (int k = 0; k < 4; ++k) {
+        std::vector<VertexId> path = walk(p);
+        if (path.size() >= 2) paths[p].push_back(std::move(path));
+      }
+    }
+    std::vector<uint8_t> cut7;
+    for (int minor : {7, 8}) {
+      SCOPED_TRACE("version 1." + std::to_string(minor));
+      std::vector<uint8_t> bytes;
+      ASSERT_TRUE(EncodePatchLabels(s, count, labels, minor, &bytes, &paths).ok());
+      std::vector<uint32_t> back;
+      CutPaths back_paths;
+      std::vector<uint8_t> cut;
+      const Status st = DecodePatchLabels(bytes.data(), bytes.size(), s, count, minor, &back, &back_paths, &cut);
+      ASSERT_TRUE(st.ok()) << st.ToString();
+      EXPECT_EQ(back, labels);
+      EXPECT_EQ(back_paths, paths);
+      if (minor == 7) cut7 = cut;
+      EXPECT_EQ(cut, cut7) << "the two codings cut differently";
+      EXPECT_GT(std::count(cut.begin(), cut.end(), 1), 0);
+    }
+    // Which starts were on their patch's border before the path (the
+    // border then: a vertex with a face edge across to another patch or to
+    // nothing, or on an earlier path of the patch).
+    for (uint32_t p = 0; p < count; ++p) {
+      std::vector<uint8_t> border(s.num_vertices, 0);
+      for (CornerId c = 0; c < s.corners.size(); ++c) {
+        if (labels[FaceOf(c)] != p) continue;
+        for (CornerId x : {NextCorner(c), PrevCorner(c)}) {
+          if (s.opposite[x] == kInvalidId || labels[FaceOf(s.opposite[x])] != p) border[s.corners[c]] = 1;
+        }
+      }
+      for (const auto& path : paths[p]) {
+        ++(border[path[0]] ? on_border : inside);
+        for (VertexId v : path) border[v] = 1;
+      }
+    }
+  }
+  EXPECT_GT(on_border, 0);
+  EXPECT_GT(inside, 0);
 }
 
 // Coded as boundaries (1.8), a segmentation like the encoder's costs well

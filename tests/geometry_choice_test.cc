@@ -100,7 +100,7 @@ TEST(GeometryChoice, LayoutSearchIsNeverWorseAtTheRate) {
   o.grid = 10;
   auto c = ChooseAndEncode(m, o, search);
   ASSERT_TRUE(c.ok());
-  EXPECT_EQ(c->encoded.stats.bspline.patches, 4u);
+  EXPECT_EQ(c->encoded.stats.bspline.patches, 4u) << c->reason << " grid " << c->encoded.stats.bspline.grid;
   EXPECT_EQ(c->reason.find("layouts"), std::string::npos);
 }
 

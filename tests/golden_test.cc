@@ -16,6 +16,7 @@
 #include <random>
 #include <sstream>
 
+#include "container/stream_format.h"
 #include "mesh_digest.h"
 #include "splinemesh/splinemesh.h"
 #include "test_meshes.h"
@@ -116,6 +117,13 @@ void WriteGolden(const std::string& name, const std::vector<uint8_t>& bytes) {
   std::ofstream(Path(name, ".splm"), std::ios::binary)
       .write(reinterpret_cast<const char*>(bytes.data()), std::streamsize(bytes.size()));
   std::ofstream(Path(name, ".digest")) << std::hex << Digest(*dec) << "\n";
+}
+
+// The digest file of golden stream `name` (0 when it is missing).
+uint64_t ReadDigest(const std::string& name) {
+  uint64_t digest = 0;
+  std::ifstream(Path(name, ".digest")) >> std::hex >> digest;
+  return digest;
 }
 
 // The bytes of golden stream `name` (empty when it is missing).
@@ -271,6 +279,8 @@ TEST(Golden, SurfacePredictionsOfVersions1_5And1_8) {
       EXPECT_EQ(bad.status().code(), StatusCode::kCorrupt) << bad.status().ToString();
     }
   }
+  // 1.8 changes only how the patches are coded: the same mesh.
+  EXPECT_EQ(ReadDigest("attributes_bspline_v1_5"), ReadDigest("attributes_bspline_v1_8"));
 }
 
 // Mode bspline as the encoder writes it today without attributes, version
@@ -333,6 +343,49 @@ TEST(Golden, BsplineStreamsOfVersions1_1To1_8) {
       }
       EXPECT_LE(worst, 0.5 * c.refine_step + 1e-6);
     }
+  }
+  if (std::getenv("SPLINEMESH_UPDATE_GOLDEN") != nullptr) return;
+  // 1.8 changes only how the patches are coded: the same meshes as 1.1 and
+  // 1.7 wrote.
+  EXPECT_EQ(ReadDigest("bspline_v1_1"), ReadDigest("bspline_v1_8"));
+  EXPECT_EQ(ReadDigest("refined_v1_7"), ReadDigest("refined_v1_8"));
+  // The 1.7 integer split predictors need 1.7: the 1.7 stream saying 1.6
+  // (whose patches section reads the same) is corrupt.
+  std::vector<uint8_t> old = ReadGolden("refined_v1_7");
+  ASSERT_GT(old.size(), 6u);
+  old[5] = 6;
+  auto r = Decode(old.data(), old.size());
+  ASSERT_FALSE(r.ok());
+  EXPECT_EQ(r.status().code(), StatusCode::kCorrupt) << r.status().ToString();
+  EXPECT_NE(r.status().message().find("split predictor"), std::string::npos) << r.status().ToString();
+}
+
+// Damaged patches sections of mode bspline, coded face by face (1.1, 1.7)
+// and as boundaries (1.8): each fails cleanly or decodes to a valid mesh
+// (CI runs this under ASan and UBSan).
+TEST(Golden, DamagedPatchesSections) {
+  for (const char* name : {"bspline_v1_1", "refined_v1_7", "bspline_v1_8", "refined_v1_8"}) {
+    SCOPED_TRACE(name);
+    const std::vector<uint8_t> golden = ReadGolden(name);
+    ASSERT_FALSE(golden.empty()) << "missing " << Path(name, ".splm");
+    std::vector<Section> sections;
+    ASSERT_TRUE(ReadSections(golden.data(), golden.size(), &sections).ok());
+    const Section* ps = FindSection(sections, kSectionPatches);
+    ASSERT_NE(ps, nullptr);
+    ASSERT_GT(ps->size, 8u);
+    std::mt19937 rng(13);
+    int failed = 0;
+    for (int trial = 0; trial < 200; ++trial) {
+      std::vector<uint8_t> bad = golden;
+      for (int f = 0; f < 2; ++f) bad[ps->offset + rng() % ps->size] ^= uint8_t(1u << (rng() % 8));
+      auto r = Decode(bad.data(), bad.size());
+      if (!r.ok()) {
+        ++failed;
+        continue;
+      }
+      for (uint32_t i : r->indices) ASSERT_LT(i, r->num_vertices());
+    }
+    EXPECT_GT(failed, 100) << "most damage to a patches section is caught";
   }
 }
 

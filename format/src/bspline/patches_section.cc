@@ -8,11 +8,14 @@
 #include "bspline/box.h"
 #include "bspline/patch_disc.h"
 #include "bspline/surface_fit.h"
+#include "container/stream_format.h"
 #include "entropy/coder_io.h"
 #include "entropy/range_coder.h"
 #include "tg/geometry_tg.h"
 
 namespace splinemesh {
+
+static_assert(kPatchBoundariesMinor == kBsplineStreamMinor, "every bspline stream codes its labels as boundaries");
 
 namespace {
 
@@ -75,28 +78,69 @@ std::vector<VertexId> PatchNeighbours(const Surface& s, const std::vector<uint32
   return out;
 }
 
-// The vertices of patch p's faces on its border (1.8): at a corner of the
-// patch, an edge of its face at the vertex with no face across, a face of
-// another patch across, or already cut. Sorted, without repetition.
-void PatchBorder(const Surface& s, const std::vector<uint32_t>& face_patch, const std::vector<FaceId>& faces,
-                 const std::vector<uint8_t>& cut, std::vector<VertexId>* out) {
-  out->clear();
-  const uint32_t p = faces.empty() ? 0 : face_patch[faces[0]];
-  for (FaceId f : faces) {
-    for (int k = 0; k < 3; ++k) {
-      const CornerId c = 3 * f + k;
-      for (CornerId x : {NextCorner(c), PrevCorner(c)}) {
-        const CornerId o = s.opposite[x];
-        if (o == kInvalidId || face_patch[FaceOf(o)] != p || cut[x]) {
-          out->push_back(s.corners[c]);
-          break;
+// The border of one patch (1.8), as a set of vertex ids with rank and
+// select in O(log V) (a Fenwick tree over the ids): a vertex of the patch's
+// faces is on it when an edge of one of its faces at the vertex has no face
+// across, a face of another patch across, or is cut. Cutting edge a-b adds
+// exactly a and b, so the border after some paths is the initial one plus
+// their vertices, kept incrementally: a damaged stream with many short
+// paths costs their length, not the patch's size each.
+class PatchBorder {
+ public:
+  explicit PatchBorder(uint32_t num_vertices) : in_(num_vertices, 0), tree_(size_t(num_vertices) + 1, 0) {}
+  // Starts patch p's border from its faces (no cut inside it yet).
+  void Reset(const Surface& s, const std::vector<uint32_t>& face_patch, uint32_t p, const std::vector<FaceId>& faces) {
+    for (VertexId v : members_) Toggle(v, -1);
+    members_.clear();
+    for (FaceId f : faces) {
+      for (int k = 0; k < 3; ++k) {
+        const CornerId c = 3 * f + k;
+        for (CornerId x : {NextCorner(c), PrevCorner(c)}) {
+          const CornerId o = s.opposite[x];
+          if (o == kInvalidId || face_patch[FaceOf(o)] != p) {
+            Add(s.corners[c]);
+            break;
+          }
         }
       }
     }
   }
-  std::sort(out->begin(), out->end());
-  out->erase(std::unique(out->begin(), out->end()), out->end());
-}
+  void Add(VertexId v) {
+    if (in_[v]) return;
+    members_.push_back(v);
+    Toggle(v, +1);
+  }
+  uint32_t size() const { return uint32_t(members_.size()); }
+  bool contains(VertexId v) const { return v < in_.size() && in_[v]; }
+  // The members below v.
+  uint32_t Rank(VertexId v) const {
+    uint32_t r = 0;
+    for (size_t i = v; i > 0; i -= i & (~i + 1)) r += tree_[i];
+    return r;
+  }
+  // The member of rank k < size().
+  VertexId Select(uint32_t k) const {
+    size_t pos = 0;
+    size_t step = 1;
+    while (step * 2 < tree_.size()) step *= 2;
+    for (; step > 0; step /= 2) {
+      if (pos + step < tree_.size() && tree_[pos + step] <= k) {
+        pos += step;
+        k -= tree_[pos];
+      }
+    }
+    return VertexId(pos);  // the 1-based position pos + 1 is vertex pos
+  }
+
+ private:
+  void Toggle(VertexId v, int d) {
+    in_[v] = d > 0;
+    for (size_t i = size_t(v) + 1; i < tree_.size(); i += i & (~i + 1)) tree_[i] = uint32_t(int64_t(tree_[i]) + d);
+  }
+  std::vector<uint8_t> in_;
+  std::vector<uint32_t> tree_;
+  std::vector<VertexId> members_;
+};
 
 // Version 1.7 and earlier: the patch label of every surface face, ranked
 // among its decoded neighbours' labels, or new, or uniform among those seen.
@@ -151,21 +195,18 @@ Status CodeFaceLabels(Io<kEncode>& io, const Surface& s, uint32_t num_patches, s
 // each region gets a label: new, or one seen before (a patch in several
 // pieces). Encoding reads `face_patch`; decoding writes it.
 struct BoundaryModels {
-  static constexpr uint32_t kMaxTreeFan = 16;  // fans up to this size code their turn with a bit tree
+  static constexpr uint32_t kMaxTreeFan = 17;  // fans up to this size code their turn - 1 with a bit tree
   BitModel more_components;
   UIntModel count[4];  // new boundary edges at a vertex, by the known ones (capped at 3)
-  BitTreeModel<4> turn[kMaxTreeFan + 1];  // first new edge after the incoming one, by fan size
+  BitTreeModel<4> turn[kMaxTreeFan + 1];  // first new edge after the incoming one (turn - 1), by fan size
   UIntModel turn_far;                     // the same in larger fans
   UIntModel first;                        // first new edge at a component's first vertex
   UIntModel gap;                          // each further new edge after the one before
   BitModel is_new;
 };
 
-// The corners of `v` in fan order: each next corner is the one across the
-// edge from v to the current corner's next vertex (Rotate). Open fans
-// first, from their first corner, in increasing corner order; then any
-// closed fan, from its lowest corner. `mark` is scratch, one per corner,
-// left all zero.
+// The corner of v after c around v: across the edge from v to c's next
+// vertex, or kInvalidId at an open end (or where the faces disagree).
 CornerId Rotate(const Surface& s, VertexId v, CornerId c) {
   const CornerId o = s.opposite[PrevCorner(c)];
   if (o == kInvalidId) return kInvalidId;
@@ -173,6 +214,11 @@ CornerId Rotate(const Surface& s, VertexId v, CornerId c) {
   return s.corners[r] == v ? r : kInvalidId;
 }
 
+// The corners of `v` in fan order: each next corner is the one across the
+// edge from v to the current corner's next vertex (Rotate). Open fans
+// first, from their first corner, in increasing corner order; then any
+// closed fan, from its lowest corner. `mark` is scratch, one per corner,
+// left all zero.
 void FanOrder(const Surface& s, VertexId v, std::vector<uint8_t>* mark, std::vector<CornerId>* fan) {
   fan->clear();
   const uint32_t b = s.vertex_start[v], e = s.vertex_start[v + 1];
@@ -261,7 +307,7 @@ Status CodeBoundaryLabels(Io<kEncode>& io, const Surface& s, uint32_t num_patche
       } else if (in == kInvalidId) {
         off = io.UInt(&models->first, want);
       } else if (m <= BoundaryModels::kMaxTreeFan) {
-        off = io.Tree(&models->turn[m], want);
+        off = 1 + uint64_t(io.Tree(&models->turn[m], kEncode ? want - 1 : 0));
       } else {
         off = 1 + uint64_t(io.UInt(&models->turn_far, kEncode ? want - 1 : 0));
       }
@@ -365,10 +411,10 @@ Status CodeLabels(Io<kEncode>& io, const Surface& s, uint32_t num_patches, int m
 }
 
 // The range-coded part of the section, both directions: the patch labels
-// (CodeLabels), then each patch's
-// cut paths (count, length, first vertex uniform, each next vertex uniform
-// among the patch neighbours of the previous one). Encoding reads
-// `face_patch` and `paths`; decoding writes them and `cut`.
+// (CodeLabels), then each patch's cut paths (count, length, first vertex
+// uniform, from 1.8 among the patch's border vertices where it is one, each
+// next vertex uniform among the patch neighbours of the previous one).
+// Encoding reads `face_patch` and `paths`; decoding writes them and `cut`.
 template <bool kEncode>
 Status CodePatchLabels(Io<kEncode>& io, const Surface& s, uint32_t num_patches, int minor,
                        std::vector<uint32_t>* face_patch, std::vector<uint8_t>* cut, CutPaths* paths) {
@@ -389,8 +435,9 @@ Status CodePatchLabels(Io<kEncode>& io, const Surface& s, uint32_t num_patches, 
     patch_faces.resize(num_patches);
     for (FaceId f = 0; f < nf; ++f) patch_faces[(*face_patch)[f]].push_back(f);
   }
-  std::vector<VertexId> border;
+  PatchBorder border(border_starts ? s.num_vertices : 0);
   for (uint32_t p = 0; p < num_patches; ++p) {
+    if (border_starts) border.Reset(s, *face_patch, p, patch_faces[p]);
     std::vector<std::vector<VertexId>>& patch_paths = (*paths)[p];
     const uint32_t count = io.UInt(&models->path_count, uint32_t(patch_paths.size()));
     if (count > nf) return Corrupt("patches: too many cut paths");
@@ -401,12 +448,9 @@ Status CodePatchLabels(Io<kEncode>& io, const Surface& s, uint32_t num_patches, 
       if (length > uint64_t(s.num_vertices) + 1) return Corrupt("patches: cut path too long");
       VertexId first = kEncode ? path[0] : 0;
       bool on_border = false;
-      if (border_starts) {
-        PatchBorder(s, *face_patch, patch_faces[p], *cuts, &border);
-        const auto it = std::lower_bound(border.begin(), border.end(), first);
-        on_border = !border.empty() &&
-                    io.Bit(&models->on_border, kEncode && it != border.end() && *it == first);
-        if (on_border) first = border[io.Uniform(uint32_t(it - border.begin()), uint32_t(border.size()))];
+      if (border_starts && border.size() > 0) {
+        on_border = io.Bit(&models->on_border, kEncode && border.contains(first));
+        if (on_border) first = border.Select(io.Uniform(kEncode ? border.Rank(first) : 0, border.size()));
       }
       if (!on_border) first = io.Uniform(first, s.num_vertices);
       if constexpr (!kEncode) path.push_back(first);
@@ -427,6 +471,9 @@ Status CodePatchLabels(Io<kEncode>& io, const Surface& s, uint32_t num_patches, 
       if (!CutPath(s, *face_patch, p, path, cuts)) {
         return kEncode ? Internal("bspline: cut along a missing edge") : Corrupt("patches: cut along a missing edge");
       }
+      if (border_starts) {
+        for (VertexId v : path) border.Add(v);
+      }
     }
   }
   return io.Check("patches", true);
@@ -435,24 +482,36 @@ Status CodePatchLabels(Io<kEncode>& io, const Surface& s, uint32_t num_patches, 
 }  // namespace
 
 Status EncodePatchLabels(const Surface& s, uint32_t num_patches, const std::vector<uint32_t>& face_patch, int minor,
-                         std::vector<uint8_t>* out) {
+                         std::vector<uint8_t>* out, const CutPaths* paths) {
   if (face_patch.size() != s.num_faces()) return InvalidArgument("patch labels: one label per face");
+  for (uint32_t l : face_patch) {
+    if (l >= num_patches) return InvalidArgument("patch labels: a label out of range");
+  }
+  CutPaths coded = paths != nullptr ? *paths : CutPaths(num_patches);
+  if (coded.size() != num_patches) return InvalidArgument("patch labels: cut paths for every patch");
+  for (const auto& patch_paths : coded) {
+    for (const auto& path : patch_paths) {
+      if (path.size() < 2) return InvalidArgument("patch labels: a cut path of fewer than 2 vertices");
+    }
+  }
   RangeEncoder enc;
   Io<true> io;
   io.e = &enc;
   std::vector<uint32_t> labels = face_patch;
-  SM_RETURN_IF_ERROR(CodeLabels(io, s, num_patches, minor, &labels));
+  SM_RETURN_IF_ERROR(CodePatchLabels(io, s, num_patches, minor, &labels, nullptr, &coded));
   *out = enc.Finish();
   return Status::Ok();
 }
 
 Status DecodePatchLabels(const uint8_t* data, size_t size, const Surface& s, uint32_t num_patches, int minor,
-                         std::vector<uint32_t>* face_patch) {
+                         std::vector<uint32_t>* face_patch, CutPaths* paths, std::vector<uint8_t>* cut) {
   RangeDecoder dec(data, size);
   Io<false> io;
   io.d = &dec;
-  SM_RETURN_IF_ERROR(CodeLabels(io, s, num_patches, minor, face_patch));
-  return io.Check("patches", true);
+  CutPaths local_paths;
+  std::vector<uint8_t> local_cut;
+  return CodePatchLabels(io, s, num_patches, minor, face_patch, cut != nullptr ? cut : &local_cut,
+                         paths != nullptr ? paths : &local_paths);
 }
 
 void PatchesHeader::Write(ByteWriter* w) const {

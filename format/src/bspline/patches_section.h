@@ -11,7 +11,8 @@
 //   labels       range coded to the end of the section: the patch labels
 //                (1.8: the patch boundaries and a label per region; 1.7 and
 //                earlier: the patch of every surface face), then every
-//                patch's cut paths (CodePatchLabels)
+//                patch's cut paths (1.8: each first vertex among the patch's
+//                border vertices where it is one) (CodePatchLabels)
 #ifndef SPLINEMESH_BSPLINE_PATCHES_SECTION_H_
 #define SPLINEMESH_BSPLINE_PATCHES_SECTION_H_
 
@@ -108,15 +109,22 @@ struct PatchesInfo {
 Status ReadPatchesSection(ByteReader* r, int minor, const TgConnectivity& tg, const Layout& layout, Patches* P,
                           std::vector<float>* fixed, PatchesInfo* info = nullptr);
 
-// The patch labels alone, range coded as a stream of version 1.`minor`
-// codes them (face by face before 1.8, as boundaries from 1.8), for tests
-// and benches. `face_patch`: per face of `s`, labels numbered in order of
-// their first face, every one of 0 .. num_patches - 1 used.
+// The range-coded part of the section alone (the patch labels, then the
+// cut paths), as a stream of version 1.`minor` codes it (labels face by
+// face before 1.8, as boundaries from 1.8; paths' first vertices on the
+// border from 1.8), for tests and benches. `face_patch`: per face of `s`,
+// labels numbered in order of their first face, every one of
+// 0 .. num_patches - 1 used; `paths`: per patch, walks along edges inside it
+// (null: none).
 Status EncodePatchLabels(const Surface& s, uint32_t num_patches, const std::vector<uint32_t>& face_patch, int minor,
-                         std::vector<uint8_t>* out);
-// Decodes them; the data must be consumed exactly. Safe on untrusted input.
+                         std::vector<uint8_t>* out, const CutPaths* paths = nullptr);
+// Decodes them, and the corners whose opposite edge the paths cut (`cut`,
+// optional); the data must be consumed exactly. Safe on untrusted data for
+// a consistent surface (`opposite` symmetric, as BuildSurface makes it from
+// decoded connectivity); the surface itself is trusted.
 Status DecodePatchLabels(const uint8_t* data, size_t size, const Surface& s, uint32_t num_patches, int minor,
-                         std::vector<uint32_t>* face_patch);
+                         std::vector<uint32_t>* face_patch, CutPaths* paths = nullptr,
+                         std::vector<uint8_t>* cut = nullptr);
 
 }  // namespace splinemesh
 
