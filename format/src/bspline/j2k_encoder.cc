@@ -17,6 +17,10 @@ namespace {
 
 using namespace j2k_io;  // NOLINT: this file's OpenJPEG plumbing
 
+// The COM marker segment of EncodeOnce's one-letter comment: marker,
+// length, registration, the letter.
+constexpr int kCommentBytes = 7;
+
 // One encode with the first `layers` rate targets, `extra` bytes added to
 // the last one's budget. Returns the codestream.
 Result<std::vector<uint8_t>> EncodeOnce(const std::vector<int32_t>& samples, const ImageShape& shape,
@@ -46,8 +50,13 @@ Result<std::vector<uint8_t>> EncodeOnce(const std::vector<int32_t>& samples, con
   p.tcp_numlayers = int(layers);
   p.cp_disto_alloc = 1;
   const double raw = double(plane) * shape.components * ((shape.precision + 7) / 8);
+  // OpenJPEG always writes a COM marker segment; a one-letter one, which
+  // EncodeJ2k strips, and the budgets count its bytes so that what is left
+  // meets them.
+  char comment[] = "s";
+  p.cp_comment = comment;
   for (size_t k = 0; k < layers; ++k) {
-    const double budget = double(layer_bytes[k]) + (k + 1 == layers ? extra : 0);
+    const double budget = double(layer_bytes[k]) + kCommentBytes + (k + 1 == layers ? extra : 0);
     p.tcp_rates[k] = float(raw / std::max(1.0, budget));
   }
   p.irreversible = 1;
@@ -82,6 +91,24 @@ size_t FindSot(const std::vector<uint8_t>& cs) {
     if (cs[i] == 0xFF && cs[i + 1] == 0x90) return i;
   }
   return 0;
+}
+
+// Removes the COM marker segments of the main header (before the SOT at
+// `sot`); returns the bytes removed.
+size_t StripComments(std::vector<uint8_t>* cs, size_t sot) {
+  size_t removed = 0;
+  size_t j = 2;  // after SOC
+  while (j + 4 <= sot - removed && (*cs)[j] == 0xFF) {
+    const size_t length = (size_t((*cs)[j + 2]) << 8) | (*cs)[j + 3];
+    if (length < 2 || j + 2 + length > sot - removed) break;
+    if ((*cs)[j + 1] == 0x64) {
+      cs->erase(cs->begin() + std::ptrdiff_t(j), cs->begin() + std::ptrdiff_t(j + 2 + length));
+      removed += 2 + length;
+    } else {
+      j += 2 + length;
+    }
+  }
+  return removed;
 }
 
 }  // namespace
@@ -126,6 +153,11 @@ Result<J2kStream> EncodeJ2k(const std::vector<int32_t>& samples, const ImageShap
     ends.pop_back();
     ended.pop_back();
   }
+  // The COM marker segment carries nothing a decoder reads (OpenJPEG's
+  // default one, "Created by OpenJPEG version ...", took 39 bytes): it
+  // goes, and every layer end moves up by its size.
+  const size_t com_bytes = StripComments(&full, FindSot(full));
+  for (uint32_t& e : ends) e -= uint32_t(com_bytes);
   out.layer_end = std::move(ends);
   out.layer_end.push_back(uint32_t(full.size()));
   out.layer_target = std::move(ended);
