@@ -26,6 +26,7 @@
 #include "mesh_digest.h"
 #include "splinemesh/splinemesh.h"
 #include "test_meshes.h"
+#include "test_paths.h"
 
 namespace splinemesh {
 namespace {
@@ -343,18 +344,20 @@ TEST(Robustness, FuzzRegressions) {
 
 // The JPEG 2000 main header is checked before OpenJPEG reads it: an image
 // of another size, or the right size in many tiles, is CORRUPT at once.
+// A stream that stores the JPEG 2000 main header (before 1.8; a 1.8
+// encoder leaves SOC, SIZ and COD out and the decoder builds them from the
+// image's shape) has its SIZ checked before OpenJPEG reads it: a hostile
+// image size or tile grid is refused. The golden 1.1 stream stores it.
 TEST(Robustness, JpegHeaderIsCheckedFirst) {
-  EncodeOptions o;
-  o.mode = GeometryMode::kBspline;
-  o.patches = 4;
-  o.grid = 6;
-  auto e = Encode(test::Icosphere(2), o);
-  ASSERT_TRUE(e.ok()) << e.status().ToString();
-  const size_t cs = e->layer_prefix[0] - e->stats.bspline.layer_bytes[0];
-  const std::vector<uint8_t>& bytes = e->bytes;
-  ASSERT_EQ(bytes[cs], 0xFF);
-  ASSERT_EQ(bytes[cs + 1], 0x4F);
-  ASSERT_EQ(bytes[cs + 3], 0x51);
+  std::ifstream f(test::SourceDir() + "/tests/golden/bspline_v1_1.splm", std::ios::binary);
+  const std::vector<uint8_t> bytes((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
+  ASSERT_GT(bytes.size(), 6u);
+  ASSERT_TRUE(Decode(bytes.data(), bytes.size()).ok());
+  size_t cs = 0;
+  for (size_t i = 6; i + 4 <= bytes.size() && cs == 0; ++i) {
+    if (bytes[i] == 0xFF && bytes[i + 1] == 0x4F && bytes[i + 2] == 0xFF && bytes[i + 3] == 0x51) cs = i;
+  }
+  ASSERT_NE(cs, 0u) << "no SOC and SIZ in the 1.1 stream";
   auto put32 = [](std::vector<uint8_t>* b, size_t at, uint32_t v) {
     for (int i = 0; i < 4; ++i) (*b)[at + size_t(i)] = uint8_t(v >> (24 - 8 * i));
   };
@@ -370,6 +373,26 @@ TEST(Robustness, JpegHeaderIsCheckedFirst) {
   r = Decode(tiles.data(), tiles.size());
   EXPECT_EQ(r.status().code(), StatusCode::kCorrupt);
   EXPECT_NE(r.status().message().find("not one tile"), std::string::npos) << r.status().message();
+}
+
+// A 1.8 encoder's control codestream leaves out SOC, SIZ and COD (flags bit
+// 0 of the control section): the stream holds no SOC marker where the
+// codestream starts, and it decodes.
+TEST(Robustness, CompactCodestreamHasNoMainHeader) {
+  EncodeOptions o;
+  o.mode = GeometryMode::kBspline;
+  o.patches = 4;
+  o.grid = 6;
+  auto e = Encode(test::Icosphere(2), o);
+  ASSERT_TRUE(e.ok()) << e.status().ToString();
+  const size_t cs = e->layer_prefix[0] - e->stats.bspline.layer_bytes[0];
+  const std::vector<uint8_t>& bytes = e->bytes;
+  ASSERT_LT(cs + 2, bytes.size());
+  EXPECT_FALSE(bytes[cs] == 0xFF && bytes[cs + 1] == 0x4F) << "the codestream still starts with SOC";
+  EXPECT_TRUE(bytes[cs] == 0xFF && bytes[cs + 1] == 0x5C) << "the stored codestream starts with QCD";
+  auto d = Decode(bytes.data(), bytes.size());
+  ASSERT_TRUE(d.ok()) << d.status().ToString();
+  EXPECT_EQ(d->positions, e->layer_positions.back());
 }
 
 TEST(Robustness, RandomBytesNeverCrash) {

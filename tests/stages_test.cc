@@ -271,10 +271,18 @@ TEST(ControlImage, LayersRoundTripAndRefine) {
   auto enc = EncodeJ2k(image, shape, {150, 500, 2000, 40000}, 5);
   ASSERT_TRUE(enc.ok()) << enc.status().ToString();
   ASSERT_GE(enc->layer_end.size(), 3u);
-  EXPECT_TRUE(CheckJ2kHeader(enc->bytes.data(), enc->bytes.size(), shape).ok());
+  // Compact: the stream leaves out SOC, SIZ and COD, which J2kMainHeader
+  // rebuilds byte for byte (else the encoder would have kept them).
+  ASSERT_TRUE(enc->compact) << "OpenJPEG's main header is no longer the one J2kMainHeader writes";
+  EXPECT_EQ(enc->header, J2kMainHeader(shape, enc->coded_layers, enc->levels));
+  EXPECT_EQ(enc->coded_layers, 4u);
+  EXPECT_FALSE(CheckJ2kHeader(enc->bytes.data(), enc->bytes.size(), shape).ok());
+  std::vector<uint8_t> whole = enc->header;
+  whole.insert(whole.end(), enc->bytes.begin(), enc->bytes.end());
+  EXPECT_TRUE(CheckJ2kHeader(whole.data(), whole.size(), shape).ok());
   double prev = 1e300, first = 0;
   for (size_t k = 0; k < enc->layer_end.size(); ++k) {
-    auto dec = DecodeJ2k(enc->bytes.data(), enc->layer_end[k], shape);
+    auto dec = DecodeJ2k(enc->bytes.data(), enc->layer_end[k], shape, enc->header);
     ASSERT_TRUE(dec.ok()) << "layer " << k << ": " << dec.status().ToString();
     double se = 0, worst = 0;
     for (size_t i = 0; i < image.size(); ++i) {
@@ -294,7 +302,8 @@ TEST(ControlImage, LayersRoundTripAndRefine) {
   // Another shape is refused before decoding.
   ImageShape other = shape;
   other.height += 1;
-  EXPECT_EQ(DecodeJ2k(enc->bytes.data(), enc->bytes.size(), other).status().code(), StatusCode::kCorrupt);
+  EXPECT_EQ(DecodeJ2k(enc->bytes.data(), enc->bytes.size(), other, enc->header).status().code(),
+            StatusCode::kCorrupt);
 }
 
 // ------------------------------------------------------------ section headers
@@ -364,18 +373,41 @@ TEST(SectionHeaders, WriteReadRoundTripAndLimits) {
     h.Write(&w);
     EXPECT_LE(w.size(), ControlHeader::MaxBytes(h.corners.size(), h.layer_end.size()));
     ByteReader r(w.bytes().data(), w.size());
-    ASSERT_TRUE(back.Read(&r).ok());
+    ASSERT_TRUE(back.Read(&r, 7).ok());
     EXPECT_EQ(back.corners, h.corners);
     EXPECT_EQ(back.layer_end, h.layer_end);
     EXPECT_EQ(back.box.bits, 8);
     EXPECT_EQ(r.remaining(), 0u);
-    ExpectEveryPrefixFails<ControlHeader>(w.bytes());
+    ExpectEveryPrefixFails<ControlHeader>(w.bytes(), 8);
     ControlHeader down = h;
     down.layer_end = {300, 100};  // decreasing
     ByteWriter w2;
     down.Write(&w2);
     ByteReader r2(w2.bytes().data(), w2.size());
-    EXPECT_EQ(back.Read(&r2).code(), StatusCode::kCorrupt);
+    EXPECT_EQ(back.Read(&r2, 8).code(), StatusCode::kCorrupt);
+    // A compact codestream (1.8): its two bytes round-trip; a 1.7 stream
+    // may not have one; zero layers is corrupt.
+    ControlHeader c = h;
+    c.compact = true;
+    c.coded_layers = 3;
+    c.levels = 4;
+    ByteWriter w3;
+    c.Write(&w3);
+    EXPECT_EQ(w3.size(), w.size() + 2);
+    EXPECT_LE(w3.size(), ControlHeader::MaxBytes(h.corners.size(), h.layer_end.size()));
+    ByteReader r3(w3.bytes().data(), w3.size());
+    ASSERT_TRUE(back.Read(&r3, 8).ok());
+    EXPECT_TRUE(back.compact);
+    EXPECT_EQ(back.coded_layers, 3);
+    EXPECT_EQ(back.levels, 4);
+    EXPECT_EQ(back.layer_end, h.layer_end);
+    ExpectEveryPrefixFails<ControlHeader>(w3.bytes(), 8);
+    ByteReader r4(w3.bytes().data(), w3.size());
+    EXPECT_EQ(back.Read(&r4, 7).code(), StatusCode::kCorrupt);
+    std::vector<uint8_t> none = w3.bytes();
+    none[2] = 0;  // no quality layer
+    ByteReader r5(none.data(), none.size());
+    EXPECT_EQ(back.Read(&r5, 8).code(), StatusCode::kCorrupt);
   }
 }
 

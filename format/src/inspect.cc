@@ -103,7 +103,7 @@ Result<StreamStats> Inspect(const uint8_t* data, size_t size, InspectDepth depth
     }
     ByteReader kr(ks->data, ks->size, "control");
     ControlHeader kh;
-    SM_RETURN_IF_ERROR(kh.Read(&kr));
+    SM_RETURN_IF_ERROR(kh.Read(&kr, minor));
     const size_t codestream = ks->offset + kr.position();
     b.layer_bytes = kh.layer_end;
     for (uint32_t e : kh.layer_end) b.layer_prefix.push_back(codestream + e);

@@ -64,8 +64,12 @@ size_t ControlHeader::MaxBytes(size_t corner_bytes, size_t layers) {
 }
 
 void ControlHeader::Write(ByteWriter* w) const {
-  w->PutU8(0);  // flags
+  w->PutU8(compact ? 1 : 0);  // flags
   w->PutU8(kGutter);
+  if (compact) {
+    w->PutU8(coded_layers);
+    w->PutU8(levels);
+  }
   for (int k = 0; k < 3; ++k) w->PutF32(box.min[k]);
   w->PutF32(box.range);
   w->PutF32(residual_range);
@@ -76,11 +80,18 @@ void ControlHeader::Write(ByteWriter* w) const {
   for (uint32_t e : layer_end) w->PutVarint(e);
 }
 
-Status ControlHeader::Read(ByteReader* r) {
+Status ControlHeader::Read(ByteReader* r, int minor) {
   uint8_t flags, gutter;
   SM_RETURN_IF_ERROR(r->GetU8(&flags));
   SM_RETURN_IF_ERROR(r->GetU8(&gutter));
-  if (flags != 0 || gutter != kGutter) return Corrupt("control: unknown layout");
+  if (flags > (minor >= kCompactCodestreamMinor ? 1 : 0) || gutter != kGutter) return Corrupt("control: unknown layout");
+  compact = flags == 1;
+  coded_layers = levels = 0;
+  if (compact) {
+    SM_RETURN_IF_ERROR(r->GetU8(&coded_layers));
+    SM_RETURN_IF_ERROR(r->GetU8(&levels));
+    if (coded_layers == 0 || levels > kMaxLevels) return Corrupt("control: bad compact codestream parameters");
+  }
   for (int k = 0; k < 3; ++k) SM_RETURN_IF_ERROR(r->GetF32(&box.min[k]));
   SM_RETURN_IF_ERROR(r->GetF32(&box.range));
   if (!box.Valid()) return Corrupt("control: bad quantization box");

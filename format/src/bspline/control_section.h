@@ -4,7 +4,8 @@
 // section"): the quantization of the control points, the corner control
 // points, the layer table and the JPEG 2000 codestream of the control image.
 //
-//   u8 flags (0) | u8 gutter | f32 min x y z | f32 range | f32 residual range |
+//   u8 flags (bit 0, 1.8: compact codestream) | u8 gutter | [compact: u8 layers | u8 levels] |
+//   f32 min x y z | f32 range | f32 residual range |
 //   u8 corner bits | varint corner bytes | corners | varint layers |
 //   varint layer end (codestream bytes up to the end of layer k) x layers |
 //   codestream
@@ -26,18 +27,26 @@
 namespace splinemesh {
 
 constexpr uint32_t kMaxLayers = 16;  // JPEG 2000 quality layers
+// The stream minor version from which the control section may leave the
+// codestream's SOC, SIZ and COD out (flags bit 0; every 1.8 encoder does).
+constexpr int kCompactCodestreamMinor = 8;
+constexpr uint8_t kMaxLevels = 32;  // JPEG 2000 decomposition levels
 
 struct ControlHeader {
   Box box;                       // of every control point; box.bits: the corners' precision
   float residual_range = 0;      // side of the residual box
   std::vector<uint8_t> corners;  // range-coded corner control points (EncodeCorners)
   std::vector<uint32_t> layer_end;
+  // Stream 1.8, flags bit 0: the codestream leaves out SOC, SIZ and COD
+  // (J2kMainHeader of the image's shape, `coded_layers` and `levels`).
+  bool compact = false;
+  uint8_t coded_layers = 0, levels = 0;
 
   // The residual samples' box: centred on zero, kSampleBits.
   Box ResidualBox() const;
 
   // flags, gutter, box, residual range, corner bits.
-  static constexpr size_t kFixedBytes = 2 + 4 * 4 + 4 + 1;
+  static constexpr size_t kFixedBytes = 2 + 4 * 4 + 4 + 1 + 2;  // with a compact codestream's two bytes
   // An upper bound on the bytes before the codestream with `corner_bytes`
   // of corners and `layers` layers (whatever the layer ends are).
   static size_t MaxBytes(size_t corner_bytes, size_t layers);
@@ -45,8 +54,9 @@ struct ControlHeader {
   void Write(ByteWriter* w) const;
   // Checks every field (flags, gutter, boxes, corner precision, a layer
   // table of at most kMaxLayers non-decreasing ends up to 2^31) and leaves
-  // `r` at the codestream. Safe on untrusted input.
-  Status Read(ByteReader* r);
+  // `r` at the codestream. `minor`: the stream's (a compact codestream
+  // needs 1.8). Safe on untrusted input.
+  Status Read(ByteReader* r, int minor);
 };
 
 // Corner control points of every patch: 12 values (corners (0,0), (n-1,0),

@@ -390,7 +390,7 @@ Status EncodeBsplineControl(const BsplineAnalysis& A, const EncodeOptions& optio
     const auto t_decode = Clock::now();
     st.image_ms += Ms(t_code, t_decode);
     for (size_t k = 0; k < j2k.layer_end.size(); ++k) {
-      SM_ASSIGN_OR_RETURN(std::vector<int32_t> img, DecodeJ2k(j2k.bytes.data(), j2k.layer_end[k], shape));
+      SM_ASSIGN_OR_RETURN(std::vector<int32_t> img, DecodeJ2k(j2k.bytes.data(), j2k.layer_end[k], shape, j2k.header));
       std::vector<float> pos;
       SM_RETURN_IF_ERROR(Reconstruct(P, A.maps, img, A.cq.corner_d, A.cq.rbox, A.fixed, &pos));
       out->decoded.push_back(std::move(pos));
@@ -426,6 +426,9 @@ Status EncodeBsplineControl(const BsplineAnalysis& A, const EncodeOptions& optio
   h.residual_range = A.cq.rbox.range;
   h.corners = A.corner_coded;
   h.layer_end = j2k.layer_end;
+  h.compact = j2k.compact;
+  h.coded_layers = uint8_t(j2k.coded_layers);
+  h.levels = uint8_t(j2k.levels);
   ByteWriter cw;
   h.Write(&cw);
   out->codestream_offset = cw.size();

@@ -67,7 +67,7 @@ Status DecodeGeometryBspline(ByteReader* pr, ByteReader* cr, ByteReader* rr, int
 
   // 2. The control section (bspline/control_section.h).
   ControlHeader h;
-  SM_RETURN_IF_ERROR(h.Read(cr));
+  SM_RETURN_IF_ERROR(h.Read(cr, minor));
   std::vector<std::vector<int32_t>> corner_q;
   SM_RETURN_IF_ERROR(DecodeCorners(h.corners, P.num_patches, h.box.bits, &corner_q));
   const size_t num_layers = h.layer_end.size();
@@ -121,7 +121,11 @@ Status DecodeGeometryBspline(ByteReader* pr, ByteReader* cr, ByteReader* rr, int
     }
     clock->Lap(&DecodeTimings::parameterize);
     const ImageShape shape{g.width(), g.height(), 3, kSampleBits};
-    SM_ASSIGN_OR_RETURN(std::vector<int32_t> img, DecodeJ2k(codestream, h.layer_end[size_t(use) - 1], shape));
+    // A compact codestream (1.8) starts after COD: its SOC, SIZ and COD
+    // follow from the image's shape and the two bytes of the header.
+    const std::vector<uint8_t> header =
+        h.compact ? J2kMainHeader(shape, h.coded_layers, h.levels) : std::vector<uint8_t>();
+    SM_ASSIGN_OR_RETURN(std::vector<int32_t> img, DecodeJ2k(codestream, h.layer_end[size_t(use) - 1], shape, header));
     clock->Lap(&DecodeTimings::image);
     const std::vector<std::vector<double>> corners = DequantizeCorners(corner_q, h.box);
     SM_RETURN_IF_ERROR(Reconstruct(P, maps, img, corners, h.ResidualBox(), fixed, positions));
@@ -130,7 +134,7 @@ Status DecodeGeometryBspline(ByteReader* pr, ByteReader* cr, ByteReader* rr, int
       std::vector<int32_t> first;
       if (frames->with_normals && use > 1) {
         clock->Lap(&DecodeTimings::surfaces);
-        SM_ASSIGN_OR_RETURN(first, DecodeJ2k(codestream, h.layer_end[0], shape));
+        SM_ASSIGN_OR_RETURN(first, DecodeJ2k(codestream, h.layer_end[0], shape, header));
         clock->Lap(&DecodeTimings::image);
       }
       SurfaceFramesOf(P, maps,

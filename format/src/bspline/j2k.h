@@ -21,7 +21,13 @@ struct ImageShape {
 };
 
 struct J2kStream {
-  std::vector<uint8_t> bytes;      // main header, SOT, packets; no EOC
+  std::vector<uint8_t> bytes;      // main header (or, compact, its QCD only), SOT, packets; no EOC
+  // Compact (stream 1.8): `bytes` leave out SOC, SIZ and COD, which are
+  // J2kMainHeader(shape, coded_layers, levels) (held in `header`), and the
+  // layer ends count from after them.
+  bool compact = false;
+  uint32_t coded_layers = 0, levels = 0;  // COD's quality layers and decomposition levels
+  std::vector<uint8_t> header;
   std::vector<uint32_t> layer_end; // bytes of the prefix holding layers 0..k
   // Per layer end, the index of the byte target it ends: a target whose
   // boundary could not be matched merges its layer into the next, so there
@@ -42,10 +48,18 @@ Result<J2kStream> EncodeJ2k(const std::vector<int32_t>& samples, const ImageShap
 // many tiles.
 Status CheckJ2kHeader(const uint8_t* data, size_t size, const ImageShape& expected);
 
+// SOC, SIZ and COD as EncodeJ2k writes them (what a compact stream leaves
+// out): one tile of the whole image, `shape`'s components unsigned without
+// subsampling, LRCP, `layers` quality layers, no component transform,
+// `levels` decomposition levels, 64 x 64 code-blocks, the 9/7 wavelet.
+std::vector<uint8_t> J2kMainHeader(const ImageShape& shape, uint32_t layers, uint32_t levels);
+
 // Decodes a prefix (`size` bytes, ending at a layer boundary) of a stream
-// written by EncodeJ2k. Safe on untrusted input: CheckJ2kHeader first, then
+// written by EncodeJ2k, after `header` (a compact stream's J2kMainHeader,
+// else empty). Safe on untrusted input: CheckJ2kHeader first, then
 // OpenJPEG's errors become a kCorrupt status.
-Result<std::vector<int32_t>> DecodeJ2k(const uint8_t* data, size_t size, const ImageShape& expected);
+Result<std::vector<int32_t>> DecodeJ2k(const uint8_t* data, size_t size, const ImageShape& expected,
+                                       const std::vector<uint8_t>& header = {});
 
 }  // namespace splinemesh
 

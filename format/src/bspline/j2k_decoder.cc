@@ -52,10 +52,50 @@ Status CheckJ2kHeader(const uint8_t* data, size_t size, const ImageShape& expect
   return Status::Ok();
 }
 
-Result<std::vector<int32_t>> DecodeJ2k(const uint8_t* data, size_t size, const ImageShape& expected) {
-  SM_RETURN_IF_ERROR(CheckJ2kHeader(data, size, expected));
+std::vector<uint8_t> J2kMainHeader(const ImageShape& shape, uint32_t layers, uint32_t levels) {
+  std::vector<uint8_t> h;
+  auto put = [&h](uint32_t v, int n) {
+    for (int i = n - 1; i >= 0; --i) h.push_back(uint8_t(v >> (8 * i)));
+  };
+  put(0xFF4F, 2);                                 // SOC
+  put(0xFF51, 2);                                 // SIZ
+  put(38 + 3 * shape.components, 2);              // Lsiz
+  put(0, 2);                                      // Rsiz
+  put(shape.width, 4);                            // Xsiz
+  put(shape.height, 4);                           // Ysiz
+  put(0, 4);                                      // XOsiz
+  put(0, 4);                                      // YOsiz
+  put(shape.width, 4);                            // XTsiz
+  put(shape.height, 4);                           // YTsiz
+  put(0, 4);                                      // XTOsiz
+  put(0, 4);                                      // YTOsiz
+  put(shape.components, 2);                       // Csiz
+  for (uint32_t c = 0; c < shape.components; ++c) {
+    put(uint32_t(shape.precision - 1), 1);        // Ssiz: unsigned
+    put(1, 1);                                    // XRsiz
+    put(1, 1);                                    // YRsiz
+  }
+  put(0xFF52, 2);                                 // COD
+  put(12, 2);                                     // Lcod
+  put(0, 1);                                      // Scod: default precincts, no SOP / EPH
+  put(0, 1);                                      // LRCP
+  put(layers, 2);
+  put(0, 1);                                      // no component transform
+  put(levels, 1);
+  put(4, 1);                                      // code-blocks 2^(4 + 2) wide
+  put(4, 1);                                      // and high
+  put(0, 1);                                      // code-block style
+  put(0, 1);                                      // the 9/7 irreversible wavelet
+  return h;
+}
+
+Result<std::vector<int32_t>> DecodeJ2k(const uint8_t* data, size_t size, const ImageShape& expected,
+                                       const std::vector<uint8_t>& header) {
   Buffer in;
-  in.data.assign(data, data + size);
+  in.data.reserve(header.size() + size + 2);
+  in.data.assign(header.begin(), header.end());
+  in.data.insert(in.data.end(), data, data + size);
+  SM_RETURN_IF_ERROR(CheckJ2kHeader(in.data.data(), in.data.size(), expected));
   in.data.push_back(0xFF);
   in.data.push_back(0xD9);
   std::unique_ptr<opj_codec_t, CodecDeleter> codec(opj_create_decompress(OPJ_CODEC_J2K));

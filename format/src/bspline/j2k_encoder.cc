@@ -25,7 +25,7 @@ constexpr int kCommentBytes = 7;
 // the last one's budget. Returns the codestream.
 Result<std::vector<uint8_t>> EncodeOnce(const std::vector<int32_t>& samples, const ImageShape& shape,
                                         const std::vector<uint32_t>& layer_bytes, size_t layers, int resolutions,
-                                        int extra) {
+                                        int extra, size_t header_allowance) {
   std::vector<opj_image_cmptparm_t> params(shape.components);
   for (opj_image_cmptparm_t& p : params) {
     std::memset(&p, 0, sizeof(p));
@@ -56,7 +56,8 @@ Result<std::vector<uint8_t>> EncodeOnce(const std::vector<int32_t>& samples, con
   char comment[] = "s";
   p.cp_comment = comment;
   for (size_t k = 0; k < layers; ++k) {
-    const double budget = double(layer_bytes[k]) + kCommentBytes + (k + 1 == layers ? extra : 0);
+    const double budget =
+        double(layer_bytes[k]) + kCommentBytes + double(header_allowance) + (k + 1 == layers ? extra : 0);
     p.tcp_rates[k] = float(raw / std::max(1.0, budget));
   }
   p.irreversible = 1;
@@ -111,14 +112,41 @@ size_t StripComments(std::vector<uint8_t>* cs, size_t sot) {
   return removed;
 }
 
+
+// The bytes of SOC, SIZ and COD for `shape` (J2kMainHeader's length).
+size_t MainHeaderBytes(const ImageShape& shape) { return 2 + (2 + 38 + 3 * size_t(shape.components)) + (2 + 12); }
+
+uint32_t Be(const std::vector<uint8_t>& b, size_t at, int n) {
+  uint32_t v = 0;
+  for (int i = 0; i < n; ++i) v = (v << 8) | b[at + size_t(i)];
+  return v;
+}
+
+// With `compact`, the budgets count the main header a compact stream leaves
+// out, and EncodeJ2k fails with kUnsupported if OpenJPEG wrote another one.
+Result<J2kStream> EncodeJ2kAs(const std::vector<int32_t>& samples, const ImageShape& shape,
+                              const std::vector<uint32_t>& layer_bytes, int resolutions, bool compact);
+
 }  // namespace
 
 Result<J2kStream> EncodeJ2k(const std::vector<int32_t>& samples, const ImageShape& shape,
                             const std::vector<uint32_t>& layer_bytes, int resolutions) {
+  Result<J2kStream> c = EncodeJ2kAs(samples, shape, layer_bytes, resolutions, true);
+  if (c.ok() || c.status().code() != StatusCode::kUnsupported) return c;
+  // Not the header J2kMainHeader describes (another OpenJPEG): the whole
+  // codestream, budgeted without the allowance.
+  return EncodeJ2kAs(samples, shape, layer_bytes, resolutions, false);
+}
+
+namespace {
+
+Result<J2kStream> EncodeJ2kAs(const std::vector<int32_t>& samples, const ImageShape& shape,
+                              const std::vector<uint32_t>& layer_bytes, int resolutions, bool compact) {
   if (layer_bytes.empty() || layer_bytes.size() > 64) return InvalidArgument("JPEG 2000: 1 to 64 layers");
   J2kStream out;
+  const size_t allowance = compact ? MainHeaderBytes(shape) : 0;
   SM_ASSIGN_OR_RETURN(std::vector<uint8_t> full,
-                      EncodeOnce(samples, shape, layer_bytes, layer_bytes.size(), resolutions, 0));
+                      EncodeOnce(samples, shape, layer_bytes, layer_bytes.size(), resolutions, 0, allowance));
   if (full.size() < 14 || full[full.size() - 2] != 0xFF || full[full.size() - 1] != 0xD9) {
     return Internal("JPEG 2000: unexpected codestream end");
   }
@@ -133,7 +161,8 @@ Result<J2kStream> EncodeJ2k(const std::vector<int32_t>& samples, const ImageShap
   std::vector<size_t> ended;  // the target of each end
   for (size_t k = 1; k < layer_bytes.size(); ++k) {
     for (int extra : {0, 1, 2, 3, -1, 4, 5, -2, 6, 8}) {
-      SM_ASSIGN_OR_RETURN(std::vector<uint8_t> part, EncodeOnce(samples, shape, layer_bytes, k, resolutions, extra));
+      SM_ASSIGN_OR_RETURN(std::vector<uint8_t> part,
+                          EncodeOnce(samples, shape, layer_bytes, k, resolutions, extra, allowance));
       const size_t sot = FindSot(part);
       const size_t len = part.size() - 2;
       if (sot != full_sot || sot == 0 || len > full.size() ||
@@ -165,8 +194,25 @@ Result<J2kStream> EncodeJ2k(const std::vector<int32_t>& samples, const ImageShap
   const size_t sot = FindSot(full);
   if (sot == 0) return Internal("JPEG 2000: no tile-part");
   for (int i = 0; i < 4; ++i) full[sot + 6 + i] = 0;  // Psot = 0: until EOC
+  if (compact) {
+    // SOC, SIZ and COD are what J2kMainHeader makes of the image's shape,
+    // COD's layer count and levels: the stream leaves them out.
+    const size_t h = MainHeaderBytes(shape);
+    if (full.size() < h || Be(full, h - 14, 2) != 0xFF52) return Unsupported("JPEG 2000: another main header");
+    out.coded_layers = Be(full, h - 14 + 6, 2);
+    out.levels = full[h - 14 + 9];
+    out.header = J2kMainHeader(shape, out.coded_layers, out.levels);
+    if (out.coded_layers == 0 || out.coded_layers > 255 || !std::equal(out.header.begin(), out.header.end(), full.begin())) {
+      return Unsupported("JPEG 2000: another main header");
+    }
+    full.erase(full.begin(), full.begin() + std::ptrdiff_t(h));
+    for (uint32_t& e : out.layer_end) e -= uint32_t(h);
+    out.compact = true;
+  }
   out.bytes = std::move(full);
   return out;
 }
+
+}  // namespace
 
 }  // namespace splinemesh
