@@ -339,12 +339,13 @@ TEST(Golden, BsplineStreamsOfVersions1_1To1_8) {
   // 1.8 codes the same patches as 1.1 and 1.7 did (its control images
   // differ: the encoder no longer spends OpenJPEG's comment bytes).
   for (const auto& [older, newer] : {std::pair<const char*, const char*>{"bspline_v1_1", "bspline_v1_8"},
-                                     {"refined_v1_7", "refined_v1_8"}}) {
+                                     {"refined_v1_7", "refined_v1_8"},
+                                     {"attributes_bspline_v1_5", "attributes_bspline_v1_8"}}) {
     const std::vector<uint8_t> a = ReadGolden(older), b = ReadGolden(newer);
     auto ia = Inspect(a.data(), a.size(), InspectDepth::kStructure);
     auto ib = Inspect(b.data(), b.size(), InspectDepth::kStructure);
     ASSERT_TRUE(ia.ok() && ib.ok());
-    ASSERT_EQ(ia->bspline.patch_faces.size(), 12u) << older;
+    ASSERT_GT(ia->bspline.patch_faces.size(), 1u) << older;
     EXPECT_EQ(ia->bspline.patches, ib->bspline.patches) << older;
     EXPECT_EQ(ia->bspline.patch_faces, ib->bspline.patch_faces) << older;
     EXPECT_EQ(ia->bspline.patch_boundary, ib->bspline.patch_boundary) << older;

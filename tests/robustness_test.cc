@@ -342,8 +342,6 @@ TEST(Robustness, FuzzRegressions) {
   EXPECT_GE(files, 2);
 }
 
-// The JPEG 2000 main header is checked before OpenJPEG reads it: an image
-// of another size, or the right size in many tiles, is CORRUPT at once.
 // A stream that stores the JPEG 2000 main header (before 1.8; a 1.8
 // encoder leaves SOC, SIZ and COD out and the decoder builds them from the
 // image's shape) has its SIZ checked before OpenJPEG reads it: a hostile
@@ -393,6 +391,24 @@ TEST(Robustness, CompactCodestreamHasNoMainHeader) {
   auto d = Decode(bytes.data(), bytes.size());
   ASSERT_TRUE(d.ok()) << d.status().ToString();
   EXPECT_EQ(d->positions, e->layer_positions.back());
+  // Hostile compact parameters (the control section's bytes 2 and 3: the
+  // codestream's quality layers and levels) fail cleanly or decode.
+  std::vector<Section> sections;
+  ASSERT_TRUE(ReadSections(bytes.data(), bytes.size(), &sections).ok());
+  const Section* ks = FindSection(sections, kSectionControl);
+  ASSERT_NE(ks, nullptr);
+  ASSERT_EQ(ks->data[0], 1) << "a compact codestream";
+  for (auto [layers, levels] : {std::pair<int, int>{1, 0}, {255, 4}, {4, 5}, {4, 32}, {4, 33}, {0, 4}}) {
+    std::vector<uint8_t> bad = bytes;
+    bad[ks->offset + 2] = uint8_t(layers);
+    bad[ks->offset + 3] = uint8_t(levels);
+    auto r = Decode(bad.data(), bad.size());
+    if (levels > 32 || layers == 0) {
+      EXPECT_EQ(r.status().code(), StatusCode::kCorrupt) << layers << " " << levels;
+    } else if (r.ok()) {
+      for (uint32_t i : r->indices) ASSERT_LT(i, r->num_vertices());
+    }
+  }
 }
 
 TEST(Robustness, RandomBytesNeverCrash) {

@@ -274,8 +274,15 @@ TEST(ControlImage, LayersRoundTripAndRefine) {
   // Compact: the stream leaves out SOC, SIZ and COD, which J2kMainHeader
   // rebuilds byte for byte (else the encoder would have kept them).
   ASSERT_TRUE(enc->compact) << "OpenJPEG's main header is no longer the one J2kMainHeader writes";
-  EXPECT_EQ(enc->header, J2kMainHeader(shape, enc->coded_layers, enc->levels));
   EXPECT_EQ(enc->coded_layers, 4u);
+  // The spec's 65 bytes, written out for an 80 x 80 image, 4 layers, 4
+  // levels (as OpenJPEG 2.5 writes them).
+  const char* hex =
+      "ff4fff51002f0000000000500000005000000000000000000000005000000050000000000000000000030f01010f01010f0101"
+      "ff52000c00000004000404040000";
+  std::vector<uint8_t> spec;
+  for (const char* c = hex; *c; c += 2) spec.push_back(uint8_t(std::stoul(std::string(c, 2), nullptr, 16)));
+  EXPECT_EQ(J2kMainHeader(ImageShape{80, 80, 3, 16}, 4, 4), spec);
   EXPECT_FALSE(CheckJ2kHeader(enc->bytes.data(), enc->bytes.size(), shape).ok());
   std::vector<uint8_t> whole = enc->header;
   whole.insert(whole.end(), enc->bytes.begin(), enc->bytes.end());

@@ -51,20 +51,25 @@ Result<std::vector<uint8_t>> EncodeOnce(const std::vector<int32_t>& samples, con
   p.cp_disto_alloc = 1;
   const double raw = double(plane) * shape.components * ((shape.precision + 7) / 8);
   // OpenJPEG always writes a COM marker segment; a one-letter one, which
-  // EncodeJ2k strips, and the budgets count its bytes so that what is left
-  // meets them.
+  // EncodeJ2k strips. The budgets add the COM and (compact) the main header
+  // the stream leaves out. (OpenJPEG's allocation leaves out SOT and SOD, so
+  // a layer ends about 12 bytes above its target, as it always did; the
+  // rate control's fixed bytes have room for it.) A budget of the whole raw
+  // image or more is lossless (OpenJPEG: a rate of at most 1), and only a
+  // target of that much may become one.
   char comment[] = "s";
   p.cp_comment = comment;
   for (size_t k = 0; k < layers; ++k) {
-    const double budget =
-        double(layer_bytes[k]) + kCommentBytes + double(header_allowance) + (k + 1 == layers ? extra : 0);
+    const double target = double(layer_bytes[k]) + (k + 1 == layers ? extra : 0);
+    double budget = target + kCommentBytes + double(header_allowance);
+    if (target < raw) budget = std::min(budget, raw - 1);
     p.tcp_rates[k] = float(raw / std::max(1.0, budget));
   }
   p.irreversible = 1;
   // Every resolution level needs at least one sample in each direction.
-  int levels = resolutions;
-  while (levels > 1 && ((shape.width >> (levels - 1)) == 0 || (shape.height >> (levels - 1)) == 0)) --levels;
-  p.numresolution = levels;
+  int used = resolutions;
+  while (used > 1 && ((shape.width >> (used - 1)) == 0 || (shape.height >> (used - 1)) == 0)) --used;
+  p.numresolution = used;
   p.prog_order = OPJ_LRCP;
   p.tcp_mct = 0;
   p.cblockw_init = p.cblockh_init = 64;
@@ -150,6 +155,19 @@ Result<J2kStream> EncodeJ2kAs(const std::vector<int32_t>& samples, const ImageSh
   if (full.size() < 14 || full[full.size() - 2] != 0xFF || full[full.size() - 1] != 0xD9) {
     return Internal("JPEG 2000: unexpected codestream end");
   }
+  // Compact: SOC, SIZ and COD must be what J2kMainHeader makes of the
+  // image's shape, COD's layer count and levels (checked before the layer
+  // search, which does not change them).
+  const size_t h = MainHeaderBytes(shape);
+  if (compact) {
+    if (full.size() < h || Be(full, h - 14, 2) != 0xFF52) return Unsupported("JPEG 2000: another main header");
+    out.coded_layers = Be(full, h - 14 + 6, 2);
+    out.levels = full[h - 14 + 9];
+    out.header = J2kMainHeader(shape, out.coded_layers, out.levels);
+    if (!std::equal(out.header.begin(), out.header.end(), full.begin())) {
+      return Unsupported("JPEG 2000: another main header");
+    }
+  }
   // A codestream of the first k layers, cut exactly as in the full one, is
   // its prefix (but for the layer count in COD and the tile-part length),
   // so its length is the layer boundary. OpenJPEG budgets the last layer of
@@ -195,16 +213,7 @@ Result<J2kStream> EncodeJ2kAs(const std::vector<int32_t>& samples, const ImageSh
   if (sot == 0) return Internal("JPEG 2000: no tile-part");
   for (int i = 0; i < 4; ++i) full[sot + 6 + i] = 0;  // Psot = 0: until EOC
   if (compact) {
-    // SOC, SIZ and COD are what J2kMainHeader makes of the image's shape,
-    // COD's layer count and levels: the stream leaves them out.
-    const size_t h = MainHeaderBytes(shape);
-    if (full.size() < h || Be(full, h - 14, 2) != 0xFF52) return Unsupported("JPEG 2000: another main header");
-    out.coded_layers = Be(full, h - 14 + 6, 2);
-    out.levels = full[h - 14 + 9];
-    out.header = J2kMainHeader(shape, out.coded_layers, out.levels);
-    if (out.coded_layers == 0 || out.coded_layers > 255 || !std::equal(out.header.begin(), out.header.end(), full.begin())) {
-      return Unsupported("JPEG 2000: another main header");
-    }
+    // The stream leaves SOC, SIZ and COD out (checked above).
     full.erase(full.begin(), full.begin() + std::ptrdiff_t(h));
     for (uint32_t& e : out.layer_end) e -= uint32_t(h);
     out.compact = true;
