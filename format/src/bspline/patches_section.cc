@@ -142,6 +142,23 @@ class PatchBorder {
   std::vector<VertexId> members_;
 };
 
+// A label coded without a prediction: the next unused one (new) or, after
+// a bit with model `is_new` once some label is used, one of the `used`
+// ones, uniform. Labels are numbered in order of first occurrence.
+template <bool kEncode>
+Status CodeUnrankedLabel(Io<kEncode>& io, BitModel* is_new, uint32_t label, uint32_t num_patches, uint32_t* used,
+                         uint32_t* coded) {
+  if (*used == 0 || io.Bit(is_new, label == *used)) {
+    if (kEncode && label != *used) return Internal("bspline: patch labels not in order of first face");
+    if (*used >= num_patches) return Corrupt("patches: more patches than declared");
+    *coded = (*used)++;
+  } else {
+    if (kEncode && label > *used) return Internal("bspline: patch labels not in order of first face");
+    *coded = io.Uniform(label, *used);
+  }
+  return Status::Ok();
+}
+
 // Version 1.7 and earlier: the patch label of every surface face, ranked
 // among its decoded neighbours' labels, or new, or uniform among those seen.
 // Encoding reads `face_patch`; decoding writes it.
@@ -166,15 +183,7 @@ Status CodeFaceLabels(Io<kEncode>& io, const Surface& s, uint32_t num_patches, s
       }
     }
     if (!ranked) {
-      const bool is_new = used == 0 || io.Bit(&models->is_new[cand.empty()], label == used);
-      if (is_new) {
-        if (kEncode && label != used) return Internal("bspline: patch labels not in order of first face");
-        if (used >= num_patches) return Corrupt("patches: more patches than declared");
-        coded = used++;
-      } else {
-        if (kEncode && label > used) return Internal("bspline: patch labels not in order of first face");
-        coded = io.Uniform(label, used);
-      }
+      SM_RETURN_IF_ERROR(CodeUnrankedLabel(io, &models->is_new[cand.empty()], label, num_patches, &used, &coded));
     }
     if constexpr (!kEncode) (*face_patch)[f] = coded;
     if ((f & 1023) == 0) SM_RETURN_IF_ERROR(io.Check("patches", false));
@@ -368,15 +377,8 @@ Status CodeBoundaryLabels(Io<kEncode>& io, const Surface& s, uint32_t num_patche
   for (FaceId f0 = 0; f0 < nf; ++f0) {
     if (region[f0] != kInvalidId) continue;
     const uint32_t label = kEncode ? (*face_patch)[f0] : 0;
-    uint32_t coded;
-    if (used == 0 || io.Bit(&models->is_new, label == used)) {
-      if (kEncode && label != used) return Internal("bspline: patch labels not in order of first face");
-      if (used >= num_patches) return Corrupt("patches: more patches than declared");
-      coded = used++;
-    } else {
-      if (kEncode && label > used) return Internal("bspline: patch labels not in order of first face");
-      coded = io.Uniform(label, used);
-    }
+    uint32_t coded = 0;
+    SM_RETURN_IF_ERROR(CodeUnrankedLabel(io, &models->is_new, label, num_patches, &used, &coded));
     region[f0] = f0;
     faces.assign(1, f0);
     while (!faces.empty()) {
