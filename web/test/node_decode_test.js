@@ -55,12 +55,18 @@ function digest(mesh) {
     if (!ok) ++failures;
     ++streams;
 
-    // Prefixes: an error, or (as a prefix) a mesh of fewer layers.
+    // Prefixes: an error, or (as a prefix) a mesh of fewer layers. A prefix
+    // that ends with a section (a refined stream cut after its control
+    // section) is itself a whole stream: the mesh of its layers.
     const step = Math.max(1, Math.floor(bytes.length / 97));
     for (let n = 0; n < bytes.length; n += step) {
       try {
-        decoder.decode(bytes.subarray(0, n));
-        throw new Error(`${f}: a ${n}-byte prefix decoded as a whole stream`);
+        const part = decoder.decode(bytes.subarray(0, n));
+        const k = mesh.layers.indexOf(n);
+        if (k < 0) throw new Error(`${f}: a ${n}-byte prefix decoded as a whole stream`);
+        const fewer = decoder.decode(bytes, {layers: k + 1});
+        assert.deepStrictEqual(part.positions, fewer.positions, `${f}: the ${n}-byte stream is not layer ${k + 1}`);
+        continue;
       } catch (e) {
         if (!(e instanceof SplinemeshError)) throw e;
         assert.notStrictEqual(e.code, 'INTERNAL', `${f} prefix ${n}: ${e.message}`);
