@@ -15,16 +15,6 @@ namespace splinemesh {
 
 using namespace j2k_io;  // NOLINT: this file's OpenJPEG plumbing
 
-namespace {
-
-uint32_t Be(const uint8_t* p, int n) {
-  uint32_t v = 0;
-  for (int i = 0; i < n; ++i) v = (v << 8) | p[i];
-  return v;
-}
-
-}  // namespace
-
 Status CheckJ2kHeader(const uint8_t* data, size_t size, const ImageShape& expected) {
   // SOC, then SIZ: Lsiz Rsiz Xsiz Ysiz XOsiz YOsiz XTsiz YTsiz XTOsiz YTOsiz Csiz
   // (2, 2, 4 x 8, 2 bytes), then Ssiz XRsiz YRsiz per component.

@@ -117,39 +117,16 @@ size_t StripComments(std::vector<uint8_t>* cs, size_t sot) {
   return removed;
 }
 
-
-// The bytes of SOC, SIZ and COD for `shape` (J2kMainHeader's length).
-size_t MainHeaderBytes(const ImageShape& shape) { return 2 + (2 + 38 + 3 * size_t(shape.components)) + (2 + 12); }
-
-uint32_t Be(const std::vector<uint8_t>& b, size_t at, int n) {
-  uint32_t v = 0;
-  for (int i = 0; i < n; ++i) v = (v << 8) | b[at + size_t(i)];
-  return v;
-}
-
 // With `compact`, the budgets count the main header a compact stream leaves
 // out, and EncodeJ2k fails with kUnsupported if OpenJPEG wrote another one.
-Result<J2kStream> EncodeJ2kAs(const std::vector<int32_t>& samples, const ImageShape& shape,
-                              const std::vector<uint32_t>& layer_bytes, int resolutions, bool compact);
-
-}  // namespace
-
-Result<J2kStream> EncodeJ2k(const std::vector<int32_t>& samples, const ImageShape& shape,
-                            const std::vector<uint32_t>& layer_bytes, int resolutions) {
-  Result<J2kStream> c = EncodeJ2kAs(samples, shape, layer_bytes, resolutions, true);
-  if (c.ok() || c.status().code() != StatusCode::kUnsupported) return c;
-  // Not the header J2kMainHeader describes (another OpenJPEG): the whole
-  // codestream, budgeted without the allowance.
-  return EncodeJ2kAs(samples, shape, layer_bytes, resolutions, false);
-}
-
-namespace {
-
 Result<J2kStream> EncodeJ2kAs(const std::vector<int32_t>& samples, const ImageShape& shape,
                               const std::vector<uint32_t>& layer_bytes, int resolutions, bool compact) {
   if (layer_bytes.empty() || layer_bytes.size() > 64) return InvalidArgument("JPEG 2000: 1 to 64 layers");
   J2kStream out;
-  const size_t allowance = compact ? MainHeaderBytes(shape) : 0;
+  // SOC, SIZ and COD: what a compact stream leaves out (their size does not
+  // depend on the layer count or levels).
+  const size_t h = J2kMainHeader(shape, 1, 0).size();
+  const size_t allowance = compact ? h : 0;
   SM_ASSIGN_OR_RETURN(std::vector<uint8_t> full,
                       EncodeOnce(samples, shape, layer_bytes, layer_bytes.size(), resolutions, 0, allowance));
   if (full.size() < 14 || full[full.size() - 2] != 0xFF || full[full.size() - 1] != 0xD9) {
@@ -158,10 +135,9 @@ Result<J2kStream> EncodeJ2kAs(const std::vector<int32_t>& samples, const ImageSh
   // Compact: SOC, SIZ and COD must be what J2kMainHeader makes of the
   // image's shape, COD's layer count and levels (checked before the layer
   // search, which does not change them).
-  const size_t h = MainHeaderBytes(shape);
   if (compact) {
-    if (full.size() < h || Be(full, h - 14, 2) != 0xFF52) return Unsupported("JPEG 2000: another main header");
-    out.coded_layers = Be(full, h - 14 + 6, 2);
+    if (full.size() < h || Be(&full[h - 14], 2) != 0xFF52) return Unsupported("JPEG 2000: another main header");
+    out.coded_layers = Be(&full[h - 14 + 6], 2);
     out.levels = full[h - 14 + 9];
     out.header = J2kMainHeader(shape, out.coded_layers, out.levels);
     if (!std::equal(out.header.begin(), out.header.end(), full.begin())) {
@@ -223,5 +199,14 @@ Result<J2kStream> EncodeJ2kAs(const std::vector<int32_t>& samples, const ImageSh
 }
 
 }  // namespace
+
+Result<J2kStream> EncodeJ2k(const std::vector<int32_t>& samples, const ImageShape& shape,
+                            const std::vector<uint32_t>& layer_bytes, int resolutions) {
+  Result<J2kStream> c = EncodeJ2kAs(samples, shape, layer_bytes, resolutions, true);
+  if (c.ok() || c.status().code() != StatusCode::kUnsupported) return c;
+  // Not the header J2kMainHeader describes (another OpenJPEG): the whole
+  // codestream, budgeted without the allowance.
+  return EncodeJ2kAs(samples, shape, layer_bytes, resolutions, false);
+}
 
 }  // namespace splinemesh

@@ -14,6 +14,13 @@
 
 namespace splinemesh::j2k_io {
 
+// The big-endian unsigned integer of the n (<= 4) bytes at p.
+inline uint32_t Be(const uint8_t* p, int n) {
+  uint32_t v = 0;
+  for (int i = 0; i < n; ++i) v = (v << 8) | p[i];
+  return v;
+}
+
 struct Buffer {
   std::vector<uint8_t> data;
   size_t pos = 0;

@@ -609,14 +609,9 @@ Status WritePatchesSection(const Patches& P, const CutPaths& paths, const std::v
     w->PutVarint(tg_payload.size());
     w->PutBytes(tg_payload);
   }
-  RangeEncoder enc;
-  Io<true> io;
-  io.e = &enc;
-  std::vector<uint32_t> face_patch = P.face_patch;  // encoding only reads these
-  CutPaths coded_paths = paths;
-  SM_RETURN_IF_ERROR(
-      CodePatchLabels(io, P.surface, P.num_patches, kPatchBoundariesMinor, &face_patch, nullptr, &coded_paths));
-  w->PutBytes(enc.Finish());
+  std::vector<uint8_t> data;
+  SM_RETURN_IF_ERROR(EncodePatchLabels(P.surface, P.num_patches, P.face_patch, kPatchBoundariesMinor, &data, &paths));
+  w->PutBytes(data);
   return Status::Ok();
 }
 
@@ -682,11 +677,9 @@ Status ReadPatchesSection(ByteReader* r, int minor, const TgConnectivity& tg, co
   const uint8_t* bytes;
   const size_t payload = r->remaining();
   SM_RETURN_IF_ERROR(r->GetBytes(payload, &bytes));
-  RangeDecoder dec(bytes, payload);
-  Io<false> io;
-  io.d = &dec;
   CutPaths paths;
-  SM_RETURN_IF_ERROR(CodePatchLabels(io, P->surface, P->num_patches, minor, &P->face_patch, &P->cut, &paths));
+  SM_RETURN_IF_ERROR(
+      DecodePatchLabels(bytes, payload, P->surface, P->num_patches, minor, &P->face_patch, &paths, &P->cut));
   for (const auto& patch_paths : paths) {
     info->cut_paths += uint32_t(patch_paths.size());
     for (const auto& path : patch_paths) info->cut_edges += uint32_t(path.size() - 1);

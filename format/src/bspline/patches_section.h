@@ -112,7 +112,8 @@ Status ReadPatchesSection(ByteReader* r, int minor, const TgConnectivity& tg, co
 // The range-coded part of the section alone (the patch labels, then the
 // cut paths), as a stream of version 1.`minor` codes it (labels face by
 // face before 1.8, as boundaries from 1.8; paths' first vertices on the
-// border from 1.8), for tests and benches. `face_patch`: per face of `s`,
+// border from 1.8): what Write/ReadPatchesSection code last, and what tests
+// and benches call alone. `face_patch`: per face of `s`,
 // labels numbered in order of their first face, every one of
 // 0 .. num_patches - 1 used; `paths`: per patch, walks along edges inside it
 // (null: none).
