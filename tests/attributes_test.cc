@@ -159,9 +159,9 @@ TEST(Attributes, EveryKindRoundTripsInBothModes) {
         surface |= a.predictor.find("surface normal") != std::string::npos ||
                    a.predictor.find("from (u, v)") != std::string::npos;
       }
-      EXPECT_EQ(enc->bytes[5], mode == GeometryMode::kBspline ? 8 : surface ? 5 : tangent_from_normal ? 4 : 3)
+      EXPECT_EQ(enc->bytes[5], mode == GeometryMode::kBspline ? 9 : surface ? 5 : tangent_from_normal ? 4 : 3)
           << "mode tg streams with attributes are version 1.3, 1.4 with the tangent-from-normal prediction, 1.5 with "
-             "the surface ones; mode bspline streams are 1.8";
+             "the surface ones; mode bspline streams are 1.9";
       auto dec = Decode(enc->bytes.data(), enc->bytes.size());
       ASSERT_TRUE(dec.ok()) << dec.status().ToString();
       EXPECT_EQ(test::CompareConnectivity(m, *dec, enc->vertex_map, enc->face_map), "");
@@ -265,10 +265,10 @@ TEST(Attributes, SurfacePredictionsInModeBspline) {
                              (normals ? "surface normal" : "texcoord from (u, v)");
     ASSERT_EQ(enc->stats.attributes[forced].predictor, name);
     ASSERT_EQ(enc->stats.attributes[forced].tried.size(), 1u) << "a forced prediction is the only one tried";
-    // Mode bspline streams are 1.8 (the patch boundaries); that the surface
+    // Mode bspline streams are 1.9 (bare codestreams); that the surface
     // predictions are refused in a stream older than 1.5 is checked on the
-    // 1.5 golden stream (Golden.SurfacePredictionsOfVersions1_5And1_8).
-    EXPECT_EQ(enc->bytes[5], 8);
+    // 1.5 golden stream (Golden.SurfacePredictionsOfVersions1_5To1_9).
+    EXPECT_EQ(enc->bytes[5], 9);
     auto whole = Decode(enc->bytes.data(), enc->bytes.size());
     ASSERT_TRUE(whole.ok()) << whole.status().ToString();
     ExpectWithinBounds(m.attributes, *whole, enc->vertex_map);

@@ -226,7 +226,7 @@ TEST(Golden, TangentFromNormalNeedsVersion1_4) {
 // mode bspline, so the digest is the reference decoder's on the reference
 // toolchain (Debian's GCC, Eigen and
 // OpenJPEG, as CI builds it); the encoder must also still write the stream.
-TEST(Golden, SurfacePredictionsOfVersions1_5And1_8) {
+TEST(Golden, SurfacePredictionsOfVersions1_5To1_9) {
   EncodeOptions o = SmallBspline(6, 8, 2, 500);
   o.attribute_predictors = {6, 7};
   auto enc = Encode(WithAttributes(), o);
@@ -234,9 +234,10 @@ TEST(Golden, SurfacePredictionsOfVersions1_5And1_8) {
   struct Case {
     const char* name;
     int version;
-    bool written;  // by today's encoder (1.5 streams no longer are: 1.8 codes the patch boundaries)
+    bool written;  // by today's encoder (1.5 streams no longer are: 1.8 codes the patch boundaries, 1.9 bare codestreams)
   };
-  for (const Case& c : {Case{"attributes_bspline_v1_5", 5, false}, Case{"attributes_bspline_v1_8", 8, true}}) {
+  for (const Case& c : {Case{"attributes_bspline_v1_5", 5, false}, Case{"attributes_bspline_v1_8", 8, false},
+                        Case{"attributes_bspline_v1_9", 9, true}}) {
     SCOPED_TRACE(c.name);
     if (std::getenv("SPLINEMESH_UPDATE_GOLDEN") != nullptr) {
       if (c.written) WriteGolden(c.name, enc->bytes);
@@ -262,7 +263,7 @@ TEST(Golden, SurfacePredictionsOfVersions1_5And1_8) {
     EXPECT_EQ(Digest(*dec), digest) << "the decoder reads the surface predictions differently";
     if (c.written) {
       EXPECT_EQ(enc->bytes, golden) << "the encoder output changed; regenerate on purpose";
-    } else {
+    } else if (c.version == 5) {
       // The surface predictions need 1.5: the same stream saying 1.4 is
       // corrupt (its patches section reads the same in 1.4 and 1.5).
       std::vector<uint8_t> old = golden;
@@ -275,14 +276,14 @@ TEST(Golden, SurfacePredictionsOfVersions1_5And1_8) {
 }
 
 // Mode bspline as the encoder writes it today without attributes, version
-// 1.8 (the patch boundaries) without and with refinement layers whose split
+// 1.9 (bare codestreams) without and with refinement layers whose split
 // layers predict in integers; and the same streams as earlier encoders
 // wrote them, kept to check that they still decode: bspline_v1_1 and
 // refined_v1_7 (patch labels per face), refined_v1_3 (before the integer
-// splits). Like every mode bspline decode the digests are the reference
+// splits), bspline_v1_8 and refined_v1_8 (compact codestreams). Like every mode bspline decode the digests are the reference
 // decoder's on the reference toolchain; the refined ones end within half a
 // step of the input.
-TEST(Golden, BsplineStreamsOfVersions1_1To1_8) {
+TEST(Golden, BsplineStreamsOfVersions1_1To1_9) {
   const Mesh mesh = test::Concat({test::Icosphere(3), test::Torus(24, 12)});
   struct Case {
     const char* name;
@@ -291,8 +292,9 @@ TEST(Golden, BsplineStreamsOfVersions1_1To1_8) {
     bool written;  // by today's encoder
   };
   for (const Case& c : {Case{"bspline_v1_1", 0, 1, false}, Case{"refined_v1_3", 1.0 / 1023, 3, false},
-                        Case{"refined_v1_7", 1.0 / 1023, 7, false}, Case{"bspline_v1_8", 0, 8, true},
-                        Case{"refined_v1_8", 1.0 / 1023, 8, true}}) {
+                        Case{"refined_v1_7", 1.0 / 1023, 7, false}, Case{"bspline_v1_8", 0, 8, false},
+                        Case{"refined_v1_8", 1.0 / 1023, 8, false}, Case{"bspline_v1_9", 0, 9, true},
+                        Case{"refined_v1_9", 1.0 / 1023, 9, true}}) {
     SCOPED_TRACE(c.name);
     EncodeOptions o = SmallBspline(12, 10, 3, 300);
     o.refine_step = c.refine_step;
@@ -336,11 +338,15 @@ TEST(Golden, BsplineStreamsOfVersions1_1To1_8) {
     }
   }
   if (std::getenv("SPLINEMESH_UPDATE_GOLDEN") != nullptr) return;
-  // 1.8 codes the same patches as 1.1 and 1.7 did (its control images
-  // differ: the encoder no longer spends OpenJPEG's comment bytes).
+  // 1.8 and 1.9 code the same patches as 1.1 and 1.7 did (their control
+  // images differ: the encoder no longer spends OpenJPEG's comment bytes,
+  // nor, from 1.8, its main header's).
   for (const auto& [older, newer] : {std::pair<const char*, const char*>{"bspline_v1_1", "bspline_v1_8"},
                                      {"refined_v1_7", "refined_v1_8"},
-                                     {"attributes_bspline_v1_5", "attributes_bspline_v1_8"}}) {
+                                     {"attributes_bspline_v1_5", "attributes_bspline_v1_8"},
+                                     {"bspline_v1_8", "bspline_v1_9"},
+                                     {"refined_v1_8", "refined_v1_9"},
+                                     {"attributes_bspline_v1_8", "attributes_bspline_v1_9"}}) {
     const std::vector<uint8_t> a = ReadGolden(older), b = ReadGolden(newer);
     auto ia = Inspect(a.data(), a.size(), InspectDepth::kStructure);
     auto ib = Inspect(b.data(), b.size(), InspectDepth::kStructure);

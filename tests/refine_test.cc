@@ -67,7 +67,7 @@ TEST_P(RefineGenerated, EveryLayerPrefixDecodesAndErrorFalls) {
   ASSERT_EQ(enc->layer_prefix.size(), control + refine);
   ASSERT_EQ(enc->layer_positions.size(), enc->layer_prefix.size());
   EXPECT_EQ(enc->layer_prefix.back(), enc->bytes.size());
-  EXPECT_EQ(enc->bytes[5], kStreamVersionMinor) << "mode bspline streams are version 1.8";
+  EXPECT_EQ(enc->bytes[5], kStreamVersionMinor) << "mode bspline streams are version 1.9";
   auto dec = Decode(enc->bytes.data(), enc->bytes.size());
   ASSERT_TRUE(dec.ok()) << dec.status().ToString();
   EXPECT_EQ(test::CompareConnectivity(input, *dec, enc->vertex_map, enc->face_map), "");
@@ -134,7 +134,7 @@ TEST_P(RefineGenerated, DeterministicAndSessionLikeFresh) {
   auto p = (*session)->Encode(plain);
   ASSERT_TRUE(p.ok());
   EXPECT_EQ(p->stats.bspline.refine_layers, 0u);
-  EXPECT_EQ(p->bytes[5], 8) << "bspline without refinement is version 1.8 too";
+  EXPECT_EQ(p->bytes[5], 9) << "bspline without refinement is version 1.9 too";
   auto s = (*session)->Encode(o);
   ASSERT_TRUE(s.ok());
   EXPECT_EQ(s->bytes, a->bytes);
@@ -223,14 +223,15 @@ TEST(Refine, BadOptionsAreErrors) {
 // encoder's choice on a sphere): the refine section names predictor 8 or 9,
 // the stream decodes to the encoder's positions, and the same section read
 // as a version 1.6 one is corrupt. (Since 1.8 every mode bspline stream
-// says 1.8, so the section is read on its own here; Golden.DamagedRefined-
-// Streams and Golden.BsplineStreamsOfVersions1_1To1_8 keep the 1.7 stream.)
+// says 1.8 or later, so the section is read on its own here;
+// Golden.DamagedRefinedStreams and Golden.BsplineStreamsOfVersions1_1To1_9
+// keep the 1.7 stream.)
 TEST(Refine, IntegerSplitLayersNeedVersion1_7) {
   const Mesh mesh = test::Icosphere(4);
   auto enc = Encode(mesh, Refined(mesh, 12, 2, 0));
   ASSERT_TRUE(enc.ok()) << enc.status().ToString();
   ASSERT_GT(enc->bytes.size(), 6u);
-  ASSERT_EQ(enc->bytes[5], 8);
+  ASSERT_EQ(enc->bytes[5], 9);
   std::vector<Section> sections;
   ASSERT_TRUE(ReadSections(enc->bytes.data(), enc->bytes.size(), &sections).ok());
   const Section* rs = FindSection(sections, kSectionRefine);

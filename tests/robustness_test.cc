@@ -373,10 +373,11 @@ TEST(Robustness, JpegHeaderIsCheckedFirst) {
   EXPECT_NE(r.status().message().find("not one tile"), std::string::npos) << r.status().message();
 }
 
-// A 1.8 encoder's control codestream leaves out SOC, SIZ and COD (flags bit
-// 0 of the control section): the stream holds no SOC marker where the
-// codestream starts, and it decodes.
-TEST(Robustness, CompactCodestreamHasNoMainHeader) {
+// A 1.9 encoder's control codestream is bare (flags 3 of the control
+// section): it leaves out SOC, SIZ, COD, QCD, SOT and SOD, so no marker
+// stands where the codestream starts, and it decodes. The same section in a
+// stream that says 1.8 is corrupt (1.8 knows flags 0 and 1 only).
+TEST(Robustness, BareCodestreamHasNoHeader) {
   EncodeOptions o;
   o.mode = GeometryMode::kBspline;
   o.patches = 4;
@@ -386,19 +387,23 @@ TEST(Robustness, CompactCodestreamHasNoMainHeader) {
   const size_t cs = e->layer_prefix[0] - e->stats.bspline.layer_bytes[0];
   const std::vector<uint8_t>& bytes = e->bytes;
   ASSERT_LT(cs + 2, bytes.size());
-  EXPECT_FALSE(bytes[cs] == 0xFF && bytes[cs + 1] == 0x4F) << "the codestream still starts with SOC";
-  EXPECT_TRUE(bytes[cs] == 0xFF && bytes[cs + 1] == 0x5C) << "the stored codestream starts with QCD";
+  EXPECT_FALSE(bytes[cs] == 0xFF && bytes[cs + 1] >= 0x90) << "the stored codestream starts with a marker";
   auto d = Decode(bytes.data(), bytes.size());
   ASSERT_TRUE(d.ok()) << d.status().ToString();
   EXPECT_EQ(d->positions, e->layer_positions.back());
-  // Hostile compact parameters (the control section's bytes 2 and 3: the
-  // codestream's quality layers and levels) fail cleanly or decode.
   std::vector<Section> sections;
   ASSERT_TRUE(ReadSections(bytes.data(), bytes.size(), &sections).ok());
   const Section* ks = FindSection(sections, kSectionControl);
   ASSERT_NE(ks, nullptr);
-  ASSERT_EQ(ks->data[0], 1) << "a compact codestream";
-  for (auto [layers, levels] : {std::pair<int, int>{1, 0}, {255, 4}, {4, 5}, {4, 32}, {4, 33}, {0, 4}}) {
+  ASSERT_EQ(ks->data[0], 3) << "a bare codestream";
+  std::vector<uint8_t> older = bytes;
+  older[5] = 8;
+  auto r8 = Decode(older.data(), older.size());
+  EXPECT_EQ(r8.status().code(), StatusCode::kCorrupt) << r8.status().ToString();
+  // Hostile parameters (the control section's bytes 2 and 3: the
+  // codestream's quality layers and levels, which also give QCD's length)
+  // fail cleanly or decode.
+  for (auto [layers, levels] : {std::pair<int, int>{1, 0}, {255, 4}, {4, 5}, {4, 9}, {4, 32}, {4, 33}, {0, 4}}) {
     std::vector<uint8_t> bad = bytes;
     bad[ks->offset + 2] = uint8_t(layers);
     bad[ks->offset + 3] = uint8_t(levels);

@@ -271,18 +271,31 @@ TEST(ControlImage, LayersRoundTripAndRefine) {
   auto enc = EncodeJ2k(image, shape, {150, 500, 2000, 40000}, 5);
   ASSERT_TRUE(enc.ok()) << enc.status().ToString();
   ASSERT_GE(enc->layer_end.size(), 3u);
-  // Compact: the stream leaves out SOC, SIZ and COD, which J2kMainHeader
-  // rebuilds byte for byte (else the encoder would have kept them).
-  ASSERT_TRUE(enc->compact) << "OpenJPEG's main header is no longer the one J2kMainHeader writes";
+  // Bare: the stream leaves out SOC, SIZ, COD, QCD, SOT and SOD, which
+  // J2kBareHeader rebuilds byte for byte (else the encoder would have kept
+  // them).
+  ASSERT_TRUE(enc->compact && enc->bare) << "OpenJPEG's header is no longer the one J2kBareHeader writes";
   EXPECT_EQ(enc->coded_layers, 4u);
-  // The spec's 65 bytes, written out for an 80 x 80 image, 4 layers, 4
-  // levels (as OpenJPEG 2.5 writes them).
-  const char* hex =
+  EXPECT_EQ(enc->header, J2kBareHeader(shape, enc->coded_layers, enc->levels));
+  // The spec's bytes, written out for an 80 x 80 image, 4 layers, 4 levels
+  // (as OpenJPEG 2.5 writes them): SOC, SIZ, COD (65 bytes), QCD (31), SOT
+  // and SOD (14).
+  auto hex = [](const char* h) {
+    std::vector<uint8_t> v;
+    for (const char* c = h; *c; c += 2) v.push_back(uint8_t(std::stoul(std::string(c, 2), nullptr, 16)));
+    return v;
+  };
+  const std::vector<uint8_t> main = hex(
       "ff4fff51002f0000000000500000005000000000000000000000005000000050000000000000000000030f01010f01010f0101"
-      "ff52000c00000004000404040000";
-  std::vector<uint8_t> spec;
-  for (const char* c = hex; *c; c += 2) spec.push_back(uint8_t(std::stoul(std::string(c, 2), nullptr, 16)));
-  EXPECT_EQ(J2kMainHeader(ImageShape{80, 80, 3, 16}, 4, 4), spec);
+      "ff52000c00000004000404040000");
+  const std::vector<uint8_t> qcd = hex("ff5c001d42af20af00af00aee0a750a750a76890059005904797d397d39762");
+  const std::vector<uint8_t> tile_part = hex("ff90000a0000000000000001ff93");
+  EXPECT_EQ(J2kMainHeader(ImageShape{80, 80, 3, 16}, 4, 4), main);
+  EXPECT_EQ(J2kQuantization(16, 4), qcd);
+  std::vector<uint8_t> bare = main;
+  bare.insert(bare.end(), qcd.begin(), qcd.end());
+  bare.insert(bare.end(), tile_part.begin(), tile_part.end());
+  EXPECT_EQ(J2kBareHeader(ImageShape{80, 80, 3, 16}, 4, 4), bare);
   EXPECT_FALSE(CheckJ2kHeader(enc->bytes.data(), enc->bytes.size(), shape).ok());
   std::vector<uint8_t> whole = enc->header;
   whole.insert(whole.end(), enc->bytes.begin(), enc->bytes.end());
@@ -311,6 +324,29 @@ TEST(ControlImage, LayersRoundTripAndRefine) {
   other.height += 1;
   EXPECT_EQ(DecodeJ2k(enc->bytes.data(), enc->bytes.size(), other, enc->header).status().code(),
             StatusCode::kCorrupt);
+}
+
+// J2kQuantization is OpenJPEG's QCD at every level count, those past the
+// norm table's last column (9 levels and more) among them: the encoder
+// keeps the stream bare from 0 to 10 levels, and each decodes.
+TEST(ControlImage, BareHeaderAtEveryLevelCount) {
+  for (int resolutions = 1; resolutions <= 11; ++resolutions) {
+    SCOPED_TRACE(resolutions);
+    const uint32_t side = std::max(8u, 1u << (resolutions - 1));
+    const ImageShape shape{side, side / 2 + 3, 1, 16};
+    std::vector<int32_t> image(size_t(shape.width) * shape.height);
+    for (size_t i = 0; i < image.size(); ++i) {
+      image[i] = int32_t(32768 + 20000 * std::sin(0.05 * double(i % side)) * std::cos(0.07 * double(i / side)));
+    }
+    auto enc = EncodeJ2k(image, shape, {200, 800}, resolutions);
+    ASSERT_TRUE(enc.ok()) << enc.status().ToString();
+    EXPECT_TRUE(enc->bare) << "OpenJPEG's QCD differs from J2kQuantization's";
+    uint32_t levels = 0;
+    while (levels + 1 < uint32_t(resolutions) && (shape.height >> (levels + 1)) != 0) ++levels;
+    EXPECT_EQ(enc->levels, levels);
+    auto dec = DecodeJ2k(enc->bytes.data(), enc->bytes.size(), shape, enc->header);
+    ASSERT_TRUE(dec.ok()) << dec.status().ToString();
+  }
 }
 
 // ------------------------------------------------------------ section headers
@@ -415,6 +451,24 @@ TEST(SectionHeaders, WriteReadRoundTripAndLimits) {
     none[2] = 0;  // no quality layer
     ByteReader r5(none.data(), none.size());
     EXPECT_EQ(back.Read(&r5, 8).code(), StatusCode::kCorrupt);
+    // A bare codestream (1.9, flags 3): a 1.8 stream may not have one.
+    ControlHeader b = c;
+    b.bare = true;
+    ByteWriter w6;
+    b.Write(&w6);
+    EXPECT_EQ(w6.size(), w3.size());
+    EXPECT_EQ(w6.bytes()[0], 3);
+    ByteReader r6(w6.bytes().data(), w6.size());
+    ASSERT_TRUE(back.Read(&r6, 9).ok());
+    EXPECT_TRUE(back.compact && back.bare);
+    EXPECT_EQ(back.levels, 4);
+    ExpectEveryPrefixFails<ControlHeader>(w6.bytes(), 9);
+    ByteReader r7(w6.bytes().data(), w6.size());
+    EXPECT_EQ(back.Read(&r7, 8).code(), StatusCode::kCorrupt);
+    std::vector<uint8_t> two = w6.bytes();
+    two[0] = 2;  // bit 1 without bit 0: no such layout
+    ByteReader r8(two.data(), two.size());
+    EXPECT_EQ(back.Read(&r8, 9).code(), StatusCode::kCorrupt);
   }
 }
 

@@ -36,8 +36,9 @@ constexpr int kStreamVersionMajor = 1;
 // 1.1 adds geometry mode bspline, 1.2 its refinement layers, 1.3 exact ones
 // and the attributes section, 1.4 its tangent-from-normal prediction, 1.5
 // the predictions from mode bspline's surfaces, 1.6 mode tg's local frames,
-// 1.7 integer split predictors, 1.8 the patch boundaries of mode bspline.
-constexpr int kStreamVersionMinor = 8;
+// 1.7 integer split predictors, 1.8 the patch boundaries of mode bspline, 1.9
+// its bare JPEG 2000 codestreams.
+constexpr int kStreamVersionMinor = 9;
 
 // Vertex attributes other than the position (stream 1.3, the attributes
 // section). The kind chooses the coding: normals (VEC3) and tangents (VEC4,

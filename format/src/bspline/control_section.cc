@@ -64,7 +64,7 @@ size_t ControlHeader::MaxBytes(size_t corner_bytes, size_t layers) {
 }
 
 void ControlHeader::Write(ByteWriter* w) const {
-  w->PutU8(compact ? 1 : 0);  // flags
+  w->PutU8(bare ? 3 : compact ? 1 : 0);  // flags
   w->PutU8(kGutter);
   if (compact) {
     w->PutU8(coded_layers);
@@ -84,8 +84,12 @@ Status ControlHeader::Read(ByteReader* r, int minor) {
   uint8_t flags, gutter;
   SM_RETURN_IF_ERROR(r->GetU8(&flags));
   SM_RETURN_IF_ERROR(r->GetU8(&gutter));
-  if (flags > (minor >= kCompactCodestreamMinor ? 1 : 0) || gutter != kGutter) return Corrupt("control: unknown layout");
-  compact = flags == 1;
+  // 1: compact (1.8 on), 3: bare (1.9 on).
+  const bool known = flags == 0 || (flags == 1 && minor >= kCompactCodestreamMinor) ||
+                     (flags == 3 && minor >= kBareCodestreamMinor);
+  if (!known || gutter != kGutter) return Corrupt("control: unknown layout");
+  compact = flags != 0;
+  bare = flags == 3;
   coded_layers = levels = 0;
   if (compact) {
     SM_RETURN_IF_ERROR(r->GetU8(&coded_layers));

@@ -4,7 +4,7 @@
 // section"): the quantization of the control points, the corner control
 // points, the layer table and the JPEG 2000 codestream of the control image.
 //
-//   u8 flags (bit 0, 1.8: compact codestream) | u8 gutter | [compact: u8 layers | u8 levels] |
+//   u8 flags (1, 1.8: compact codestream; 3, 1.9: bare) | u8 gutter | [compact: u8 layers | u8 levels] |
 //   f32 min x y z | f32 range | f32 residual range |
 //   u8 corner bits | varint corner bytes | corners | varint layers |
 //   varint layer end (codestream bytes up to the end of layer k) x layers |
@@ -30,6 +30,10 @@ constexpr uint32_t kMaxLayers = 16;  // JPEG 2000 quality layers
 // The stream minor version from which the control section may leave the
 // codestream's SOC, SIZ and COD out (flags bit 0; every 1.8 encoder does).
 constexpr int kCompactCodestreamMinor = 8;
+// The minor version from which it may also leave out QCD, SOT and SOD, so
+// that the codestream starts with its first packet (flags 3; every 1.9
+// encoder does).
+constexpr int kBareCodestreamMinor = 9;
 constexpr uint8_t kMaxLevels = 32;  // JPEG 2000 decomposition levels
 
 struct ControlHeader {
@@ -40,6 +44,9 @@ struct ControlHeader {
   // Stream 1.8, flags bit 0: the codestream leaves out SOC, SIZ and COD
   // (J2kMainHeader of the image's shape, `coded_layers` and `levels`).
   bool compact = false;
+  // Stream 1.9, flags 3 (compact too): it also leaves out QCD, SOT and SOD
+  // (J2kBareHeader).
+  bool bare = false;
   uint8_t coded_layers = 0, levels = 0;
 
   // The residual samples' box: centred on zero, kSampleBits.
@@ -55,7 +62,7 @@ struct ControlHeader {
   // Checks every field (flags, gutter, boxes, corner precision, a layer
   // table of at most kMaxLayers non-decreasing ends up to 2^31) and leaves
   // `r` at the codestream. `minor`: the stream's (a compact codestream
-  // needs 1.8). Safe on untrusted input.
+  // needs 1.8, a bare one 1.9). Safe on untrusted input.
   Status Read(ByteReader* r, int minor);
 };
 

@@ -427,6 +427,7 @@ Status EncodeBsplineControl(const BsplineAnalysis& A, const EncodeOptions& optio
   h.corners = A.corner_coded;
   h.layer_end = j2k.layer_end;
   h.compact = j2k.compact;
+  h.bare = j2k.bare;
   h.coded_layers = uint8_t(j2k.coded_layers);
   h.levels = uint8_t(j2k.levels);
   ByteWriter cw;

@@ -121,10 +121,12 @@ Status DecodeGeometryBspline(ByteReader* pr, ByteReader* cr, ByteReader* rr, int
     }
     clock->Lap(&DecodeTimings::parameterize);
     const ImageShape shape{g.width(), g.height(), 3, kSampleBits};
-    // A compact codestream (1.8) starts after COD: its SOC, SIZ and COD
-    // follow from the image's shape and the two bytes of the header.
-    const std::vector<uint8_t> header =
-        h.compact ? J2kMainHeader(shape, h.coded_layers, h.levels) : std::vector<uint8_t>();
+    // A compact codestream (1.8) starts after COD, a bare one (1.9) with
+    // its first packet: what they leave out follows from the image's shape
+    // and the two bytes of the header.
+    const std::vector<uint8_t> header = h.bare      ? J2kBareHeader(shape, h.coded_layers, h.levels)
+                                        : h.compact ? J2kMainHeader(shape, h.coded_layers, h.levels)
+                                                    : std::vector<uint8_t>();
     SM_ASSIGN_OR_RETURN(std::vector<int32_t> img, DecodeJ2k(codestream, h.layer_end[size_t(use) - 1], shape, header));
     clock->Lap(&DecodeTimings::image);
     const std::vector<std::vector<double>> corners = DequantizeCorners(corner_q, h.box);

@@ -21,11 +21,14 @@ struct ImageShape {
 };
 
 struct J2kStream {
-  std::vector<uint8_t> bytes;      // main header (or, compact, its QCD only), SOT, packets; no EOC
+  std::vector<uint8_t> bytes;      // main header (compact: its QCD only; bare: none), SOT, packets; no EOC
   // Compact (stream 1.8): `bytes` leave out SOC, SIZ and COD, which are
   // J2kMainHeader(shape, coded_layers, levels) (held in `header`), and the
   // layer ends count from after them.
   bool compact = false;
+  // Bare (stream 1.9, implies compact): `bytes` also leave out QCD, SOT and
+  // SOD and start with the first packet; `header` is J2kBareHeader.
+  bool bare = false;
   uint32_t coded_layers = 0, levels = 0;  // COD's quality layers and decomposition levels
   std::vector<uint8_t> header;
   std::vector<uint32_t> layer_end; // bytes of the prefix holding layers 0..k
@@ -54,10 +57,20 @@ Status CheckJ2kHeader(const uint8_t* data, size_t size, const ImageShape& expect
 // `levels` decomposition levels, 64 x 64 code-blocks, the 9/7 wavelet.
 std::vector<uint8_t> J2kMainHeader(const ImageShape& shape, uint32_t layers, uint32_t levels);
 
+// QCD as OpenJPEG's encoder writes it for the 9/7 wavelet: 2 guard bits,
+// scalar expounded step sizes of 1 / (the norm of each subband's basis
+// functions), in the exponent and mantissa of ISO/IEC 15444-1 (spec,
+// "JPEG 2000 codestream").
+std::vector<uint8_t> J2kQuantization(int precision, uint32_t levels);
+
+// Everything before a bare codestream's first packet: J2kMainHeader, QCD,
+// then the one tile-part's SOT (Psot 0) and SOD.
+std::vector<uint8_t> J2kBareHeader(const ImageShape& shape, uint32_t layers, uint32_t levels);
+
 // Decodes a prefix (`size` bytes, ending at a layer boundary) of a stream
-// written by EncodeJ2k, after `header` (a compact stream's J2kMainHeader,
-// else empty). Safe on untrusted input: CheckJ2kHeader first, then
-// OpenJPEG's errors become a kCorrupt status.
+// written by EncodeJ2k, after `header` (a compact stream's J2kMainHeader, a
+// bare one's J2kBareHeader, else empty). Safe on untrusted input:
+// CheckJ2kHeader first, then OpenJPEG's errors become a kCorrupt status.
 Result<std::vector<int32_t>> DecodeJ2k(const uint8_t* data, size_t size, const ImageShape& expected,
                                        const std::vector<uint8_t>& header = {});
 

@@ -4,6 +4,7 @@
 #include <openjpeg.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstring>
 #include <memory>
 #include <string>
@@ -76,6 +77,58 @@ std::vector<uint8_t> J2kMainHeader(const ImageShape& shape, uint32_t layers, uin
   put(4, 1);                                      // and high
   put(0, 1);                                      // code-block style
   put(0, 1);                                      // the 9/7 irreversible wavelet
+  return h;
+}
+
+std::vector<uint8_t> J2kQuantization(int precision, uint32_t levels) {
+  // The norms of the 9/7 synthesis basis functions, per subband
+  // orientation (LL, HL, LH, HH) and level (0 holds the finest details);
+  // past the table, its last column. OpenJPEG's table (opj_dwt_norms_real,
+  // the details' last column repeated), which its encoder's step sizes come
+  // from.
+  static const double kNorm[4][10] = {
+      {1.000, 1.965, 4.177, 8.403, 16.90, 33.84, 67.69, 135.3, 270.6, 540.9},
+      {2.022, 3.989, 8.355, 17.04, 34.27, 68.63, 137.3, 274.6, 549.0, 549.0},
+      {2.022, 3.989, 8.355, 17.04, 34.27, 68.63, 137.3, 274.6, 549.0, 549.0},
+      {2.080, 3.865, 8.307, 17.18, 34.71, 69.59, 139.3, 278.6, 557.2, 557.2}};
+  const uint32_t bands = 3 * levels + 1;
+  std::vector<uint8_t> q;
+  q.reserve(5 + 2 * size_t(bands));
+  auto put = [&q](uint32_t v, int n) {
+    for (int i = n - 1; i >= 0; --i) q.push_back(uint8_t(v >> (8 * i)));
+  };
+  put(0xFF5C, 2);                 // QCD
+  put(3 + 2 * bands, 2);          // Lqcd
+  put((2 << 5) | 2, 1);           // Sqcd: 2 guard bits, scalar expounded
+  for (uint32_t b = 0; b < bands; ++b) {
+    // Band 0 is the LL of the coarsest level; then HL, LH, HH per level,
+    // coarsest first. Its norm's column: the band's level counted from 0
+    // (the finest details); LL's is `levels`.
+    const uint32_t orient = b == 0 ? 0 : (b - 1) % 3 + 1;
+    const uint32_t level = b == 0 ? levels : levels - 1 - (b - 1) / 3;
+    const uint32_t column = std::min(level, 9u);
+    // The step size 1 / norm in 13 fractional bits, as exponent (the
+    // precision plus 13, less the bits above the leading one) and 11-bit
+    // mantissa (ISO/IEC 15444-1, A.6.4).
+    const int32_t s = int32_t(std::floor(8192.0 / kNorm[orient][column]));
+    int log2 = 0;
+    while ((s >> (log2 + 1)) != 0) ++log2;
+    const int32_t n = 11 - log2;
+    const uint32_t mantissa = uint32_t(n < 0 ? s >> -n : s << n) & 0x7FF;
+    const uint32_t exponent = uint32_t(precision - (log2 - 13));
+    put((exponent << 11) | mantissa, 2);
+  }
+  return q;
+}
+
+std::vector<uint8_t> J2kBareHeader(const ImageShape& shape, uint32_t layers, uint32_t levels) {
+  std::vector<uint8_t> h = J2kMainHeader(shape, layers, levels);
+  const std::vector<uint8_t> q = J2kQuantization(shape.precision, levels);
+  h.insert(h.end(), q.begin(), q.end());
+  // SOT: Lsot 10, tile 0, Psot 0 (until EOC), tile-part 0 of 1; then SOD.
+  static const uint8_t kTilePart[14] = {0xFF, 0x90, 0x00, 0x0A, 0x00, 0x00, 0x00,
+                                        0x00, 0x00, 0x00, 0x00, 0x01, 0xFF, 0x93};
+  h.insert(h.end(), kTilePart, kTilePart + 14);
   return h;
 }
 

@@ -21,6 +21,14 @@ using namespace j2k_io;  // NOLINT: this file's OpenJPEG plumbing
 // length, registration, the letter.
 constexpr int kCommentBytes = 7;
 
+// `resolutions` or fewer: every resolution level needs at least one sample
+// in each direction.
+int UsedResolutions(const ImageShape& shape, int resolutions) {
+  int used = resolutions;
+  while (used > 1 && ((shape.width >> (used - 1)) == 0 || (shape.height >> (used - 1)) == 0)) --used;
+  return used;
+}
+
 // One encode with the first `layers` rate targets, `extra` bytes added to
 // the last one's budget. Returns the codestream.
 Result<std::vector<uint8_t>> EncodeOnce(const std::vector<int32_t>& samples, const ImageShape& shape,
@@ -51,12 +59,12 @@ Result<std::vector<uint8_t>> EncodeOnce(const std::vector<int32_t>& samples, con
   p.cp_disto_alloc = 1;
   const double raw = double(plane) * shape.components * ((shape.precision + 7) / 8);
   // OpenJPEG always writes a COM marker segment; a one-letter one, which
-  // EncodeJ2k strips. The budgets add the COM and (compact) the main header
-  // the stream leaves out. (OpenJPEG's allocation leaves out SOT and SOD, so
-  // a layer ends about 12 bytes above its target, as it always did; the
-  // rate control's fixed bytes have room for it.) A budget of the whole raw
-  // image or more is lossless (OpenJPEG: a rate of at most 1), and only a
-  // target of that much may become one.
+  // EncodeJ2k strips. The budgets add the COM and the header the stream
+  // leaves out (`header_allowance`). (OpenJPEG's allocation leaves out SOT
+  // and SOD, so where the stream keeps them a layer ends about 12 bytes
+  // above its target; the rate control's fixed bytes have room for it.) A
+  // budget of the whole raw image or more is lossless (OpenJPEG: a rate of
+  // at most 1), and only a target of that much may become one.
   char comment[] = "s";
   p.cp_comment = comment;
   for (size_t k = 0; k < layers; ++k) {
@@ -66,10 +74,7 @@ Result<std::vector<uint8_t>> EncodeOnce(const std::vector<int32_t>& samples, con
     p.tcp_rates[k] = float(raw / std::max(1.0, budget));
   }
   p.irreversible = 1;
-  // Every resolution level needs at least one sample in each direction.
-  int used = resolutions;
-  while (used > 1 && ((shape.width >> (used - 1)) == 0 || (shape.height >> (used - 1)) == 0)) --used;
-  p.numresolution = used;
+  p.numresolution = UsedResolutions(shape, resolutions);
   p.prog_order = OPJ_LRCP;
   p.tcp_mct = 0;
   p.cblockw_init = p.cblockh_init = 64;
@@ -117,30 +122,52 @@ size_t StripComments(std::vector<uint8_t>* cs, size_t sot) {
   return removed;
 }
 
-// With `compact`, the budgets count the main header a compact stream leaves
-// out, and EncodeJ2k fails with kUnsupported if OpenJPEG wrote another one.
+// What the stored codestream leaves out, which the decoder rebuilds.
+enum class Form {
+  kWhole,
+  kCompact,  // SOC, SIZ and COD (J2kMainHeader)
+  kBare,     // also QCD, SOT and SOD (J2kBareHeader)
+};
+
+// The budgets count the header `form` leaves out, and EncodeJ2kAs fails
+// with kUnsupported if OpenJPEG wrote another one.
 Result<J2kStream> EncodeJ2kAs(const std::vector<int32_t>& samples, const ImageShape& shape,
-                              const std::vector<uint32_t>& layer_bytes, int resolutions, bool compact) {
+                              const std::vector<uint32_t>& layer_bytes, int resolutions, Form form) {
   if (layer_bytes.empty() || layer_bytes.size() > 64) return InvalidArgument("JPEG 2000: 1 to 64 layers");
   J2kStream out;
-  // SOC, SIZ and COD: what a compact stream leaves out (their size does not
-  // depend on the layer count or levels).
-  const size_t h = J2kMainHeader(shape, 1, 0).size();
-  const size_t allowance = compact ? h : 0;
+  // What the form leaves out (its size does not depend on the layer count).
+  const uint32_t levels = uint32_t(UsedResolutions(shape, resolutions) - 1);
+  const size_t h = form == Form::kBare      ? J2kBareHeader(shape, 1, levels).size()
+                   : form == Form::kCompact ? J2kMainHeader(shape, 1, levels).size()
+                                            : 0;
+  // OpenJPEG's budgets leave out SOT and SOD already.
+  const size_t allowance = form == Form::kBare ? h - 14 : h;
   SM_ASSIGN_OR_RETURN(std::vector<uint8_t> full,
                       EncodeOnce(samples, shape, layer_bytes, layer_bytes.size(), resolutions, 0, allowance));
   if (full.size() < 14 || full[full.size() - 2] != 0xFF || full[full.size() - 1] != 0xD9) {
     return Internal("JPEG 2000: unexpected codestream end");
   }
-  // Compact: SOC, SIZ and COD must be what J2kMainHeader makes of the
-  // image's shape, COD's layer count and levels (checked before the layer
-  // search, which does not change them).
-  if (compact) {
-    if (full.size() < h || Be(&full[h - 14], 2) != 0xFF52) return Unsupported("JPEG 2000: another main header");
-    out.coded_layers = Be(&full[h - 14 + 6], 2);
-    out.levels = full[h - 14 + 9];
-    out.header = J2kMainHeader(shape, out.coded_layers, out.levels);
-    if (!std::equal(out.header.begin(), out.header.end(), full.begin())) {
+  // Compact or bare: the header must be what J2kMainHeader or
+  // J2kBareHeader makes of the image's shape, COD's layer count and levels,
+  // once the COM marker is stripped and Psot zeroed as below (checked before
+  // the layer search, which does not change it).
+  if (form != Form::kWhole) {
+    const size_t cod = J2kMainHeader(shape, 1, levels).size() - 14;
+    if (full.size() < cod + 14 || Be(&full[cod], 2) != 0xFF52) return Unsupported("JPEG 2000: another main header");
+    out.coded_layers = Be(&full[cod + 6], 2);
+    out.levels = full[cod + 9];
+    out.compact = true;
+    out.bare = form == Form::kBare;
+    out.header = out.bare ? J2kBareHeader(shape, out.coded_layers, out.levels)
+                          : J2kMainHeader(shape, out.coded_layers, out.levels);
+    std::vector<uint8_t> as_stored = full;
+    const size_t sot = FindSot(as_stored);
+    StripComments(&as_stored, sot);
+    const size_t stored_sot = FindSot(as_stored);
+    if (stored_sot == 0) return Unsupported("JPEG 2000: no tile-part");
+    for (int i = 0; i < 4; ++i) as_stored[stored_sot + 6 + i] = 0;
+    if (out.header.size() != h || as_stored.size() < h ||
+        !std::equal(out.header.begin(), out.header.end(), as_stored.begin())) {
       return Unsupported("JPEG 2000: another main header");
     }
   }
@@ -188,11 +215,10 @@ Result<J2kStream> EncodeJ2kAs(const std::vector<int32_t>& samples, const ImageSh
   const size_t sot = FindSot(full);
   if (sot == 0) return Internal("JPEG 2000: no tile-part");
   for (int i = 0; i < 4; ++i) full[sot + 6 + i] = 0;  // Psot = 0: until EOC
-  if (compact) {
-    // The stream leaves SOC, SIZ and COD out (checked above).
+  if (form != Form::kWhole) {
+    // The stream leaves the header out (checked above).
     full.erase(full.begin(), full.begin() + std::ptrdiff_t(h));
     for (uint32_t& e : out.layer_end) e -= uint32_t(h);
-    out.compact = true;
   }
   out.bytes = std::move(full);
   return out;
@@ -202,11 +228,13 @@ Result<J2kStream> EncodeJ2kAs(const std::vector<int32_t>& samples, const ImageSh
 
 Result<J2kStream> EncodeJ2k(const std::vector<int32_t>& samples, const ImageShape& shape,
                             const std::vector<uint32_t>& layer_bytes, int resolutions) {
-  Result<J2kStream> c = EncodeJ2kAs(samples, shape, layer_bytes, resolutions, true);
-  if (c.ok() || c.status().code() != StatusCode::kUnsupported) return c;
-  // Not the header J2kMainHeader describes (another OpenJPEG): the whole
-  // codestream, budgeted without the allowance.
-  return EncodeJ2kAs(samples, shape, layer_bytes, resolutions, false);
+  // Not the header J2kBareHeader or J2kMainHeader describes (another
+  // OpenJPEG): the next form, budgeted for what it leaves out.
+  for (Form form : {Form::kBare, Form::kCompact}) {
+    Result<J2kStream> c = EncodeJ2kAs(samples, shape, layer_bytes, resolutions, form);
+    if (c.ok() || c.status().code() != StatusCode::kUnsupported) return c;
+  }
+  return EncodeJ2kAs(samples, shape, layer_bytes, resolutions, Form::kWhole);
 }
 
 }  // namespace splinemesh

@@ -15,7 +15,7 @@
 
 namespace splinemesh {
 
-static_assert(kPatchBoundariesMinor == kBsplineStreamMinor, "every bspline stream codes its labels as boundaries");
+static_assert(kPatchBoundariesMinor <= kBsplineStreamMinor, "every bspline stream codes its labels as boundaries");
 
 namespace {
 

@@ -29,7 +29,7 @@ int SectionRank(uint8_t id) {
 uint8_t StreamMinor(GeometryMode mode, bool refined, bool local_frames) {
   if (mode == GeometryMode::kTg) return local_frames ? 6 : 0;
   (void)refined;
-  return kBsplineStreamMinor;  // the patch boundaries; 1.3 refinement and 1.7 splits within
+  return kBsplineStreamMinor;  // bare codestreams; 1.3 refinement and 1.7 splits within
 }
 
 const char* GeometryModeName(GeometryMode mode) {

@@ -63,14 +63,15 @@ struct Section {
   bool truncated = false;  // a control or refine section cut short (prefix decoding)
 };
 
-// Version 1.0 for mode tg (so that 1.0 decoders read it), 1.8 for bspline
-// (the patch boundaries; 1.1 to 1.7 streams still decode).
+// Version 1.0 for mode tg (so that 1.0 decoders read it), 1.9 for bspline
+// (bare codestreams; 1.1 to 1.8 streams still decode).
 void WriteStreamStart(ByteWriter* out, GeometryMode mode, bool refined = false, bool local_frames = false);
 // The minor version of every mode bspline stream the encoder writes (its
-// patches section codes the labels as boundaries, kPatchBoundariesMinor).
-constexpr uint8_t kBsplineStreamMinor = 8;
+// patches section codes the labels as boundaries, kPatchBoundariesMinor; its
+// control section may hold a bare codestream, kBareCodestreamMinor).
+constexpr uint8_t kBsplineStreamMinor = 9;
 // The minor version WriteStreamStart writes: mode tg 1.0, or 1.6 with local
-// frames; mode bspline 1.8, refined or not (`refined` is kept for the
+// frames; mode bspline 1.9, refined or not (`refined` is kept for the
 // callers; the attributes section no longer raises a bspline stream).
 uint8_t StreamMinor(GeometryMode mode, bool refined, bool local_frames = false);
 void WriteSection(ByteWriter* out, uint8_t id, const std::vector<uint8_t>& payload);
