@@ -537,11 +537,9 @@ TEST(Bspline, VertexErrorNeverRisesFromLayerToLayer) {
   // The last layer keeps its size and so its error, near enough.
   EXPECT_NEAR(after.back().max, before.back().max, 0.1 * before.back().max);
   // And its budget: both codestreams end at the last target, from below
-  // (OpenJPEG meets it a little more or less closely with other layers; 14
-  // bytes above it where the stream keeps SOT and SOD, which OpenJPEG's
-  // budgets leave out).
+  // (OpenJPEG meets it a little more or less closely with other layers).
   ASSERT_FALSE(enc->stats.bspline.layer_bytes.empty());
-  EXPECT_LE(enc->stats.bspline.layer_bytes.back(), o.control_bytes + 14);
+  EXPECT_LE(enc->stats.bspline.layer_bytes.back(), o.control_bytes);
   EXPECT_NEAR(double(enc->stats.bspline.layer_bytes.back()), double(unruled->stats.bspline.layer_bytes.back()),
               0.02 * o.control_bytes);
   auto dec = Decode(enc->bytes.data(), enc->bytes.size());

@@ -16,6 +16,8 @@
 #include <random>
 #include <sstream>
 
+#include "bspline/control_section.h"
+#include "bspline/j2k.h"
 #include "container/stream_format.h"
 #include "mesh_digest.h"
 #include "splinemesh/splinemesh.h"
@@ -367,6 +369,60 @@ TEST(Golden, BsplineStreamsOfVersions1_1To1_9) {
   ASSERT_FALSE(r.ok());
   EXPECT_EQ(r.status().code(), StatusCode::kCorrupt) << r.status().ToString();
   EXPECT_NE(r.status().message().find("split predictor"), std::string::npos) << r.status().ToString();
+}
+
+// A bare codestream is the compact one without the bytes J2kBareHeader
+// rebuilds: the 1.8 golden streams, their control codestreams cut by those
+// bytes (checked to be exactly J2kQuantization's QCD, then SOT and SOD),
+// flags 3, layer ends 45 bytes lower and version 1.9, decode to their 1.8
+// digests (the spec's QCD rule and the 1.8 codestream agree).
+TEST(Golden, BareCodestreamIsTheCompactOneCut) {
+  for (const char* name : {"bspline_v1_8", "refined_v1_8", "attributes_bspline_v1_8"}) {
+    SCOPED_TRACE(name);
+    const std::vector<uint8_t> golden = ReadGolden(name);
+    ASSERT_FALSE(golden.empty()) << "missing " << Path(name, ".splm");
+    std::vector<Section> sections;
+    ASSERT_TRUE(ReadSections(golden.data(), golden.size(), &sections).ok());
+    ByteWriter same, bare;
+    same.PutBytes(golden.data(), 6);
+    bare.PutBytes(golden.data(), 6);
+    std::vector<uint8_t> bare_bytes;
+    for (const Section& sec : sections) {
+      std::vector<uint8_t> payload(sec.data, sec.data + sec.size);
+      WriteSection(&same, sec.id, payload);
+      if (sec.id == kSectionControl) {
+        ByteReader r(sec.data, sec.size, "control");
+        ControlHeader h;
+        ASSERT_TRUE(h.Read(&r, 8).ok());
+        ASSERT_TRUE(h.compact && !h.bare);
+        const size_t cs = sec.size - r.remaining();
+        std::vector<uint8_t> cut = J2kQuantization(16, h.levels);
+        const uint8_t tile_part[14] = {0xFF, 0x90, 0, 10, 0, 0, 0, 0, 0, 0, 0, 1, 0xFF, 0x93};
+        cut.insert(cut.end(), tile_part, tile_part + 14);
+        ASSERT_GE(r.remaining(), cut.size());
+        ASSERT_TRUE(std::equal(cut.begin(), cut.end(), sec.data + cs)) << "not the QCD, SOT and SOD of the spec";
+        h.bare = true;
+        for (uint32_t& e : h.layer_end) e -= uint32_t(cut.size());
+        ByteWriter w;
+        h.Write(&w);
+        w.PutBytes(sec.data + cs + cut.size(), r.remaining() - cut.size());
+        payload = w.Take();
+      }
+      WriteSection(&bare, sec.id, payload);
+    }
+    ASSERT_EQ(same.bytes(), golden) << "the sections rebuilt as they were";
+    std::vector<uint8_t> b = bare.Take();
+    // 45 bytes fewer, and a byte or two of varints (the layer ends, the
+    // section's length) where they fall below a power of 128.
+    EXPECT_LE(b.size(), golden.size() - 45);
+    EXPECT_GE(b.size(), golden.size() - 45 - 4);
+    b[5] = 9;
+    uint64_t digest = 0;
+    std::ifstream(Path(name, ".digest")) >> std::hex >> digest;
+    auto dec = Decode(b.data(), b.size());
+    ASSERT_TRUE(dec.ok()) << dec.status().ToString();
+    EXPECT_EQ(Digest(*dec), digest);
+  }
 }
 
 // Damaged patches sections of mode bspline, coded face by face (1.1, 1.7)

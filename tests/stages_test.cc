@@ -327,13 +327,14 @@ TEST(ControlImage, LayersRoundTripAndRefine) {
 }
 
 // J2kQuantization is OpenJPEG's QCD at every level count, those past the
-// norm table's last column (9 levels and more) among them: the encoder
-// keeps the stream bare from 0 to 10 levels, and each decodes.
+// norm table's last columns (details from 9 levels, LL from 10) among
+// them: the encoder keeps the stream bare from 0 to 10 levels, and each
+// decodes.
 TEST(ControlImage, BareHeaderAtEveryLevelCount) {
   for (int resolutions = 1; resolutions <= 11; ++resolutions) {
     SCOPED_TRACE(resolutions);
     const uint32_t side = std::max(8u, 1u << (resolutions - 1));
-    const ImageShape shape{side, side / 2 + 3, 1, 16};
+    const ImageShape shape{side, side + 3, 1, 16};
     std::vector<int32_t> image(size_t(shape.width) * shape.height);
     for (size_t i = 0; i < image.size(); ++i) {
       image[i] = int32_t(32768 + 20000 * std::sin(0.05 * double(i % side)) * std::cos(0.07 * double(i / side)));
@@ -346,6 +347,47 @@ TEST(ControlImage, BareHeaderAtEveryLevelCount) {
     EXPECT_EQ(enc->levels, levels);
     auto dec = DecodeJ2k(enc->bytes.data(), enc->bytes.size(), shape, enc->header);
     ASSERT_TRUE(dec.ok()) << dec.status().ToString();
+  }
+}
+
+// The forms EncodeJ2k falls back to with another OpenJPEG (compact, then
+// whole) each leave out what they say, keep every layer decodable and meet
+// the targets from below (the whole and compact ones 14 bytes above, SOT
+// and SOD, which OpenJPEG's budgets leave out).
+TEST(ControlImage, EveryFormDecodes) {
+  const ImageShape shape{60, 40, 3, 16};
+  std::vector<int32_t> image(size_t(shape.width) * shape.height * 3);
+  for (size_t i = 0; i < image.size(); ++i) {
+    image[i] = int32_t(32768 + 15000 * std::sin(0.11 * double(i % 60)) * std::cos(0.09 * double(i / 60)));
+  }
+  const std::vector<uint32_t> targets = {300, 900, 2500};
+  struct Case {
+    J2kForm form;
+    size_t header;  // bytes left out
+    bool compact, bare;
+  };
+  for (const Case& c : {Case{J2kForm::kWhole, 0, false, false}, Case{J2kForm::kCompact, 65, true, false},
+                        Case{J2kForm::kBare, 110, true, true}}) {
+    SCOPED_TRACE(c.header);
+    auto enc = EncodeJ2kAs(image, shape, targets, 5, c.form);
+    ASSERT_TRUE(enc.ok()) << enc.status().ToString();
+    EXPECT_EQ(enc->header.size(), c.header);
+    EXPECT_EQ(enc->compact, c.compact);
+    EXPECT_EQ(enc->bare, c.bare);
+    EXPECT_EQ(CheckJ2kHeader(enc->bytes.data(), enc->bytes.size(), shape).ok(), c.header == 0)
+        << "only a whole codestream starts with SOC and SIZ";
+    ASSERT_EQ(enc->layer_end.size(), targets.size());
+    EXPECT_LE(enc->layer_end.back(), targets.back() + (c.bare ? 0 : 14));
+    EXPECT_GE(enc->layer_end.back(), targets.back() * 0.95);
+    double prev = 1e300;
+    for (uint32_t end : enc->layer_end) {
+      auto dec = DecodeJ2k(enc->bytes.data(), end, shape, enc->header);
+      ASSERT_TRUE(dec.ok()) << dec.status().ToString();
+      double se = 0;
+      for (size_t i = 0; i < image.size(); ++i) se += double((*dec)[i] - image[i]) * double((*dec)[i] - image[i]);
+      EXPECT_LT(se, prev);
+      prev = se;
+    }
   }
 }
 

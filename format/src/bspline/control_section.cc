@@ -66,7 +66,7 @@ size_t ControlHeader::MaxBytes(size_t corner_bytes, size_t layers) {
 void ControlHeader::Write(ByteWriter* w) const {
   w->PutU8(bare ? 3 : compact ? 1 : 0);  // flags
   w->PutU8(kGutter);
-  if (compact) {
+  if (compact || bare) {
     w->PutU8(coded_layers);
     w->PutU8(levels);
   }

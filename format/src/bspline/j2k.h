@@ -40,9 +40,22 @@ struct J2kStream {
 
 // `samples`: components planar, each width x height row-major, values in
 // [0, 2^precision). `layer_bytes`: increasing cumulative byte targets, one
-// per layer (the codec meets them approximately, from below).
+// per layer (the codec meets them approximately, from below). The stream
+// is bare if OpenJPEG wrote the header J2kBareHeader describes, else
+// compact if it wrote J2kMainHeader's, else whole.
 Result<J2kStream> EncodeJ2k(const std::vector<int32_t>& samples, const ImageShape& shape,
                             const std::vector<uint32_t>& layer_bytes, int resolutions);
+
+// What a stored codestream leaves out, which the decoder rebuilds.
+enum class J2kForm {
+  kWhole,
+  kCompact,  // SOC, SIZ and COD (J2kMainHeader)
+  kBare,     // also QCD, SOT and SOD (J2kBareHeader)
+};
+// EncodeJ2k in one form; kUnsupported if OpenJPEG wrote another header
+// than the form leaves out (EncodeJ2k then tries the next form).
+Result<J2kStream> EncodeJ2kAs(const std::vector<int32_t>& samples, const ImageShape& shape,
+                              const std::vector<uint32_t>& layer_bytes, int resolutions, J2kForm form);
 
 // kCorrupt unless the codestream starts with SOC and a SIZ marker of
 // `expected`'s size, components and unsigned precision, without

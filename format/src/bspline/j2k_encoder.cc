@@ -122,26 +122,20 @@ size_t StripComments(std::vector<uint8_t>* cs, size_t sot) {
   return removed;
 }
 
-// What the stored codestream leaves out, which the decoder rebuilds.
-enum class Form {
-  kWhole,
-  kCompact,  // SOC, SIZ and COD (J2kMainHeader)
-  kBare,     // also QCD, SOT and SOD (J2kBareHeader)
-};
+}  // namespace
 
-// The budgets count the header `form` leaves out, and EncodeJ2kAs fails
-// with kUnsupported if OpenJPEG wrote another one.
+// The budgets count the header `form` leaves out (j2k.h).
 Result<J2kStream> EncodeJ2kAs(const std::vector<int32_t>& samples, const ImageShape& shape,
-                              const std::vector<uint32_t>& layer_bytes, int resolutions, Form form) {
+                              const std::vector<uint32_t>& layer_bytes, int resolutions, J2kForm form) {
   if (layer_bytes.empty() || layer_bytes.size() > 64) return InvalidArgument("JPEG 2000: 1 to 64 layers");
   J2kStream out;
   // What the form leaves out (its size does not depend on the layer count).
   const uint32_t levels = uint32_t(UsedResolutions(shape, resolutions) - 1);
-  const size_t h = form == Form::kBare      ? J2kBareHeader(shape, 1, levels).size()
-                   : form == Form::kCompact ? J2kMainHeader(shape, 1, levels).size()
-                                            : 0;
+  const size_t h = form == J2kForm::kBare      ? J2kBareHeader(shape, 1, levels).size()
+                   : form == J2kForm::kCompact ? J2kMainHeader(shape, 1, levels).size()
+                                               : 0;
   // OpenJPEG's budgets leave out SOT and SOD already.
-  const size_t allowance = form == Form::kBare ? h - 14 : h;
+  const size_t allowance = form == J2kForm::kBare ? h - 14 : h;
   SM_ASSIGN_OR_RETURN(std::vector<uint8_t> full,
                       EncodeOnce(samples, shape, layer_bytes, layer_bytes.size(), resolutions, 0, allowance));
   if (full.size() < 14 || full[full.size() - 2] != 0xFF || full[full.size() - 1] != 0xD9) {
@@ -151,13 +145,13 @@ Result<J2kStream> EncodeJ2kAs(const std::vector<int32_t>& samples, const ImageSh
   // J2kBareHeader makes of the image's shape, COD's layer count and levels,
   // once the COM marker is stripped and Psot zeroed as below (checked before
   // the layer search, which does not change it).
-  if (form != Form::kWhole) {
+  if (form != J2kForm::kWhole) {
     const size_t cod = J2kMainHeader(shape, 1, levels).size() - 14;
     if (full.size() < cod + 14 || Be(&full[cod], 2) != 0xFF52) return Unsupported("JPEG 2000: another main header");
     out.coded_layers = Be(&full[cod + 6], 2);
     out.levels = full[cod + 9];
     out.compact = true;
-    out.bare = form == Form::kBare;
+    out.bare = form == J2kForm::kBare;
     out.header = out.bare ? J2kBareHeader(shape, out.coded_layers, out.levels)
                           : J2kMainHeader(shape, out.coded_layers, out.levels);
     std::vector<uint8_t> as_stored = full;
@@ -215,7 +209,7 @@ Result<J2kStream> EncodeJ2kAs(const std::vector<int32_t>& samples, const ImageSh
   const size_t sot = FindSot(full);
   if (sot == 0) return Internal("JPEG 2000: no tile-part");
   for (int i = 0; i < 4; ++i) full[sot + 6 + i] = 0;  // Psot = 0: until EOC
-  if (form != Form::kWhole) {
+  if (form != J2kForm::kWhole) {
     // The stream leaves the header out (checked above).
     full.erase(full.begin(), full.begin() + std::ptrdiff_t(h));
     for (uint32_t& e : out.layer_end) e -= uint32_t(h);
@@ -224,17 +218,15 @@ Result<J2kStream> EncodeJ2kAs(const std::vector<int32_t>& samples, const ImageSh
   return out;
 }
 
-}  // namespace
-
 Result<J2kStream> EncodeJ2k(const std::vector<int32_t>& samples, const ImageShape& shape,
                             const std::vector<uint32_t>& layer_bytes, int resolutions) {
   // Not the header J2kBareHeader or J2kMainHeader describes (another
   // OpenJPEG): the next form, budgeted for what it leaves out.
-  for (Form form : {Form::kBare, Form::kCompact}) {
+  for (J2kForm form : {J2kForm::kBare, J2kForm::kCompact}) {
     Result<J2kStream> c = EncodeJ2kAs(samples, shape, layer_bytes, resolutions, form);
     if (c.ok() || c.status().code() != StatusCode::kUnsupported) return c;
   }
-  return EncodeJ2kAs(samples, shape, layer_bytes, resolutions, Form::kWhole);
+  return EncodeJ2kAs(samples, shape, layer_bytes, resolutions, J2kForm::kWhole);
 }
 
 }  // namespace splinemesh
