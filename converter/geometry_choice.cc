@@ -175,9 +175,12 @@ double FinalNormalDeviation(const Trial& t) { return t.distortion.empty() ? 0 : 
 // metrics/distortion.h) is more than kNoisier times another's, and more
 // than kNoisierDegrees above it, is visibly noisier: it loses to that one
 // whatever its Hausdorff error. (A coarse refinement of a tiny base can
-// have the lower Hausdorff error and look speckled all over.)
+// have the lower Hausdorff error and look speckled all over.) Below a
+// degree no shading shows the difference: at 0.5 degrees a B-spline stream
+// of the flat alligator (0.64 degrees, 1.18% Hausdorff) lost to mode tg's
+// (0.00 degrees on its plane, 3.24%).
 constexpr double kNoisier = 1.25;
-constexpr double kNoisierDegrees = 0.5;
+constexpr double kNoisierDegrees = 1.0;
 bool VisiblyNoisier(const Trial& a, const Trial& b) {
   const double na = FinalNormalDeviation(a), nb = FinalNormalDeviation(b);
   return na > kNoisier * nb && na > nb + kNoisierDegrees;

@@ -36,8 +36,8 @@ double NormalDeviation(const Mesh& ref, const Mesh& test) {
   return d.ok() ? d->normal_deviation : 1e30;
 }
 
-// geometry_choice.cc's visual guard: more than 1.25 times and 0.5 degrees.
-bool VisiblyNoisier(double a, double b) { return a > 1.25 * b && a > b + 0.5; }
+// geometry_choice.cc's visual guard: more than 1.25 times and 1 degree.
+bool VisiblyNoisier(double a, double b) { return a > 1.25 * b && a > b + 1.0; }
 
 TEST(GeometryChoice, TgAtRateTakesTheLargestQpThatFits) {
   const Mesh m = TestMesh();
