@@ -1,6 +1,7 @@
 // Copyright 2026 The splinemesh Authors. Licensed under the Apache License 2.0.
 #include "bspline/reconstruct.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <string>
@@ -44,7 +45,15 @@ Status ParameterizePatches(const Patches& P, const std::vector<std::vector<FaceI
   maps->ms.assign(P.num_patches, 0.0);
   maps->triangles.assign(keep_triangles ? P.num_patches : 0, {});
   const std::vector<uint32_t> local = LocalFaceIndex(faces, P.face_patch.size());
-  return ParallelFor(P.num_patches, 0, [&](uint32_t p) -> Status {
+  // Largest patches first, so that no thread is left with a large one at
+  // the end (each patch's work depends only on the patch: the same maps
+  // whatever the order and thread count).
+  std::vector<uint32_t> order(P.num_patches);
+  for (uint32_t p = 0; p < P.num_patches; ++p) order[p] = p;
+  std::stable_sort(order.begin(), order.end(),
+                   [&](uint32_t a, uint32_t b) { return faces[a].size() > faces[b].size(); });
+  return ParallelFor(P.num_patches, 0, [&](uint32_t i) -> Status {
+    const uint32_t p = order[i];
     const PatchDisc d = BuildPatchDisc(P.surface, P.face_patch, p, faces[p], P.cut, &local);
     if (!d.is_disc()) return Corrupt("patches: patch " + std::to_string(p) + " is not a disc");
     const auto t0 = std::chrono::steady_clock::now();
