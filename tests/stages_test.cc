@@ -21,6 +21,7 @@
 #include "bspline/parameterization.h"
 #include "bspline/patch_disc.h"
 #include "bspline/patches_section.h"
+#include "bspline/reconstruct.h"
 #include "bspline/segmentation.h"
 #include "connectivity/manifold.h"
 #include "connectivity/surface.h"
@@ -249,6 +250,28 @@ TEST(Segmentation, PatchesAreCutDiscs) {
       }
     }
   }
+}
+
+// ParameterizePatches works on the largest patches first but reports the
+// lowest failing patch, as the spec's decoding rules say: here patch 0
+// (two faces apart) and patch 1 (the rest of a closed sphere, an annulus)
+// are both no discs, and patch 1, the larger, runs first.
+TEST(PatchDisc, TheLowestFailingPatchIsReported) {
+  const Mesh m = test::Icosphere(2);
+  Patches P;
+  P.surface = SurfaceOf(m);
+  P.num_patches = 3;
+  P.grid = 6;
+  P.face_patch.assign(P.surface.num_faces(), 1);
+  P.face_patch[0] = 0;
+  P.face_patch[P.surface.num_faces() - 1] = 0;
+  P.face_patch[P.surface.num_faces() / 2] = 2;  // a one-face patch: a disc
+  P.cut.assign(P.surface.corners.size(), 0);
+  PatchMaps maps;
+  const Status st = ParameterizePatches(P, FacesByPatch(P.face_patch, P.num_patches), &maps);
+  ASSERT_FALSE(st.ok());
+  EXPECT_EQ(st.code(), StatusCode::kCorrupt);
+  EXPECT_NE(st.message().find("patch 0 "), std::string::npos) << st.ToString();
 }
 
 // ------------------------------------------------------------ control images

@@ -45,15 +45,7 @@ Status ParameterizePatches(const Patches& P, const std::vector<std::vector<FaceI
   maps->ms.assign(P.num_patches, 0.0);
   maps->triangles.assign(keep_triangles ? P.num_patches : 0, {});
   const std::vector<uint32_t> local = LocalFaceIndex(faces, P.face_patch.size());
-  // Largest patches first, so that no thread is left with a large one at
-  // the end (each patch's work depends only on the patch: the same maps
-  // whatever the order and thread count).
-  std::vector<uint32_t> order(P.num_patches);
-  for (uint32_t p = 0; p < P.num_patches; ++p) order[p] = p;
-  std::stable_sort(order.begin(), order.end(),
-                   [&](uint32_t a, uint32_t b) { return faces[a].size() > faces[b].size(); });
-  return ParallelFor(P.num_patches, 0, [&](uint32_t i) -> Status {
-    const uint32_t p = order[i];
+  auto one = [&](uint32_t p) -> Status {
     const PatchDisc d = BuildPatchDisc(P.surface, P.face_patch, p, faces[p], P.cut, &local);
     if (!d.is_disc()) return Corrupt("patches: patch " + std::to_string(p) + " is not a disc");
     const auto t0 = std::chrono::steady_clock::now();
@@ -64,7 +56,24 @@ Status ParameterizePatches(const Patches& P, const std::vector<std::vector<FaceI
     maps->boundary[p] = uint32_t(d.loops[0].size());
     if (keep_triangles) maps->triangles[p] = d.corner_wedge;
     return Status::Ok();
+  };
+  // Largest patches first, so that no thread is left with a large one at
+  // the end (each patch's work depends only on the patch: the same maps
+  // whatever the order and thread count); the error reported is the lowest
+  // failing patch's, as the spec says.
+  std::vector<uint32_t> order(P.num_patches);
+  for (uint32_t p = 0; p < P.num_patches; ++p) order[p] = p;
+  std::stable_sort(order.begin(), order.end(),
+                   [&](uint32_t a, uint32_t b) { return faces[a].size() > faces[b].size(); });
+  std::vector<Status> status(P.num_patches);
+  (void)ParallelFor(P.num_patches, 0, [&](uint32_t i) -> Status {
+    status[order[i]] = one(order[i]);
+    return Status::Ok();
   });
+  for (const Status& st : status) {
+    if (!st.ok()) return st;
+  }
+  return Status::Ok();
 }
 
 std::vector<uint8_t> EvaluatedVertices(const PatchMaps& maps, uint32_t num_welded) {
