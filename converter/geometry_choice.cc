@@ -38,7 +38,7 @@ using Clock = std::chrono::steady_clock;
 // bspline, the images).
 class Coder {
  public:
-  Coder(const Mesh& mesh, const EncodeOptions& options) : mesh_(mesh), options_(options) {}
+  Coder(const Mesh& mesh, const EncodeOptions& options) : mesh_(mesh), reference_(mesh), options_(options) {}
 
   // Creates the session of this mode and layout now (so that it can be
   // made while another runs). Thread-safe like Run.
@@ -85,6 +85,8 @@ class Coder {
     return Status::Ok();
   }
   const Mesh& mesh() const { return mesh_; }
+  // The input, prepared once for measuring every candidate against it.
+  const DistortionReference& reference() const { return reference_; }
   // Frees the session of this mode and layout. Not while another thread
   // may use it (Run keeps a pointer to it).
   void Drop(const EncodeOptions& options) {
@@ -130,6 +132,7 @@ class Coder {
     return s;
   }
   const Mesh& mesh_;
+  DistortionReference reference_;
   EncodeOptions options_;
   std::map<std::tuple<int, uint32_t, int>, std::unique_ptr<Session>> sessions_;
   std::mutex mutex_;         // guards sessions_
@@ -147,13 +150,14 @@ DistortionOptions RankingSamples(const Mesh& mesh) {
   return sparse;
 }
 
-Status Measure(const Mesh& mesh, Trial* t, const DistortionOptions& dopt = DistortionOptions(),
+Status Measure(const DistortionReference& reference, Trial* t, const DistortionOptions& dopt = DistortionOptions(),
                bool last_only = false) {
   t->distortion.clear();
   DistortionOptions with_map = dopt;
   with_map.vertex_map = &t->encoded.vertex_map;
+  with_map.face_map = &t->encoded.face_map;  // bounds the searches: faster, the same figures
   if (t->encoded.layer_positions.empty() || last_only) {
-    SM_ASSIGN_OR_RETURN(Distortion d, MeasureDistortion(mesh, t->decoded, with_map));
+    SM_ASSIGN_OR_RETURN(Distortion d, MeasureDistortion(reference, t->decoded, with_map));
     t->distortion.push_back(d);
     return Status::Ok();
   }
@@ -161,7 +165,7 @@ Status Measure(const Mesh& mesh, Trial* t, const DistortionOptions& dopt = Disto
   layer.indices = t->decoded.indices;
   for (const std::vector<float>& pos : t->encoded.layer_positions) {
     layer.positions = pos;
-    SM_ASSIGN_OR_RETURN(Distortion d, MeasureDistortion(mesh, layer, with_map));
+    SM_ASSIGN_OR_RETURN(Distortion d, MeasureDistortion(reference, layer, with_map));
     t->distortion.push_back(d);
   }
   return Status::Ok();
@@ -314,7 +318,7 @@ Result<Trial> TgAtError(Coder& coder, const EncodeOptions& options, double max_e
     if (it == tried.end()) {
       o.position_bits = qp;
       SM_ASSIGN_OR_RETURN(Trial t, coder.Run(o));
-      SM_RETURN_IF_ERROR(Measure(coder.mesh(), &t));
+      SM_RETURN_IF_ERROR(Measure(coder.reference(), &t));
       it = tried.emplace(qp, std::move(t)).first;
     }
     return FinalHausdorff(it->second);
@@ -404,7 +408,7 @@ Result<Trial> FittingLayoutAtRate(Coder& coder, const EncodeOptions& o, uint64_t
       coder.Drop(c);
       continue;
     }
-    SM_RETURN_IF_ERROR(Measure(coder.mesh(), &*t, sparse, true));
+    SM_RETURN_IF_ERROR(Measure(coder.reference(), &*t, sparse, true));
     note += " " + LayoutName(*t) + " " + Percent(FinalHausdorff(*t)) + ",";
     if (!best || FinalHausdorff(*t) < FinalHausdorff(*best)) {
       if (best) coder.Drop(best->options);
@@ -433,7 +437,7 @@ Result<Trial> BsplineAtRate(Coder& coder, const EncodeOptions& options, uint64_t
   if (others.empty()) return best;
   // Ranking needs no dense sampling; callers measure the winner as they need.
   const DistortionOptions sparse = RankingSamples(coder.mesh());
-  SM_RETURN_IF_ERROR(Measure(coder.mesh(), &best, sparse, true));
+  SM_RETURN_IF_ERROR(Measure(coder.reference(), &best, sparse, true));
   std::string note = "bspline layouts at " + std::to_string(bytes) + " bytes: " + LayoutName(best) + " " +
                      Percent(FinalHausdorff(best));
   for (const auto& [patches, grid] : others) {
@@ -445,7 +449,7 @@ Result<Trial> BsplineAtRate(Coder& coder, const EncodeOptions& options, uint64_t
       note += ", " + std::to_string(patches) + "x" + std::to_string(grid) + "^2 failed";
       continue;
     }
-    SM_RETURN_IF_ERROR(Measure(coder.mesh(), &*t, sparse, true));
+    SM_RETURN_IF_ERROR(Measure(coder.reference(), &*t, sparse, true));
     note += ", " + LayoutName(*t) + " " + Percent(FinalHausdorff(*t));
     // Within the byte target either way; the lower Hausdorff wins. The
     // loser's session is freed (memory grows with the mesh).
@@ -545,7 +549,7 @@ Result<Trial> RefinedAtRate(Coder& coder, const EncodeOptions& layout, bool chos
   // them together (PickAtRate), which pairwise swaps cannot do.
   std::vector<Trial> candidates;
   auto consider = [&](Trial t, const std::string& what) -> Status {
-    if (t.distortion.empty()) SM_RETURN_IF_ERROR(Measure(coder.mesh(), &t, sparse, true));
+    if (t.distortion.empty()) SM_RETURN_IF_ERROR(Measure(coder.reference(), &t, sparse, true));
     note += (note.empty() ? "" : ", ") + what + " " + std::to_string(t.encoded.bytes.size()) + " bytes " +
             Percent(FinalHausdorff(t)) + " " + Degrees(FinalNormalDeviation(t));
     candidates.push_back(std::move(t));
@@ -582,7 +586,7 @@ Result<Trial> RefinedAtRate(Coder& coder, const EncodeOptions& layout, bool chos
             coder, base_options[i], bytes, 2, 20, 8,
             [](EncodeOptions* e, double q, const MeshScale& m) { e->refine_step = StepAt(m, q); }, sc);
         if (fit.ok() && *fit) {
-          const Status st = Measure(coder.mesh(), &(*fit)->first, sparse, true);
+          const Status st = Measure(coder.reference(), &(*fit)->first, sparse, true);
           if (!st.ok()) fit = st;
         }
         fits[i] = std::move(fit);
@@ -653,7 +657,7 @@ Result<Trial> RunProbe(Coder& coder, const EncodeOptions& o) {
     probe.layer_bytes.push_back(uint32_t(std::lround(lo * std::pow(hi / lo, k / double(kProbeLayers - 1)))));
   }
   SM_ASSIGN_OR_RETURN(Trial t, coder.Run(probe));
-  SM_RETURN_IF_ERROR(Measure(coder.mesh(), &t, RankingSamples(coder.mesh())));
+  SM_RETURN_IF_ERROR(Measure(coder.reference(), &t, RankingSamples(coder.mesh())));
   return t;
 }
 
@@ -747,7 +751,7 @@ Result<Trial> BsplineAtError(Coder& coder, const EncodeOptions& options, double 
   for (int grow = 0;; ++grow) {
     o.control_bytes = good;
     SM_ASSIGN_OR_RETURN(best, coder.Run(o));
-    SM_RETURN_IF_ERROR(Measure(coder.mesh(), &best, DistortionOptions(), true));
+    SM_RETURN_IF_ERROR(Measure(coder.reference(), &best, DistortionOptions(), true));
     if (FinalHausdorff(best) <= max_error) break;
     if (grow == 8) {
       return InvalidArgument("mode bspline could not get within " + Percent(max_error) + " (reached " +
@@ -760,7 +764,7 @@ Result<Trial> BsplineAtError(Coder& coder, const EncodeOptions& options, double 
   for (int step = 0; step < 4 && good - bad > std::max<uint32_t>(16, good / 32); ++step) {
     o.control_bytes = bad + (good - bad) / 2;
     SM_ASSIGN_OR_RETURN(Trial c, coder.Run(o));
-    SM_RETURN_IF_ERROR(Measure(coder.mesh(), &c, DistortionOptions(), true));
+    SM_RETURN_IF_ERROR(Measure(coder.reference(), &c, DistortionOptions(), true));
     if (FinalHausdorff(c) <= max_error) {
       good = o.control_bytes;
       best = std::move(c);
@@ -786,7 +790,7 @@ Result<Trial> RefinedAtError(Coder& coder, const EncodeOptions& layout, bool cho
   char buf[160];
   auto within = [&](Trial* t) -> Result<bool> {
     if (vertex_bound && VertexError(coder.mesh(), *t, sc.diagonal) > max_error) return false;
-    SM_RETURN_IF_ERROR(Measure(coder.mesh(), t, DistortionOptions(), true));
+    SM_RETURN_IF_ERROR(Measure(coder.reference(), t, DistortionOptions(), true));
     return FinalHausdorff(*t) <= max_error;
   };
   auto keep = [&](Trial t, const std::string& what) {
@@ -847,7 +851,7 @@ Result<Trial> TgAtVertexBound(Coder& coder, const EncodeOptions& options, double
     SM_ASSIGN_OR_RETURN(Trial t, coder.Run(o));
     if (!t.verified) SM_RETURN_IF_ERROR(Coder::Verify(&t));
     if (VertexError(coder.mesh(), t, sc.diagonal) <= max_error) {
-      SM_RETURN_IF_ERROR(Measure(coder.mesh(), &t));
+      SM_RETURN_IF_ERROR(Measure(coder.reference(), &t));
       return t;
     }
   }
@@ -880,7 +884,7 @@ Result<Trial> BsplineBestAtRate(Coder& coder, const EncodeOptions& options, uint
     return plain;
   }
   const DistortionOptions sparse = RankingSamples(coder.mesh());
-  SM_RETURN_IF_ERROR(Measure(coder.mesh(), &plain, sparse, true));
+  SM_RETURN_IF_ERROR(Measure(coder.reference(), &plain, sparse, true));
   const EncodeOptions layout = plain.options;
   SM_ASSIGN_OR_RETURN(Trial best, RefinedAtRate(coder, layout, LayoutChosen(options), bytes, std::move(plain),
                                                 ScaleOf(coder.mesh())));
@@ -929,7 +933,7 @@ Result<Trial> LayersAtErrors(Coder& coder, const EncodeOptions& options, const s
   // layer still above its bound gets more bytes (an earlier one 15%, while
   // it stays before the next layer; the last 2%), up to four times.
   for (int pass = 0;; ++pass) {
-    SM_RETURN_IF_ERROR(Measure(coder.mesh(), &t));
+    SM_RETURN_IF_ERROR(Measure(coder.reference(), &t));
     if (pass == 4 || t.distortion.size() != ends.size()) break;
     bool grown = false;
     for (size_t k = 0; k < ends.size(); ++k) {
@@ -1026,8 +1030,8 @@ class TgSearcher : public ModeSearcher {
     if (!try_local_ || !grid.ok()) return grid;
     Result<Trial> local = TgAtRate(coder_, Local(), bytes);
     if (!local.ok()) return grid;
-    auto grid_measure = std::async(std::launch::async, [&] { return Measure(coder_.mesh(), &*grid); });
-    const Status local_status = Measure(coder_.mesh(), &*local);
+    auto grid_measure = std::async(std::launch::async, [&] { return Measure(coder_.reference(), &*grid); });
+    const Status local_status = Measure(coder_.reference(), &*local);
     SM_RETURN_IF_ERROR(grid_measure.get());
     SM_RETURN_IF_ERROR(local_status);
     const bool pick_local = PickAtRate({&*grid, &*local}) == 1;
@@ -1115,7 +1119,7 @@ struct Pick {
 // Within an error bound: the smaller stream. At a rate (with none: at the
 // size of tg's default stream): the lower Hausdorff error, a larger bspline
 // stream only if it also beats tg's curve at its own size.
-Result<Pick> CompareModes(const Mesh& mesh, Coder& coder, ModeSearcher& tg_search, ModeSearcher& bs_search,
+Result<Pick> CompareModes(Coder& coder, ModeSearcher& tg_search, ModeSearcher& bs_search,
                           const GeometryGoal& goal, uint64_t rate) {
   if (goal.max_error > 0) {
     Result<Trial> tg = tg_search.Within(goal.max_error, goal.vertex_bound);
@@ -1137,21 +1141,21 @@ Result<Pick> CompareModes(const Mesh& mesh, Coder& coder, ModeSearcher& tg_searc
                            bs.status().message());
   }
   if (!bs.ok()) {
-    SM_RETURN_IF_ERROR(Measure(mesh, &*tg));
+    SM_RETURN_IF_ERROR(Measure(coder.reference(), &*tg));
     // The reason first: a braced list initializes in order, and the trial
     // is moved from before a later clause would read it.
     std::string why = "auto: " + Describe(*tg) + " (bspline: " + bs.status().message() + ")";
     return Pick{std::move(*tg), std::move(why)};
   }
   if (!tg.ok()) {
-    SM_RETURN_IF_ERROR(Measure(mesh, &*bs, DistortionOptions(), true));
+    SM_RETURN_IF_ERROR(Measure(coder.reference(), &*bs, DistortionOptions(), true));
     std::string why = "auto: " + Describe(*bs) + " (tg: " + tg.status().message() + ")";
     return Pick{std::move(*bs), std::move(why)};
   }
   {
     // Both at once (independent).
-    auto tg_measure = std::async(std::launch::async, [&] { return tg->distortion.empty() ? Measure(mesh, &*tg) : Status::Ok(); });
-    const Status bs_status = Measure(mesh, &*bs, DistortionOptions(), true);
+    auto tg_measure = std::async(std::launch::async, [&] { return tg->distortion.empty() ? Measure(coder.reference(), &*tg) : Status::Ok(); });
+    const Status bs_status = Measure(coder.reference(), &*bs, DistortionOptions(), true);
     const Status tg_status = tg_measure.get();
     SM_RETURN_IF_ERROR(tg_status);
     SM_RETURN_IF_ERROR(bs_status);
@@ -1166,7 +1170,7 @@ Result<Pick> CompareModes(const Mesh& mesh, Coder& coder, ModeSearcher& tg_searc
     EncodeOptions next = tg->options;
     next.position_bits += 1;
     SM_ASSIGN_OR_RETURN(Trial t1, coder.Run(next));
-    SM_RETURN_IF_ERROR(Measure(mesh, &t1));
+    SM_RETURN_IF_ERROR(Measure(coder.reference(), &t1));
     const double b0 = double(tg->encoded.bytes.size()), b1 = double(t1.encoded.bytes.size());
     const double e0 = std::log(std::max(FinalHausdorff(*tg), 1e-300)), e1 = std::log(std::max(FinalHausdorff(t1), 1e-300));
     const double at = b1 > b0 ? std::exp(e0 + (e1 - e0) * (double(bs->encoded.bytes.size()) - b0) / (b1 - b0))
@@ -1309,7 +1313,7 @@ Result<ChosenGeometry> ChooseAndEncodeAtGoal(const Mesh& mesh, const EncodeOptio
     Coder coder(mesh, o);
     SM_ASSIGN_OR_RETURN(Trial t, coder.Run(o));
     const size_t layers = std::max<size_t>(1, t.encoded.layer_positions.size());
-    if (goal.measure && t.distortion.size() != layers) SM_RETURN_IF_ERROR(Measure(mesh, &t));
+    if (goal.measure && t.distortion.size() != layers) SM_RETURN_IF_ERROR(Measure(coder.reference(), &t));
     return Finish(std::move(t), "");
   }
   const bool try_bspline = !goal.auto_mode || mesh.num_vertices() >= goal.auto_min_vertices;
@@ -1322,7 +1326,7 @@ Result<ChosenGeometry> ChooseAndEncodeAtGoal(const Mesh& mesh, const EncodeOptio
   Coder coder(mesh, options);
   auto measured = [&](Trial t, std::string why) -> Result<ChosenGeometry> {
     const size_t layers = std::max<size_t>(1, t.encoded.layer_positions.size());
-    if (goal.measure && t.distortion.size() != layers) SM_RETURN_IF_ERROR(Measure(mesh, &t));
+    if (goal.measure && t.distortion.size() != layers) SM_RETURN_IF_ERROR(Measure(coder.reference(), &t));
     if (!t.note.empty()) why = why.empty() ? t.note : why + "; " + t.note;
     return Finish(std::move(t), std::move(why));
   };
@@ -1347,7 +1351,7 @@ Result<ChosenGeometry> ChooseAndEncodeAtGoal(const Mesh& mesh, const EncodeOptio
                             std::to_string(goal.auto_min_vertices) + " that bspline patches need)";
     return measured(std::move(t), why);
   }
-  SM_ASSIGN_OR_RETURN(Pick pick, CompareModes(mesh, coder, tg, bs, goal, rate));
+  SM_ASSIGN_OR_RETURN(Pick pick, CompareModes(coder, tg, bs, goal, rate));
   return measured(std::move(pick.trial), pick.why);
 }
 

@@ -53,9 +53,10 @@ double SectionBits(const StreamStats& s, const std::string& prefix) {
 }
 
 // One Encode and Decode with `o` into p (times, bytes, the bits per vertex
-// of connectivity and geometry, the decoded mesh) and its vertex map.
+// of connectivity and geometry, the decoded mesh) and its vertex and face
+// maps.
 Result<StreamStats> EncodeAndDecode(const Mesh& mesh, const EncodeOptions& o, ComparePoint* p,
-                                    std::vector<uint32_t>* map) {
+                                    std::vector<uint32_t>* map, std::vector<uint32_t>* face_map) {
   const double nv = std::max<uint32_t>(1, mesh.num_vertices());
   const auto t0 = Clock::now();
   SM_ASSIGN_OR_RETURN(EncodedMesh e, Encode(mesh, o));
@@ -68,6 +69,7 @@ Result<StreamStats> EncodeAndDecode(const Mesh& mesh, const EncodeOptions& o, Co
   p->connectivity_bpv = conn / nv;
   p->geometry_bpv = (8.0 * double(p->bytes) - conn) / nv;
   *map = std::move(e.vertex_map);
+  *face_map = std::move(e.face_map);
   return std::move(e.stats);
 }
 
@@ -76,6 +78,7 @@ Status RunJob(const Mesh& mesh, const Job& job, bool want_raw, bool want_zstd, s
   ComparePoint p;
   p.codec = job.codec;
   std::vector<uint32_t> map;  // decoded vertex -> input vertex, where known
+  std::vector<uint32_t> face_map;  // decoded face -> input face, where known
   bool no_map = false;
   size_t zstd_bytes = 0;  // meshopt
   bool measured = false;  // p.distortion already holds the stream's
@@ -100,6 +103,7 @@ Status RunJob(const Mesh& mesh, const Job& job, bool want_raw, bool want_zstd, s
                                                        std::to_string(c.encoded.stats.bspline.grid) + "^2";
     p.decoded = std::move(c.decoded);
     map = std::move(c.encoded.vertex_map);
+    face_map = std::move(c.encoded.face_map);
     // The rate control measured the stream already (same metric, same
     // samples, through the vertex map) when it chose between modes.
     if (!c.distortion.empty()) {
@@ -116,14 +120,14 @@ Status RunJob(const Mesh& mesh, const Job& job, bool want_raw, bool want_zstd, s
     o.degree = 2;
     o.target_bpv = job.rate;
     p.parameter = "bpv=" + Fmt("%g", job.rate);
-    SM_ASSIGN_OR_RETURN(const StreamStats stats, EncodeAndDecode(mesh, o, &p, &map));
+    SM_ASSIGN_OR_RETURN(const StreamStats stats, EncodeAndDecode(mesh, o, &p, &map, &face_map));
     p.note = "bspline " + std::to_string(stats.bspline.patches) + "x" + std::to_string(stats.bspline.grid) + "^2";
   } else if (job.codec == "tg") {
     EncodeOptions o;
     o.mode = GeometryMode::kTg;
     o.position_bits = job.parameter;
     p.parameter = "qp=" + std::to_string(job.parameter);
-    SM_RETURN_IF_ERROR(EncodeAndDecode(mesh, o, &p, &map).status());
+    SM_RETURN_IF_ERROR(EncodeAndDecode(mesh, o, &p, &map, &face_map).status());
   } else if (job.codec == "draco") {
     p.parameter = "qp=" + std::to_string(job.parameter);
     const auto t0 = Clock::now();
@@ -184,6 +188,7 @@ Status RunJob(const Mesh& mesh, const Job& job, bool want_raw, bool want_zstd, s
   }
   DistortionOptions dopt;
   if (!map.empty()) dopt.vertex_map = &map;
+  if (!face_map.empty()) dopt.face_map = &face_map;  // bounds the searches; the same figures
   if (!measured) {
     SM_ASSIGN_OR_RETURN(p.distortion, MeasureDistortion(mesh, p.decoded, dopt));
   }

@@ -5,8 +5,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <future>
 #include <limits>
+#include <map>
 #include <memory>
+#include <mutex>
 #include <string>
 #include <thread>
 #include <vector>
@@ -100,6 +103,9 @@ class Surface {
     rtcReleaseGeometry(geom);
     rtcCommitScene(scene_.get());
     normals_ = UnitVertexNormals(m);
+    float extent = 0;
+    for (float x : m.positions) extent = std::max(extent, std::abs(x));
+    extent_ = extent;
     return Status::Ok();
   }
 
@@ -107,20 +113,31 @@ class Surface {
   // tighter, the fewer triangles the BVH visits.
   double Distance(const V3& p, double bound = std::numeric_limits<double>::infinity(), uint32_t* face = nullptr,
                   V3* closest = nullptr) const {
-    Query q{this, p, std::numeric_limits<double>::infinity(), 0, p};
+    // The query is in floats: the point rounded, the boxes tested in float.
+    // A radius of exactly a triangle's distance can miss it (an axis-aligned
+    // triangle's box is as far as the triangle), so every radius gets a
+    // margin of a few float ulps of the coordinates.
+    const double slack = std::max<double>(extent_, std::max({std::abs(p.x), std::abs(p.y), std::abs(p.z)})) * 0x1p-20;
+    Query q{this, p, std::numeric_limits<double>::infinity(), 0, p, slack};
     RTCPointQuery query;
     query.x = float(p.x);
     query.y = float(p.y);
     query.z = float(p.z);
     query.time = 0;
-    query.radius = std::isfinite(bound) ? std::nextafter(float(bound), std::numeric_limits<float>::infinity()) * 1.000001f
-                                        : std::numeric_limits<float>::infinity();
+    query.radius = std::isfinite(bound) ? Radius(bound, slack) : std::numeric_limits<float>::infinity();
     RTCPointQueryContext ctx;
     rtcInitPointQueryContext(&ctx);
     rtcPointQuery(scene_.get(), &query, &ctx, Callback, &q);
     if (face) *face = q.face;
     if (closest) *closest = q.closest;
     return q.best;
+  }
+
+  // Distance from p to face f alone: a bound for Distance.
+  double FaceDistance(uint32_t f, const V3& p) const {
+    const uint32_t* t = &mesh_->indices[3 * f];
+    const V3 d = Sub(ClosestOnTriangle(p, P(t[0]), P(t[1]), P(t[2])), p);
+    return std::sqrt(Dot(d, d));
   }
 
   // The shading normal (area-weighted vertex normals, normalized, then
@@ -152,7 +169,11 @@ class Surface {
     double best;
     uint32_t face;
     V3 closest;
+    double slack;  // absolute margin of every radius
   };
+  static float Radius(double distance, double slack) {
+    return std::nextafter(float(distance * (1 + 1e-6) + slack), std::numeric_limits<float>::infinity());
+  }
   V3 P(uint32_t v) const {
     return {mesh_->positions[3 * v], mesh_->positions[3 * v + 1], mesh_->positions[3 * v + 2]};
   }
@@ -168,8 +189,8 @@ class Surface {
       q->best = dist;
       q->face = f;
       q->closest = c;
-      // Shrink the search, with a margin for the float query radius.
-      args->query->radius = std::nextafter(float(dist), std::numeric_limits<float>::infinity()) * 1.0000001f;
+      // Shrink the search, with the margin for float rounding.
+      args->query->radius = Radius(dist, q->slack);
       return true;
     }
     return false;
@@ -177,6 +198,7 @@ class Surface {
 
   const Mesh* mesh_ = nullptr;
   std::vector<V3> normals_;  // unit area-weighted vertex normals (zero where none)
+  float extent_ = 0;         // the largest absolute coordinate
   std::unique_ptr<RTCDeviceTy, DeviceDeleter> device_;
   std::unique_ptr<RTCSceneTy, SceneDeleter> scene_;
 };
@@ -197,17 +219,18 @@ Status CheckMesh(const Mesh& m, const char* what) {
 struct Sample {
   V3 p;
   double weight;
-  uint32_t face;  // the triangle it lies on (area samples; a vertex's: any)
+  uint32_t face;  // the triangle it lies on (a vertex's: the first that uses it)
 };
 
 std::vector<Sample> Samples(const Mesh& m, size_t count) {
   std::vector<Sample> out;
   out.reserve(m.num_vertices() + count + m.num_faces());
   auto P = [&](uint32_t v) { return V3{m.positions[3 * v], m.positions[3 * v + 1], m.positions[3 * v + 2]}; };
-  std::vector<char> used(m.num_vertices(), 0);
-  for (uint32_t i : m.indices) used[i] = 1;
+  constexpr uint32_t kUnused = std::numeric_limits<uint32_t>::max();
+  std::vector<uint32_t> first_face(m.num_vertices(), kUnused);
+  for (size_t c = m.indices.size(); c-- > 0;) first_face[m.indices[c]] = uint32_t(c / 3);
   for (uint32_t v = 0; v < m.num_vertices(); ++v) {
-    if (used[v]) out.push_back({P(v), 0.0, 0});
+    if (first_face[v] != kUnused) out.push_back({P(v), 0.0, first_face[v]});
   }
   double total = 0;
   std::vector<double> area(m.num_faces());
@@ -237,10 +260,15 @@ std::vector<Sample> Samples(const Mesh& m, size_t count) {
   return out;
 }
 
+constexpr uint32_t kNoFace = std::numeric_limits<uint32_t>::max();
+
 // Distances of all samples, on up to as many threads as the machine has.
 // The samples go in a fixed number of chunks whose partial sums are added
-// in order, so the figures do not depend on the thread count.
-OneSided Measure(const std::vector<Sample>& samples, const Surface& from, const Surface& to) {
+// in order, so the figures do not depend on the thread count. `hint` (may
+// be null): for each face of `from`, a face of `to` near it (kNoFace if
+// none), whose distance bounds the search.
+OneSided Measure(const std::vector<Sample>& samples, const Surface& from, const Surface& to,
+                 const std::vector<uint32_t>* hint) {
   constexpr size_t kChunks = 16;
   struct Partial {
     double max = 0, sum = 0, sum2 = 0, weight = 0, angle = 0, angle_weight = 0;
@@ -257,7 +285,15 @@ OneSided Measure(const std::vector<Sample>& samples, const Surface& from, const 
       const V3 step = Sub(samples[i].p, prev_p);
       uint32_t face = 0;
       V3 closest{0, 0, 0};
-      double d = to.Distance(samples[i].p, prev_d + std::sqrt(Dot(step, step)) * (1 + 1e-9) + 1e-30, &face, &closest);
+      double bound = prev_d + std::sqrt(Dot(step, step));
+      // The same triangle, coded: for a mesh whose connectivity survived,
+      // about the error itself, usually well below the step between samples.
+      if (hint && (*hint)[samples[i].face] != kNoFace) {
+        bound = std::min(bound, to.FaceDistance((*hint)[samples[i].face], samples[i].p));
+      }
+      // A bound only prunes the search (one too tight finds nothing, and
+      // the search is repeated without it): every figure stays exact.
+      double d = to.Distance(samples[i].p, bound * (1 + 1e-9) + 1e-30, &face, &closest);
       if (!std::isfinite(d)) d = to.Distance(samples[i].p, std::numeric_limits<double>::infinity(), &face, &closest);
       if (samples[i].weight > 0 && std::isfinite(d)) {
         const V3 na = from.ShadingNormal(samples[i].face, samples[i].p), nb = to.ShadingNormal(face, closest);
@@ -318,19 +354,68 @@ double PointTriangleDistance(const double p[3], const double a[3], const double 
   return std::sqrt(Dot(d, d));
 }
 
+struct DistortionReference::Cache {
+  std::once_flag built;
+  Status status;
+  Surface surface;
+  double diagonal = 0;
+  std::mutex mutex;  // guards samples
+  std::map<size_t, std::shared_ptr<const std::vector<Sample>>> samples;  // by count
+};
+
+DistortionReference::DistortionReference(const Mesh& reference) : mesh_(reference), cache_(std::make_unique<Cache>()) {}
+DistortionReference::~DistortionReference() = default;
+
 Result<Distortion> MeasureDistortion(const Mesh& reference, const Mesh& test, const DistortionOptions& options) {
-  SM_RETURN_IF_ERROR(CheckMesh(reference, "the reference mesh"));
+  return MeasureDistortion(DistortionReference(reference), test, options);
+}
+
+Result<Distortion> MeasureDistortion(const DistortionReference& ref, const Mesh& test, const DistortionOptions& options) {
+  const Mesh& reference = ref.mesh();
+  DistortionReference::Cache& cache = *ref.cache_;
+  std::call_once(cache.built, [&] {
+    cache.status = CheckMesh(reference, "the reference mesh");
+    if (cache.status.ok()) cache.status = cache.surface.Build(reference);
+    cache.diagonal = UsedScale(reference).diagonal;  // the box of the vertices the triangles use
+  });
+  SM_RETURN_IF_ERROR(cache.status);
   SM_RETURN_IF_ERROR(CheckMesh(test, "the test mesh"));
   Distortion d;
-  d.diagonal = UsedScale(reference).diagonal;  // the box of the vertices the triangles use
+  d.diagonal = cache.diagonal;
   const size_t count = options.samples > 0
                            ? options.samples
                            : std::max<size_t>(100000, 10 * std::max(reference.num_vertices(), test.num_vertices()));
-  Surface ref_surface, test_surface;
-  SM_RETURN_IF_ERROR(ref_surface.Build(reference));
-  SM_RETURN_IF_ERROR(test_surface.Build(test));
-  d.forward = Measure(Samples(reference, count), ref_surface, test_surface);
-  d.backward = Measure(Samples(test, count), test_surface, ref_surface);
+  // Face hints both ways: test face j is reference face (*face_map)[j].
+  std::vector<uint32_t> test_of_ref, ref_of_test;
+  if (const std::vector<uint32_t>* fm = options.face_map; fm && !fm->empty()) {
+    if (fm->size() != test.num_faces()) return InvalidArgument("distortion: face map size differs from the test mesh");
+    test_of_ref.assign(reference.num_faces(), kNoFace);
+    for (uint32_t j = 0; j < fm->size(); ++j) {
+      if ((*fm)[j] >= reference.num_faces()) return InvalidArgument("distortion: face map entry out of range");
+      test_of_ref[(*fm)[j]] = j;
+    }
+    ref_of_test = *fm;
+  }
+  // The test's samples while its BVH is built.
+  auto test_samples = std::async(std::launch::async, [&] { return Samples(test, count); });
+  std::shared_ptr<const std::vector<Sample>> ref_samples;
+  {
+    std::lock_guard<std::mutex> lock(cache.mutex);
+    if (auto it = cache.samples.find(count); it != cache.samples.end()) ref_samples = it->second;
+  }
+  Surface test_surface;
+  const Status built = test_surface.Build(test);
+  if (!ref_samples) {
+    ref_samples = std::make_shared<const std::vector<Sample>>(Samples(reference, count));
+    if (ref_samples->size() <= DistortionReference::kMaxCachedSamples) {
+      std::lock_guard<std::mutex> lock(cache.mutex);
+      cache.samples.emplace(count, ref_samples);
+    }
+  }
+  const std::vector<Sample> samples_of_test = test_samples.get();
+  SM_RETURN_IF_ERROR(built);
+  d.forward = Measure(*ref_samples, cache.surface, test_surface, test_of_ref.empty() ? nullptr : &test_of_ref);
+  d.backward = Measure(samples_of_test, test_surface, cache.surface, ref_of_test.empty() ? nullptr : &ref_of_test);
   d.normal_deviation = std::max(d.forward.normal_deviation, d.backward.normal_deviation);
   const double diag = d.diagonal > 0 ? d.diagonal : 1.0;
   d.hausdorff = std::max(d.forward.max, d.backward.max) / diag;

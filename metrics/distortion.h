@@ -14,6 +14,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <memory>
 #include <vector>
 
 #include "splinemesh/splinemesh.h"
@@ -29,6 +30,11 @@ struct DistortionOptions {
   // vertex_map), for the normal angle; without it vertices correspond by
   // index when the counts agree.
   const std::vector<uint32_t>* vertex_map = nullptr;
+  // Test face j is reference face (*face_map)[j] (an encoder's face_map; its
+  // corners may be rotated). Only a hint: the coded face bounds each
+  // sample's search, so measuring is faster and every figure the same.
+  // Empty or null: none.
+  const std::vector<uint32_t>* face_map = nullptr;
 };
 
 struct OneSided {
@@ -58,7 +64,32 @@ struct Distortion {
   double normal_deviation = 0;
 };
 
+// A reference mesh prepared for measuring many test meshes against it, as
+// a rate search measures dozens of candidates: its BVH and its samples are
+// made on first use and kept (samples for at most kMaxCachedSamples; more
+// are made per measurement). Thread-safe. `reference` must outlive it and
+// not change.
+class DistortionReference {
+ public:
+  static constexpr size_t kMaxCachedSamples = size_t(1) << 22;  // about 160 MB
+  explicit DistortionReference(const Mesh& reference);
+  ~DistortionReference();
+  DistortionReference(const DistortionReference&) = delete;
+  DistortionReference& operator=(const DistortionReference&) = delete;
+  const Mesh& mesh() const { return mesh_; }
+
+ private:
+  friend Result<Distortion> MeasureDistortion(const DistortionReference& reference, const Mesh& test,
+                                              const DistortionOptions& options);
+  struct Cache;
+  const Mesh& mesh_;
+  std::unique_ptr<Cache> cache_;
+};
+
 // Fails on meshes without triangles or with indices out of range.
+Result<Distortion> MeasureDistortion(const DistortionReference& reference, const Mesh& test,
+                                     const DistortionOptions& options = DistortionOptions());
+// The same, preparing the reference for this measurement only.
 Result<Distortion> MeasureDistortion(const Mesh& reference, const Mesh& test,
                                      const DistortionOptions& options = DistortionOptions());
 

@@ -4,8 +4,11 @@
 // on meshes whose true distance is known in closed form.
 #include "distortion.h"
 
+#include <algorithm>
 #include <cmath>
 #include <numeric>
+#include <random>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -110,6 +113,76 @@ TEST(Distortion, NormalAngleFollowsTheVertexMap) {
   EXPECT_LT(mapped->hausdorff, 1e-12);
   std::vector<uint32_t> short_map(n - 1);
   o.vertex_map = &short_map;
+  EXPECT_FALSE(MeasureDistortion(m, p, o).ok());
+}
+
+// The face map only bounds each sample's search: with the true map, a
+// wrong one or none, every figure is the same; a map of the wrong size or
+// out of range is refused.
+TEST(Distortion, FaceMapBoundsTheSearchWithoutChangingAFigure) {
+  const Mesh m = test::Icosphere(4);
+  const uint32_t nf = m.num_faces();
+  // The test mesh: the faces in another order with their corners rotated
+  // (as a decoder writes them), every vertex moved a little.
+  std::vector<uint32_t> face_map(nf);
+  std::iota(face_map.begin(), face_map.end(), 0u);
+  std::mt19937 rng(7);
+  std::shuffle(face_map.begin(), face_map.end(), rng);
+  Mesh p;
+  p.positions = m.positions;
+  std::uniform_real_distribution<float> noise(-0.01f, 0.01f);
+  for (float& x : p.positions) x += noise(rng);
+  for (uint32_t j = 0; j < nf; ++j) {
+    const uint32_t* t = &m.indices[3 * face_map[j]];
+    for (int k = 0; k < 3; ++k) p.indices.push_back(t[(k + j) % 3]);
+  }
+  DistortionOptions o;
+  o.samples = 50000;
+  auto plain = MeasureDistortion(m, p, o);
+  ASSERT_TRUE(plain.ok()) << plain.status().message();
+  ASSERT_GT(plain->hausdorff, 1e-3);
+  std::vector<uint32_t> wrong(nf);
+  for (uint32_t j = 0; j < nf; ++j) wrong[j] = (face_map[j] + nf / 2) % nf;  // far faces: loose bounds
+  for (const std::vector<uint32_t>* map : {&face_map, &wrong}) {
+    o.face_map = map;
+    auto hinted = MeasureDistortion(m, p, o);
+    ASSERT_TRUE(hinted.ok()) << hinted.status().message();
+    EXPECT_EQ(hinted->hausdorff, plain->hausdorff);
+    EXPECT_EQ(hinted->rms, plain->rms);
+    EXPECT_EQ(hinted->mean, plain->mean);
+    EXPECT_EQ(hinted->forward.max, plain->forward.max);
+    EXPECT_EQ(hinted->backward.max, plain->backward.max);
+    EXPECT_NEAR(hinted->normal_deviation, plain->normal_deviation, 1e-9);
+  }
+  // Axis-aligned triangles far from the origin, next to tilted ones: an
+  // axis-aligned triangle's box is as far as the triangle, and the float
+  // query point is off by more than a relative margin of the distance. A
+  // radius of exactly the coded face's distance missed that face and kept a
+  // farther, tilted one (fandisk's flat sides, found by `compare`).
+  Mesh flat = test::Grid(40, 40);
+  for (size_t i = 2; i < flat.positions.size(); i += 3) flat.positions[i] = 1000;
+  Mesh bumpy = flat;
+  for (size_t i = 2; i < bumpy.positions.size(); i += 3) bumpy.positions[i] += noise(rng);
+  // And two large tilted triangles across it, whose boxes hold every query.
+  for (Mesh* m : {&flat, &bumpy}) {
+    const uint32_t v = m->num_vertices();
+    m->positions.insert(m->positions.end(), {-10, -10, 999, 50, -10, 999, 50, 50, 1001, -10, 50, 1001});
+    m->indices.insert(m->indices.end(), {v, v + 1, v + 2, v, v + 2, v + 3});
+  }
+  std::vector<uint32_t> same(flat.num_faces());
+  std::iota(same.begin(), same.end(), 0u);
+  o.face_map = nullptr;
+  auto flat_plain = MeasureDistortion(flat, bumpy, o);
+  o.face_map = &same;
+  auto flat_hinted = MeasureDistortion(flat, bumpy, o);
+  ASSERT_TRUE(flat_plain.ok() && flat_hinted.ok());
+  EXPECT_EQ(flat_hinted->hausdorff, flat_plain->hausdorff);
+  EXPECT_EQ(flat_hinted->rms, flat_plain->rms);
+  EXPECT_LE(flat_plain->backward.max, 0.0101);  // no sample of bumpy is farther than its bump
+  std::vector<uint32_t> short_map(nf - 1), out_of_range(nf, nf);
+  o.face_map = &short_map;
+  EXPECT_FALSE(MeasureDistortion(m, p, o).ok());
+  o.face_map = &out_of_range;
   EXPECT_FALSE(MeasureDistortion(m, p, o).ok());
 }
 
