@@ -435,15 +435,31 @@ Result<Trial> BsplineAtRate(Coder& coder, const EncodeOptions& options, uint64_t
   if (fell_back) return best;  // the fallback layouts were the search
   const std::vector<std::pair<uint32_t, int>> others = search ? OtherLayouts(options, best) : decltype(others)();
   if (others.empty()) return best;
+  auto layout = [&](size_t i) {
+    EncodeOptions c = o;
+    c.patches = others[i].first;
+    c.grid = others[i].second;
+    return c;
+  };
+  // The next layout's session is made while this one is encoded and
+  // measured: making one is mostly its segmentation, on one core. One ahead
+  // at most, so that at most two sessions are held besides the best.
+  auto prepare = [&](size_t i) {
+    return i < others.size() ? std::async(std::launch::async, [&coder, c = layout(i)] { return coder.Prepare(c); })
+                             : std::future<Status>();
+  };
+  std::future<Status> next = prepare(0);
   // Ranking needs no dense sampling; callers measure the winner as they need.
   const DistortionOptions sparse = RankingSamples(coder.mesh());
   SM_RETURN_IF_ERROR(Measure(coder.reference(), &best, sparse, true));
   std::string note = "bspline layouts at " + std::to_string(bytes) + " bytes: " + LayoutName(best) + " " +
                      Percent(FinalHausdorff(best));
-  for (const auto& [patches, grid] : others) {
-    EncodeOptions c = o;
-    c.patches = patches;
-    c.grid = grid;
+  for (size_t i = 0; i < others.size(); ++i) {
+    const EncodeOptions c = layout(i);
+    const auto [patches, grid] = others[i];
+    // A session that could not be made fails again in Run, which says why.
+    (void)next.get();
+    next = prepare(i + 1);
     Result<Trial> t = coder.Run(c);
     if (!t.ok()) {
       note += ", " + std::to_string(patches) + "x" + std::to_string(grid) + "^2 failed";
