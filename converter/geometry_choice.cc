@@ -47,7 +47,7 @@ class Coder {
   // Safe to call from several threads at once (EncoderSession::Encode is).
   Result<Trial> Run(const EncodeOptions& options) {
     const bool bs = options.mode == GeometryMode::kBspline;
-    SM_ASSIGN_OR_RETURN(Session * s, SessionFor(options));
+    SM_ASSIGN_OR_RETURN(std::shared_ptr<Session> s, SessionFor(options));
     std::vector<uint32_t> indices;
     {
       std::lock_guard<std::mutex> lock(s->mutex);
@@ -87,8 +87,8 @@ class Coder {
   const Mesh& mesh() const { return mesh_; }
   // The input, prepared once for measuring every candidate against it.
   const DistortionReference& reference() const { return reference_; }
-  // Frees the session of this mode and layout. Not while another thread
-  // may use it (Run keeps a pointer to it).
+  // Frees the session of this mode and layout once no thread uses it (a
+  // Run or Prepare in progress keeps it).
   void Drop(const EncodeOptions& options) {
     std::lock_guard<std::mutex> lock(mutex_);
     sessions_.erase(Key(options));
@@ -107,19 +107,21 @@ class Coder {
   };
   // The session of this mode and layout, made on first use; encodes of
   // other sessions go on meanwhile. The map's lock is held only to find the
-  // entry (std::map's nodes do not move).
-  Result<Session*> SessionFor(const EncodeOptions& options) {
-    Session* s;
+  // entry; the caller shares the session, so a Drop meanwhile frees it only
+  // when the caller is done.
+  Result<std::shared_ptr<Session>> SessionFor(const EncodeOptions& options) {
+    std::shared_ptr<Session> s;
     {
       std::lock_guard<std::mutex> lock(mutex_);
-      std::unique_ptr<Session>& slot = sessions_[Key(options)];
-      if (!slot) slot = std::make_unique<Session>();
-      s = slot.get();
+      std::shared_ptr<Session>& slot = sessions_[Key(options)];
+      if (!slot) slot = std::make_shared<Session>();
+      s = slot;
     }
     std::lock_guard<std::mutex> lock(s->mutex);
     if (!s->session) {
       // One session made at a time: two at once on two cores measured
-      // slower than one after the other (each is parallel inside).
+      // slower than one after the other (their parameterization and fit
+      // are parallel inside).
       std::lock_guard<std::mutex> create(create_mutex_);
       EncodeOptions o = options_;
       o.mode = options.mode;
@@ -134,7 +136,7 @@ class Coder {
   const Mesh& mesh_;
   DistortionReference reference_;
   EncodeOptions options_;
-  std::map<std::tuple<int, uint32_t, int>, std::unique_ptr<Session>> sessions_;
+  std::map<std::tuple<int, uint32_t, int>, std::shared_ptr<Session>> sessions_;
   std::mutex mutex_;         // guards sessions_
   std::mutex create_mutex_;  // held while a session is made
 };
@@ -457,10 +459,9 @@ Result<Trial> BsplineAtRate(Coder& coder, const EncodeOptions& options, uint64_t
   for (size_t i = 0; i < others.size(); ++i) {
     const EncodeOptions c = layout(i);
     const auto [patches, grid] = others[i];
-    // A session that could not be made fails again in Run, which says why.
-    (void)next.get();
+    const Status prepared = next.get();
     next = prepare(i + 1);
-    Result<Trial> t = coder.Run(c);
+    Result<Trial> t = prepared.ok() ? coder.Run(c) : Result<Trial>(prepared);
     if (!t.ok()) {
       note += ", " + std::to_string(patches) + "x" + std::to_string(grid) + "^2 failed";
       continue;

@@ -110,15 +110,17 @@ class Surface {
   }
 
   // `bound`: a distance known not to be exceeded (infinity if none); the
-  // tighter, the fewer triangles the BVH visits.
+  // tighter, the fewer triangles the BVH visits. Infinity when no face lies
+  // within it.
   double Distance(const V3& p, double bound = std::numeric_limits<double>::infinity(), uint32_t* face = nullptr,
                   V3* closest = nullptr) const {
     // The query is in floats: the point rounded, the boxes tested in float.
     // A radius of exactly a triangle's distance can miss it (an axis-aligned
     // triangle's box is as far as the triangle), so every radius gets a
     // margin of a few float ulps of the coordinates.
-    const double slack = std::max<double>(extent_, std::max({std::abs(p.x), std::abs(p.y), std::abs(p.z)})) * 0x1p-20;
-    Query q{this, p, std::numeric_limits<double>::infinity(), 0, p, slack};
+    const double largest = std::max({double(extent_), std::abs(p.x), std::abs(p.y), std::abs(p.z)});
+    const double slack = largest * 0x1p-20;
+    Query q{this, p, bound, std::numeric_limits<double>::infinity(), 0, p, slack};
     RTCPointQuery query;
     query.x = float(p.x);
     query.y = float(p.y);
@@ -166,6 +168,7 @@ class Surface {
   struct Query {
     const Surface* self;
     V3 p;
+    double limit;  // faces farther than the bound are not taken
     double best;
     uint32_t face;
     V3 closest;
@@ -185,12 +188,12 @@ class Surface {
                                    q->self->P(m.indices[3 * f + 2]));
     const V3 d = Sub(c, q->p);
     const double dist = std::sqrt(Dot(d, d));
-    if (dist < q->best) {
+    if (dist <= q->limit && dist < q->best) {
       q->best = dist;
       q->face = f;
       q->closest = c;
       // Shrink the search, with the margin for float rounding.
-      args->query->radius = Radius(dist, q->slack);
+      args->query->radius = std::min(args->query->radius, Radius(dist, q->slack));
       return true;
     }
     return false;
@@ -291,8 +294,8 @@ OneSided Measure(const std::vector<Sample>& samples, const Surface& from, const 
       if (hint && (*hint)[samples[i].face] != kNoFace) {
         bound = std::min(bound, to.FaceDistance((*hint)[samples[i].face], samples[i].p));
       }
-      // A bound only prunes the search (one too tight finds nothing, and
-      // the search is repeated without it): every figure stays exact.
+      // A bound only prunes the search: one too tight finds nothing, and
+      // the search is repeated without it, so every figure stays exact.
       double d = to.Distance(samples[i].p, bound * (1 + 1e-9) + 1e-30, &face, &closest);
       if (!std::isfinite(d)) d = to.Distance(samples[i].p, std::numeric_limits<double>::infinity(), &face, &closest);
       if (samples[i].weight > 0 && std::isfinite(d)) {
@@ -361,6 +364,7 @@ struct DistortionReference::Cache {
   double diagonal = 0;
   std::mutex mutex;  // guards samples
   std::map<size_t, std::shared_ptr<const std::vector<Sample>>> samples;  // by count
+  size_t cached = 0;                                                      // samples held, in all
 };
 
 DistortionReference::DistortionReference(const Mesh& reference) : mesh_(reference), cache_(std::make_unique<Cache>()) {}
@@ -375,7 +379,8 @@ Result<Distortion> MeasureDistortion(const DistortionReference& ref, const Mesh&
   DistortionReference::Cache& cache = *ref.cache_;
   std::call_once(cache.built, [&] {
     cache.status = CheckMesh(reference, "the reference mesh");
-    if (cache.status.ok()) cache.status = cache.surface.Build(reference);
+    if (!cache.status.ok()) return;
+    cache.status = cache.surface.Build(reference);
     cache.diagonal = UsedScale(reference).diagonal;  // the box of the vertices the triangles use
   });
   SM_RETURN_IF_ERROR(cache.status);
@@ -386,7 +391,8 @@ Result<Distortion> MeasureDistortion(const DistortionReference& ref, const Mesh&
                            ? options.samples
                            : std::max<size_t>(100000, 10 * std::max(reference.num_vertices(), test.num_vertices()));
   // Face hints both ways: test face j is reference face (*face_map)[j].
-  std::vector<uint32_t> test_of_ref, ref_of_test;
+  std::vector<uint32_t> test_of_ref;
+  const std::vector<uint32_t>* ref_of_test = nullptr;
   if (const std::vector<uint32_t>* fm = options.face_map; fm && !fm->empty()) {
     if (fm->size() != test.num_faces()) return InvalidArgument("distortion: face map size differs from the test mesh");
     test_of_ref.assign(reference.num_faces(), kNoFace);
@@ -394,7 +400,7 @@ Result<Distortion> MeasureDistortion(const DistortionReference& ref, const Mesh&
       if ((*fm)[j] >= reference.num_faces()) return InvalidArgument("distortion: face map entry out of range");
       test_of_ref[(*fm)[j]] = j;
     }
-    ref_of_test = *fm;
+    ref_of_test = fm;
   }
   // The test's samples while its BVH is built.
   auto test_samples = std::async(std::launch::async, [&] { return Samples(test, count); });
@@ -407,15 +413,16 @@ Result<Distortion> MeasureDistortion(const DistortionReference& ref, const Mesh&
   const Status built = test_surface.Build(test);
   if (!ref_samples) {
     ref_samples = std::make_shared<const std::vector<Sample>>(Samples(reference, count));
-    if (ref_samples->size() <= DistortionReference::kMaxCachedSamples) {
-      std::lock_guard<std::mutex> lock(cache.mutex);
-      cache.samples.emplace(count, ref_samples);
+    std::lock_guard<std::mutex> lock(cache.mutex);
+    if (cache.cached + ref_samples->size() <= DistortionReference::kMaxCachedSamples &&
+        cache.samples.emplace(count, ref_samples).second) {
+      cache.cached += ref_samples->size();
     }
   }
   const std::vector<Sample> samples_of_test = test_samples.get();
   SM_RETURN_IF_ERROR(built);
   d.forward = Measure(*ref_samples, cache.surface, test_surface, test_of_ref.empty() ? nullptr : &test_of_ref);
-  d.backward = Measure(samples_of_test, test_surface, cache.surface, ref_of_test.empty() ? nullptr : &ref_of_test);
+  d.backward = Measure(samples_of_test, test_surface, cache.surface, ref_of_test);
   d.normal_deviation = std::max(d.forward.normal_deviation, d.backward.normal_deviation);
   const double diag = d.diagonal > 0 ? d.diagonal : 1.0;
   d.hausdorff = std::max(d.forward.max, d.backward.max) / diag;

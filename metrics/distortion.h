@@ -31,9 +31,10 @@ struct DistortionOptions {
   // index when the counts agree.
   const std::vector<uint32_t>* vertex_map = nullptr;
   // Test face j is reference face (*face_map)[j] (an encoder's face_map; its
-  // corners may be rotated). Only a hint: the coded face bounds each
-  // sample's search, so measuring is faster and every figure the same.
-  // Empty or null: none.
+  // corners may be rotated). The coded face bounds each sample's search, so
+  // measuring is faster and every figure the same, whatever faces it pairs.
+  // Empty or null: none. A map of the wrong size or with an entry out of
+  // range is an error.
   const std::vector<uint32_t>* face_map = nullptr;
 };
 
@@ -66,12 +67,12 @@ struct Distortion {
 
 // A reference mesh prepared for measuring many test meshes against it, as
 // a rate search measures dozens of candidates: its BVH and its samples are
-// made on first use and kept (samples for at most kMaxCachedSamples; more
-// are made per measurement). Thread-safe. `reference` must outlive it and
-// not change.
+// made on first use and kept (up to kMaxCachedSamples samples in all, over
+// the sample counts asked for; beyond, they are made per measurement).
+// Thread-safe. `reference` must outlive it and not change.
 class DistortionReference {
  public:
-  static constexpr size_t kMaxCachedSamples = size_t(1) << 22;  // about 160 MB
+  static constexpr size_t kMaxCachedSamples = size_t(1) << 22;  // 160 MB
   explicit DistortionReference(const Mesh& reference);
   ~DistortionReference();
   DistortionReference(const DistortionReference&) = delete;

@@ -8,6 +8,7 @@
 #include <cmath>
 #include <numeric>
 #include <random>
+#include <thread>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -295,6 +296,34 @@ TEST(Distortion, RejectsBadMeshes) {
   Mesh bad = m;
   bad.indices[0] = 1000;
   EXPECT_FALSE(MeasureDistortion(m, bad).ok());
+  // A bad reference too, also when prepared once for several measurements
+  // (the error each time; ASan: nothing read past its positions).
+  EXPECT_FALSE(MeasureDistortion(bad, m).ok());
+  const DistortionReference prepared(bad);
+  for (int i = 0; i < 2; ++i) EXPECT_FALSE(MeasureDistortion(prepared, m).ok());
+}
+
+// One prepared reference gives what a fresh one does, at every sample
+// count, from several threads at once.
+TEST(Distortion, PreparedReferenceGivesTheSameFigures) {
+  const Mesh m = test::Icosphere(3);
+  Mesh moved = m;
+  for (size_t i = 0; i < moved.positions.size(); ++i) moved.positions[i] *= 1.0f + 0.001f * float(i % 7);
+  const DistortionReference prepared(m);
+  std::vector<std::thread> threads;
+  std::vector<int> same(8, 0);
+  for (int t = 0; t < 8; ++t) {
+    threads.emplace_back([&, t] {
+      DistortionOptions o;
+      o.samples = 20000 + 10000 * size_t(t % 3);
+      auto a = MeasureDistortion(prepared, moved, o);
+      auto b = MeasureDistortion(m, moved, o);
+      same[size_t(t)] = a.ok() && b.ok() && a->hausdorff == b->hausdorff && a->rms == b->rms &&
+                        a->normal_deviation == b->normal_deviation && a->hausdorff > 0;
+    });
+  }
+  for (std::thread& th : threads) th.join();
+  for (int t = 0; t < 8; ++t) EXPECT_TRUE(same[size_t(t)]) << "thread " << t;
 }
 
 }  // namespace
