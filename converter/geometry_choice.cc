@@ -458,12 +458,11 @@ Result<Trial> BsplineAtRate(Coder& coder, const EncodeOptions& options, uint64_t
                      Percent(FinalHausdorff(best));
   for (size_t i = 0; i < others.size(); ++i) {
     const EncodeOptions c = layout(i);
-    const auto [patches, grid] = others[i];
     const Status prepared = next.get();
     next = prepare(i + 1);
     Result<Trial> t = prepared.ok() ? coder.Run(c) : Result<Trial>(prepared);
     if (!t.ok()) {
-      note += ", " + std::to_string(patches) + "x" + std::to_string(grid) + "^2 failed";
+      note += ", " + std::to_string(c.patches) + "x" + std::to_string(c.grid) + "^2 failed";
       continue;
     }
     SM_RETURN_IF_ERROR(Measure(coder.reference(), &*t, sparse, true));
@@ -1171,7 +1170,9 @@ Result<Pick> CompareModes(Coder& coder, ModeSearcher& tg_search, ModeSearcher& b
   }
   {
     // Both at once (independent).
-    auto tg_measure = std::async(std::launch::async, [&] { return tg->distortion.empty() ? Measure(coder.reference(), &*tg) : Status::Ok(); });
+    auto tg_measure = std::async(std::launch::async, [&] {
+      return tg->distortion.empty() ? Measure(coder.reference(), &*tg) : Status::Ok();
+    });
     const Status bs_status = Measure(coder.reference(), &*bs, DistortionOptions(), true);
     const Status tg_status = tg_measure.get();
     SM_RETURN_IF_ERROR(tg_status);

@@ -135,10 +135,10 @@ class Surface {
     return q.best;
   }
 
-  // Distance from p to face f alone: a bound for Distance.
+  // Distance from p to face f alone: a bound for Distance, computed as
+  // Distance computes each face's.
   double FaceDistance(uint32_t f, const V3& p) const {
-    const uint32_t* t = &mesh_->indices[3 * f];
-    const V3 d = Sub(ClosestOnTriangle(p, P(t[0]), P(t[1]), P(t[2])), p);
+    const V3 d = Sub(ClosestOnFace(f, p), p);
     return std::sqrt(Dot(d, d));
   }
 
@@ -180,12 +180,14 @@ class Surface {
   V3 P(uint32_t v) const {
     return {mesh_->positions[3 * v], mesh_->positions[3 * v + 1], mesh_->positions[3 * v + 2]};
   }
+  V3 ClosestOnFace(uint32_t f, const V3& p) const {
+    const uint32_t* t = &mesh_->indices[3 * f];
+    return ClosestOnTriangle(p, P(t[0]), P(t[1]), P(t[2]));
+  }
   static bool Callback(RTCPointQueryFunctionArguments* args) {
     Query* q = static_cast<Query*>(args->userPtr);
-    const Mesh& m = *q->self->mesh_;
     const uint32_t f = args->primID;
-    const V3 c = ClosestOnTriangle(q->p, q->self->P(m.indices[3 * f]), q->self->P(m.indices[3 * f + 1]),
-                                   q->self->P(m.indices[3 * f + 2]));
+    const V3 c = q->self->ClosestOnFace(f, q->p);
     const V3 d = Sub(c, q->p);
     const double dist = std::sqrt(Dot(d, d));
     if (dist <= q->limit && dist < q->best) {
@@ -374,7 +376,8 @@ Result<Distortion> MeasureDistortion(const Mesh& reference, const Mesh& test, co
   return MeasureDistortion(DistortionReference(reference), test, options);
 }
 
-Result<Distortion> MeasureDistortion(const DistortionReference& ref, const Mesh& test, const DistortionOptions& options) {
+Result<Distortion> MeasureDistortion(const DistortionReference& ref, const Mesh& test,
+                                     const DistortionOptions& options) {
   const Mesh& reference = ref.mesh();
   DistortionReference::Cache& cache = *ref.cache_;
   std::call_once(cache.built, [&] {
